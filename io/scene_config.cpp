@@ -1,0 +1,266 @@
+#include "io/scene_config.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <limits>
+#include <sstream>
+
+#include "io/config_error.hpp"
+#include "io/toml_reader.hpp"
+
+namespace screendem {
+namespace {
+
+const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+const auto non_negative = [](double v) { return v >= 0.0 && std::isfinite(v); };
+const auto finite = [](double v) { return std::isfinite(v); };
+
+int material_index(const Scene& scene, TomlReader& r) {
+  const std::string name = r.string("material", scene.materials.front().name);
+  for (std::size_t m = 0; m < scene.materials.size(); ++m)
+    if (scene.materials[m].name == name) return static_cast<int>(m);
+  std::string names;
+  for (const auto& m : scene.materials) names += (names.empty() ? "" : ", ") + m.name;
+  r.fail("material", fmt::format("\"{}\" is not a material; defined: {}", name, names));
+}
+
+ContactLaw read_law(TomlReader& r, const ContactLaw* base) {
+  ContactLaw law;
+  auto from_base = [&](double ContactLaw::*field) -> std::optional<double> {
+    if (base) return (*base).*field;
+    return std::nullopt;
+  };
+  law.normal_stiffness =
+      r.number("normal_stiffness", from_base(&ContactLaw::normal_stiffness), positive, "> 0 N/m");
+  law.restitution = r.number("restitution", from_base(&ContactLaw::restitution),
+                             [](double e) { return e > 0.0 && e <= 1.0; }, "0 < e <= 1");
+  const double ratio = r.number("tangential_stiffness_ratio",
+                                base ? std::optional(base->tangential_stiffness / base->normal_stiffness)
+                                     : std::optional(2.0 / 7.0),
+                                non_negative, ">= 0 (k_t / k_n)");
+  law.tangential_stiffness = ratio * law.normal_stiffness;
+  law.friction = r.number("friction", base ? std::optional(base->friction) : std::optional(0.0),
+                          non_negative, ">= 0");
+  law.rolling_friction = r.number("rolling_friction",
+                                  base ? std::optional(base->rolling_friction) : std::optional(0.0),
+                                  non_negative, ">= 0");
+  if (law.friction > 0.0 && law.tangential_stiffness == 0.0)
+    r.fail("tangential_stiffness_ratio", "must be > 0 when friction > 0");
+  return law;
+}
+
+Eigen::Vector3d unit(TomlReader& r, const std::string& key, std::optional<Eigen::Vector3d> fallback) {
+  const Eigen::Vector3d v = r.vector3(key, fallback);
+  if (!(v.norm() > 0.0) || !v.allFinite()) r.fail(key, "must be a non-zero vector");
+  return v.normalized();
+}
+
+void check_inside(const Scene& s, TomlReader& r, const std::string& key, const Eigen::Vector3d& x) {
+  for (int a = 0; a < 3; ++a)
+    if (!s.periodic[a] && (x[a] < s.domain_lower[a] || x[a] > s.domain_upper[a]))
+      r.fail(key, fmt::format("[{:g}, {:g}, {:g}] is outside the domain [{:g}, {:g}] along {}", x.x(),
+                              x.y(), x.z(), s.domain_lower[a], s.domain_upper[a], "xyz"[a]));
+}
+
+}  // namespace
+
+void apply_override(toml::table& table, const std::string& assignment, const std::string& file) {
+  const auto equals = assignment.find('=');
+  if (equals == std::string::npos || equals == 0)
+    throw ConfigError(fmt::format("{}: --set {}: expected KEY=VALUE, e.g. simulation.end_time=0.5",
+                                  file, assignment));
+  const std::string path = assignment.substr(0, equals), text = assignment.substr(equals + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("value = " + text);
+  } catch (const toml::parse_error&) {
+    parsed.insert("value", text);  // a bare word, e.g. auto
+  }
+  std::vector<std::string> parts;
+  std::stringstream stream(path);
+  for (std::string part; std::getline(stream, part, '.');) parts.push_back(part);
+  toml::node* here = &table;
+  for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
+    if (auto t = here->as_table()) {
+      if (!t->contains(parts[k])) t->insert(parts[k], toml::table{});
+      here = t->get(parts[k]);
+    } else if (auto a = here->as_array()) {
+      std::size_t index = 0;
+      try {
+        index = std::stoul(parts[k]);
+      } catch (const std::exception&) {
+        index = a->size();
+      }
+      if (index >= a->size())
+        throw ConfigError(fmt::format("{}: --set {}: '{}' is not an index of that array (0..{})", file,
+                                      assignment, parts[k], a->size() == 0 ? 0 : a->size() - 1));
+      here = a->get(index);
+    } else {
+      throw ConfigError(fmt::format("{}: --set {}: '{}' is not a table", file, assignment, parts[k]));
+    }
+  }
+  auto t = here->as_table();
+  if (!t) throw ConfigError(fmt::format("{}: --set {}: the parent is not a table", file, assignment));
+  // the parsed value carries a source position in "value = ..."; a fresh copy has none
+  toml::node& value = *parsed.get("value");
+  value.visit([&](auto& v) {
+    using T = std::decay_t<decltype(v)>;
+    if constexpr (toml::is_table<T> || toml::is_array<T>)
+      t->insert_or_assign(parts.back(), T(v));
+    else
+      t->insert_or_assign(parts.back(), toml::value<typename T::value_type>(v.get()));
+  });
+}
+
+LoadedScene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  LoadedScene loaded;
+  toml::table& root = loaded.effective;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    if (e.source().begin.line == 0)
+      throw ConfigError(fmt::format("{}: cannot read the file: {}", path, e.description()));
+    throw ConfigError(fmt::format("{}:{}:{}: {}", path, e.source().begin.line,
+                                  e.source().begin.column, e.description()));
+  }
+  for (const auto& o : overrides) apply_override(root, o, path);
+
+  Scene& s = loaded.scene;
+  s.name = std::filesystem::path(path).stem().string();
+  TomlReader top(root, "", path);
+
+  {
+    TomlReader r(top.table("simulation"), "simulation", path);
+    s.end_time = r.number("end_time", std::nullopt, non_negative, ">= 0 s");
+    s.time_step = r.number_or_auto("time_step", positive, "a time step > 0 s");
+    s.time_step_fraction = r.number("time_step_fraction", 1.0 / 50.0,
+                                    [](double f) { return f > 0.0 && f <= 1.0; },
+                                    "0 < fraction <= 1 (of the shortest contact duration)");
+    s.gravity = r.vector3("gravity", Eigen::Vector3d(0, 0, -9.81));
+    if (!s.gravity.allFinite()) r.fail("gravity", "must be finite");
+    s.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0));
+    s.skin = r.number_or_auto("skin", positive, "a neighbour skin > 0 m");
+    r.finish();
+  }
+
+  if (toml::array* materials = top.array_of_tables("materials")) {
+    for (auto& node : *materials) {
+      TomlReader r(*node.as_table(), "materials", path);
+      Material m;
+      m.name = r.string("name", std::nullopt);
+      m.density = r.number("density", std::nullopt, positive, "> 0 kg/m^3");
+      for (const auto& other : s.materials)
+        if (other.name == m.name) r.fail("name", fmt::format("\"{}\" is defined twice", m.name));
+      s.materials.push_back(m);
+      r.finish();
+    }
+  }
+  if (s.materials.empty())
+    throw ConfigError(fmt::format("{}: [[materials]]: at least one material (name, density) is required",
+                                  path));
+
+  {
+    TomlReader r(top.table("contact"), "contact", path);
+    toml::table* wall_table = nullptr;
+    s.particle_law = read_law(r, nullptr);
+    wall_table = &r.table("wall");
+    r.finish();
+    TomlReader w(*wall_table, "contact.wall", path);
+    s.wall_law = read_law(w, &s.particle_law);
+    w.finish();
+  }
+
+  {
+    TomlReader r(top.table("domain"), "domain", path);
+    s.domain_lower = r.vector3("lower", std::nullopt);
+    s.domain_upper = r.vector3("upper", std::nullopt);
+    s.periodic = r.bool3("periodic", {false, false, false});
+    for (int a = 0; a < 3; ++a)
+      if (!(s.domain_upper[a] > s.domain_lower[a]))
+        r.fail("upper", fmt::format("must be above domain.lower along {}", "xyz"[a]));
+    r.finish();
+  }
+
+  if (toml::array* particles = top.array_of_tables("particles")) {
+    for (auto& node : *particles) {
+      TomlReader r(*node.as_table(), "particles", path);
+      ParticleSpec p;
+      p.position = r.vector3("position", std::nullopt);
+      check_inside(s, r, "position", p.position);
+      p.velocity = r.vector3("velocity", Eigen::Vector3d::Zero());
+      p.angular_velocity = r.vector3("angular_velocity", Eigen::Vector3d::Zero());
+      if (r.has("shape"))
+        r.fail("shape", "clump shapes are not available yet; give a radius (spheres only)");
+      p.radius = r.number("radius", std::nullopt, positive, "> 0 m");
+      p.material = material_index(s, r);
+      p.fixed_rotation = r.boolean("fixed_rotation", false);
+      if (!p.position.allFinite() || !p.velocity.allFinite() || !p.angular_velocity.allFinite())
+        r.fail("position", "position and velocities must be finite");
+      s.particles.push_back(p);
+      r.finish();
+    }
+  }
+
+  if (toml::array* lattices = top.array_of_tables("lattices")) {
+    for (auto& node : *lattices) {
+      TomlReader r(*node.as_table(), "lattices", path);
+      LatticeSpec l;
+      l.origin = r.vector3("origin", std::nullopt);
+      l.counts = r.int3("counts", 1);
+      l.spacing = r.number("spacing", std::nullopt, positive, "> 0 m");
+      l.radius = r.number("radius", std::nullopt, positive, "> 0 m");
+      l.material = material_index(s, r);
+      l.jitter = r.number("jitter", 0.0, non_negative, ">= 0 m");
+      l.velocity = r.vector3("velocity", Eigen::Vector3d::Zero());
+      l.random_speed = r.number("random_speed", 0.0, non_negative, ">= 0 m/s");
+      if (2.0 * l.radius + 2.0 * l.jitter > l.spacing)
+        r.fail("spacing", fmt::format("must be at least 2 (radius + jitter) = {:g} m so that no two "
+                                      "spheres start overlapping",
+                                      2.0 * (l.radius + l.jitter)));
+      check_inside(s, r, "origin", l.origin);
+      const Eigen::Vector3d last =
+          l.origin + l.spacing * Eigen::Vector3d(l.counts[0] - 1, l.counts[1] - 1, l.counts[2] - 1);
+      check_inside(s, r, "counts", last);
+      s.lattices.push_back(l);
+      r.finish();
+    }
+  }
+
+  if (toml::array* walls = top.array_of_tables("walls")) {
+    for (auto& node : *walls) {
+      TomlReader r(*node.as_table(), "walls", path);
+      PlaneWall w;
+      w.point = r.vector3("point", std::nullopt);
+      w.normal = unit(r, "normal", std::nullopt);
+      if (r.has("vibration")) {
+        TomlReader v(r.table("vibration"), "walls.vibration", path);
+        w.amplitude = v.number("amplitude", std::nullopt, non_negative, ">= 0 m");
+        w.frequency = v.number("frequency", std::nullopt, non_negative, ">= 0 Hz");
+        w.direction = unit(v, "direction", w.normal);
+        v.finish();
+      }
+      s.walls.push_back(w);
+      r.finish();
+    }
+  }
+
+  {
+    TomlReader r(top.table("output"), "output", path);
+    for (const char* later : {"snapshot_interval", "checkpoint_interval", "compression"})
+      if (r.has(later))
+        r.fail(later, "HDF5 snapshots and checkpoints are not available yet; remove this key");
+    s.final_state = r.boolean("final_state", true);
+    s.trace_interval = r.number("trace_interval", 0.0, non_negative, ">= 0 s (0: no trace)");
+    r.finish();
+  }
+
+  for (const char* later : {"screen", "feed", "shapes", "analysis", "parallel"})
+    if (top.has(later))
+      top.fail(later, "this section is not available yet in this version of screendem");
+  top.finish();
+  if (!std::isfinite(s.end_time)) top.fail("simulation", "end_time must be finite");
+  return loaded;
+}
+
+}  // namespace screendem

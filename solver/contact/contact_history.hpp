@@ -1,0 +1,27 @@
+#pragma once
+// The tangential springs of all active particle-particle contacts, keyed by the pair of global ids.
+// A neighbour-list rebuild exports the history here and imports it into the new list, so it survives
+// re-sorting, removals and (later) migration between ranks; it is also what a checkpoint stores.
+
+#include <vector>
+
+#include "particles/neighbour_list.hpp"
+
+namespace screendem {
+
+struct ContactHistory {
+  // sorted by (owner, partner); only springs that are not zero
+  std::vector<GlobalId> owner, partner;
+  std::vector<double> shear_x, shear_y, shear_z;
+  std::size_t size() const { return owner.size(); }
+  void clear();
+};
+
+// Collects the non-zero springs of the list, sorted by (owner id, partner id).
+void export_history(const ParticleStore& particles, const NeighbourList& list,
+                    ContactHistory& history);
+// Sets each list entry's spring from the history (zero where the pair has none).
+void import_history(const ParticleStore& particles, const ContactHistory& history,
+                    NeighbourList& list);
+
+}  // namespace screendem

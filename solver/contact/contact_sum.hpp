@@ -1,0 +1,12 @@
+#pragma once
+// What the contacts of one particle add up to, summed in the canonical order.
+
+namespace screendem {
+
+struct ContactSum {
+  double fx = 0.0, fy = 0.0, fz = 0.0;  // N
+  double tx = 0.0, ty = 0.0, tz = 0.0;  // N m
+  double worst_overlap = 0.0;           // largest overlap over the smaller radius
+};
+
+}  // namespace screendem

@@ -1,0 +1,111 @@
+#pragma once
+// Particle-particle contacts of one particle against all partners in its list (PHYSICS.md §2):
+// geometry once, then the normal spring-dashpot, the tangential spring and rolling resistance read it.
+//
+// Every expression is written so that swapping i and j negates it exactly in floating point
+// (a - b = -(b - a), products of negated factors, commutative sums). Both sides of a pair therefore
+// compute bit-identical, opposite forces without talking to each other, which is what makes the
+// result independent of which rank owns which particle. The loop has no data-dependent branch: a
+// list entry that does not touch contributes an exact zero.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "contact/contact_law.hpp"
+#include "contact/contact_sum.hpp"
+#include "particles/neighbour_list.hpp"
+#include "particles/particle_store.hpp"
+
+namespace screendem {
+
+struct PairConstants {
+  ContactLaw law;
+  double dt;
+  std::array<double, 3> length;      // box lengths
+  std::array<double, 3> inv_length;  // 1/L on periodic axes, else 0
+};
+
+template <bool Friction, bool Rolling>
+inline void pair_contacts(std::uint32_t i, const ParticleStore& p, NeighbourList& list,
+                          const PairConstants& c, ContactSum& sum) {
+  constexpr double tiny = 1e-300;
+  const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
+  const double vxi = p.pvx[i], vyi = p.pvy[i], vzi = p.pvz[i];
+  const double wxi = p.pwx[i], wyi = p.pwy[i], wzi = p.pwz[i];
+  const double kn = c.law.normal_stiffness, kt = c.law.tangential_stiffness, mu = c.law.friction;
+  const double mu_roll = c.law.rolling_friction, dt = c.dt;
+  double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0, worst = 0.0;
+  const std::uint32_t end = list.offset[i + 1];
+  for (std::uint32_t e = list.offset[i]; e < end; ++e) {
+    const std::uint32_t j = list.partner[e];
+    double dx = xi - p.x[j], dy = yi - p.y[j], dz = zi - p.z[j];
+    dx -= c.length[0] * std::round(dx * c.inv_length[0]);
+    dy -= c.length[1] * std::round(dy * c.inv_length[1]);
+    dz -= c.length[2] * std::round(dz * c.inv_length[2]);
+    const double rj = p.radius[j];
+    const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double overlap = (ri + rj) - dist;
+    const bool touching = overlap > 0.0;
+    const double inv_dist = 1.0 / dist;
+    const double nx = dx * inv_dist, ny = dy * inv_dist, nz = dz * inv_dist;
+    // lever arms to the contact point, a = r - overlap/2
+    const double ai = ri - 0.5 * overlap, aj = rj - 0.5 * overlap;
+    const double wxj = p.pwx[j], wyj = p.pwy[j], wzj = p.pwz[j];
+    // relative velocity at the contact point: (v_i - v_j) - (a_i w_i x n + a_j w_j x n)
+    const double rx = (vxi - p.pvx[j]) - (ai * (wyi * nz - wzi * ny) + aj * (wyj * nz - wzj * ny));
+    const double ry = (vyi - p.pvy[j]) - (ai * (wzi * nx - wxi * nz) + aj * (wzj * nx - wxj * nz));
+    const double rz = (vzi - p.pvz[j]) - (ai * (wxi * ny - wyi * nx) + aj * (wxj * ny - wyj * nx));
+    const double vn = rx * nx + ry * ny + rz * nz;
+    // normal: unclamped spring-dashpot
+    const double fn = kn * overlap - list.damping[e] * vn;
+    double cx = fn * nx, cy = fn * ny, cz = fn * nz;
+    double mx = 0.0, my = 0.0, mz = 0.0;
+    if constexpr (Friction) {
+      // the spring is first turned into the current tangent plane, keeping its length
+      double sx = list.shear_x[e], sy = list.shear_y[e], sz = list.shear_z[e];
+      const double along = sx * nx + sy * ny + sz * nz;
+      const double length2 = sx * sx + sy * sy + sz * sz;
+      sx -= along * nx, sy -= along * ny, sz -= along * nz;
+      const double keep = std::sqrt(length2 / std::max(sx * sx + sy * sy + sz * sz, tiny));
+      sx *= keep, sy *= keep, sz *= keep;
+      sx += (rx - vn * nx) * dt, sy += (ry - vn * ny) * dt, sz += (rz - vn * nz) * dt;
+      double ftx = -kt * sx, fty = -kt * sy, ftz = -kt * sz;
+      // Coulomb: slide back to |F_t| = mu |F_n|
+      const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
+      const double limit = mu * std::fabs(fn);
+      const double scale = ft2 > limit * limit ? limit / std::sqrt(ft2) : 1.0;
+      sx *= scale, sy *= scale, sz *= scale;
+      ftx *= scale, fty *= scale, ftz *= scale;
+      list.shear_x[e] = touching ? sx : 0.0;
+      list.shear_y[e] = touching ? sy : 0.0;
+      list.shear_z[e] = touching ? sz : 0.0;
+      cx += ftx, cy += fty, cz += ftz;
+      // M_i = (-a_i n) x F_t
+      mx = -(ai * (ny * ftz - nz * fty));
+      my = -(ai * (nz * ftx - nx * ftz));
+      mz = -(ai * (nx * fty - ny * ftx));
+    }
+    if constexpr (Rolling) {
+      // constant torque against the rolling part of w_i - w_j, at most what stops it in one step
+      double ux = wxi - wxj, uy = wyi - wyj, uz = wzi - wzj;
+      const double along = ux * nx + uy * ny + uz * nz;
+      ux -= along * nx, uy -= along * ny, uz -= along * nz;
+      const double speed = std::sqrt(ux * ux + uy * uy + uz * uz);
+      const double r_eff = ri * rj / (ri + rj);
+      const double stop = speed / ((p.inv_inertia[i] + p.inv_inertia[j]) * dt + tiny);
+      const double torque = std::min(mu_roll * r_eff * std::fabs(fn), stop);
+      const double factor = -torque / std::max(speed, tiny);
+      mx += factor * ux, my += factor * uy, mz += factor * uz;
+    }
+    fx += touching ? cx : 0.0, fy += touching ? cy : 0.0, fz += touching ? cz : 0.0;
+    tx += touching ? mx : 0.0, ty += touching ? my : 0.0, tz += touching ? mz : 0.0;
+    worst = std::max(worst, touching ? overlap / std::min(ri, rj) : 0.0);
+  }
+  sum.fx += fx, sum.fy += fy, sum.fz += fz;
+  sum.tx += tx, sum.ty += ty, sum.tz += tz;
+  sum.worst_overlap = std::max(sum.worst_overlap, worst);
+}
+
+}  // namespace screendem

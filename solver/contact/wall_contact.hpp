@@ -1,0 +1,90 @@
+#pragma once
+// Particle-plane contacts: the same law as between particles, the wall an infinite mass moving with
+// its prescribed (analytic) velocity (PHYSICS.md §2). The lever arm is a = r - overlap/2, as for pairs.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "contact/contact_law.hpp"
+#include "contact/contact_sum.hpp"
+#include "geometry/plane_wall.hpp"
+#include "particles/particle_store.hpp"
+
+namespace screendem {
+
+struct WallConstants {
+  ContactLaw law;
+  double dt;
+};
+
+// A wall's position and velocity at the current time, for the contact loop.
+struct WallState {
+  double px = 0, py = 0, pz = 0;  // a point on the plane, m
+  double nx = 0, ny = 0, nz = 1;  // unit normal
+  double ux = 0, uy = 0, uz = 0;  // velocity, m/s
+  static WallState at(const PlaneWall& wall, double t) {
+    const Eigen::Vector3d p = wall.point + wall.displacement(t);
+    const Eigen::Vector3d u = wall.velocity(t);
+    return {p.x(), p.y(), p.z(), wall.normal.x(), wall.normal.y(), wall.normal.z(),
+            u.x(),  u.y(), u.z()};
+  }
+};
+
+template <bool Friction, bool Rolling>
+inline void wall_contact(std::uint32_t i, std::size_t w, const WallState& s, ParticleStore& p,
+                         const WallConstants& c, ContactSum& sum) {
+  constexpr double tiny = 1e-300;
+  const double ri = p.radius[i];
+  const double overlap = ri - ((p.x[i] - s.px) * s.nx + (p.y[i] - s.py) * s.ny + (p.z[i] - s.pz) * s.nz);
+  if (!(overlap > 0.0)) {
+    if constexpr (Friction) {
+      double* shear = &p.wall_shear[3 * (i * p.walls + w)];
+      shear[0] = shear[1] = shear[2] = 0.0;
+    }
+    return;
+  }
+  const double nx = s.nx, ny = s.ny, nz = s.nz;
+  const double a = ri - 0.5 * overlap;
+  const double wx = p.pwx[i], wy = p.pwy[i], wz = p.pwz[i];
+  const double rx = (p.pvx[i] - s.ux) - a * (wy * nz - wz * ny);
+  const double ry = (p.pvy[i] - s.uy) - a * (wz * nx - wx * nz);
+  const double rz = (p.pvz[i] - s.uz) - a * (wx * ny - wy * nx);
+  const double vn = rx * nx + ry * ny + rz * nz;
+  const double fn = c.law.normal_stiffness * overlap - p.wall_damping[i] * vn;
+  sum.fx += fn * nx, sum.fy += fn * ny, sum.fz += fn * nz;
+  sum.worst_overlap = std::max(sum.worst_overlap, overlap / ri);
+  if constexpr (Friction) {
+    double* shear = &p.wall_shear[3 * (i * p.walls + w)];
+    double sx = shear[0], sy = shear[1], sz = shear[2];
+    const double along = sx * nx + sy * ny + sz * nz;
+    const double length2 = sx * sx + sy * sy + sz * sz;
+    sx -= along * nx, sy -= along * ny, sz -= along * nz;
+    const double keep = std::sqrt(length2 / std::max(sx * sx + sy * sy + sz * sz, tiny));
+    sx *= keep, sy *= keep, sz *= keep;
+    sx += (rx - vn * nx) * c.dt, sy += (ry - vn * ny) * c.dt, sz += (rz - vn * nz) * c.dt;
+    const double kt = c.law.tangential_stiffness;
+    double ftx = -kt * sx, fty = -kt * sy, ftz = -kt * sz;
+    const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
+    const double limit = c.law.friction * std::fabs(fn);
+    const double scale = ft2 > limit * limit ? limit / std::sqrt(ft2) : 1.0;
+    shear[0] = sx * scale, shear[1] = sy * scale, shear[2] = sz * scale;
+    ftx *= scale, fty *= scale, ftz *= scale;
+    sum.fx += ftx, sum.fy += fty, sum.fz += ftz;
+    sum.tx += -(a * (ny * ftz - nz * fty));
+    sum.ty += -(a * (nz * ftx - nx * ftz));
+    sum.tz += -(a * (nx * fty - ny * ftx));
+  }
+  if constexpr (Rolling) {
+    double ux = wx, uy = wy, uz = wz;
+    const double along = ux * nx + uy * ny + uz * nz;
+    ux -= along * nx, uy -= along * ny, uz -= along * nz;
+    const double speed = std::sqrt(ux * ux + uy * uy + uz * uz);
+    const double stop = speed / (p.inv_inertia[i] * c.dt + tiny);
+    const double torque = std::min(c.law.rolling_friction * ri * std::fabs(fn), stop);
+    const double factor = -torque / std::max(speed, tiny);
+    sum.tx += factor * ux, sum.ty += factor * uy, sum.tz += factor * uz;
+  }
+}
+
+}  // namespace screendem

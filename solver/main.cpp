@@ -1,0 +1,44 @@
+// screendem: DEM of continuous vibrating screens. The command line of DESIGN.md §4.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fmt/format.h>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace screendem;
+  CLI::App app{"screendem: DEM of continuous vibrating screens"};
+  app.set_version_flag("--version", std::string("screendem ") + SCREENDEM_VERSION);
+  app.require_subcommand(1);
+
+  RunOptions run;
+  auto* run_cmd = app.add_subcommand("run", "run a scene and write its results");
+  run_cmd->add_option("config", run.config, "scene file (TOML)")->required();
+  run_cmd->add_option("--out", run.out, "output directory (default output/<config name>)");
+  run_cmd->add_option("--set", run.overrides, "override a config key: KEY=VALUE (repeatable)");
+  run_cmd->add_option("--end-time", run.end_time, "simulated end time, s (overrides the config)");
+  run_cmd->add_option("--restart", run.restart, "continue from a checkpoint file");
+  run_cmd->add_flag("--quiet", run.quiet, "no progress line");
+
+  CheckOptions check;
+  auto* check_cmd = app.add_subcommand("check", "validate a scene and print derived quantities");
+  check_cmd->add_option("config", check.config, "scene file (TOML)")->required();
+  check_cmd->add_option("--set", check.overrides, "override a config key: KEY=VALUE (repeatable)");
+  check_cmd->add_flag("--json", check.json, "print JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;  // --help and --version exit 0; every bad command line exits 2
+  }
+  try {
+    if (*run_cmd) return run_command(run);
+    if (*check_cmd) return check_command(check);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "screendem: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 1;
+}

@@ -1,0 +1,133 @@
+#include "particles/neighbour_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace screendem {
+
+NeighbourSearch::NeighbourSearch(CellBox box, double skin, double max_radius)
+    : box_(box), skin_(skin) {
+  const double cutoff = 2.0 * max_radius + skin;
+  for (int a = 0; a < 3; ++a) {
+    const double length = box_.length(a);
+    cells_[a] = std::max(1, static_cast<int>(std::floor(length / cutoff)));
+    cells_[a] = std::min(cells_[a], 1 << 10);
+    inv_cell_size_[a] = cells_[a] / length;
+    inv_length_[a] = box_.periodic[a] ? 1.0 / length : 0.0;
+  }
+  cell_start_.resize(static_cast<std::size_t>(cells_[0]) * cells_[1] * cells_[2] + 1);
+}
+
+std::uint32_t NeighbourSearch::cell_of(double x, double y, double z) const {
+  const double p[3] = {x, y, z};
+  int c[3];
+  for (int a = 0; a < 3; ++a) {
+    const int k = static_cast<int>(std::floor((p[a] - box_.lower[a]) * inv_cell_size_[a]));
+    c[a] = std::clamp(k, 0, cells_[a] - 1);
+  }
+  return static_cast<std::uint32_t>((c[2] * cells_[1] + c[1]) * cells_[0] + c[0]);
+}
+
+void NeighbourSearch::wrap_periodic(ParticleStore& p) const {
+  std::vector<double>* coordinate[3] = {&p.x, &p.y, &p.z};
+  for (int a = 0; a < 3; ++a) {
+    if (!box_.periodic[a]) continue;
+    const double lower = box_.lower[a], length = box_.length(a);
+    for (double& v : *coordinate[a]) v -= length * std::floor((v - lower) / length);
+  }
+}
+
+void NeighbourSearch::sort_by_cell(ParticleStore& p) {
+  const std::size_t n = p.size();
+  cell_of_particle_.resize(n);
+  std::fill(cell_start_.begin(), cell_start_.end(), 0u);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell_of_particle_[i] = cell_of(p.x[i], p.y[i], p.z[i]);
+    ++cell_start_[cell_of_particle_[i] + 1];
+  }
+  for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+  order_.resize(n);
+  // counting sort, stable: within a cell the previous order is kept
+  thread_local std::vector<std::uint32_t> fill;
+  fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_particle_[i]]++] = static_cast<std::uint32_t>(i);
+  p.permute(order_);
+}
+
+void NeighbourSearch::build_stencil(int cx, int cy, int cz) {
+  stencil_.clear();
+  const int c[3] = {cx, cy, cz};
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int d[3] = {dx, dy, dz};
+        int k[3];
+        bool inside = true;
+        for (int a = 0; a < 3; ++a) {
+          k[a] = c[a] + d[a];
+          if (k[a] < 0 || k[a] >= cells_[a]) {
+            if (!box_.periodic[a]) inside = false;
+            k[a] = (k[a] + cells_[a]) % cells_[a];
+          }
+        }
+        if (!inside) continue;
+        stencil_.push_back(static_cast<std::uint32_t>((k[2] * cells_[1] + k[1]) * cells_[0] + k[0]));
+      }
+  // fewer than three cells along a periodic axis: the same cell appears twice
+  std::sort(stencil_.begin(), stencil_.end());
+  stencil_.erase(std::unique(stencil_.begin(), stencil_.end()), stencil_.end());
+}
+
+void NeighbourSearch::rebuild(ParticleStore& p, NeighbourList& list,
+                              double damping_per_sqrt_mass) {
+  wrap_periodic(p);
+  sort_by_cell(p);
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    p.ref_x[i] = p.x[i];
+    p.ref_y[i] = p.y[i];
+    p.ref_z[i] = p.z[i];
+  }
+  list.offset.assign(n + 1, 0u);
+  list.partner.clear();
+  list.partner_id.clear();
+  list.damping.clear();
+  const double il[3] = {inv_length_[0], inv_length_[1], inv_length_[2]};
+  const double len[3] = {box_.length(0), box_.length(1), box_.length(2)};
+  int last_cell = -1;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const int cell = static_cast<int>(cell_of_particle_[order_[i]]);
+    if (cell != last_cell) {
+      const int cx = cell % cells_[0], cy = (cell / cells_[0]) % cells_[1],
+                cz = cell / (cells_[0] * cells_[1]);
+      build_stencil(cx, cy, cz);
+      last_cell = cell;
+    }
+    candidates_.clear();
+    for (std::uint32_t c : stencil_) {
+      for (std::uint32_t j = cell_start_[c]; j < cell_start_[c + 1]; ++j) {
+        if (j == i) continue;
+        double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+        dx -= len[0] * std::round(dx * il[0]);
+        dy -= len[1] * std::round(dy * il[1]);
+        dz -= len[2] * std::round(dz * il[2]);
+        const double reach = p.radius[i] + p.radius[j] + skin_;
+        if (dx * dx + dy * dy + dz * dz < reach * reach) candidates_.push_back(j);
+      }
+    }
+    std::sort(candidates_.begin(), candidates_.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
+    for (std::uint32_t j : candidates_) {
+      list.partner.push_back(j);
+      list.partner_id.push_back(p.id[j]);
+      const double reduced_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+      list.damping.push_back(damping_per_sqrt_mass * std::sqrt(reduced_mass));
+    }
+    list.offset[i + 1] = static_cast<std::uint32_t>(list.partner.size());
+  }
+  list.shear_x.resize(list.entries());
+  list.shear_y.resize(list.entries());
+  list.shear_z.resize(list.entries());
+}
+
+}  // namespace screendem

@@ -1,0 +1,63 @@
+#pragma once
+// Linked-cell neighbour search with a Verlet skin, building a full list: every particle lists all
+// partners within r_i + r_j + skin, sorted by the partner's global id. Each side of a pair computes
+// the pair itself, so per-particle sums run in the canonical partner-id order on any rank count,
+// and no force is ever scattered to a partner (DESIGN.md §3).
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "particles/particle_store.hpp"
+
+namespace screendem {
+
+// The box the cells cover; periodic axes wrap, the others clamp.
+struct CellBox {
+  std::array<double, 3> lower{}, upper{};
+  std::array<bool, 3> periodic{};
+  double length(int axis) const { return upper[axis] - lower[axis]; }
+};
+
+struct NeighbourList {
+  // CSR: partners of particle i are entries offset[i] .. offset[i+1]-1.
+  std::vector<std::uint32_t> offset;
+  std::vector<std::uint32_t> partner;     // storage index of the partner
+  std::vector<GlobalId> partner_id;       // its global id (the sort key, and the history key)
+  std::vector<double> damping;            // gamma_n of the pair, N s/m
+  std::vector<double> shear_x, shear_y, shear_z;  // tangential spring displacement, m (history)
+
+  std::size_t entries() const { return partner.size(); }
+};
+
+class NeighbourSearch {
+ public:
+  NeighbourSearch(CellBox box, double skin, double max_radius);
+
+  // Wraps periodic coordinates into the box, sorts the particles by cell and rebuilds the list
+  // (history not carried: see contact_history.hpp). gamma_n of a pair is
+  // damping_per_sqrt_mass * sqrt(m*), m* the pair's effective mass.
+  void rebuild(ParticleStore& particles, NeighbourList& list, double damping_per_sqrt_mass);
+
+  double skin() const { return skin_; }
+  const CellBox& box() const { return box_; }
+  // 1/L on periodic axes and 0 on the others: d -= L * round(d * inv_length) is the minimum image.
+  const std::array<double, 3>& inv_length() const { return inv_length_; }
+
+ private:
+  std::uint32_t cell_of(double x, double y, double z) const;
+  void wrap_periodic(ParticleStore& particles) const;
+  void sort_by_cell(ParticleStore& particles);
+  void build_stencil(int cx, int cy, int cz);
+
+  CellBox box_;
+  double skin_;
+  std::array<int, 3> cells_{};
+  std::array<double, 3> inv_cell_size_{};
+  std::array<double, 3> inv_length_{};  // 1/L on periodic axes, 0 elsewhere (minimum image)
+  std::vector<std::uint32_t> cell_start_, cell_of_particle_, order_;
+  std::vector<std::uint32_t> stencil_;  // neighbour cells of one cell, without repeats
+  std::vector<std::uint32_t> candidates_;
+};
+
+}  // namespace screendem

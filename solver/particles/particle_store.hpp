@@ -1,0 +1,41 @@
+#pragma once
+// Structure-of-arrays store of the spheres one rank owns. Hot data only; every array has one
+// entry per particle, in storage order (cell order after each neighbour-list rebuild).
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace screendem {
+
+using GlobalId = std::uint64_t;
+
+struct ParticleStore {
+  // state
+  std::vector<double> x, y, z;     // position, m
+  std::vector<double> vx, vy, vz;  // velocity, m/s (full step between steps, half step inside one)
+  std::vector<double> wx, wy, wz;  // angular velocity, rad/s
+  // velocity predicted at the end of the step: what the dashpot and the friction spring see
+  std::vector<double> pvx, pvy, pvz, pwx, pwy, pwz;
+  std::vector<double> fx, fy, fz;  // contact force, N
+  std::vector<double> tx, ty, tz;  // contact torque, N m
+  // positions at the last neighbour-list rebuild (for the skin criterion)
+  std::vector<double> ref_x, ref_y, ref_z;
+  // properties
+  std::vector<double> radius, mass, inv_mass, inv_inertia;  // inv_inertia = 0: rotation locked
+  std::vector<double> wall_damping;  // gamma_n against walls (m* = m), N s/m
+  std::vector<GlobalId> id;
+  std::vector<std::uint16_t> material;
+  // tangential spring against each plane wall, 3 * walls values per particle, m
+  std::vector<double> wall_shear;
+  std::size_t walls = 0;
+
+  std::size_t size() const { return id.size(); }
+  void resize(std::size_t n);
+  // Reorders every array so that new position k holds what was at old position order[k].
+  void permute(const std::vector<std::uint32_t>& order);
+  // Keeps the particles whose keep flag is set, in order.
+  void compact(const std::vector<std::uint8_t>& keep);
+};
+
+}  // namespace screendem

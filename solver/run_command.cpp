@@ -1,0 +1,149 @@
+// screendem run: the time loop with trace and progress, then summary.json and final_state.csv.
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "io/atomic_file.hpp"
+#include "io/state_output.hpp"
+#include "scene_setup.hpp"
+
+namespace screendem {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::int64_t steps_for(double duration, double dt) {
+  // a duration that is a whole number of steps up to round-off gives exactly that number
+  const double steps = duration / dt;
+  const double nearest = std::round(steps);
+  return static_cast<std::int64_t>(std::fabs(steps - nearest) < 1e-9 * std::max(1.0, steps)
+                                       ? nearest
+                                       : std::ceil(steps));
+}
+
+nlohmann::json summary_of(const Simulation& sim, double wall_seconds, const std::string& status) {
+  const auto& p = sim.particles();
+  double mass = 0.0;
+  for (double m : p.mass) mass += m;
+  const PhaseTimes& t = sim.phase_times();
+  const double loop = t.neighbour + t.contacts + t.integration;
+  nlohmann::json j;
+  j["version"] = SCREENDEM_VERSION;
+  j["status"] = status;
+  j["ranks"] = 1;
+  j["steps"] = sim.step();
+  j["time_step_s"] = sim.time_step();
+  j["sim_time_s"] = sim.time();
+  j["wall_time_s"] = wall_seconds;
+  j["particle_steps_per_second"] =
+      loop > 0.0 ? static_cast<double>(sim.particle_steps()) / loop : 0.0;
+  j["particles_final"] = p.size();
+  j["mass_on_deck_kg"] = mass;
+  j["mass_escaped_kg"] = sim.mass_escaped();
+  j["particles_escaped"] = sim.count_escaped();
+  j["neighbour_rebuilds"] = sim.rebuilds();
+  j["phase_seconds"] = {{"neighbour", t.neighbour}, {"contacts", t.contacts},
+                        {"integration", t.integration}};
+  j["state_digest"] = state_digest(p);
+  j["kernel_variant"] = sim.variant().name();
+  return j;
+}
+
+}  // namespace
+
+int run_command(const RunOptions& options) {
+  if (!options.restart.empty()) {
+    std::fprintf(stderr, "screendem: --restart: checkpoints are not available yet in this version\n");
+    return 2;
+  }
+  auto prepared = prepare_scene(options.config, options.overrides, options.end_time, true);
+  if (!prepared) return 2;
+  Simulation& sim = *prepared->simulation;
+  const Scene& scene = prepared->loaded.scene;
+  const TimeStepReport& plan = prepared->time_step;
+  if (sim.time_step() > plan.shortest_contact_duration / 10.0)
+    std::fprintf(stderr,
+                 "screendem: warning: time step %.4g s is above a tenth of the shortest contact "
+                 "duration (%.4g s): contacts are resolved by fewer than 10 steps\n",
+                 sim.time_step(), plan.shortest_contact_duration);
+
+  const fs::path out = options.out.empty() ? fs::path("output") / scene.name : fs::path(options.out);
+  try {
+    fs::create_directories(out);
+    write_atomically(out / "config.toml",
+                     [&](std::ostream& s) { s << prepared->loaded.effective << "\n"; });
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "screendem: cannot write to %s: %s\n", out.c_str(), e.what());
+    return 2;
+  }
+
+  const std::int64_t total_steps = steps_for(scene.end_time, sim.time_step());
+  const std::int64_t trace_every =
+      scene.trace_interval > 0.0 ? std::max<std::int64_t>(1, std::llround(scene.trace_interval / sim.time_step())) : 0;
+  std::optional<StagedFile> trace;
+  if (trace_every) {
+    trace.emplace(out / "trace.csv");
+    write_trace_header(trace->stream());
+    write_trace_rows(trace->stream(), sim.time(), sim.particles());
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  auto last_progress = start;
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  std::string status = "done";
+  int exit_code = 0;
+  try {
+    while (sim.step() < total_steps) {
+      std::int64_t chunk = std::min<std::int64_t>(total_steps - sim.step(), 2000);
+      if (trace_every) chunk = std::min(chunk, trace_every - sim.step() % trace_every);
+      sim.advance(chunk);
+      if (trace_every && sim.step() % trace_every == 0)
+        write_trace_rows(trace->stream(), sim.time(), sim.particles());
+      const auto now = std::chrono::steady_clock::now();
+      if (!options.quiet && std::chrono::duration<double>(now - last_progress).count() > 2.0) {
+        last_progress = now;
+        const double wall = elapsed();
+        const double done = static_cast<double>(sim.step()) / static_cast<double>(total_steps);
+        std::fprintf(stderr, "t = %.4f s of %.4f s, %.0f steps/s, %.3g PSPS, %zu particles, ETA %.0f s\n",
+                     sim.time(), scene.end_time, static_cast<double>(sim.step()) / wall,
+                     static_cast<double>(sim.particle_steps()) / wall, sim.particles().size(),
+                     wall * (1.0 - done) / std::max(done, 1e-9));
+      }
+    }
+  } catch (const NumericalFailure& failure) {
+    std::fprintf(stderr, "screendem: numerical failure at step %lld (t = %.9g s), particle %llu: %s\n",
+                 static_cast<long long>(failure.step), sim.time(),
+                 static_cast<unsigned long long>(failure.particle_id), failure.what());
+    status = fmt::format("numerical failure at step {}, particle {}: {}", failure.step,
+                         failure.particle_id, failure.what());
+    exit_code = 3;
+  }
+
+  const double wall = elapsed();
+  try {
+    if (trace) trace->commit();
+    if (exit_code == 3) {
+      // the emergency state: what the particles were when the failure was found
+      write_final_state(out / "emergency_state.csv", sim.particles());
+    } else if (scene.final_state) {
+      write_final_state(out / "final_state.csv", sim.particles());
+    }
+    const nlohmann::json summary = summary_of(sim, wall, status);
+    write_atomically(out / "summary.json", [&](std::ostream& s) { s << summary.dump(2) << "\n"; });
+    if (!options.quiet)
+      std::fprintf(stderr, "screendem: %lld steps in %.2f s (%.3g PSPS); results in %s\n",
+                   static_cast<long long>(sim.step()), wall,
+                   summary["particle_steps_per_second"].get<double>(), out.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "screendem: writing results to %s failed: %s\n", out.c_str(), e.what());
+    return 1;
+  }
+  return exit_code;
+}
+
+}  // namespace screendem

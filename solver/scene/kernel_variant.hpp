@@ -1,0 +1,24 @@
+#pragma once
+// The physics a scene uses, found once at start-up; the time loop is instantiated for it so that a
+// scene pays only for what it has (DESIGN.md §2).
+
+#include <string>
+
+namespace screendem {
+
+struct KernelVariant {
+  bool friction = false;      // tangential springs (particle or wall friction > 0)
+  bool rolling = false;       // rolling resistance
+  bool moving_walls = false;  // any wall vibrates
+
+  std::string name() const {
+    std::string n = "spheres";
+    n += friction ? "+friction" : "+frictionless";
+    if (rolling) n += "+rolling";
+    n += moving_walls ? "+moving_walls" : "+static_walls";
+    n += "+single_rank";
+    return n;
+  }
+};
+
+}  // namespace screendem

@@ -1,0 +1,64 @@
+#pragma once
+// A validated scene: everything the solver needs to start, in SI units. io/ builds it from TOML.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "contact/contact_law.hpp"
+#include "geometry/plane_wall.hpp"
+
+namespace screendem {
+
+struct Material {
+  std::string name;
+  double density = 0.0;  // kg/m^3
+};
+
+struct ParticleSpec {
+  Eigen::Vector3d position{0, 0, 0}, velocity{0, 0, 0}, angular_velocity{0, 0, 0};
+  double radius = 0.0;
+  int material = 0;
+  bool fixed_rotation = false;
+};
+
+// A jittered simple-cubic block of equal spheres with random velocities (E1, the bed benchmark).
+struct LatticeSpec {
+  Eigen::Vector3d origin{0, 0, 0};  // centre of the first sphere
+  std::array<int, 3> counts{1, 1, 1};
+  double spacing = 0.0;
+  double radius = 0.0;
+  int material = 0;
+  double jitter = 0.0;        // each coordinate moved by uniform(-jitter, jitter), m
+  Eigen::Vector3d velocity{0, 0, 0};
+  double random_speed = 0.0;  // each velocity component plus uniform(-random_speed, random_speed)
+};
+
+struct Scene {
+  std::string name;  // the config file's stem
+  // [simulation]
+  double end_time = 0.0;
+  std::optional<double> time_step;  // empty: auto
+  double time_step_fraction = 1.0 / 50.0;
+  Eigen::Vector3d gravity{0, 0, -9.81};
+  std::uint64_t seed = 1;
+  std::optional<double> skin;  // empty: half the smallest radius
+  // [[materials]], [contact], [contact.wall]
+  std::vector<Material> materials;
+  ContactLaw particle_law, wall_law;
+  // [domain]
+  Eigen::Vector3d domain_lower{0, 0, 0}, domain_upper{0, 0, 0};
+  std::array<bool, 3> periodic{false, false, false};
+  // [[particles]], [[lattices]], [[walls]]
+  std::vector<ParticleSpec> particles;
+  std::vector<LatticeSpec> lattices;
+  std::vector<PlaneWall> walls;
+  // [output]
+  bool final_state = true;
+  double trace_interval = 0.0;  // s of simulated time; 0 = no trace
+};
+
+}  // namespace screendem

@@ -1,0 +1,34 @@
+#include "scene_setup.hpp"
+
+#include <cstdio>
+#include <fmt/format.h>
+
+#include "io/config_error.hpp"
+
+namespace screendem {
+
+std::optional<PreparedScene> prepare_scene(const std::string& config,
+                                           const std::vector<std::string>& overrides,
+                                           std::optional<double> end_time, bool build) {
+  PreparedScene prepared;
+  try {
+    prepared.loaded = load_scene(config, overrides);
+    if (end_time) {
+      if (!(*end_time >= 0.0)) throw ConfigError(fmt::format("--end-time {}: must be >= 0 s", *end_time));
+      prepared.loaded.scene.end_time = *end_time;
+      prepared.loaded.effective.at_path("simulation").as_table()->insert_or_assign("end_time", *end_time);
+    }
+    prepared.time_step = plan_time_step(prepared.loaded.scene);
+    require_stable(prepared.time_step);
+    if (build) prepared.simulation = std::make_unique<Simulation>(prepared.loaded.scene);
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "screendem: %s\n", e.what());
+    return std::nullopt;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "screendem: %s: %s\n", config.c_str(), e.what());
+    return std::nullopt;
+  }
+  return prepared;
+}
+
+}  // namespace screendem

@@ -1,0 +1,322 @@
+#include "simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+#include <numbers>
+
+#include "contact/pair_contact.hpp"
+#include "contact/wall_contact.hpp"
+#include "scene/counter_random.hpp"
+
+namespace screendem {
+namespace {
+
+double sphere_mass(double radius, double density) {
+  return density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+template <bool Friction, bool Rolling, bool MovingWalls>
+struct Variant {
+  static constexpr bool friction = Friction, rolling = Rolling, moving_walls = MovingWalls;
+};
+
+}  // namespace
+
+TimeStepReport plan_time_step(const Scene& scene) {
+  TimeStepReport report;
+  // The masses and radii that can meet: every explicit sphere and every lattice's sphere.
+  std::vector<std::pair<double, double>> kinds;  // (radius, mass)
+  for (const auto& s : scene.particles)
+    kinds.emplace_back(s.radius, sphere_mass(s.radius, scene.materials[s.material].density));
+  for (const auto& l : scene.lattices)
+    kinds.emplace_back(l.radius, sphere_mass(l.radius, scene.materials[l.material].density));
+  std::sort(kinds.begin(), kinds.end());
+  kinds.erase(std::unique(kinds.begin(), kinds.end()), kinds.end());
+  const std::size_t count = particle_count(scene);
+
+  auto add = [&](std::string pair, const ContactLaw& law, double reduced_mass) {
+    report.durations.push_back({std::move(pair), reduced_mass, contact_duration(law, reduced_mass),
+                                stability_limit(law, reduced_mass)});
+  };
+  if (count >= 2)
+    for (std::size_t a = 0; a < kinds.size(); ++a)
+      for (std::size_t b = a; b < kinds.size(); ++b) {
+        const double ma = kinds[a].second, mb = kinds[b].second;
+        add(fmt::format("particle-particle r={:g}+{:g} m", kinds[a].first, kinds[b].first),
+            scene.particle_law, ma * mb / (ma + mb));
+      }
+  if (!scene.walls.empty())
+    for (const auto& [radius, mass] : kinds)
+      add(fmt::format("particle-wall r={:g} m", radius), scene.wall_law, mass);
+
+  report.shortest_contact_duration = std::numeric_limits<double>::infinity();
+  report.stability_limit = std::numeric_limits<double>::infinity();
+  for (const auto& d : report.durations) {
+    report.shortest_contact_duration = std::min(report.shortest_contact_duration, d.contact_duration);
+    report.stability_limit = std::min(report.stability_limit, d.stability_limit);
+  }
+  report.automatic = !scene.time_step.has_value();
+  if (scene.time_step) {
+    report.time_step = *scene.time_step;
+  } else if (std::isfinite(report.shortest_contact_duration)) {
+    report.time_step = report.shortest_contact_duration * scene.time_step_fraction;
+  } else {
+    throw std::invalid_argument(
+        "simulation.time_step = \"auto\" needs a contact in the scene; give a time step in seconds");
+  }
+  return report;
+}
+
+KernelVariant choose_variant(const Scene& scene) {
+  KernelVariant v;
+  v.friction = scene.particle_law.friction > 0.0 || scene.wall_law.friction > 0.0;
+  v.rolling = scene.particle_law.rolling_friction > 0.0 || scene.wall_law.rolling_friction > 0.0;
+  v.moving_walls = std::any_of(scene.walls.begin(), scene.walls.end(),
+                               [](const PlaneWall& w) { return w.vibrates(); });
+  return v;
+}
+
+std::size_t particle_count(const Scene& scene) {
+  std::size_t n = scene.particles.size();
+  for (const auto& l : scene.lattices)
+    n += static_cast<std::size_t>(l.counts[0]) * l.counts[1] * l.counts[2];
+  return n;
+}
+
+void require_stable(const TimeStepReport& plan) {
+  if (plan.time_step > plan.stability_limit)
+    throw std::invalid_argument(fmt::format(
+        "simulation.time_step = {:g} s is above the stability limit {:g} s of velocity Verlet for "
+        "the stiffest contact; use at most {:g} s, or \"auto\"",
+        plan.time_step, plan.stability_limit, plan.stability_limit));
+}
+
+Simulation::Simulation(const Scene& scene)
+    : scene_(scene),
+      search_(CellBox{{scene.domain_lower.x(), scene.domain_lower.y(), scene.domain_lower.z()},
+                      {scene.domain_upper.x(), scene.domain_upper.y(), scene.domain_upper.z()},
+                      scene.periodic},
+              1.0, 0.0),
+      walls_(scene.walls) {
+  const TimeStepReport plan = plan_time_step(scene);
+  require_stable(plan);
+  dt_ = plan.time_step;
+
+  variant_ = choose_variant(scene);
+  particle_damping_ = damping_per_sqrt_mass(scene.particle_law);
+
+  create_particles(scene);
+  double max_radius = 0.0, min_radius = std::numeric_limits<double>::infinity();
+  for (double r : particles_.radius) {
+    max_radius = std::max(max_radius, r);
+    min_radius = std::min(min_radius, r);
+  }
+  if (particles_.size() == 0) min_radius = max_radius = 1.0;
+  const double skin = scene.skin.value_or(0.5 * min_radius);
+  const CellBox box = search_.box();
+  for (int a = 0; a < 3; ++a)
+    if (box.periodic[a] && box.length(a) < 2.0 * (2.0 * max_radius + skin))
+      throw std::invalid_argument(fmt::format(
+          "domain: the periodic length along {} is {:g} m, shorter than two interaction ranges "
+          "(2 x (largest diameter + skin) = {:g} m)",
+          "xyz"[a], box.length(a), 2.0 * (2.0 * max_radius + skin)));
+  search_ = NeighbourSearch(box, skin, max_radius);
+  rebuild_neighbours();
+  // forces at t = 0, so that the first half step has them
+  advance(0);
+}
+
+void Simulation::create_particles(const Scene& scene) {
+  particles_.walls = walls_.size();
+  particles_.resize(particle_count(scene));
+  const double wall_damping_per_sqrt_mass = damping_per_sqrt_mass(scene.wall_law);
+  std::size_t k = 0;
+  auto set = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& v, const Eigen::Vector3d& w,
+                 double radius, int material, bool fixed_rotation) {
+    auto& p = particles_;
+    p.x[k] = x.x(), p.y[k] = x.y(), p.z[k] = x.z();
+    p.vx[k] = v.x(), p.vy[k] = v.y(), p.vz[k] = v.z();
+    p.wx[k] = w.x(), p.wy[k] = w.y(), p.wz[k] = w.z();
+    p.radius[k] = radius;
+    p.mass[k] = sphere_mass(radius, scene.materials[material].density);
+    p.inv_mass[k] = 1.0 / p.mass[k];
+    p.inv_inertia[k] = fixed_rotation ? 0.0 : 1.0 / (0.4 * p.mass[k] * radius * radius);
+    p.wall_damping[k] = wall_damping_per_sqrt_mass * std::sqrt(p.mass[k]);
+    p.pvx[k] = p.vx[k], p.pvy[k] = p.vy[k], p.pvz[k] = p.vz[k];
+    p.pwx[k] = p.wx[k], p.pwy[k] = p.wy[k], p.pwz[k] = p.wz[k];
+    p.material[k] = static_cast<std::uint16_t>(material);
+    p.id[k] = k;
+    ++k;
+  };
+  for (const auto& s : scene.particles)
+    set(s.position, s.velocity, s.angular_velocity, s.radius, s.material, s.fixed_rotation);
+  std::uint64_t lattice_index = 0;
+  for (const auto& l : scene.lattices)
+    for (int iz = 0; iz < l.counts[2]; ++iz)
+      for (int iy = 0; iy < l.counts[1]; ++iy)
+        for (int ix = 0; ix < l.counts[0]; ++ix, ++lattice_index) {
+          auto uniform = [&](std::uint64_t stream) {
+            return 2.0 * counter_uniform(scene.seed, lattice_index, stream) - 1.0;
+          };
+          const Eigen::Vector3d x =
+              l.origin + l.spacing * Eigen::Vector3d(ix, iy, iz) +
+              l.jitter * Eigen::Vector3d(uniform(0), uniform(1), uniform(2));
+          const Eigen::Vector3d v =
+              l.velocity + l.random_speed * Eigen::Vector3d(uniform(3), uniform(4), uniform(5));
+          set(x, v, Eigen::Vector3d::Zero(), l.radius, l.material, false);
+        }
+}
+
+void Simulation::rebuild_neighbours() {
+  if (variant_.friction) export_history(particles_, list_, history_);
+  search_.rebuild(particles_, list_, particle_damping_);
+  if (variant_.friction) import_history(particles_, history_, list_);
+  ++rebuilds_;
+}
+
+void Simulation::remove_escaped(const std::vector<std::uint8_t>& keep) {
+  // history of the removed particles' partners is dropped at the rebuild that follows
+  if (variant_.friction) export_history(particles_, list_, history_);
+  for (std::size_t i = 0; i < keep.size(); ++i)
+    if (!keep[i]) {
+      mass_escaped_ += particles_.mass[i];
+      ++count_escaped_;
+    }
+  particles_.compact(keep);
+  search_.rebuild(particles_, list_, particle_damping_);
+  if (variant_.friction) import_history(particles_, history_, list_);
+  ++rebuilds_;
+}
+
+void Simulation::advance(std::int64_t steps) {
+  const KernelVariant v = variant_;
+  // one dispatch per call: each combination is its own instantiation of the step
+  if (v.friction) {
+    if (v.rolling) {
+      v.moving_walls ? advance_variant<Variant<true, true, true>>(steps)
+                     : advance_variant<Variant<true, true, false>>(steps);
+    } else {
+      v.moving_walls ? advance_variant<Variant<true, false, true>>(steps)
+                     : advance_variant<Variant<true, false, false>>(steps);
+    }
+  } else {
+    if (v.rolling) {
+      v.moving_walls ? advance_variant<Variant<false, true, true>>(steps)
+                     : advance_variant<Variant<false, true, false>>(steps);
+    } else {
+      v.moving_walls ? advance_variant<Variant<false, false, true>>(steps)
+                     : advance_variant<Variant<false, false, false>>(steps);
+    }
+  }
+}
+
+template <class V>
+void Simulation::advance_variant(std::int64_t steps) {
+  auto& p = particles_;
+  const double dt = dt_, half = 0.5 * dt_;
+  const double gx = scene_.gravity.x(), gy = scene_.gravity.y(), gz = scene_.gravity.z();
+  const CellBox& box = search_.box();
+  const double inf = std::numeric_limits<double>::infinity();
+  double lower[3], upper[3];
+  for (int a = 0; a < 3; ++a) {
+    lower[a] = box.periodic[a] ? -inf : box.lower[a];
+    upper[a] = box.periodic[a] ? inf : box.upper[a];
+  }
+  const double rebuild_distance2 = 0.25 * search_.skin() * search_.skin();
+  const PairConstants pair{scene_.particle_law, dt,
+                           {box.length(0), box.length(1), box.length(2)},
+                           search_.inv_length()};
+  WallConstants wall{scene_.wall_law, dt};
+  const std::size_t wall_count = walls_.size();
+  std::vector<WallState>& wall_state = wall_state_;
+  wall_state.resize(wall_count);
+
+  // steps == 0 computes the forces of the current state only (start-up and restart)
+  for (std::int64_t s = 0; s <= steps; ++s) {
+    if (s > 0) {
+      const std::size_t n = p.size();
+      auto start = std::chrono::steady_clock::now();
+      // first half: v(t+dt/2) = v + a dt/2; x += v dt; predict v(t+dt) for the dashpot
+      bool moved_far = false, outside = false, not_finite = false;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double ax = p.fx[i] * p.inv_mass[i] + gx, ay = p.fy[i] * p.inv_mass[i] + gy,
+                     az = p.fz[i] * p.inv_mass[i] + gz;
+        p.vx[i] += half * ax, p.vy[i] += half * ay, p.vz[i] += half * az;
+        p.x[i] += dt * p.vx[i], p.y[i] += dt * p.vy[i], p.z[i] += dt * p.vz[i];
+        p.pvx[i] = p.vx[i] + half * ax, p.pvy[i] = p.vy[i] + half * ay, p.pvz[i] = p.vz[i] + half * az;
+        const double bx = p.tx[i] * p.inv_inertia[i], by = p.ty[i] * p.inv_inertia[i],
+                     bz = p.tz[i] * p.inv_inertia[i];
+        p.wx[i] += half * bx, p.wy[i] += half * by, p.wz[i] += half * bz;
+        p.pwx[i] = p.wx[i] + half * bx, p.pwy[i] = p.wy[i] + half * by, p.pwz[i] = p.wz[i] + half * bz;
+        const double dx = p.x[i] - p.ref_x[i], dy = p.y[i] - p.ref_y[i], dz = p.z[i] - p.ref_z[i];
+        moved_far |= dx * dx + dy * dy + dz * dz > rebuild_distance2;
+        outside |= (p.x[i] < lower[0]) | (p.x[i] > upper[0]) | (p.y[i] < lower[1]) |
+                   (p.y[i] > upper[1]) | (p.z[i] < lower[2]) | (p.z[i] > upper[2]);
+        not_finite |= !std::isfinite(p.x[i] + p.y[i] + p.z[i]);
+      }
+      ++step_;
+      particle_steps_ += static_cast<std::int64_t>(n);
+      if (not_finite)
+        for (std::size_t i = 0; i < n; ++i)
+          if (!std::isfinite(p.x[i] + p.y[i] + p.z[i]))
+            throw NumericalFailure(fmt::format("position of particle {} is not finite", p.id[i]),
+                                   p.id[i], step_);
+      times_.integration += seconds_since(start);
+      start = std::chrono::steady_clock::now();
+      if (outside) {
+        keep_.assign(n, 1);
+        for (std::size_t i = 0; i < n; ++i)
+          keep_[i] = !((p.x[i] < lower[0]) | (p.x[i] > upper[0]) | (p.y[i] < lower[1]) |
+                       (p.y[i] > upper[1]) | (p.z[i] < lower[2]) | (p.z[i] > upper[2]));
+        remove_escaped(keep_);
+      } else if (moved_far) {
+        rebuild_neighbours();
+      }
+      times_.neighbour += seconds_since(start);
+    }
+
+    auto start = std::chrono::steady_clock::now();
+    const double t = time();
+    for (std::size_t w = 0; w < wall_count; ++w)
+      wall_state[w] = WallState::at(walls_[w], V::moving_walls ? t : 0.0);
+    const std::size_t n = p.size();
+    for (std::uint32_t i = 0; i < n; ++i) {
+      ContactSum sum;
+      pair_contacts<V::friction, V::rolling>(i, p, list_, pair, sum);
+      for (std::size_t w = 0; w < wall_count; ++w)
+        wall_contact<V::friction, V::rolling>(i, w, wall_state[w], p, wall, sum);
+      p.fx[i] = sum.fx, p.fy[i] = sum.fy, p.fz[i] = sum.fz;
+      p.tx[i] = sum.tx, p.ty[i] = sum.ty, p.tz[i] = sum.tz;
+      if (!(sum.worst_overlap <= 0.5) ||
+          !std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz))
+        throw NumericalFailure(
+            std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz)
+                ? fmt::format("overlap of particle {} is {:.3g} of the smaller radius (limit 0.5)",
+                              p.id[i], sum.worst_overlap)
+                : fmt::format("force on particle {} is not finite", p.id[i]),
+            p.id[i], step_);
+    }
+    times_.contacts += seconds_since(start);
+
+    if (s > 0) {
+      start = std::chrono::steady_clock::now();
+      for (std::size_t i = 0; i < n; ++i) {
+        p.vx[i] += half * (p.fx[i] * p.inv_mass[i] + gx);
+        p.vy[i] += half * (p.fy[i] * p.inv_mass[i] + gy);
+        p.vz[i] += half * (p.fz[i] * p.inv_mass[i] + gz);
+        p.wx[i] += half * p.tx[i] * p.inv_inertia[i];
+        p.wy[i] += half * p.ty[i] * p.inv_inertia[i];
+        p.wz[i] += half * p.tz[i] * p.inv_inertia[i];
+      }
+      times_.integration += seconds_since(start);
+    }
+  }
+}
+
+}  // namespace screendem

@@ -1,0 +1,101 @@
+#pragma once
+// The state of a run on one rank and the time step of DESIGN.md §2, instantiated per kernel variant.
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "contact/contact_history.hpp"
+#include "contact/contact_law.hpp"
+#include "contact/wall_contact.hpp"
+#include "geometry/plane_wall.hpp"
+#include "particles/neighbour_list.hpp"
+#include "particles/particle_store.hpp"
+#include "scene/kernel_variant.hpp"
+#include "scene/scene.hpp"
+
+namespace screendem {
+
+// Raised inside a step when the state has gone bad; the run writes an emergency state and exits 3.
+struct NumericalFailure : std::runtime_error {
+  NumericalFailure(const std::string& what, GlobalId particle, std::int64_t at_step)
+      : std::runtime_error(what), particle_id(particle), step(at_step) {}
+  GlobalId particle_id;
+  std::int64_t step;
+};
+
+// Wall-clock seconds spent per phase of the step.
+struct PhaseTimes {
+  double neighbour = 0.0, contacts = 0.0, integration = 0.0;
+};
+
+// What the scene needs before the first step: time step and its limits (also printed by check).
+struct TimeStepReport {
+  struct Duration {
+    std::string pair;  // e.g. "particle-particle r=0.0025+0.0025"
+    double reduced_mass, contact_duration, stability_limit;
+  };
+  std::vector<Duration> durations;
+  double shortest_contact_duration = 0.0;
+  double stability_limit = 0.0;
+  double time_step = 0.0;
+  bool automatic = true;
+};
+
+TimeStepReport plan_time_step(const Scene& scene);
+// The kernel variant the scene needs.
+KernelVariant choose_variant(const Scene& scene);
+// Number of particles the scene starts with.
+std::size_t particle_count(const Scene& scene);
+// Throws std::invalid_argument naming the limit when the time step is above it.
+void require_stable(const TimeStepReport& plan);
+
+class Simulation {
+ public:
+  // Builds the particles, walls and time step; throws std::invalid_argument on a bad scene.
+  explicit Simulation(const Scene& scene);
+
+  // Advances by the given number of steps.
+  void advance(std::int64_t steps);
+
+  double time() const { return static_cast<double>(step_) * dt_; }
+  std::int64_t step() const { return step_; }
+  double time_step() const { return dt_; }
+  const KernelVariant& variant() const { return variant_; }
+  const PhaseTimes& phase_times() const { return times_; }
+  std::int64_t rebuilds() const { return rebuilds_; }
+  std::int64_t particle_steps() const { return particle_steps_; }
+  double mass_escaped() const { return mass_escaped_; }
+  std::int64_t count_escaped() const { return count_escaped_; }
+
+  const ParticleStore& particles() const { return particles_; }
+  const NeighbourList& neighbours() const { return list_; }
+
+ private:
+  void create_particles(const Scene& scene);
+  void rebuild_neighbours();
+  void remove_escaped(const std::vector<std::uint8_t>& keep);
+  template <class V>
+  void advance_variant(std::int64_t steps);
+
+  Scene scene_;
+  KernelVariant variant_;
+  double dt_ = 0.0;
+  std::int64_t step_ = 0;
+  ParticleStore particles_;
+  NeighbourList list_;
+  ContactHistory history_;
+  NeighbourSearch search_;
+  std::vector<PlaneWall> walls_;
+  double particle_damping_ = 0.0;  // gamma_n per sqrt(m*) between particles
+  PhaseTimes times_;
+  std::int64_t rebuilds_ = 0, particle_steps_ = 0, count_escaped_ = 0;
+  double mass_escaped_ = 0.0;
+  std::vector<std::uint8_t> keep_;
+  std::vector<WallState> wall_state_;
+};
+
+}  // namespace screendem
