@@ -11,7 +11,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # whichever side of it, and whichever loop lane, computes it (DESIGN.md §3).
 set(SCREENDEM_MARCH "native" CACHE STRING "value for -march")
 option(SCREENDEM_WERROR "treat warnings as errors" ON)
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-restrict
                     -fno-math-errno -ffp-contract=off -march=${SCREENDEM_MARCH})
 if(SCREENDEM_WERROR)
   add_compile_options(-Werror)

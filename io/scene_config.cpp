@@ -102,15 +102,8 @@ void apply_override(toml::table& table, const std::string& assignment, const std
   }
   auto t = here->as_table();
   if (!t) throw ConfigError(fmt::format("{}: --set {}: the parent is not a table", file, assignment));
-  // the parsed value carries a source position in "value = ..."; a fresh copy has none
-  toml::node& value = *parsed.get("value");
-  value.visit([&](auto& v) {
-    using T = std::decay_t<decltype(v)>;
-    if constexpr (toml::is_table<T> || toml::is_array<T>)
-      t->insert_or_assign(parts.back(), T(v));
-    else
-      t->insert_or_assign(parts.back(), toml::value<typename T::value_type>(v.get()));
-  });
+  // the value keeps its source (line 1 of "value = ...", no file), which marks it as from --set
+  parsed.get("value")->visit([&](auto& v) { t->insert_or_assign(parts.back(), std::move(v)); });
 }
 
 LoadedScene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
@@ -129,6 +122,8 @@ LoadedScene load_scene(const std::string& path, const std::vector<std::string>& 
   Scene& s = loaded.scene;
   s.name = std::filesystem::path(path).stem().string();
   TomlReader top(root, "", path);
+  top.refuse_unknown({"simulation", "materials", "contact", "domain", "particles", "lattices", "walls",
+                      "output", "screen", "feed", "shapes", "analysis", "parallel"});
 
   {
     TomlReader r(top.table("simulation"), "simulation", path);

@@ -9,8 +9,19 @@ TomlReader::TomlReader(toml::table& table, std::string name, std::string file)
 
 std::string TomlReader::where(const toml::node& node) const {
   const auto& source = node.source();
-  if (source.begin.line == 0) return fmt::format("{}: --set: ", file_);
+  if (source.begin.line == 0) return fmt::format("{}: ", file_);            // a filled-in table
+  if (!source.path) return fmt::format("{}: --set: ", file_);              // from the command line
   return fmt::format("{}:{}:{}: ", file_, source.begin.line, source.begin.column);
+}
+
+void TomlReader::refuse_unknown(std::initializer_list<const char*> known) const {
+  for (const auto& [key, node] : table_) {
+    bool found = false;
+    for (const char* k : known) found |= key.str() == k;
+    if (!found)
+      throw ConfigError(where(node) + dotted(std::string(key.str())) +
+                        ": unknown key; see README.md for the keys allowed here");
+  }
 }
 
 std::string TomlReader::where(const std::string& key) const {

@@ -41,6 +41,8 @@ class TomlReader {
 
   // Refuses every key that was not read.
   void finish() const;
+  // Refuses, before anything is read, every key not in the list.
+  void refuse_unknown(std::initializer_list<const char*> known) const;
 
   // "file:line:column: " of a node, or "--set NAME: " for a value given on the command line.
   std::string where(const toml::node& node) const;

@@ -293,6 +293,7 @@ void Simulation::advance_variant(std::int64_t steps) {
         wall_contact<V::friction, V::rolling>(i, w, wall_state[w], p, wall, sum);
       p.fx[i] = sum.fx, p.fy[i] = sum.fy, p.fz[i] = sum.fz;
       p.tx[i] = sum.tx, p.ty[i] = sum.ty, p.tz[i] = sum.tz;
+      p.ex[i] = sum.ex, p.ey[i] = sum.ey, p.ez[i] = sum.ez;
       if (!(sum.worst_overlap <= 0.5) ||
           !std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz))
         throw NumericalFailure(
@@ -307,9 +308,9 @@ void Simulation::advance_variant(std::int64_t steps) {
     if (s > 0) {
       start = std::chrono::steady_clock::now();
       for (std::size_t i = 0; i < n; ++i) {
-        p.vx[i] += half * (p.fx[i] * p.inv_mass[i] + gx);
-        p.vy[i] += half * (p.fy[i] * p.inv_mass[i] + gy);
-        p.vz[i] += half * (p.fz[i] * p.inv_mass[i] + gz);
+        p.vx[i] += half * ((p.fx[i] + p.ex[i]) * p.inv_mass[i] + gx);
+        p.vy[i] += half * ((p.fy[i] + p.ey[i]) * p.inv_mass[i] + gy);
+        p.vz[i] += half * ((p.fz[i] + p.ez[i]) * p.inv_mass[i] + gz);
         p.wx[i] += half * p.tx[i] * p.inv_inertia[i];
         p.wy[i] += half * p.ty[i] * p.inv_inertia[i];
         p.wz[i] += half * p.tz[i] * p.inv_inertia[i];

@@ -1,1 +1,29 @@
+add_library(screendem_test_support STATIC support/screendem_process.cpp)
+target_include_directories(screendem_test_support PUBLIC support)
+target_link_libraries(screendem_test_support PUBLIC nlohmann_json::nlohmann_json fmt::fmt GTest::gtest)
+target_compile_definitions(screendem_test_support PUBLIC
+  SCREENDEM_EXECUTABLE="$<TARGET_FILE:screendem>"
+  SCREENDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SCREENDEM_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+add_dependencies(screendem_test_support screendem)
 
+include(GoogleTest)
+
+# unit tests: the library, no process
+add_executable(unit_tests
+  unit/contact_law_test.cpp
+  unit/pair_contact_test.cpp
+  unit/neighbour_search_test.cpp
+  unit/config_test.cpp)
+target_link_libraries(unit_tests PRIVATE screendem_io screendem_test_support GTest::gtest_main)
+gtest_discover_tests(unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
+
+# validation: VALIDATION.md cases through the real `screendem run`
+add_executable(validation_tests
+  validation/impact_test.cpp
+  validation/single_particle_test.cpp
+  validation/assembly_test.cpp
+  validation/robustness_test.cpp)
+target_link_libraries(validation_tests PRIVATE screendem_test_support GTest::gtest_main)
+gtest_discover_tests(validation_tests TEST_PREFIX "validation." DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS validation)

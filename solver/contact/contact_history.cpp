@@ -16,6 +16,7 @@ void ContactHistory::clear() {
 void export_history(const ParticleStore& particles, const NeighbourList& list,
                     ContactHistory& history) {
   history.clear();
+  if (list.offset.size() != particles.size() + 1) return;  // no list yet
   thread_local std::vector<std::uint32_t> by_id;
   by_id.resize(particles.size());
   std::iota(by_id.begin(), by_id.end(), 0u);

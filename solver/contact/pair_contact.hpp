@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "contact/contact_edges.hpp"
 #include "contact/contact_law.hpp"
 #include "contact/contact_sum.hpp"
 #include "particles/neighbour_list.hpp"
@@ -37,6 +38,7 @@ inline void pair_contacts(std::uint32_t i, const ParticleStore& p, NeighbourList
   const double kn = c.law.normal_stiffness, kt = c.law.tangential_stiffness, mu = c.law.friction;
   const double mu_roll = c.law.rolling_friction, dt = c.dt;
   double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0, worst = 0.0;
+  double ex = 0.0, ey = 0.0, ez = 0.0;
   const std::uint32_t end = list.offset[i + 1];
   for (std::uint32_t e = list.offset[i]; e < end; ++e) {
     const std::uint32_t j = list.partner[e];
@@ -59,7 +61,9 @@ inline void pair_contacts(std::uint32_t i, const ParticleStore& p, NeighbourList
     const double rz = (vzi - p.pvz[j]) - (ai * (wxi * ny - wyi * nx) + aj * (wxj * ny - wyj * nx));
     const double vn = rx * nx + ry * ny + rz * nz;
     // normal: unclamped spring-dashpot
-    const double fn = kn * overlap - list.damping[e] * vn;
+    const double spring = kn * overlap;
+    const double fn = spring - list.damping[e] * vn;
+    const double edge = contact_edge_correction(overlap, vn, spring, list.damping[e], dt);
     double cx = fn * nx, cy = fn * ny, cz = fn * nz;
     double mx = 0.0, my = 0.0, mz = 0.0;
     if constexpr (Friction) {
@@ -101,10 +105,12 @@ inline void pair_contacts(std::uint32_t i, const ParticleStore& p, NeighbourList
     }
     fx += touching ? cx : 0.0, fy += touching ? cy : 0.0, fz += touching ? cz : 0.0;
     tx += touching ? mx : 0.0, ty += touching ? my : 0.0, tz += touching ? mz : 0.0;
+    ex += touching ? edge * nx : 0.0, ey += touching ? edge * ny : 0.0, ez += touching ? edge * nz : 0.0;
     worst = std::max(worst, touching ? overlap / std::min(ri, rj) : 0.0);
   }
   sum.fx += fx, sum.fy += fy, sum.fz += fz;
   sum.tx += tx, sum.ty += ty, sum.tz += tz;
+  sum.ex += ex, sum.ey += ey, sum.ez += ez;
   sum.worst_overlap = std::max(sum.worst_overlap, worst);
 }
 

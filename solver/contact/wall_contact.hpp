@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "contact/contact_edges.hpp"
 #include "contact/contact_law.hpp"
 #include "contact/contact_sum.hpp"
 #include "geometry/plane_wall.hpp"
@@ -51,8 +52,11 @@ inline void wall_contact(std::uint32_t i, std::size_t w, const WallState& s, Par
   const double ry = (p.pvy[i] - s.uy) - a * (wz * nx - wx * nz);
   const double rz = (p.pvz[i] - s.uz) - a * (wx * ny - wy * nx);
   const double vn = rx * nx + ry * ny + rz * nz;
-  const double fn = c.law.normal_stiffness * overlap - p.wall_damping[i] * vn;
+  const double spring = c.law.normal_stiffness * overlap;
+  const double fn = spring - p.wall_damping[i] * vn;
   sum.fx += fn * nx, sum.fy += fn * ny, sum.fz += fn * nz;
+  const double edge = contact_edge_correction(overlap, vn, spring, p.wall_damping[i], c.dt);
+  sum.ex += edge * nx, sum.ey += edge * ny, sum.ez += edge * nz;
   sum.worst_overlap = std::max(sum.worst_overlap, overlap / ri);
   if constexpr (Friction) {
     double* shear = &p.wall_shear[3 * (i * p.walls + w)];

@@ -9,7 +9,7 @@ template <class Fn>
 void for_each_array(ParticleStore& s, Fn&& fn) {
   for (auto* a : {&s.x,   &s.y,   &s.z,     &s.vx,    &s.vy,     &s.vz,          &s.wx,
                   &s.wy,  &s.wz,  &s.pvx,   &s.pvy,   &s.pvz,    &s.pwx,         &s.pwy,
-                  &s.pwz, &s.fx,  &s.fy,    &s.fz,    &s.tx,     &s.ty,          &s.tz,
+                  &s.pwz, &s.fx,  &s.fy,    &s.fz,    &s.tx,     &s.ty,          &s.tz, &s.ex, &s.ey, &s.ez,
                   &s.ref_x, &s.ref_y, &s.ref_z, &s.radius, &s.mass, &s.inv_mass, &s.inv_inertia,
                   &s.wall_damping})
     fn(*a);

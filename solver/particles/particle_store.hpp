@@ -19,6 +19,8 @@ struct ParticleStore {
   std::vector<double> pvx, pvy, pvz, pwx, pwy, pwz;
   std::vector<double> fx, fy, fz;  // contact force, N
   std::vector<double> tx, ty, tz;  // contact torque, N m
+  // onset/release correction, applied in the second half-kick only (see contact/contact_edges.hpp)
+  std::vector<double> ex, ey, ez;  // N
   // positions at the last neighbour-list rebuild (for the skin criterion)
   std::vector<double> ref_x, ref_y, ref_z;
   // properties

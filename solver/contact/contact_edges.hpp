@@ -1,0 +1,31 @@
+#pragma once
+// Velocity Verlet integrates a force by the trapezoid rule over each step. A contact that begins
+// or ends inside a step breaks that: the dashpot force jumps from 0 to -gamma v_n at the instant of
+// contact, and the trapezoid charges it for half the step whatever the instant was - an impulse
+// error of up to gamma v_n dt / 2, first order in dt and dependent on the onset phase (3 % of the
+// rebound speed for N3 at e = 0.2, dt = T_c/50).
+//
+// The fraction f of the step the contact really covers follows from the overlap and the normal
+// speed: a contact is new (or ends within the next step) when overlap < |v_n| dt, and then
+// f = overlap / (|v_n| dt). With the spring rising linearly from zero and the dashpot constant over
+// that fraction, the exact impulse is f dt (k overlap / 2 - gamma v_n) where the trapezoid gave
+// dt/2 (k overlap - gamma v_n). The difference is returned as a force applied in the second
+// half-kick only (impulse dt/2 times it), which makes the rebound error second order.
+
+#include <cmath>
+
+namespace screendem {
+
+// Normal correction force (scalar along n) for a contact with this overlap, normal speed v_n
+// (negative approaching), spring force k overlap and dashpot coefficient gamma.
+inline double contact_edge_correction(double overlap, double vn, double spring_force, double gamma,
+                                      double dt) {
+  const double swept = std::fabs(vn) * dt;
+  // "<=" with a little slack: a contact that starts exactly at the step (a sphere placed touching)
+  // is new too, and its overlap equals the swept distance only up to round-off
+  const bool edge = overlap <= swept * (1.0 + 1e-9);
+  const double f = edge ? overlap / swept : 1.0;
+  return edge ? (f - 1.0) * spring_force + (2.0 * f - 1.0) * (-gamma * vn) : 0.0;
+}
+
+}  // namespace screendem

@@ -1,0 +1,80 @@
+#include "screendem_process.hpp"
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <sys/wait.h>
+
+namespace screendem::testing {
+
+namespace {
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+}  // namespace
+
+ProcessResult run_screendem(const std::vector<std::string>& arguments) {
+  std::string command = quote(SCREENDEM_EXECUTABLE);
+  for (const auto& a : arguments) command += " " + quote(a);
+  command += " 2>&1";
+  ProcessResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) throw std::runtime_error("cannot start " + command);
+  std::array<char, 4096> buffer{};
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) result.output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return result;
+}
+
+std::string config_path(const std::string& relative) {
+  return std::string(SCREENDEM_SOURCE_DIR) + "/configs/" + relative;
+}
+
+std::filesystem::path fresh_output_dir(const std::string& name) {
+  const auto dir = std::filesystem::path(SCREENDEM_TEST_OUTPUT_DIR) / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::map<std::string, std::vector<double>> read_csv(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream header(line);
+  for (std::string name; std::getline(header, name, ',');) names.push_back(name);
+  std::map<std::string, std::vector<double>> columns;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::size_t k = 0;
+    for (std::string cell; std::getline(row, cell, ',') && k < names.size(); ++k)
+      columns[names[k]].push_back(std::stod(cell));
+  }
+  return columns;
+}
+
+nlohmann::json read_json(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  return nlohmann::json::parse(in);
+}
+
+double automatic_time_step(const std::string& config, const std::vector<std::string>& overrides) {
+  std::vector<std::string> args{"check", config, "--json"};
+  for (const auto& o : overrides) {
+    args.push_back("--set");
+    args.push_back(o);
+  }
+  const ProcessResult r = run_screendem(args);
+  if (r.exit_code != 0) throw std::runtime_error("check failed: " + r.output);
+  return nlohmann::json::parse(r.output)["time_step_s"].get<double>();
+}
+
+}  // namespace screendem::testing

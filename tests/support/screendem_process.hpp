@@ -1,0 +1,34 @@
+#pragma once
+// Runs the real screendem executable and reads what it wrote, for the validation tests.
+
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace screendem::testing {
+
+struct ProcessResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+// screendem with these arguments (config paths relative to the source tree's configs/).
+ProcessResult run_screendem(const std::vector<std::string>& arguments);
+
+// Absolute path of a file under configs/.
+std::string config_path(const std::string& relative);
+
+// A fresh, empty directory for one run's output.
+std::filesystem::path fresh_output_dir(const std::string& name);
+
+// A CSV file as columns of numbers keyed by header name.
+std::map<std::string, std::vector<double>> read_csv(const std::filesystem::path& path);
+
+nlohmann::json read_json(const std::filesystem::path& path);
+
+// The automatic time step of a scene, from `screendem check --json`.
+double automatic_time_step(const std::string& config, const std::vector<std::string>& overrides);
+
+}  // namespace screendem::testing

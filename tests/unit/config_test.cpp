@@ -1,0 +1,122 @@
+// Bad input gives "file:line:column: message" and exit code 2 (DESIGN.md §4), through the program.
+
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+#include <fstream>
+#include <sstream>
+
+#include "screendem_process.hpp"
+
+namespace screendem::testing {
+namespace {
+
+std::string n3_text() {
+  std::ifstream in(config_path("validation/N3.toml"));
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Writes N3.toml with `from` replaced by `to`; returns the path and the 1-based line of the change.
+std::pair<std::string, int> variant_of_n3(const std::string& name, const std::string& from,
+                                          const std::string& to) {
+  std::string text = n3_text();
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+  const auto dir = fresh_output_dir("config_" + name);
+  const std::string path = (dir / "scene.toml").string();
+  std::ofstream(path) << text;
+  return {path, line};
+}
+
+void expect_refused(const std::string& name, const std::string& from, const std::string& to,
+                    const std::string& message) {
+  const auto [path, line] = variant_of_n3(name, from, to);
+  for (std::string command : {"check", "run"}) {
+    std::vector<std::string> args{command, path};
+    if (command == "run") args.insert(args.end(), {"--out", fresh_output_dir("config_out_" + name).string()});
+    const auto r = run_screendem(args);
+    SCOPED_TRACE(fmt::format("{} {}", command, name));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(fmt::format("{}:{}:", path, line)), std::string::npos)
+        << "no file:line in: " << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+  }
+}
+
+TEST(Config, UnknownKeyIsAnError) {
+  expect_refused("unknown", "friction = 0.0", "fricton = 0.0",
+                 "contact.fricton: unknown key in [contact]");
+}
+
+TEST(Config, WrongTypeIsAnError) {
+  expect_refused("type", "normal_stiffness = 1.0e6", "normal_stiffness = \"stiff\"",
+                 "contact.normal_stiffness: must be a number (> 0 N/m)");
+}
+
+TEST(Config, NegativeStiffnessIsAnError) {
+  expect_refused("stiffness", "normal_stiffness = 1.0e6", "normal_stiffness = -1.0e6",
+                 "contact.normal_stiffness: is -1e+06; allowed: > 0 N/m");
+}
+
+TEST(Config, RestitutionOutsideZeroToOneIsAnError) {
+  expect_refused("e_zero", "restitution = 0.6", "restitution = 0.0", "allowed: 0 < e <= 1");
+  expect_refused("e_big", "restitution = 0.6", "restitution = 1.5", "allowed: 0 < e <= 1");
+}
+
+TEST(Config, NonPositiveRadiusIsAnError) {
+  expect_refused("radius", "radius = 0.0025", "radius = 0.0", "particles.radius: is 0; allowed: > 0 m");
+}
+
+TEST(Config, SyntaxErrorNamesItsPlace) {
+  expect_refused("syntax", "restitution = 0.6", "restitution = = 0.6", "");
+}
+
+TEST(Config, UnknownSectionIsAnError) {
+  expect_refused("section", "[domain]", "[domian]", "domian: unknown key");
+}
+
+TEST(Config, SetOverridesAreValidatedLikeTheFile) {
+  auto r = run_screendem({"check", config_path("validation/N3.toml"), "--set", "contact.restitution=2"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--set"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("contact.restitution: is 2; allowed: 0 < e <= 1"), std::string::npos) << r.output;
+  r = run_screendem({"check", config_path("validation/N3.toml"), "--set", "contact.bogus=1"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("contact.bogus: unknown key"), std::string::npos) << r.output;
+  r = run_screendem({"check", config_path("validation/N3.toml"), "--set", "no_equals_sign"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("expected KEY=VALUE"), std::string::npos) << r.output;
+  r = run_screendem({"check", config_path("validation/N3.toml"), "--set", "simulation.time_step=auto"});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+TEST(Config, MissingFileAndBadCommandLineExit2) {
+  auto r = run_screendem({"run", "/nonexistent/scene.toml"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("/nonexistent/scene.toml"), std::string::npos) << r.output;
+  r = run_screendem({"run", config_path("validation/N3.toml"), "--no-such-option"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  r = run_screendem({"frobnicate"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  r = run_screendem({"--version"});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("screendem 0."), std::string::npos) << r.output;
+}
+
+TEST(Config, EffectiveConfigurationIsWrittenWithDefaultsAndRerunsIdentically) {
+  const auto out = fresh_output_dir("effective");
+  auto r = run_screendem({"run", config_path("validation/N3.toml"), "--out", out.string(), "--quiet",
+                          "--set", "contact.restitution=0.3"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto again = fresh_output_dir("effective_again");
+  r = run_screendem({"run", (out / "config.toml").string(), "--out", again.string(), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(read_json(out / "summary.json")["state_digest"], read_json(again / "summary.json")["state_digest"]);
+}
+
+}  // namespace
+}  // namespace screendem::testing

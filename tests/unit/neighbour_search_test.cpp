@@ -1,0 +1,118 @@
+// The linked-cell search against a brute-force O(N^2) search on random polydisperse packings.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+#include <utility>
+
+#include "contact/contact_history.hpp"
+#include "particles/neighbour_list.hpp"
+
+namespace screendem {
+namespace {
+
+ParticleStore random_particles(std::size_t n, const CellBox& box, double r_min, double r_max,
+                               std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  ParticleStore p;
+  p.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    p.x[i] = std::uniform_real_distribution<double>(box.lower[0], box.upper[0])(rng);
+    p.y[i] = std::uniform_real_distribution<double>(box.lower[1], box.upper[1])(rng);
+    p.z[i] = std::uniform_real_distribution<double>(box.lower[2], box.upper[2])(rng);
+    p.radius[i] = std::uniform_real_distribution<double>(r_min, r_max)(rng);
+    p.mass[i] = 1.0;
+    p.id[i] = 1000 + 7 * (n - i);  // ids not in storage order
+  }
+  return p;
+}
+
+using PairSet = std::set<std::pair<GlobalId, GlobalId>>;
+
+PairSet brute_force(const ParticleStore& p, const CellBox& box, double skin) {
+  PairSet pairs;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = 0; j < p.size(); ++j) {
+      if (i == j) continue;
+      double d[3] = {p.x[i] - p.x[j], p.y[i] - p.y[j], p.z[i] - p.z[j]};
+      for (int a = 0; a < 3; ++a)
+        if (box.periodic[a]) d[a] -= box.length(a) * std::round(d[a] / box.length(a));
+      const double reach = p.radius[i] + p.radius[j] + skin;
+      if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < reach * reach) pairs.insert({p.id[i], p.id[j]});
+    }
+  return pairs;
+}
+
+void expect_same_as_brute_force(ParticleStore p, const CellBox& box, double skin) {
+  double r_max = 0.0;
+  for (double r : p.radius) r_max = std::max(r_max, r);
+  const PairSet expected = brute_force(p, box, skin);
+  NeighbourSearch search(box, skin, r_max);
+  NeighbourList list;
+  search.rebuild(p, list, 1.0);
+  PairSet found;
+  for (std::uint32_t i = 0; i < p.size(); ++i) {
+    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
+      EXPECT_EQ(list.partner_id[e], p.id[list.partner[e]]);
+      if (e > list.offset[i]) {
+        EXPECT_LT(list.partner_id[e - 1], list.partner_id[e]) << "not in id order";
+      }
+      found.insert({p.id[i], list.partner_id[e]});
+    }
+  }
+  EXPECT_EQ(found, expected);
+  EXPECT_GT(expected.size(), 0u);
+}
+
+TEST(NeighbourSearch, PolydisperseBoxMatchesBruteForce) {
+  CellBox box{{0, 0, 0}, {0.05, 0.04, 0.03}, {false, false, false}};
+  expect_same_as_brute_force(random_particles(2000, box, 0.0005, 0.002, 1), box, 0.0005);
+}
+
+TEST(NeighbourSearch, PeriodicAxesMatchBruteForceWithMinimumImage) {
+  CellBox box{{-0.01, 0, 0}, {0.03, 0.02, 0.03}, {true, true, false}};
+  expect_same_as_brute_force(random_particles(1500, box, 0.0005, 0.0015, 2), box, 0.0004);
+}
+
+TEST(NeighbourSearch, ThousandSpheresInOneCell) {
+  // one large sphere makes the cells big; a thousand small ones crowd a single cell
+  CellBox box{{0, 0, 0}, {0.1, 0.1, 0.1}, {false, false, false}};
+  ParticleStore p = random_particles(1000, CellBox{{0.001, 0.001, 0.001}, {0.02, 0.02, 0.02}, {}}, 0.0002,
+                                     0.0008, 3);
+  const std::size_t n = p.size();
+  ParticleStore all = p;
+  all.resize(n + 1);
+  all.x[n] = 0.08, all.y[n] = 0.08, all.z[n] = 0.08, all.radius[n] = 0.015, all.mass[n] = 1.0;
+  all.id[n] = 5;
+  expect_same_as_brute_force(all, box, 0.0003);
+}
+
+TEST(NeighbourSearch, HistorySurvivesARebuildThatReordersParticles) {
+  CellBox box{{0, 0, 0}, {0.02, 0.02, 0.02}, {false, false, false}};
+  ParticleStore p = random_particles(400, box, 0.0008, 0.0012, 4);
+  NeighbourSearch search(box, 0.0005, 0.0012);
+  NeighbourList list;
+  search.rebuild(p, list, 1.0);
+  // give every entry a spring that encodes its pair
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
+      list.shear_x[e] = static_cast<double>(p.id[i]) + 1e-4 * static_cast<double>(list.partner_id[e]);
+  ContactHistory history;
+  export_history(p, list, history);
+  // shuffle the storage order, rebuild, import
+  std::vector<std::uint32_t> order(p.size());
+  for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = (k * 37) % static_cast<std::uint32_t>(order.size());
+  p.permute(order);
+  search.rebuild(p, list, 1.0);
+  import_history(p, history, list);
+  std::size_t checked = 0;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e, ++checked)
+      ASSERT_EQ(list.shear_x[e], static_cast<double>(p.id[i]) + 1e-4 * static_cast<double>(list.partner_id[e]));
+  EXPECT_GT(checked, 100u);
+}
+
+}  // namespace
+}  // namespace screendem

@@ -1,0 +1,153 @@
+// The particle-particle and particle-wall kernels on single configurations with hand-computed forces,
+// and the exact antisymmetry that makes results independent of which side computes a pair.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "contact/pair_contact.hpp"
+#include "contact/wall_contact.hpp"
+
+namespace screendem {
+namespace {
+
+// Two spheres i = 0, j = 1, each listing the other.
+struct Pair {
+  ParticleStore p;
+  NeighbourList list;
+  PairConstants constants{};
+  Pair(double kn, double kt, double mu, double damping) {
+    p.resize(2);
+    p.id = {10, 20};
+    list.offset = {0, 1, 2};
+    list.partner = {1, 0};
+    list.partner_id = {20, 10};
+    list.damping = {damping, damping};
+    list.shear_x = list.shear_y = list.shear_z = {0.0, 0.0};
+    constants.law = ContactLaw{kn, 1.0, kt, mu, 0.0};
+    constants.dt = 1e-6;
+    constants.length = {1, 1, 1};
+    constants.inv_length = {0, 0, 0};
+  }
+  void place(int k, double x, double y, double z, double r) {
+    p.x[k] = x, p.y[k] = y, p.z[k] = z, p.radius[k] = r;
+  }
+  ContactSum on(std::uint32_t i, bool friction) {
+    ContactSum s;
+    if (friction)
+      pair_contacts<true, false>(i, p, list, constants, s);
+    else
+      pair_contacts<false, false>(i, p, list, constants, s);
+    return s;
+  }
+};
+
+TEST(PairContact, NormalSpringAndDashpotByHand) {
+  Pair pair(1e5, 0.0, 0.0, 2.0);
+  pair.place(0, 0.0, 0.0, 0.0, 0.002);
+  pair.place(1, 0.0039, 0.0, 0.0, 0.002);  // overlap 1e-4 m along -x from i's side
+  pair.p.pvx[0] = 0.5;                    // approaching at 0.5 m/s: v_n = (v_i - v_j).n = -0.5
+  const ContactSum s = pair.on(0, false);
+  // n = (x_i - x_j)/|.| = -x; F_n = (k delta - gamma v_n) n = (10 + 1) N along -x
+  EXPECT_NEAR(s.fx, -(1e5 * 1e-4 + 2.0 * 0.5), 1e-12);
+  EXPECT_DOUBLE_EQ(s.fy, 0.0);
+  EXPECT_NEAR(s.worst_overlap, 1e-4 / 0.002, 1e-12);
+}
+
+TEST(PairContact, SeparatedPairContributesExactlyNothing) {
+  Pair pair(1e5, 0.3e5, 0.5, 2.0);
+  pair.place(0, 0.0, 0.0, 0.0, 0.002);
+  pair.place(1, 0.0041, 0.0, 0.0, 0.002);
+  pair.p.pvy[0] = 1.0;
+  pair.list.shear_y = {1e-5, -1e-5};
+  const ContactSum s = pair.on(0, true);
+  EXPECT_EQ(s.fx, 0.0);
+  EXPECT_EQ(s.fy, 0.0);
+  EXPECT_EQ(s.tz, 0.0);
+  EXPECT_EQ(pair.list.shear_y[0], 0.0);  // the spring is released when the contact ends
+}
+
+TEST(PairContact, TangentialSpringStuckAndSliding) {
+  const double kn = 1e5, kt = 2.0 / 7.0 * kn, dt = 1e-6;
+  Pair pair(kn, kt, 0.5, 0.0);
+  pair.place(0, 0.0, 0.0, 0.0, 0.002);
+  pair.place(1, 0.0039, 0.0, 0.0, 0.002);
+  pair.p.pvy[0] = 0.1;  // sliding along +y, no spin
+  ContactSum s = pair.on(0, true);
+  // stuck: xi = v_t dt, F_t = -k_t xi; torque on i = (-a_i n) x F_t, a_i = r - delta/2
+  EXPECT_NEAR(pair.list.shear_y[0], 0.1 * dt, 1e-18);
+  EXPECT_NEAR(s.fy, -kt * 0.1 * dt, 1e-15);
+  const double a = 0.002 - 0.5e-4;
+  // n = -x, F_t = f y: (-a n) x F_t = (a x) x (f y) = a f z
+  EXPECT_NEAR(s.tz, a * (-kt * 0.1 * dt), 1e-18);
+  // sliding: a spring beyond mu |F_n| is cut back to it
+  pair.list.shear_y[0] = 1.0;
+  s = pair.on(0, true);
+  EXPECT_NEAR(std::fabs(s.fy), 0.5 * kn * 1e-4, 1e-12);
+  EXPECT_NEAR(pair.list.shear_y[0], 0.5 * kn * 1e-4 / kt, 1e-12);
+}
+
+TEST(PairContact, BothSidesComputeExactlyOppositeForces) {
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 1000; ++trial) {
+    Pair pair(1e5, 0.3e5, 0.4, 1.7);
+    pair.place(0, 1e-3 * u(rng), 1e-3 * u(rng), 1e-3 * u(rng), 0.002 + 0.001 * u(rng));
+    const double gap = pair.p.radius[0] + 0.002 - 2e-4 * (1.0 + u(rng));
+    double dir[3] = {u(rng), u(rng), u(rng)};
+    const double norm = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+    pair.place(1, pair.p.x[0] + gap * dir[0] / norm, pair.p.y[0] + gap * dir[1] / norm,
+               pair.p.z[0] + gap * dir[2] / norm, 0.002);
+    for (auto* a : {&pair.p.pvx, &pair.p.pvy, &pair.p.pvz, &pair.p.pwx, &pair.p.pwy, &pair.p.pwz})
+      (*a)[0] = u(rng), (*a)[1] = 10 * u(rng);
+    const double sx = 1e-5 * u(rng), sy = 1e-5 * u(rng), sz = 1e-5 * u(rng);
+    pair.list.shear_x = {sx, -sx};
+    pair.list.shear_y = {sy, -sy};
+    pair.list.shear_z = {sz, -sz};
+    const ContactSum a = pair.on(0, true), b = pair.on(1, true);
+    ASSERT_EQ(a.fx, -b.fx);
+    ASSERT_EQ(a.fy, -b.fy);
+    ASSERT_EQ(a.fz, -b.fz);
+    ASSERT_EQ(pair.list.shear_x[0], -pair.list.shear_x[1]);
+    ASSERT_EQ(pair.list.shear_z[0], -pair.list.shear_z[1]);
+  }
+}
+
+TEST(PairContact, RollingResistanceOpposesTheRollingVelocity) {
+  Pair pair(1e5, 0.3e5, 0.5, 0.0);
+  pair.constants.law.rolling_friction = 0.1;
+  pair.p.inv_inertia = {1e6, 1e6};
+  pair.place(0, 0.0, 0.0, 0.0, 0.002);
+  pair.place(1, 0.0039, 0.0, 0.0, 0.002);
+  pair.p.pwz[0] = 5.0;  // rolling about z, perpendicular to n = -x
+  ContactSum s;
+  pair_contacts<false, true>(0, pair.p, pair.list, pair.constants, s);
+  const double r_eff = 0.001, fn = 1e5 * 1e-4;
+  EXPECT_NEAR(s.tz, -0.1 * r_eff * fn, 1e-15);
+  // a tiny rolling velocity is stopped, not reversed: the torque is capped at what stops it in dt
+  pair.p.pwz[0] = 1e-6;
+  s = ContactSum{};
+  pair_contacts<false, true>(0, pair.p, pair.list, pair.constants, s);
+  EXPECT_NEAR(s.tz, -1e-6 / (2e6 * 1e-6), 1e-15);
+}
+
+TEST(WallContact, PlaneSpringDashpotAgainstAMovingWall) {
+  ParticleStore p;
+  p.walls = 1;
+  p.resize(1);
+  p.x = {0.0}, p.y = {0.0}, p.z = {0.0019};
+  p.radius = {0.002};
+  p.wall_damping = {3.0};
+  p.pvz = {-0.2};
+  PlaneWall wall;
+  wall.amplitude = 0.001, wall.frequency = 10.0;  // velocity at t = 0: A 2 pi f = 0.0628 m/s up
+  const WallState state = WallState::at(wall, 0.0);
+  ContactSum s;
+  wall_contact<false, false>(0, 0, state, p, WallConstants{ContactLaw{1e5, 0.5, 0.0, 0.0, 0.0}, 1e-6}, s);
+  const double vn = -0.2 - 0.001 * 2.0 * M_PI * 10.0;
+  EXPECT_NEAR(s.fz, 1e5 * 1e-4 - 3.0 * vn, 1e-12);
+}
+
+}  // namespace
+}  // namespace screendem
