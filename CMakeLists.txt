@@ -12,7 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(SCREENDEM_MARCH "native" CACHE STRING "value for -march")
 option(SCREENDEM_WERROR "treat warnings as errors" ON)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-restrict
-                    -fno-math-errno -ffp-contract=off -march=${SCREENDEM_MARCH})
+                    -fno-math-errno -ffp-contract=off -fopenmp-simd -mprefer-vector-width=256 -march=${SCREENDEM_MARCH})
 if(SCREENDEM_WERROR)
   add_compile_options(-Werror)
 endif()

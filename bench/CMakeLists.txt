@@ -1,0 +1,5 @@
+add_executable(bench_bed bed.cpp)
+target_link_libraries(bench_bed PRIVATE screendem_solver)
+
+add_executable(bench_contact_kernel contact_kernel.cpp)
+target_link_libraries(bench_contact_kernel PRIVATE screendem_solver benchmark::benchmark)
