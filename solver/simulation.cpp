@@ -152,6 +152,7 @@ void Simulation::create_particles(const Scene& scene) {
     p.pwx[k] = p.wx[k], p.pwy[k] = p.wy[k], p.pwz[k] = p.wz[k];
     p.material[k] = static_cast<std::uint16_t>(material);
     p.id[k] = k;
+    p.refresh_view(k);
     ++k;
   };
   for (const auto& s : scene.particles)
@@ -254,6 +255,7 @@ void Simulation::advance_variant(std::int64_t steps) {
                      bz = p.tz[i] * p.inv_inertia[i];
         p.wx[i] += half * bx, p.wy[i] += half * by, p.wz[i] += half * bz;
         p.pwx[i] = p.wx[i] + half * bx, p.pwy[i] = p.wy[i] + half * by, p.pwz[i] = p.wz[i] + half * bz;
+        p.refresh_view(i);
         const double dx = p.x[i] - p.ref_x[i], dy = p.y[i] - p.ref_y[i], dz = p.z[i] - p.ref_z[i];
         moved_far |= dx * dx + dy * dy + dz * dz > rebuild_distance2;
         outside |= (p.x[i] < lower[0]) | (p.x[i] > upper[0]) | (p.y[i] < lower[1]) |

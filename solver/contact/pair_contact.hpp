@@ -61,21 +61,18 @@ inline void pair_contacts(std::uint32_t i, const ParticleStore& p, NeighbourList
   double* __restrict shear_x = list.shear_x.data() + begin;
   double* __restrict shear_y = list.shear_y.data() + begin;
   double* __restrict shear_z = list.shear_z.data() + begin;
-  const double *__restrict px = p.x.data(), *__restrict py = p.y.data(), *__restrict pz = p.z.data();
-  const double *__restrict pr = p.radius.data(), *__restrict pinv = p.inv_inertia.data();
-  const double *__restrict pvx = p.pvx.data(), *__restrict pvy = p.pvy.data(), *__restrict pvz = p.pvz.data();
-  const double *__restrict pwx = p.pwx.data(), *__restrict pwy = p.pwy.data(), *__restrict pwz = p.pwz.data();
+  const PartnerView* __restrict view = p.view.data();
   PairScratch& o = scratch;
 
 #pragma omp simd
   for (std::size_t k = 0; k < count; ++k) {
-    const std::uint32_t j = partner[k];
-    double dx = xi - px[j], dy = yi - py[j], dz = zi - pz[j];
+    const PartnerView& pj = view[partner[k]];
+    double dx = xi - pj.x, dy = yi - pj.y, dz = zi - pj.z;
     // minimum image (round half to even is odd-symmetric, like the rest)
     dx -= lx * std::nearbyint(dx * ilx);
     dy -= ly * std::nearbyint(dy * ily);
     dz -= lz * std::nearbyint(dz * ilz);
-    const double rj = pr[j];
+    const double rj = pj.radius;
     const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
     const double overlap = (ri + rj) - dist;
     const bool touching = overlap > 0.0;
@@ -83,11 +80,11 @@ inline void pair_contacts(std::uint32_t i, const ParticleStore& p, NeighbourList
     const double nx = dx * inv_dist, ny = dy * inv_dist, nz = dz * inv_dist;
     // lever arms to the contact point, a = r - overlap/2
     const double ai = ri - 0.5 * overlap, aj = rj - 0.5 * overlap;
-    const double wxj = pwx[j], wyj = pwy[j], wzj = pwz[j];
+    const double wxj = pj.wx, wyj = pj.wy, wzj = pj.wz;
     // relative velocity at the contact point: (v_i - v_j) - (a_i w_i x n + a_j w_j x n)
-    const double rx = (vxi - pvx[j]) - (ai * (wyi * nz - wzi * ny) + aj * (wyj * nz - wzj * ny));
-    const double ry = (vyi - pvy[j]) - (ai * (wzi * nx - wxi * nz) + aj * (wzj * nx - wxj * nz));
-    const double rz = (vzi - pvz[j]) - (ai * (wxi * ny - wyi * nx) + aj * (wxj * ny - wyj * nx));
+    const double rx = (vxi - pj.vx) - (ai * (wyi * nz - wzi * ny) + aj * (wyj * nz - wzj * ny));
+    const double ry = (vyi - pj.vy) - (ai * (wzi * nx - wxi * nz) + aj * (wzj * nx - wxj * nz));
+    const double rz = (vzi - pj.vz) - (ai * (wxi * ny - wyi * nx) + aj * (wxj * ny - wyj * nx));
     const double vn = rx * nx + ry * ny + rz * nz;
     // normal: unclamped spring-dashpot
     const double spring = kn * overlap;
@@ -127,7 +124,7 @@ inline void pair_contacts(std::uint32_t i, const ParticleStore& p, NeighbourList
       ux -= along * nx, uy -= along * ny, uz -= along * nz;
       const double speed = std::sqrt(ux * ux + uy * uy + uz * uz);
       const double r_eff = ri * rj / (ri + rj);
-      const double stop = speed / ((inv_inertia_i + pinv[j]) * dt + tiny);
+      const double stop = speed / ((inv_inertia_i + pj.inv_inertia) * dt + tiny);
       const double torque = std::min(mu_roll * r_eff * std::fabs(fn), stop);
       const double factor = -torque / std::max(speed, tiny);
       mx += factor * ux, my += factor * uy, mz += factor * uz;

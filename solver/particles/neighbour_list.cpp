@@ -87,6 +87,7 @@ void NeighbourSearch::rebuild(ParticleStore& p, NeighbourList& list,
     p.ref_x[i] = p.x[i];
     p.ref_y[i] = p.y[i];
     p.ref_z[i] = p.z[i];
+    p.refresh_view(i);  // wrapped positions
   }
   list.offset.assign(n + 1, 0u);
   list.partner.clear();

@@ -15,6 +15,7 @@ void for_each_array(ParticleStore& s, Fn&& fn) {
     fn(*a);
   fn(s.id);
   fn(s.material);
+  fn(s.view);
 }
 
 }  // namespace

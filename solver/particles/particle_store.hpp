@@ -10,6 +10,15 @@ namespace screendem {
 
 using GlobalId = std::uint64_t;
 
+// What a partner's side of a contact reads, packed so that one partner costs one or two cache lines
+// instead of eleven; refreshed from the arrays below after every drift (and, later, sent as a ghost).
+struct PartnerView {
+  double x, y, z, radius;
+  double vx, vy, vz;  // predicted velocity
+  double wx, wy, wz;  // predicted angular velocity
+  double inv_inertia, pad;
+};
+
 struct ParticleStore {
   // state
   std::vector<double> x, y, z;     // position, m
@@ -32,7 +41,13 @@ struct ParticleStore {
   std::vector<double> wall_shear;
   std::size_t walls = 0;
 
+  std::vector<PartnerView> view;  // one per particle, see PartnerView
+
   std::size_t size() const { return id.size(); }
+  // Copies position, radius, predicted velocities and inverse inertia of particle i into view[i].
+  void refresh_view(std::size_t i) {
+    view[i] = {x[i], y[i], z[i], radius[i], pvx[i], pvy[i], pvz[i], pwx[i], pwy[i], pwz[i], inv_inertia[i], 0.0};
+  }
   void resize(std::size_t n);
   // Reorders every array so that new position k holds what was at old position order[k].
   void permute(const std::vector<std::uint32_t>& order);

@@ -34,6 +34,8 @@ struct Pair {
     p.x[k] = x, p.y[k] = y, p.z[k] = z, p.radius[k] = r;
   }
   ContactSum on(std::uint32_t i, bool friction) {
+    p.refresh_view(0);
+    p.refresh_view(1);
     ContactSum s;
     if (friction)
       pair_contacts<true, false>(i, p, list, constants, s);
@@ -121,12 +123,14 @@ TEST(PairContact, RollingResistanceOpposesTheRollingVelocity) {
   pair.place(0, 0.0, 0.0, 0.0, 0.002);
   pair.place(1, 0.0039, 0.0, 0.0, 0.002);
   pair.p.pwz[0] = 5.0;  // rolling about z, perpendicular to n = -x
+  pair.p.refresh_view(0), pair.p.refresh_view(1);
   ContactSum s;
   pair_contacts<false, true>(0, pair.p, pair.list, pair.constants, s);
   const double r_eff = 0.001, fn = 1e5 * 1e-4;
   EXPECT_NEAR(s.tz, -0.1 * r_eff * fn, 1e-15);
   // a tiny rolling velocity is stopped, not reversed: the torque is capped at what stops it in dt
   pair.p.pwz[0] = 1e-6;
+  pair.p.refresh_view(0);
   s = ContactSum{};
   pair_contacts<false, true>(0, pair.p, pair.list, pair.constants, s);
   EXPECT_NEAR(s.tz, -1e-6 / (2e6 * 1e-6), 1e-15);
