@@ -10,6 +10,7 @@
 
 #include "contact/contact_history.hpp"
 #include "contact/contact_law.hpp"
+#include "contact/pair_contact.hpp"
 #include "contact/wall_contact.hpp"
 #include "geometry/plane_wall.hpp"
 #include "particles/neighbour_list.hpp"
@@ -96,6 +97,8 @@ class Simulation {
   double mass_escaped_ = 0.0;
   std::vector<std::uint8_t> keep_;
   std::vector<WallState> wall_state_;
+  PairBlockScratch pair_scratch_;
+  std::vector<ContactSum> block_sums_ = std::vector<ContactSum>(64);
 };
 
 }  // namespace screendem

@@ -7,7 +7,7 @@ struct ContactSum {
   double fx = 0.0, fy = 0.0, fz = 0.0;  // N
   double tx = 0.0, ty = 0.0, tz = 0.0;  // N m
   double ex = 0.0, ey = 0.0, ez = 0.0;  // contact-edge correction, N (second half-kick only)
-  double worst_overlap = 0.0;           // largest overlap over the smaller radius
+  bool runaway = false;                 // an overlap above half the smaller radius
 };
 
 }  // namespace screendem

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
+#include <vector>
 
 #include "contact/contact_edges.hpp"
 #include "contact/contact_law.hpp"
@@ -29,50 +30,79 @@ struct PairConstants {
   std::array<double, 3> inv_length;  // 1/L on periodic axes, else 0
 };
 
-// Per-entry results of one particle's partners, kept in L1 between the two passes below.
-struct PairScratch {
-  static constexpr std::size_t capacity = 256;  // partners of one particle, far above any packing
-  alignas(64) double fx[capacity], fy[capacity], fz[capacity];
-  alignas(64) double tx[capacity], ty[capacity], tz[capacity];
-  alignas(64) double ex[capacity], ey[capacity], ez[capacity];
-  alignas(64) double overlap_ratio[capacity];
+// Work space of pair_contacts_block: the touching entries of a block of particles, compacted,
+// and their results. Sized once for the largest block; reused every step.
+struct PairBlockScratch {
+  std::vector<std::uint32_t> entry, owner;  // list entry and its particle, in list order
+  std::vector<double> fx, fy, fz, tx, ty, tz, ex, ey, ez, overlap;
+  void reserve(std::size_t n) {
+    if (entry.size() >= n) return;
+    for (auto* v : {&entry, &owner}) v->resize(n);
+    for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &ex, &ey, &ez, &overlap}) v->resize(n);
+  }
 };
 
-// Pass 1 computes every entry independently (the loop vectorises: no branch, no reduction);
-// pass 2 adds them up one by one in the list's order, the partners' global-id order.
+// Contact sums of particles first .. last-1 against all their partners, in three passes:
+// 1. find the entries that touch (cheap: positions and radii) and release the springs of the others;
+// 2. compute the touching entries of the whole block in one loop that vectorises (no branch, no
+//    reduction, gathers from the packed PartnerView);
+// 3. add each particle's results one by one in list order, i.e. the partners' global-id order.
 template <bool Friction, bool Rolling>
-inline void pair_contacts(std::uint32_t i, const ParticleStore& p, NeighbourList& list,
-                          const PairConstants& c, ContactSum& sum) {
-  thread_local PairScratch scratch;
+inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const ParticleStore& p,
+                                NeighbourList& list, const PairConstants& c, PairBlockScratch& o,
+                                ContactSum* sums) {
   constexpr double tiny = 1e-300;
-  const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
-  const double vxi = p.pvx[i], vyi = p.pvy[i], vzi = p.pvz[i];
-  const double wxi = p.pwx[i], wyi = p.pwy[i], wzi = p.pwz[i];
-  const double inv_inertia_i = p.inv_inertia[i];
   const double kn = c.law.normal_stiffness, kt = c.law.tangential_stiffness, mu = c.law.friction;
   const double mu_roll = c.law.rolling_friction, dt = c.dt;
   const double lx = c.length[0], ly = c.length[1], lz = c.length[2];
   const double ilx = c.inv_length[0], ily = c.inv_length[1], ilz = c.inv_length[2];
-  const std::uint32_t begin = list.offset[i];
-  const std::size_t count = list.offset[i + 1] - begin;
-  if (count > PairScratch::capacity) throw std::length_error("more than 256 partners within the skin");
-  const std::uint32_t* __restrict partner = list.partner.data() + begin;
-  const double* __restrict damping = list.damping.data() + begin;
-  double* __restrict shear_x = list.shear_x.data() + begin;
-  double* __restrict shear_y = list.shear_y.data() + begin;
-  double* __restrict shear_z = list.shear_z.data() + begin;
   const PartnerView* __restrict view = p.view.data();
-  PairScratch& o = scratch;
+  const std::uint32_t* __restrict partner = list.partner.data();
+  o.reserve(list.offset[last] - list.offset[first] + 1);
 
+  // pass 1
+  std::uint32_t touching_count = 0;
+  std::uint32_t* __restrict touching_entry = o.entry.data();
+  std::uint32_t* __restrict touching_owner = o.owner.data();
+  for (std::uint32_t i = first; i < last; ++i) {
+    const PartnerView& pi = view[i];
+    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
+      const PartnerView& pj = view[partner[e]];
+      double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
+      dx -= lx * std::nearbyint(dx * ilx);
+      dy -= ly * std::nearbyint(dy * ily);
+      dz -= lz * std::nearbyint(dz * ilz);
+      const double reach = pi.radius + pj.radius;
+      const bool touching = dx * dx + dy * dy + dz * dz < reach * reach;
+      touching_entry[touching_count] = e;
+      touching_owner[touching_count] = i;
+      touching_count += touching;
+      if constexpr (Friction) {
+        if (!touching) list.shear_x[e] = list.shear_y[e] = list.shear_z[e] = 0.0;
+      }
+    }
+  }
+
+  // pass 2
+  const double* __restrict damping = list.damping.data();
+  double* __restrict shear_x = list.shear_x.data();
+  double* __restrict shear_y = list.shear_y.data();
+  double* __restrict shear_z = list.shear_z.data();
+  double *__restrict ofx = o.fx.data(), *__restrict ofy = o.fy.data(), *__restrict ofz = o.fz.data();
+  double *__restrict otx = o.tx.data(), *__restrict oty = o.ty.data(), *__restrict otz = o.tz.data();
+  double *__restrict oex = o.ex.data(), *__restrict oey = o.ey.data(), *__restrict oez = o.ez.data();
+  double* __restrict oov = o.overlap.data();
 #pragma omp simd
-  for (std::size_t k = 0; k < count; ++k) {
-    const PartnerView& pj = view[partner[k]];
-    double dx = xi - pj.x, dy = yi - pj.y, dz = zi - pj.z;
-    // minimum image (round half to even is odd-symmetric, like the rest)
+  for (std::uint32_t k = 0; k < touching_count; ++k) {
+    const std::uint32_t e = touching_entry[k];
+    const PartnerView& pi = view[touching_owner[k]];
+    const PartnerView& pj = view[partner[e]];
+    double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
+    // minimum image (round half to even is odd-symmetric, like everything below)
     dx -= lx * std::nearbyint(dx * ilx);
     dy -= ly * std::nearbyint(dy * ily);
     dz -= lz * std::nearbyint(dz * ilz);
-    const double rj = pj.radius;
+    const double ri = pi.radius, rj = pj.radius;
     const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
     const double overlap = (ri + rj) - dist;
     const bool touching = overlap > 0.0;
@@ -80,21 +110,21 @@ inline void pair_contacts(std::uint32_t i, const ParticleStore& p, NeighbourList
     const double nx = dx * inv_dist, ny = dy * inv_dist, nz = dz * inv_dist;
     // lever arms to the contact point, a = r - overlap/2
     const double ai = ri - 0.5 * overlap, aj = rj - 0.5 * overlap;
-    const double wxj = pj.wx, wyj = pj.wy, wzj = pj.wz;
+    const double wxi = pi.wx, wyi = pi.wy, wzi = pi.wz, wxj = pj.wx, wyj = pj.wy, wzj = pj.wz;
     // relative velocity at the contact point: (v_i - v_j) - (a_i w_i x n + a_j w_j x n)
-    const double rx = (vxi - pj.vx) - (ai * (wyi * nz - wzi * ny) + aj * (wyj * nz - wzj * ny));
-    const double ry = (vyi - pj.vy) - (ai * (wzi * nx - wxi * nz) + aj * (wzj * nx - wxj * nz));
-    const double rz = (vzi - pj.vz) - (ai * (wxi * ny - wyi * nx) + aj * (wxj * ny - wyj * nx));
+    const double rx = (pi.vx - pj.vx) - (ai * (wyi * nz - wzi * ny) + aj * (wyj * nz - wzj * ny));
+    const double ry = (pi.vy - pj.vy) - (ai * (wzi * nx - wxi * nz) + aj * (wzj * nx - wxj * nz));
+    const double rz = (pi.vz - pj.vz) - (ai * (wxi * ny - wyi * nx) + aj * (wxj * ny - wyj * nx));
     const double vn = rx * nx + ry * ny + rz * nz;
     // normal: unclamped spring-dashpot
     const double spring = kn * overlap;
-    const double fn = spring - damping[k] * vn;
-    const double edge = contact_edge_correction(overlap, vn, spring, damping[k], dt);
+    const double fn = spring - damping[e] * vn;
+    const double edge = contact_edge_correction(overlap, vn, spring, damping[e], dt);
     double cx = fn * nx, cy = fn * ny, cz = fn * nz;
     double mx = 0.0, my = 0.0, mz = 0.0;
     if constexpr (Friction) {
       // the spring is first turned into the current tangent plane, keeping its length
-      double sx = shear_x[k], sy = shear_y[k], sz = shear_z[k];
+      double sx = shear_x[e], sy = shear_y[e], sz = shear_z[e];
       const double along = sx * nx + sy * ny + sz * nz;
       const double length2 = sx * sx + sy * sy + sz * sz;
       sx -= along * nx, sy -= along * ny, sz -= along * nz;
@@ -108,9 +138,9 @@ inline void pair_contacts(std::uint32_t i, const ParticleStore& p, NeighbourList
       const double scale = ft2 > limit * limit ? limit / std::sqrt(ft2) : 1.0;
       sx *= scale, sy *= scale, sz *= scale;
       ftx *= scale, fty *= scale, ftz *= scale;
-      shear_x[k] = touching ? sx : 0.0;
-      shear_y[k] = touching ? sy : 0.0;
-      shear_z[k] = touching ? sz : 0.0;
+      shear_x[e] = touching ? sx : 0.0;
+      shear_y[e] = touching ? sy : 0.0;
+      shear_z[e] = touching ? sz : 0.0;
       cx += ftx, cy += fty, cz += ftz;
       // M_i = (-a_i n) x F_t
       mx = -(ai * (ny * ftz - nz * fty));
@@ -124,30 +154,46 @@ inline void pair_contacts(std::uint32_t i, const ParticleStore& p, NeighbourList
       ux -= along * nx, uy -= along * ny, uz -= along * nz;
       const double speed = std::sqrt(ux * ux + uy * uy + uz * uz);
       const double r_eff = ri * rj / (ri + rj);
-      const double stop = speed / ((inv_inertia_i + pj.inv_inertia) * dt + tiny);
+      const double stop = speed / ((pi.inv_inertia + pj.inv_inertia) * dt + tiny);
       const double torque = std::min(mu_roll * r_eff * std::fabs(fn), stop);
       const double factor = -torque / std::max(speed, tiny);
       mx += factor * ux, my += factor * uy, mz += factor * uz;
     }
-    o.fx[k] = touching ? cx : 0.0, o.fy[k] = touching ? cy : 0.0, o.fz[k] = touching ? cz : 0.0;
-    o.tx[k] = touching ? mx : 0.0, o.ty[k] = touching ? my : 0.0, o.tz[k] = touching ? mz : 0.0;
-    o.ex[k] = touching ? edge * nx : 0.0, o.ey[k] = touching ? edge * ny : 0.0;
-    o.ez[k] = touching ? edge * nz : 0.0;
-    o.overlap_ratio[k] = touching ? overlap / std::min(ri, rj) : 0.0;
+    ofx[k] = touching ? cx : 0.0, ofy[k] = touching ? cy : 0.0, ofz[k] = touching ? cz : 0.0;
+    otx[k] = touching ? mx : 0.0, oty[k] = touching ? my : 0.0, otz[k] = touching ? mz : 0.0;
+    oex[k] = touching ? edge * nx : 0.0, oey[k] = touching ? edge * ny : 0.0;
+    oez[k] = touching ? edge * nz : 0.0;
+    // overlap beyond half the smaller radius (positive: runaway)
+    oov[k] = touching ? overlap - 0.5 * std::min(ri, rj) : -1.0;
   }
 
-  double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0, ex = 0.0, ey = 0.0, ez = 0.0;
-  double worst = 0.0;
-  for (std::size_t k = 0; k < count; ++k) {
-    fx += o.fx[k], fy += o.fy[k], fz += o.fz[k];
-    if constexpr (Friction || Rolling) tx += o.tx[k], ty += o.ty[k], tz += o.tz[k];
-    ex += o.ex[k], ey += o.ey[k], ez += o.ez[k];
-    worst = std::max(worst, o.overlap_ratio[k]);
+  // pass 3
+  std::uint32_t k = 0;
+  for (std::uint32_t i = first; i < last; ++i) {
+    ContactSum& s = sums[i - first];
+    s = ContactSum{};
+    double worst = -1.0;
+    for (; k < touching_count && touching_owner[k] == i; ++k) {
+      s.fx += ofx[k], s.fy += ofy[k], s.fz += ofz[k];
+      if constexpr (Friction || Rolling) s.tx += otx[k], s.ty += oty[k], s.tz += otz[k];
+      s.ex += oex[k], s.ey += oey[k], s.ez += oez[k];
+      worst = std::max(worst, oov[k]);
+    }
+    s.runaway = worst > 0.0;
   }
-  sum.fx += fx, sum.fy += fy, sum.fz += fz;
-  sum.tx += tx, sum.ty += ty, sum.tz += tz;
-  sum.ex += ex, sum.ey += ey, sum.ez += ez;
-  sum.worst_overlap = std::max(sum.worst_overlap, worst);
+}
+
+// One particle's contact sums added to sum (tests and single calls; the time loop uses blocks).
+template <bool Friction, bool Rolling>
+inline void pair_contacts(std::uint32_t i, const ParticleStore& p, NeighbourList& list,
+                          const PairConstants& c, ContactSum& sum) {
+  thread_local PairBlockScratch scratch;
+  ContactSum one;
+  pair_contacts_block<Friction, Rolling>(i, i + 1, p, list, c, scratch, &one);
+  sum.fx += one.fx, sum.fy += one.fy, sum.fz += one.fz;
+  sum.tx += one.tx, sum.ty += one.ty, sum.tz += one.tz;
+  sum.ex += one.ex, sum.ey += one.ey, sum.ez += one.ez;
+  sum.runaway |= one.runaway;
 }
 
 }  // namespace screendem

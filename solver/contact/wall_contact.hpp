@@ -57,7 +57,7 @@ inline void wall_contact(std::uint32_t i, std::size_t w, const WallState& s, Par
   sum.fx += fn * nx, sum.fy += fn * ny, sum.fz += fn * nz;
   const double edge = contact_edge_correction(overlap, vn, spring, p.wall_damping[i], c.dt);
   sum.ex += edge * nx, sum.ey += edge * ny, sum.ez += edge * nz;
-  sum.worst_overlap = std::max(sum.worst_overlap, overlap / ri);
+  sum.runaway |= overlap > 0.5 * ri;
   if constexpr (Friction) {
     double* shear = &p.wall_shear[3 * (i * p.walls + w)];
     double sx = shear[0], sy = shear[1], sz = shear[2];

@@ -54,7 +54,7 @@ TEST(PairContact, NormalSpringAndDashpotByHand) {
   // n = (x_i - x_j)/|.| = -x; F_n = (k delta - gamma v_n) n = (10 + 1) N along -x
   EXPECT_NEAR(s.fx, -(1e5 * 1e-4 + 2.0 * 0.5), 1e-12);
   EXPECT_DOUBLE_EQ(s.fy, 0.0);
-  EXPECT_NEAR(s.worst_overlap, 1e-4 / 0.002, 1e-12);
+  EXPECT_FALSE(s.runaway);  // 5 % of the radius
 }
 
 TEST(PairContact, SeparatedPairContributesExactlyNothing) {
