@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <limits>
 #include <numbers>
+#include <xmmintrin.h>
 
 #include "contact/pair_contact.hpp"
 #include "contact/wall_contact.hpp"
@@ -104,6 +105,10 @@ Simulation::Simulation(const Scene& scene)
                       scene.periodic},
               1.0, 0.0),
       walls_(scene.walls) {
+  // A bed at rest decays its velocities and springs exponentially into subnormal numbers, which cost
+  // ~100 cycles per operation: flush them to zero (FTZ and DAZ, as -ffast-math does at start-up).
+  // Every rank sets the same mode, so results stay identical across rank counts.
+  _mm_setcsr(_mm_getcsr() | 0x8040);
   const TimeStepReport plan = plan_time_step(scene);
   require_stable(plan);
   dt_ = plan.time_step;

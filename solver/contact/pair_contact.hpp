@@ -17,6 +17,7 @@
 
 #include "contact/contact_edges.hpp"
 #include "contact/contact_law.hpp"
+#include "contact/force_parts.hpp"
 #include "contact/contact_sum.hpp"
 #include "particles/neighbour_list.hpp"
 #include "particles/particle_store.hpp"
@@ -51,7 +52,6 @@ template <bool Friction, bool Rolling>
 inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const ParticleStore& p,
                                 NeighbourList& list, const PairConstants& c, PairBlockScratch& o,
                                 ContactSum* sums) {
-  constexpr double tiny = 1e-300;
   const double kn = c.law.normal_stiffness, kt = c.law.tangential_stiffness, mu = c.law.friction;
   const double mu_roll = c.law.rolling_friction, dt = c.dt;
   const double lx = c.length[0], ly = c.length[1], lz = c.length[2];
@@ -123,21 +123,9 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
     double cx = fn * nx, cy = fn * ny, cz = fn * nz;
     double mx = 0.0, my = 0.0, mz = 0.0;
     if constexpr (Friction) {
-      // the spring is first turned into the current tangent plane, keeping its length
-      double sx = shear_x[e], sy = shear_y[e], sz = shear_z[e];
-      const double along = sx * nx + sy * ny + sz * nz;
-      const double length2 = sx * sx + sy * sy + sz * sz;
-      sx -= along * nx, sy -= along * ny, sz -= along * nz;
-      const double keep = std::sqrt(length2 / std::max(sx * sx + sy * sy + sz * sz, tiny));
-      sx *= keep, sy *= keep, sz *= keep;
-      sx += (rx - vn * nx) * dt, sy += (ry - vn * ny) * dt, sz += (rz - vn * nz) * dt;
-      double ftx = -kt * sx, fty = -kt * sy, ftz = -kt * sz;
-      // Coulomb: slide back to |F_t| = mu |F_n|
-      const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
-      const double limit = mu * std::fabs(fn);
-      const double scale = ft2 > limit * limit ? limit / std::sqrt(ft2) : 1.0;
-      sx *= scale, sy *= scale, sz *= scale;
-      ftx *= scale, fty *= scale, ftz *= scale;
+      double sx = shear_x[e], sy = shear_y[e], sz = shear_z[e], ftx, fty, ftz;
+      tangential_spring(sx, sy, sz, nx, ny, nz, rx - vn * nx, ry - vn * ny, rz - vn * nz, kt,
+                        mu * std::fabs(fn), dt, ftx, fty, ftz);
       shear_x[e] = touching ? sx : 0.0;
       shear_y[e] = touching ? sy : 0.0;
       shear_z[e] = touching ? sz : 0.0;
@@ -148,16 +136,9 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
       mz = -(ai * (nx * fty - ny * ftx));
     }
     if constexpr (Rolling) {
-      // constant torque against the rolling part of w_i - w_j, at most what stops it in one step
-      double ux = wxi - wxj, uy = wyi - wyj, uz = wzi - wzj;
-      const double along = ux * nx + uy * ny + uz * nz;
-      ux -= along * nx, uy -= along * ny, uz -= along * nz;
-      const double speed = std::sqrt(ux * ux + uy * uy + uz * uz);
-      const double r_eff = ri * rj / (ri + rj);
-      const double stop = speed / ((pi.inv_inertia + pj.inv_inertia) * dt + tiny);
-      const double torque = std::min(mu_roll * r_eff * std::fabs(fn), stop);
-      const double factor = -torque / std::max(speed, tiny);
-      mx += factor * ux, my += factor * uy, mz += factor * uz;
+      rolling_torque(wxi - wxj, wyi - wyj, wzi - wzj, nx, ny, nz,
+                     mu_roll * (ri * rj / (ri + rj)) * std::fabs(fn), pi.inv_inertia + pj.inv_inertia,
+                     dt, mx, my, mz);
     }
     ofx[k] = touching ? cx : 0.0, ofy[k] = touching ? cy : 0.0, ofz[k] = touching ? cz : 0.0;
     otx[k] = touching ? mx : 0.0, oty[k] = touching ? my : 0.0, otz[k] = touching ? mz : 0.0;

@@ -8,6 +8,7 @@
 
 #include "contact/contact_edges.hpp"
 #include "contact/contact_law.hpp"
+#include "contact/force_parts.hpp"
 #include "contact/contact_sum.hpp"
 #include "geometry/plane_wall.hpp"
 #include "particles/particle_store.hpp"
@@ -35,7 +36,6 @@ struct WallState {
 template <bool Friction, bool Rolling>
 inline void wall_contact(std::uint32_t i, std::size_t w, const WallState& s, ParticleStore& p,
                          const WallConstants& c, ContactSum& sum) {
-  constexpr double tiny = 1e-300;
   const double ri = p.radius[i];
   const double overlap = ri - ((p.x[i] - s.px) * s.nx + (p.y[i] - s.py) * s.ny + (p.z[i] - s.pz) * s.nz);
   if (!(overlap > 0.0)) {
@@ -60,34 +60,18 @@ inline void wall_contact(std::uint32_t i, std::size_t w, const WallState& s, Par
   sum.runaway |= overlap > 0.5 * ri;
   if constexpr (Friction) {
     double* shear = &p.wall_shear[3 * (i * p.walls + w)];
-    double sx = shear[0], sy = shear[1], sz = shear[2];
-    const double along = sx * nx + sy * ny + sz * nz;
-    const double length2 = sx * sx + sy * sy + sz * sz;
-    sx -= along * nx, sy -= along * ny, sz -= along * nz;
-    const double keep = std::sqrt(length2 / std::max(sx * sx + sy * sy + sz * sz, tiny));
-    sx *= keep, sy *= keep, sz *= keep;
-    sx += (rx - vn * nx) * c.dt, sy += (ry - vn * ny) * c.dt, sz += (rz - vn * nz) * c.dt;
-    const double kt = c.law.tangential_stiffness;
-    double ftx = -kt * sx, fty = -kt * sy, ftz = -kt * sz;
-    const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
-    const double limit = c.law.friction * std::fabs(fn);
-    const double scale = ft2 > limit * limit ? limit / std::sqrt(ft2) : 1.0;
-    shear[0] = sx * scale, shear[1] = sy * scale, shear[2] = sz * scale;
-    ftx *= scale, fty *= scale, ftz *= scale;
+    double ftx, fty, ftz;
+    tangential_spring(shear[0], shear[1], shear[2], nx, ny, nz, rx - vn * nx, ry - vn * ny,
+                      rz - vn * nz, c.law.tangential_stiffness, c.law.friction * std::fabs(fn), c.dt,
+                      ftx, fty, ftz);
     sum.fx += ftx, sum.fy += fty, sum.fz += ftz;
     sum.tx += -(a * (ny * ftz - nz * fty));
     sum.ty += -(a * (nz * ftx - nx * ftz));
     sum.tz += -(a * (nx * fty - ny * ftx));
   }
   if constexpr (Rolling) {
-    double ux = wx, uy = wy, uz = wz;
-    const double along = ux * nx + uy * ny + uz * nz;
-    ux -= along * nx, uy -= along * ny, uz -= along * nz;
-    const double speed = std::sqrt(ux * ux + uy * uy + uz * uz);
-    const double stop = speed / (p.inv_inertia[i] * c.dt + tiny);
-    const double torque = std::min(c.law.rolling_friction * ri * std::fabs(fn), stop);
-    const double factor = -torque / std::max(speed, tiny);
-    sum.tx += factor * ux, sum.ty += factor * uy, sum.tz += factor * uz;
+    rolling_torque(wx, wy, wz, nx, ny, nz, c.law.rolling_friction * ri * std::fabs(fn),
+                   p.inv_inertia[i], c.dt, sum.tx, sum.ty, sum.tz);
   }
 }
 

@@ -29,7 +29,7 @@ std::uint32_t NeighbourSearch::cell_of(double x, double y, double z) const {
 }
 
 void NeighbourSearch::wrap_periodic(ParticleStore& p) const {
-  std::vector<double>* coordinate[3] = {&p.x, &p.y, &p.z};
+  HotVector<double>* coordinate[3] = {&p.x, &p.y, &p.z};
   for (int a = 0; a < 3; ++a) {
     if (!box_.periodic[a]) continue;
     const double lower = box_.lower[a], length = box_.length(a);

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "particles/staggered_allocator.hpp"
+
 #include "particles/particle_store.hpp"
 
 namespace screendem {
@@ -21,11 +23,11 @@ struct CellBox {
 
 struct NeighbourList {
   // CSR: partners of particle i are entries offset[i] .. offset[i+1]-1.
-  std::vector<std::uint32_t> offset;
-  std::vector<std::uint32_t> partner;     // storage index of the partner
-  std::vector<GlobalId> partner_id;       // its global id (the sort key, and the history key)
-  std::vector<double> damping;            // gamma_n of the pair, N s/m
-  std::vector<double> shear_x, shear_y, shear_z;  // tangential spring displacement, m (history)
+  HotVector<std::uint32_t> offset;
+  HotVector<std::uint32_t> partner;     // storage index of the partner
+  HotVector<GlobalId> partner_id;       // its global id (the sort key, and the history key)
+  HotVector<double> damping;            // gamma_n of the pair, N s/m
+  HotVector<double> shear_x, shear_y, shear_z;  // tangential spring displacement, m (history)
 
   std::size_t entries() const { return partner.size(); }
 };

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "particles/staggered_allocator.hpp"
+
 namespace screendem {
 
 using GlobalId = std::uint64_t;
@@ -21,27 +23,27 @@ struct PartnerView {
 
 struct ParticleStore {
   // state
-  std::vector<double> x, y, z;     // position, m
-  std::vector<double> vx, vy, vz;  // velocity, m/s (full step between steps, half step inside one)
-  std::vector<double> wx, wy, wz;  // angular velocity, rad/s
+  HotVector<double> x, y, z;     // position, m
+  HotVector<double> vx, vy, vz;  // velocity, m/s (full step between steps, half step inside one)
+  HotVector<double> wx, wy, wz;  // angular velocity, rad/s
   // velocity predicted at the end of the step: what the dashpot and the friction spring see
-  std::vector<double> pvx, pvy, pvz, pwx, pwy, pwz;
-  std::vector<double> fx, fy, fz;  // contact force, N
-  std::vector<double> tx, ty, tz;  // contact torque, N m
+  HotVector<double> pvx, pvy, pvz, pwx, pwy, pwz;
+  HotVector<double> fx, fy, fz;  // contact force, N
+  HotVector<double> tx, ty, tz;  // contact torque, N m
   // onset/release correction, applied in the second half-kick only (see contact/contact_edges.hpp)
-  std::vector<double> ex, ey, ez;  // N
+  HotVector<double> ex, ey, ez;  // N
   // positions at the last neighbour-list rebuild (for the skin criterion)
-  std::vector<double> ref_x, ref_y, ref_z;
+  HotVector<double> ref_x, ref_y, ref_z;
   // properties
-  std::vector<double> radius, mass, inv_mass, inv_inertia;  // inv_inertia = 0: rotation locked
-  std::vector<double> wall_damping;  // gamma_n against walls (m* = m), N s/m
-  std::vector<GlobalId> id;
-  std::vector<std::uint16_t> material;
+  HotVector<double> radius, mass, inv_mass, inv_inertia;  // inv_inertia = 0: rotation locked
+  HotVector<double> wall_damping;  // gamma_n against walls (m* = m), N s/m
+  HotVector<GlobalId> id;
+  HotVector<std::uint16_t> material;
   // tangential spring against each plane wall, 3 * walls values per particle, m
-  std::vector<double> wall_shear;
+  HotVector<double> wall_shear;
   std::size_t walls = 0;
 
-  std::vector<PartnerView> view;  // one per particle, see PartnerView
+  HotVector<PartnerView> view;  // one per particle, see PartnerView
 
   std::size_t size() const { return id.size(); }
   // Copies position, radius, predicted velocities and inverse inertia of particle i into view[i].
