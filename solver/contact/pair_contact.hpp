@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -34,11 +35,13 @@ struct PairConstants {
 // Work space of pair_contacts_block: the touching entries of a block of particles, compacted,
 // and their results. Sized once for the largest block; reused every step.
 struct PairBlockScratch {
-  std::vector<std::uint32_t> entry, owner;  // list entry and its particle, in list order
+  std::vector<std::uint32_t> entry;   // touching list entries, in list order
+  std::vector<std::uint32_t> touches;  // per entry of the block: 1 if it touches
   std::vector<double> fx, fy, fz, tx, ty, tz, ex, ey, ez, overlap;
   void reserve(std::size_t n) {
     if (entry.size() >= n) return;
-    for (auto* v : {&entry, &owner}) v->resize(n);
+    entry.resize(n);
+    touches.resize(n);
     for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &ex, &ey, &ez, &overlap}) v->resize(n);
   }
 };
@@ -60,34 +63,49 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
   const std::uint32_t* __restrict partner = list.partner.data();
   o.reserve(list.offset[last] - list.offset[first] + 1);
 
-  // pass 1
+  // pass 1: a flat loop over the block's entries that vectorises, then a branch-free compaction
+  const std::uint32_t* __restrict owner = list.owner.data();
+  const std::uint32_t entries_begin = list.offset[first], entries_end = list.offset[last];
+  std::uint32_t* __restrict touches = o.touches.data();
+  const std::uint32_t* __restrict block_owner = owner + entries_begin;
+  const std::uint32_t* __restrict block_partner = partner + entries_begin;
+  const std::uint32_t block_entries = entries_end - entries_begin;
+#pragma omp simd
+  for (std::uint32_t k = 0; k < block_entries; ++k) {
+    const PartnerView& pi = view[block_owner[k]];
+    const PartnerView& pj = view[block_partner[k]];
+    double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
+    dx -= lx * std::nearbyint(dx * ilx);
+    dy -= ly * std::nearbyint(dy * ily);
+    dz -= lz * std::nearbyint(dz * ilz);
+    const double reach = pi.radius + pj.radius;
+    touches[k] = dx * dx + dy * dy + dz * dz < reach * reach;
+  }
+  if constexpr (Friction) {
+    // a spring whose contact ended is released; as a mask, not a branch: about a third of the
+    // entries of a resting bed do not touch, in no predictable pattern
+    double *__restrict bx = list.shear_x.data() + entries_begin,
+           *__restrict by = list.shear_y.data() + entries_begin,
+           *__restrict bz = list.shear_z.data() + entries_begin;
+#pragma omp simd
+    for (std::uint32_t k = 0; k < block_entries; ++k) {
+      const std::uint64_t mask = 0 - static_cast<std::uint64_t>(touches[k]);
+      bx[k] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(bx[k]) & mask);
+      by[k] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(by[k]) & mask);
+      bz[k] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(bz[k]) & mask);
+    }
+  }
   std::uint32_t touching_count = 0;
   std::uint32_t* __restrict touching_entry = o.entry.data();
-  std::uint32_t* __restrict touching_owner = o.owner.data();
-  for (std::uint32_t i = first; i < last; ++i) {
-    const PartnerView& pi = view[i];
-    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
-      const PartnerView& pj = view[partner[e]];
-      double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
-      dx -= lx * std::nearbyint(dx * ilx);
-      dy -= ly * std::nearbyint(dy * ily);
-      dz -= lz * std::nearbyint(dz * ilz);
-      const double reach = pi.radius + pj.radius;
-      const bool touching = dx * dx + dy * dy + dz * dz < reach * reach;
-      touching_entry[touching_count] = e;
-      touching_owner[touching_count] = i;
-      touching_count += touching;
-      if constexpr (Friction) {
-        if (!touching) list.shear_x[e] = list.shear_y[e] = list.shear_z[e] = 0.0;
-      }
-    }
+  for (std::uint32_t e = entries_begin; e < entries_end; ++e) {
+    touching_entry[touching_count] = e;
+    touching_count += touches[e - entries_begin];
   }
 
   // pass 2
   const double* __restrict damping = list.damping.data();
-  double* __restrict shear_x = list.shear_x.data();
-  double* __restrict shear_y = list.shear_y.data();
-  double* __restrict shear_z = list.shear_z.data();
+  double *__restrict shear_x = list.shear_x.data(), *__restrict shear_y = list.shear_y.data(),
+         *__restrict shear_z = list.shear_z.data();
   double *__restrict ofx = o.fx.data(), *__restrict ofy = o.fy.data(), *__restrict ofz = o.fz.data();
   double *__restrict otx = o.tx.data(), *__restrict oty = o.ty.data(), *__restrict otz = o.tz.data();
   double *__restrict oex = o.ex.data(), *__restrict oey = o.ey.data(), *__restrict oez = o.ez.data();
@@ -95,7 +113,7 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
 #pragma omp simd
   for (std::uint32_t k = 0; k < touching_count; ++k) {
     const std::uint32_t e = touching_entry[k];
-    const PartnerView& pi = view[touching_owner[k]];
+    const PartnerView& pi = view[owner[e]];
     const PartnerView& pj = view[partner[e]];
     double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
     // minimum image (round half to even is odd-symmetric, like everything below)
@@ -154,7 +172,7 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
     ContactSum& s = sums[i - first];
     s = ContactSum{};
     double worst = -1.0;
-    for (; k < touching_count && touching_owner[k] == i; ++k) {
+    for (; k < touching_count && owner[touching_entry[k]] == i; ++k) {
       s.fx += ofx[k], s.fy += ofy[k], s.fz += ofz[k];
       if constexpr (Friction || Rolling) s.tx += otx[k], s.ty += oty[k], s.tz += otz[k];
       s.ex += oex[k], s.ey += oey[k], s.ez += oez[k];

@@ -90,6 +90,7 @@ void NeighbourSearch::rebuild(ParticleStore& p, NeighbourList& list,
     p.refresh_view(i);  // wrapped positions
   }
   list.offset.assign(n + 1, 0u);
+  list.owner.clear();
   list.partner.clear();
   list.partner_id.clear();
   list.damping.clear();
@@ -109,9 +110,9 @@ void NeighbourSearch::rebuild(ParticleStore& p, NeighbourList& list,
       for (std::uint32_t j = cell_start_[c]; j < cell_start_[c + 1]; ++j) {
         if (j == i) continue;
         double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
-        dx -= len[0] * std::round(dx * il[0]);
-        dy -= len[1] * std::round(dy * il[1]);
-        dz -= len[2] * std::round(dz * il[2]);
+        dx -= len[0] * std::nearbyint(dx * il[0]);
+        dy -= len[1] * std::nearbyint(dy * il[1]);
+        dz -= len[2] * std::nearbyint(dz * il[2]);
         const double reach = p.radius[i] + p.radius[j] + skin_;
         if (dx * dx + dy * dy + dz * dz < reach * reach) candidates_.push_back(j);
       }
@@ -119,6 +120,7 @@ void NeighbourSearch::rebuild(ParticleStore& p, NeighbourList& list,
     std::sort(candidates_.begin(), candidates_.end(),
               [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
     for (std::uint32_t j : candidates_) {
+      list.owner.push_back(i);
       list.partner.push_back(j);
       list.partner_id.push_back(p.id[j]);
       const double reduced_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
