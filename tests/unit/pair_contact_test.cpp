@@ -21,6 +21,7 @@ struct Pair {
     p.resize(2);
     p.id = {10, 20};
     list.offset = {0, 1, 2};
+    list.owner = {0, 1};
     list.partner = {1, 0};
     list.partner_id = {20, 10};
     list.damping = {damping, damping};
