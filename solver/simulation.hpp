@@ -97,8 +97,7 @@ class Simulation {
   double mass_escaped_ = 0.0;
   std::vector<std::uint8_t> keep_;
   std::vector<WallState> wall_state_;
-  PairBlockScratch pair_scratch_;
-  std::vector<ContactSum> block_sums_ = std::vector<ContactSum>(64);
+  PairWork pair_work_;
 };
 
 }  // namespace screendem
