@@ -293,21 +293,25 @@ void Simulation::advance_variant(std::int64_t steps) {
     for (std::size_t w = 0; w < wall_count; ++w)
       wall_state[w] = WallState::at(walls_[w], V::moving_walls ? t : 0.0);
     const auto n = static_cast<std::uint32_t>(p.size());
-    compute_pair_forces<V::friction, V::rolling>(p, list_, pair, pair_work_);
-    for (std::uint32_t i = 0; i < n; ++i) {
-      ContactSum sum;
-      gather_pair_sum<V::friction, V::rolling>(i, p, list_, pair_work_, sum);
-      for (std::size_t w = 0; w < wall_count; ++w)
-        wall_contact<V::friction, V::rolling>(i, w, wall_state[w], p, wall, sum);
-      p.fx[i] = sum.fx, p.fy[i] = sum.fy, p.fz[i] = sum.fz;
-      p.tx[i] = sum.tx, p.ty[i] = sum.ty, p.tz[i] = sum.tz;
-      p.ex[i] = sum.ex, p.ey[i] = sum.ey, p.ez[i] = sum.ez;
-      if (sum.runaway || !std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz))
-        throw NumericalFailure(
-            std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz)
-                ? fmt::format("overlap of particle {} is above half the smaller radius", p.id[i])
-                : fmt::format("force on particle {} is not finite", p.id[i]),
-            p.id[i], step_);
+    constexpr std::uint32_t block = 64;  // particles whose touching pairs are computed in one loop
+    for (std::uint32_t first = 0; first < n; first += block) {
+      const std::uint32_t last = std::min(n, first + block);
+      pair_contacts_block<V::friction, V::rolling>(first, last, p, list_, pair, pair_scratch_,
+                                                   block_sums_.data());
+      for (std::uint32_t i = first; i < last; ++i) {
+        ContactSum& sum = block_sums_[i - first];
+        for (std::size_t w = 0; w < wall_count; ++w)
+          wall_contact<V::friction, V::rolling>(i, w, wall_state[w], p, wall, sum);
+        p.fx[i] = sum.fx, p.fy[i] = sum.fy, p.fz[i] = sum.fz;
+        p.tx[i] = sum.tx, p.ty[i] = sum.ty, p.tz[i] = sum.tz;
+        p.ex[i] = sum.ex, p.ey[i] = sum.ey, p.ez[i] = sum.ez;
+        if (sum.runaway || !std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz))
+          throw NumericalFailure(
+              std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz)
+                  ? fmt::format("overlap of particle {} is above half the smaller radius", p.id[i])
+                  : fmt::format("force on particle {} is not finite", p.id[i]),
+              p.id[i], step_);
+      }
     }
     times_.contacts += seconds_since(start);
 

@@ -97,7 +97,8 @@ class Simulation {
   double mass_escaped_ = 0.0;
   std::vector<std::uint8_t> keep_;
   std::vector<WallState> wall_state_;
-  PairWork pair_work_;
+  PairBlockScratch pair_scratch_;
+  std::vector<ContactSum> block_sums_ = std::vector<ContactSum>(64);
 };
 
 }  // namespace screendem

@@ -131,25 +131,6 @@ void NeighbourSearch::rebuild(ParticleStore& p, NeighbourList& list,
   list.shear_x.resize(list.entries());
   list.shear_y.resize(list.entries());
   list.shear_z.resize(list.entries());
-  link_pair_entries(p, list);
-}
-
-void link_pair_entries(const ParticleStore& p, NeighbourList& list) {
-  const std::size_t entries = list.entries();
-  list.upper.clear();
-  list.mirror.resize(entries);
-  list.orientation.resize(entries);
-  for (std::uint32_t e = 0; e < entries; ++e) {
-    const std::uint32_t i = list.owner[e], j = list.partner[e];
-    // the partner lists everyone within the same reach, so it lists i: find that entry
-    const auto first = list.partner_id.begin() + list.offset[j],
-               last = list.partner_id.begin() + list.offset[j + 1];
-    list.mirror[e] = static_cast<std::uint32_t>(std::lower_bound(first, last, p.id[i]) -
-                                                list.partner_id.begin());
-    const bool upper = list.partner_id[e] > p.id[i];
-    if (upper) list.upper.push_back(e);
-    list.orientation[e] = upper ? 1.0 : -1.0;
-  }
 }
 
 }  // namespace screendem

@@ -29,18 +29,9 @@ struct NeighbourList {
   HotVector<GlobalId> partner_id;       // its global id (the sort key, and the history key)
   HotVector<double> damping;            // gamma_n of the pair, N s/m
   HotVector<double> shear_x, shear_y, shear_z;  // tangential spring displacement, m (history)
-  // Each pair is computed once, by the entry whose partner has the higher id (an "upper" entry);
-  // the partner's entry for the same pair (mirror[e]) reads that result, negated: orientation[e]
-  // is +1 on the upper entry and -1 on the other.
-  HotVector<std::uint32_t> upper;  // the upper entries
-  HotVector<std::uint32_t> mirror;
-  HotVector<double> orientation;
 
   std::size_t entries() const { return partner.size(); }
 };
-
-// Fills upper, mirror and orientation from the entries (rebuild calls it).
-void link_pair_entries(const ParticleStore& particles, NeighbourList& list);
 
 class NeighbourSearch {
  public:

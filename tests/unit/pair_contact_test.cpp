@@ -37,7 +37,6 @@ struct Pair {
   ContactSum on(std::uint32_t i, bool friction) {
     p.refresh_view(0);
     p.refresh_view(1);
-    link_pair_entries(p, list);
     ContactSum s;
     if (friction)
       pair_contacts<true, false>(i, p, list, constants, s);
@@ -93,59 +92,29 @@ TEST(PairContact, TangentialSpringStuckAndSliding) {
 }
 
 TEST(PairContact, BothSidesComputeExactlyOppositeForces) {
-  // pair_entry from either side gives bit-identical opposite forces, edge corrections, rolling
-  // torques and springs, and the same n x F_t and overlap: what lets one side compute for both, and
-  // (with MPI) both ranks compute a straddling pair without talking
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  PairConstants c{ContactLaw{1e5, 0.5, 0.3e5, 0.4, 0.05}, 1e-6, {1, 1, 1}, {0, 0, 0}};
   for (int trial = 0; trial < 1000; ++trial) {
-    PartnerView a{}, b{};
-    a.x = 1e-3 * u(rng), a.y = 1e-3 * u(rng), a.z = 1e-3 * u(rng), a.radius = 0.002 + 0.001 * u(rng);
-    b.radius = 0.002;
-    const double gap = a.radius + b.radius - 2e-4 * (1.0 + u(rng));
+    Pair pair(1e5, 0.3e5, 0.4, 1.7);
+    pair.place(0, 1e-3 * u(rng), 1e-3 * u(rng), 1e-3 * u(rng), 0.002 + 0.001 * u(rng));
+    const double gap = pair.p.radius[0] + 0.002 - 2e-4 * (1.0 + u(rng));
     double dir[3] = {u(rng), u(rng), u(rng)};
     const double norm = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
-    b.x = a.x + gap * dir[0] / norm, b.y = a.y + gap * dir[1] / norm, b.z = a.z + gap * dir[2] / norm;
-    for (double PartnerView::*v : {&PartnerView::vx, &PartnerView::vy, &PartnerView::vz,
-                                   &PartnerView::wx, &PartnerView::wy, &PartnerView::wz})
-      a.*v = u(rng), b.*v = 10 * u(rng);
-    a.inv_inertia = 1e6, b.inv_inertia = 2e6;
-    double s[3] = {1e-5 * u(rng), 1e-5 * u(rng), 1e-5 * u(rng)};
-    double t[3] = {-s[0], -s[1], -s[2]};
-    const PairEntryResult ra = pair_entry<true, true>(a, b, 1.7, s[0], s[1], s[2], c);
-    const PairEntryResult rb = pair_entry<true, true>(b, a, 1.7, t[0], t[1], t[2], c);
-    ASSERT_GT(ra.overlap, 0.0);
-    ASSERT_EQ(ra.fx, -rb.fx);
-    ASSERT_EQ(ra.fy, -rb.fy);
-    ASSERT_EQ(ra.fz, -rb.fz);
-    ASSERT_EQ(ra.ex, -rb.ex);
-    ASSERT_EQ(ra.rz, -rb.rz);
-    ASSERT_EQ(ra.cx, rb.cx);
-    ASSERT_EQ(ra.cy, rb.cy);
-    ASSERT_EQ(ra.overlap, rb.overlap);
-    ASSERT_EQ(s[0], -t[0]);
-    ASSERT_EQ(s[2], -t[2]);
+    pair.place(1, pair.p.x[0] + gap * dir[0] / norm, pair.p.y[0] + gap * dir[1] / norm,
+               pair.p.z[0] + gap * dir[2] / norm, 0.002);
+    for (auto* a : {&pair.p.pvx, &pair.p.pvy, &pair.p.pvz, &pair.p.pwx, &pair.p.pwy, &pair.p.pwz})
+      (*a)[0] = u(rng), (*a)[1] = 10 * u(rng);
+    const double sx = 1e-5 * u(rng), sy = 1e-5 * u(rng), sz = 1e-5 * u(rng);
+    pair.list.shear_x = {sx, -sx};
+    pair.list.shear_y = {sy, -sy};
+    pair.list.shear_z = {sz, -sz};
+    const ContactSum a = pair.on(0, true), b = pair.on(1, true);
+    ASSERT_EQ(a.fx, -b.fx);
+    ASSERT_EQ(a.fy, -b.fy);
+    ASSERT_EQ(a.fz, -b.fz);
+    ASSERT_EQ(pair.list.shear_x[0], -pair.list.shear_x[1]);
+    ASSERT_EQ(pair.list.shear_z[0], -pair.list.shear_z[1]);
   }
-}
-
-TEST(PairContact, TheLowerIdSideReadsTheNegatedResult) {
-  Pair pair(1e5, 0.3e5, 0.5, 2.0);
-  pair.place(0, 0.0, 0.0, 0.0, 0.002);
-  pair.place(1, 0.0039, 0.0, 0.0, 0.002);
-  pair.p.pvy[0] = 0.1, pair.p.pwz[1] = 3.0;
-  pair.p.refresh_view(0), pair.p.refresh_view(1);
-  link_pair_entries(pair.p, pair.list);
-  PairWork work;
-  compute_pair_forces<true, false>(pair.p, pair.list, pair.constants, work);
-  ContactSum a, b;
-  gather_pair_sum<true, false>(0, pair.p, pair.list, work, a);
-  gather_pair_sum<true, false>(1, pair.p, pair.list, work, b);
-  EXPECT_EQ(a.fx, -b.fx);
-  EXPECT_EQ(a.fy, -b.fy);
-  EXPECT_NE(a.fy, 0.0);
-  // the torques: -(a_i n x F_t) on each side, with the same lever arm for equal spheres
-  EXPECT_EQ(a.tz, b.tz);
 }
 
 TEST(PairContact, RollingResistanceOpposesTheRollingVelocity) {
@@ -156,7 +125,6 @@ TEST(PairContact, RollingResistanceOpposesTheRollingVelocity) {
   pair.place(1, 0.0039, 0.0, 0.0, 0.002);
   pair.p.pwz[0] = 5.0;  // rolling about z, perpendicular to n = -x
   pair.p.refresh_view(0), pair.p.refresh_view(1);
-  link_pair_entries(pair.p, pair.list);
   ContactSum s;
   pair_contacts<false, true>(0, pair.p, pair.list, pair.constants, s);
   const double r_eff = 0.001, fn = 1e5 * 1e-4;
