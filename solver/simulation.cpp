@@ -9,6 +9,7 @@
 
 #include "contact/pair_contact.hpp"
 #include "contact/wall_contact.hpp"
+#include "integrator.hpp"
 #include "scene/counter_random.hpp"
 
 namespace screendem {
@@ -225,7 +226,7 @@ void Simulation::advance(std::int64_t steps) {
 template <class V>
 void Simulation::advance_variant(std::int64_t steps) {
   auto& p = particles_;
-  const double dt = dt_, half = 0.5 * dt_;
+  const double dt = dt_;
   const double gx = scene_.gravity.x(), gy = scene_.gravity.y(), gz = scene_.gravity.z();
   const CellBox& box = search_.box();
   const double inf = std::numeric_limits<double>::infinity();
@@ -248,25 +249,9 @@ void Simulation::advance_variant(std::int64_t steps) {
     if (s > 0) {
       const std::size_t n = p.size();
       auto start = std::chrono::steady_clock::now();
-      // first half: v(t+dt/2) = v + a dt/2; x += v dt; predict v(t+dt) for the dashpot
-      bool moved_far = false, outside = false, not_finite = false;
-      for (std::size_t i = 0; i < n; ++i) {
-        const double ax = p.fx[i] * p.inv_mass[i] + gx, ay = p.fy[i] * p.inv_mass[i] + gy,
-                     az = p.fz[i] * p.inv_mass[i] + gz;
-        p.vx[i] += half * ax, p.vy[i] += half * ay, p.vz[i] += half * az;
-        p.x[i] += dt * p.vx[i], p.y[i] += dt * p.vy[i], p.z[i] += dt * p.vz[i];
-        p.pvx[i] = p.vx[i] + half * ax, p.pvy[i] = p.vy[i] + half * ay, p.pvz[i] = p.vz[i] + half * az;
-        const double bx = p.tx[i] * p.inv_inertia[i], by = p.ty[i] * p.inv_inertia[i],
-                     bz = p.tz[i] * p.inv_inertia[i];
-        p.wx[i] += half * bx, p.wy[i] += half * by, p.wz[i] += half * bz;
-        p.pwx[i] = p.wx[i] + half * bx, p.pwy[i] = p.wy[i] + half * by, p.pwz[i] = p.wz[i] + half * bz;
-        p.refresh_view(i);
-        const double dx = p.x[i] - p.ref_x[i], dy = p.y[i] - p.ref_y[i], dz = p.z[i] - p.ref_z[i];
-        moved_far |= dx * dx + dy * dy + dz * dz > rebuild_distance2;
-        outside |= (p.x[i] < lower[0]) | (p.x[i] > upper[0]) | (p.y[i] < lower[1]) |
-                   (p.y[i] > upper[1]) | (p.z[i] < lower[2]) | (p.z[i] > upper[2]);
-        not_finite |= !std::isfinite(p.x[i] + p.y[i] + p.z[i]);
-      }
+      kick_drift(p, dt, gx, gy, gz);
+      const DriftCheck check = check_drift(p, rebuild_distance2, lower, upper);
+      const bool moved_far = check.moved_far, outside = check.outside, not_finite = check.not_finite;
       ++step_;
       particle_steps_ += static_cast<std::int64_t>(n);
       if (not_finite)
@@ -317,14 +302,7 @@ void Simulation::advance_variant(std::int64_t steps) {
 
     if (s > 0) {
       start = std::chrono::steady_clock::now();
-      for (std::size_t i = 0; i < n; ++i) {
-        p.vx[i] += half * ((p.fx[i] + p.ex[i]) * p.inv_mass[i] + gx);
-        p.vy[i] += half * ((p.fy[i] + p.ey[i]) * p.inv_mass[i] + gy);
-        p.vz[i] += half * ((p.fz[i] + p.ez[i]) * p.inv_mass[i] + gz);
-        p.wx[i] += half * p.tx[i] * p.inv_inertia[i];
-        p.wy[i] += half * p.ty[i] * p.inv_inertia[i];
-        p.wz[i] += half * p.tz[i] * p.inv_inertia[i];
-      }
+      kick(p, dt, gx, gy, gz);
       times_.integration += seconds_since(start);
     }
   }

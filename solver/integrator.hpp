@@ -1,0 +1,87 @@
+#pragma once
+// Velocity Verlet for spheres (PHYSICS.md §1), as simple loops over the arrays that vectorise.
+
+#include <cmath>
+#include <cstddef>
+
+#include "particles/particle_store.hpp"
+
+namespace screendem {
+
+// First half: v += a dt/2, x += v dt, and the velocities predicted at the end of the step
+// (v + a dt/2 with the old a), which the dashpot and the friction spring see.
+inline void kick_drift(ParticleStore& p, double dt, double gx, double gy, double gz) {
+  const double half = 0.5 * dt;
+  const std::size_t n = p.size();
+  {
+    double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
+    double *__restrict vx = p.vx.data(), *__restrict vy = p.vy.data(), *__restrict vz = p.vz.data();
+    double *__restrict pvx = p.pvx.data(), *__restrict pvy = p.pvy.data(), *__restrict pvz = p.pvz.data();
+    const double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
+    const double* __restrict inv_mass = p.inv_mass.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double ax = fx[i] * inv_mass[i] + gx, ay = fy[i] * inv_mass[i] + gy,
+                   az = fz[i] * inv_mass[i] + gz;
+      vx[i] += half * ax, vy[i] += half * ay, vz[i] += half * az;
+      x[i] += dt * vx[i], y[i] += dt * vy[i], z[i] += dt * vz[i];
+      pvx[i] = vx[i] + half * ax, pvy[i] = vy[i] + half * ay, pvz[i] = vz[i] + half * az;
+    }
+  }
+  double *__restrict wx = p.wx.data(), *__restrict wy = p.wy.data(), *__restrict wz = p.wz.data();
+  double *__restrict pwx = p.pwx.data(), *__restrict pwy = p.pwy.data(), *__restrict pwz = p.pwz.data();
+  const double *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
+  const double* __restrict inv_inertia = p.inv_inertia.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double bx = tx[i] * inv_inertia[i], by = ty[i] * inv_inertia[i], bz = tz[i] * inv_inertia[i];
+    wx[i] += half * bx, wy[i] += half * by, wz[i] += half * bz;
+    pwx[i] = wx[i] + half * bx, pwy[i] = wy[i] + half * by, pwz[i] = wz[i] + half * bz;
+  }
+  for (std::size_t i = 0; i < n; ++i) p.refresh_view(i);
+}
+
+// Second half: v += a dt/2 with the new forces (plus the contact-edge correction, which acts in
+// this half only).
+inline void kick(ParticleStore& p, double dt, double gx, double gy, double gz) {
+  const double half = 0.5 * dt;
+  const std::size_t n = p.size();
+  double *__restrict vx = p.vx.data(), *__restrict vy = p.vy.data(), *__restrict vz = p.vz.data();
+  double *__restrict wx = p.wx.data(), *__restrict wy = p.wy.data(), *__restrict wz = p.wz.data();
+  const double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
+  const double *__restrict ex = p.ex.data(), *__restrict ey = p.ey.data(), *__restrict ez = p.ez.data();
+  const double *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
+  const double *__restrict inv_mass = p.inv_mass.data(), *__restrict inv_inertia = p.inv_inertia.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    vx[i] += half * ((fx[i] + ex[i]) * inv_mass[i] + gx);
+    vy[i] += half * ((fy[i] + ey[i]) * inv_mass[i] + gy);
+    vz[i] += half * ((fz[i] + ez[i]) * inv_mass[i] + gz);
+    wx[i] += half * tx[i] * inv_inertia[i];
+    wy[i] += half * ty[i] * inv_inertia[i];
+    wz[i] += half * tz[i] * inv_inertia[i];
+  }
+}
+
+// What the state looks like after the drift: anyone beyond half the skin since the last rebuild,
+// outside the box (lower/upper: +-infinity on periodic axes), or not finite.
+struct DriftCheck {
+  bool moved_far = false, outside = false, not_finite = false;
+};
+
+inline DriftCheck check_drift(const ParticleStore& p, double rebuild_distance2, const double lower[3],
+                              const double upper[3]) {
+  const std::size_t n = p.size();
+  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
+  const double *__restrict rx = p.ref_x.data(), *__restrict ry = p.ref_y.data(),
+               *__restrict rz = p.ref_z.data();
+  int moved_far = 0, outside = 0, not_finite = 0;  // int flags: or-reductions that vectorise
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = x[i] - rx[i], dy = y[i] - ry[i], dz = z[i] - rz[i];
+    moved_far |= dx * dx + dy * dy + dz * dz > rebuild_distance2;
+    outside |= (x[i] < lower[0]) | (x[i] > upper[0]) | (y[i] < lower[1]) | (y[i] > upper[1]) |
+               (z[i] < lower[2]) | (z[i] > upper[2]);
+    // finite coordinates differ by less than infinity from themselves: NaN and inf fail
+    not_finite |= !(std::fabs(x[i] + y[i] + z[i]) < INFINITY);
+  }
+  return {moved_far != 0, outside != 0, not_finite != 0};
+}
+
+}  // namespace screendem
