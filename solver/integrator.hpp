@@ -60,6 +60,12 @@ inline void kick(ParticleStore& p, double dt, double gx, double gy, double gz) {
   }
 }
 
+// Inside the box given as lower/upper (+-infinity on periodic axes).
+inline bool inside_box(double x, double y, double z, const double lower[3], const double upper[3]) {
+  return !((x < lower[0]) | (x > upper[0]) | (y < lower[1]) | (y > upper[1]) | (z < lower[2]) |
+           (z > upper[2]));
+}
+
 // What the state looks like after the drift: anyone beyond half the skin since the last rebuild,
 // outside the box (lower/upper: +-infinity on periodic axes), or not finite.
 struct DriftCheck {
@@ -76,8 +82,7 @@ inline DriftCheck check_drift(const ParticleStore& p, double rebuild_distance2, 
   for (std::size_t i = 0; i < n; ++i) {
     const double dx = x[i] - rx[i], dy = y[i] - ry[i], dz = z[i] - rz[i];
     moved_far |= dx * dx + dy * dy + dz * dz > rebuild_distance2;
-    outside |= (x[i] < lower[0]) | (x[i] > upper[0]) | (y[i] < lower[1]) | (y[i] > upper[1]) |
-               (z[i] < lower[2]) | (z[i] > upper[2]);
+    outside |= !inside_box(x[i], y[i], z[i], lower, upper);
     // finite coordinates differ by less than infinity from themselves: NaN and inf fail
     not_finite |= !(std::fabs(x[i] + y[i] + z[i]) < INFINITY);
   }

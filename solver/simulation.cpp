@@ -251,23 +251,20 @@ void Simulation::advance_variant(std::int64_t steps) {
       auto start = std::chrono::steady_clock::now();
       kick_drift(p, dt, gx, gy, gz);
       const DriftCheck check = check_drift(p, rebuild_distance2, lower, upper);
-      const bool moved_far = check.moved_far, outside = check.outside, not_finite = check.not_finite;
       ++step_;
       particle_steps_ += static_cast<std::int64_t>(n);
-      if (not_finite)
+      if (check.not_finite)
         for (std::size_t i = 0; i < n; ++i)
           if (!std::isfinite(p.x[i] + p.y[i] + p.z[i]))
             throw NumericalFailure(fmt::format("position of particle {} is not finite", p.id[i]),
                                    p.id[i], step_);
       times_.integration += seconds_since(start);
       start = std::chrono::steady_clock::now();
-      if (outside) {
-        keep_.assign(n, 1);
-        for (std::size_t i = 0; i < n; ++i)
-          keep_[i] = !((p.x[i] < lower[0]) | (p.x[i] > upper[0]) | (p.y[i] < lower[1]) |
-                       (p.y[i] > upper[1]) | (p.z[i] < lower[2]) | (p.z[i] > upper[2]));
+      if (check.outside) {
+        keep_.resize(n);
+        for (std::size_t i = 0; i < n; ++i) keep_[i] = inside_box(p.x[i], p.y[i], p.z[i], lower, upper);
         remove_escaped(keep_);
-      } else if (moved_far) {
+      } else if (check.moved_far) {
         rebuild_neighbours();
       }
       times_.neighbour += seconds_since(start);

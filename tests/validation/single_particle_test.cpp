@@ -68,3 +68,22 @@ TEST(P5, StaticOverlapIsWeightOverStiffness) {
 
 }  // namespace
 }  // namespace screendem::testing
+
+namespace screendem::testing {
+namespace {
+
+TEST(Domain, ASphereThatFallsOutOfTheBoxIsRemovedAsEscaped) {
+  const auto out = fresh_output_dir("escaped");
+  const auto r = run_screendem({"run", config_path("validation/P4.toml"), "--out", out.string(), "--quiet",
+                                "--set", "domain.lower=[-0.1, -0.1, 0.5]"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto summary = read_json(out / "summary.json");
+  EXPECT_EQ(summary["particles_final"].get<int>(), 0);
+  EXPECT_EQ(summary["particles_escaped"].get<int>(), 1);
+  const double m = 2500.0 * 4.0 / 3.0 * std::numbers::pi * std::pow(0.005, 3);
+  EXPECT_NEAR(summary["mass_escaped_kg"].get<double>(), m, 1e-15);
+  EXPECT_EQ(summary["mass_on_deck_kg"].get<double>(), 0.0);
+}
+
+}  // namespace
+}  // namespace screendem::testing
