@@ -1,12 +1,14 @@
 #pragma once
-// Particle-particle contacts of one particle against all partners in its list (PHYSICS.md §2):
-// geometry once, then the normal spring-dashpot, the tangential spring and rolling resistance read it.
+// Particle-particle contacts of a block of particles against all partners in their lists
+// (PHYSICS.md §2): geometry once, then the normal spring-dashpot, the tangential spring and rolling
+// resistance read it.
 //
 // Every expression is written so that swapping i and j negates it exactly in floating point
 // (a - b = -(b - a), products of negated factors, commutative sums). Both sides of a pair therefore
 // compute bit-identical, opposite forces without talking to each other, which is what makes the
-// result independent of which rank owns which particle. The loop has no data-dependent branch: a
-// list entry that does not touch contributes an exact zero.
+// result independent of which rank owns which particle. (Computing each pair once and letting the
+// partner read it was tried: the scattered reads made the bed benchmark 0.7x as fast.) The loops
+// have no data-dependent branch.
 
 #include <algorithm>
 #include <array>
@@ -31,6 +33,14 @@ struct PairConstants {
   std::array<double, 3> length;      // box lengths
   std::array<double, 3> inv_length;  // 1/L on periodic axes, else 0
 };
+
+// d -= L nearbyint(d / L) on the periodic axes (inv_length is 0 on the others). Round half to even
+// is odd-symmetric, like everything in the pair computation.
+inline void minimum_image(double& dx, double& dy, double& dz, const PairConstants& c) {
+  dx -= c.length[0] * std::nearbyint(dx * c.inv_length[0]);
+  dy -= c.length[1] * std::nearbyint(dy * c.inv_length[1]);
+  dz -= c.length[2] * std::nearbyint(dz * c.inv_length[2]);
+}
 
 // Work space of pair_contacts_block: the touching entries of a block of particles, compacted,
 // and their results. Sized once for the largest block; reused every step.
@@ -57,8 +67,6 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
                                 ContactSum* sums) {
   const double kn = c.law.normal_stiffness, kt = c.law.tangential_stiffness, mu = c.law.friction;
   const double mu_roll = c.law.rolling_friction, dt = c.dt;
-  const double lx = c.length[0], ly = c.length[1], lz = c.length[2];
-  const double ilx = c.inv_length[0], ily = c.inv_length[1], ilz = c.inv_length[2];
   const PartnerView* __restrict view = p.view.data();
   const std::uint32_t* __restrict partner = list.partner.data();
   o.reserve(list.offset[last] - list.offset[first] + 1);
@@ -75,9 +83,7 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
     const PartnerView& pi = view[block_owner[k]];
     const PartnerView& pj = view[block_partner[k]];
     double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
-    dx -= lx * std::nearbyint(dx * ilx);
-    dy -= ly * std::nearbyint(dy * ily);
-    dz -= lz * std::nearbyint(dz * ilz);
+    minimum_image(dx, dy, dz, c);
     const double reach = pi.radius + pj.radius;
     touches[k] = dx * dx + dy * dy + dz * dz < reach * reach;
   }
@@ -116,10 +122,7 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
     const PartnerView& pi = view[owner[e]];
     const PartnerView& pj = view[partner[e]];
     double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
-    // minimum image (round half to even is odd-symmetric, like everything below)
-    dx -= lx * std::nearbyint(dx * ilx);
-    dy -= ly * std::nearbyint(dy * ily);
-    dz -= lz * std::nearbyint(dz * ilz);
+    minimum_image(dx, dy, dz, c);
     const double ri = pi.radius, rj = pj.radius;
     const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
     const double overlap = (ri + rj) - dist;
