@@ -1,5 +1,6 @@
-// Google Benchmark of the particle-particle contact kernel alone, on the settled bed, with and
-// without friction; reports particle-steps per second of the kernel as "items_per_second".
+// Google Benchmark of the particle-particle contact kernel alone, as the time loop calls it (blocks
+// of 64 particles), on a settled 4-layer bed, with and without friction; "items_per_second" is
+// particles per second of the kernel.
 
 #include <benchmark/benchmark.h>
 
@@ -14,7 +15,7 @@ using namespace screendem;
 const Simulation& settled_bed() {
   static Simulation sim = [] {
     Simulation s(bench::bed_scene(4));
-    s.advance(4000);
+    s.advance(10000);  // 0.1 s: at rest
     return s;
   }();
   return sim;
@@ -25,14 +26,15 @@ void contact_kernel(benchmark::State& state) {
   ParticleStore particles = settled_bed().particles();
   NeighbourList list = settled_bed().neighbours();
   const Scene scene = bench::bed_scene(4);
-  PairConstants c{scene.particle_law, 1e-5, {0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}};
+  const PairConstants c{scene.particle_law, 1e-5, {0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}};
+  PairBlockScratch scratch;
+  std::vector<ContactSum> sums(64);
+  const auto n = static_cast<std::uint32_t>(particles.size());
   for (auto _ : state) {
-    for (std::uint32_t i = 0; i < particles.size(); ++i) {
-      ContactSum sum;
-      pair_contacts<Friction, false>(i, particles, list, c, sum);
-      particles.fx[i] = sum.fx;
-      particles.fy[i] = sum.fy;
-      particles.fz[i] = sum.fz;
+    for (std::uint32_t first = 0; first < n; first += 64) {
+      const std::uint32_t last = std::min(n, first + 64);
+      pair_contacts_block<Friction, false>(first, last, particles, list, c, scratch, sums.data());
+      for (std::uint32_t i = first; i < last; ++i) particles.fx[i] = sums[i - first].fx;
     }
     benchmark::ClobberMemory();
   }
