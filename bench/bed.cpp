@@ -1,51 +1,83 @@
-// bench_bed: particle-steps per second on the resting bed of bed_scene.hpp. It settles for 0.24 s,
-// then times 3000 steps and prints "PSPS <number>" and the share of time per phase.
-// Usage: bench_bed [settle_seconds] [timed_steps] [layers]
+// bench_bed: particle-steps per second on the resting bed of bed_scene.hpp. It settles the bed for
+// 0.24 s, then times 3000 steps and prints "PSPS <number>" with the share of time per phase and the
+// touching entries per particle. With "compare" it settles a second bed with
+// simulation.canonical_order = false (each pair once, scattered) and times the two alternately, in
+// chunks, so that their ratio is measured in one run: "canonical order costs <ratio>".
+// Usage: bench_bed [settle_seconds] [timed_steps] [layers] [compare]
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include "bed_scene.hpp"
 #include "simulation.hpp"
 
+namespace {
+
+using namespace screendem;
+
+// Entries whose spheres touch: what the force loop computes in full.
+double touching_per_particle(const Simulation& sim) {
+  const auto& p = sim.particles();
+  const auto& list = sim.neighbours();
+  std::size_t touching = 0;
+  for (std::size_t e = 0; e < list.entries(); ++e) {
+    const auto i = list.owner[e], j = list.partner[e];
+    double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+    const double dz = p.z[i] - p.z[j];
+    dx -= 0.198 * std::nearbyint(dx / 0.198);
+    dy -= 0.198 * std::nearbyint(dy / 0.198);
+    const double reach = p.radius[i] + p.radius[j];
+    touching += dx * dx + dy * dy + dz * dz < reach * reach;
+  }
+  return static_cast<double>(touching) / static_cast<double>(p.size());
+}
+
+double timed(Simulation& sim, long steps) {
+  const auto start = std::chrono::steady_clock::now();
+  sim.advance(steps);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  using namespace screendem;
   const double settle = argc > 1 ? std::atof(argv[1]) : 0.24;
   const long timed_steps = argc > 2 ? std::atol(argv[2]) : 3000;
   const int layers = argc > 3 ? std::atoi(argv[3]) : 10;
+  const bool compare = argc > 4 && std::strcmp(argv[4], "compare") == 0;
+
   Simulation sim(bench::bed_scene(layers));
   sim.advance(static_cast<std::int64_t>(settle / sim.time_step() + 0.5));
   const PhaseTimes before = sim.phase_times();
   const auto rebuilds = sim.rebuilds();
-  const auto start = std::chrono::steady_clock::now();
-  sim.advance(timed_steps);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  double wall = 0.0;
+  if (!compare) {
+    wall = timed(sim, timed_steps);
+  } else {
+    Scene scatter_scene = bench::bed_scene(layers);
+    scatter_scene.canonical_order = false;
+    Simulation scatter(scatter_scene);
+    scatter.advance(static_cast<std::int64_t>(settle / scatter.time_step() + 0.5));
+    double scatter_wall = 0.0;
+    for (long done = 0; done < timed_steps; done += 250) {
+      wall += timed(sim, 250);
+      scatter_wall += timed(scatter, 250);
+    }
+    std::printf("PSPS scatter %.0f\n", static_cast<double>(scatter.particles().size()) *
+                                           static_cast<double>(timed_steps) / scatter_wall);
+    std::printf("canonical order costs %.3f (scatter PSPS / canonical PSPS)\n", wall / scatter_wall);
+  }
   const PhaseTimes after = sim.phase_times();
   const double neighbour = after.neighbour - before.neighbour, contacts = after.contacts - before.contacts,
                integration = after.integration - before.integration;
   const double phases = neighbour + contacts + integration;
-  std::size_t entries = sim.neighbours().entries();
-  // entries whose spheres touch: what the force loop computes in full
-  std::size_t touching = 0;
-  {
-    const auto& p = sim.particles();
-    const auto& list = sim.neighbours();
-    for (std::size_t e = 0; e < entries; ++e) {
-      const auto i = list.owner[e], j = list.partner[e];
-      double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
-      const double dz = p.z[i] - p.z[j];
-      dx -= 0.198 * std::nearbyint(dx / 0.198);
-      dy -= 0.198 * std::nearbyint(dy / 0.198);
-      const double reach = p.radius[i] + p.radius[j];
-      touching += dx * dx + dy * dy + dz * dz < reach * reach;
-    }
-  }
   const double per_particle = 1.0 / static_cast<double>(sim.particles().size());
   std::printf("particles %zu, list entries per particle %.2f (touching %.2f), rebuilds during timing %lld\n",
-              sim.particles().size(), static_cast<double>(entries) * per_particle,
-              static_cast<double>(touching) * per_particle, static_cast<long long>(sim.rebuilds() - rebuilds));
+              sim.particles().size(), static_cast<double>(sim.neighbours().entries()) * per_particle,
+              touching_per_particle(sim), static_cast<long long>(sim.rebuilds() - rebuilds));
   std::printf("phases: neighbour %.1f %%, contacts %.1f %%, integration %.1f %%\n",
               100 * neighbour / phases, 100 * contacts / phases, 100 * integration / phases);
   std::printf("PSPS %.0f\n", static_cast<double>(sim.particles().size()) * static_cast<double>(timed_steps) / wall);

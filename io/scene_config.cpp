@@ -136,6 +136,7 @@ LoadedScene load_scene(const std::string& path, const std::vector<std::string>& 
     if (!s.gravity.allFinite()) r.fail("gravity", "must be finite");
     s.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0));
     s.skin = r.number_or_auto("skin", positive, "a neighbour skin > 0 m");
+    s.canonical_order = r.boolean("canonical_order", true);
     r.finish();
   }
 

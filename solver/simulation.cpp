@@ -23,9 +23,10 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-template <bool Friction, bool Rolling, bool MovingWalls>
+template <bool Friction, bool Rolling, bool MovingWalls, bool Canonical>
 struct Variant {
-  static constexpr bool friction = Friction, rolling = Rolling, moving_walls = MovingWalls;
+  static constexpr bool friction = Friction, rolling = Rolling, moving_walls = MovingWalls,
+                        canonical = Canonical;
 };
 
 }  // namespace
@@ -81,6 +82,7 @@ KernelVariant choose_variant(const Scene& scene) {
   v.rolling = scene.particle_law.rolling_friction > 0.0 || scene.wall_law.rolling_friction > 0.0;
   v.moving_walls = std::any_of(scene.walls.begin(), scene.walls.end(),
                                [](const PlaneWall& w) { return w.vibrates(); });
+  v.canonical = scene.canonical_order;
   return v;
 }
 
@@ -201,26 +203,58 @@ void Simulation::remove_escaped(const std::vector<std::uint8_t>& keep) {
   ++rebuilds_;
 }
 
-void Simulation::advance(std::int64_t steps) {
-  const KernelVariant v = variant_;
-  // one dispatch per call: each combination is its own instantiation of the step
-  if (v.friction) {
-    if (v.rolling) {
-      v.moving_walls ? advance_variant<Variant<true, true, true>>(steps)
-                     : advance_variant<Variant<true, true, false>>(steps);
+namespace {
+
+// One dispatch per call: each combination of the scene's physics is its own instantiation.
+template <bool... Chosen>
+struct VariantDispatch {
+  template <class Run>
+  static void run(const bool* flags, Run&& run_variant) {
+    if constexpr (sizeof...(Chosen) == 4) {
+      run_variant(Variant<Chosen...>{});
+    } else if (*flags) {
+      VariantDispatch<Chosen..., true>::run(flags + 1, run_variant);
     } else {
-      v.moving_walls ? advance_variant<Variant<true, false, true>>(steps)
-                     : advance_variant<Variant<true, false, false>>(steps);
-    }
-  } else {
-    if (v.rolling) {
-      v.moving_walls ? advance_variant<Variant<false, true, true>>(steps)
-                     : advance_variant<Variant<false, true, false>>(steps);
-    } else {
-      v.moving_walls ? advance_variant<Variant<false, false, true>>(steps)
-                     : advance_variant<Variant<false, false, false>>(steps);
+      VariantDispatch<Chosen..., false>::run(flags + 1, run_variant);
     }
   }
+};
+
+}  // namespace
+
+void Simulation::advance(std::int64_t steps) {
+  const bool flags[4] = {variant_.friction, variant_.rolling, variant_.moving_walls, variant_.canonical};
+  VariantDispatch<>::run(flags, [&](auto v) { advance_variant<decltype(v)>(steps); });
+}
+
+template <class V>
+void Simulation::finish_particle(std::uint32_t i, const std::vector<WallState>& wall_state,
+                                 const WallConstants& wall, ContactSum& sum) {
+  auto& p = particles_;
+  for (std::size_t w = 0; w < wall_state.size(); ++w)
+    wall_contact<V::friction, V::rolling>(i, w, wall_state[w], p, wall, sum);
+  p.fx[i] = sum.fx, p.fy[i] = sum.fy, p.fz[i] = sum.fz;
+  p.tx[i] = sum.tx, p.ty[i] = sum.ty, p.tz[i] = sum.tz;
+  p.ex[i] = sum.ex, p.ey[i] = sum.ey, p.ez[i] = sum.ez;
+  if (sum.runaway || !std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz))
+    throw NumericalFailure(
+        std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz)
+            ? fmt::format("overlap of particle {} is above half the smaller radius", p.id[i])
+            : fmt::format("force on particle {} is not finite", p.id[i]),
+        p.id[i], step_);
+}
+
+bool Simulation::pair_overlap_runs_away(std::uint32_t i) const {
+  const auto& p = particles_;
+  for (std::uint32_t e = list_.offset[i]; e < list_.offset[i + 1]; ++e) {
+    const std::uint32_t j = list_.partner[e];
+    double d[3] = {p.x[i] - p.x[j], p.y[i] - p.y[j], p.z[i] - p.z[j]};
+    for (int a = 0; a < 3; ++a)
+      d[a] -= search_.box().length(a) * std::nearbyint(d[a] * search_.inv_length()[a]);
+    const double overlap = p.radius[i] + p.radius[j] - std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (overlap > 0.5 * std::min(p.radius[i], p.radius[j])) return true;
+  }
+  return false;
 }
 
 template <class V>
@@ -239,7 +273,7 @@ void Simulation::advance_variant(std::int64_t steps) {
   const PairConstants pair{scene_.particle_law, dt,
                            {box.length(0), box.length(1), box.length(2)},
                            search_.inv_length()};
-  WallConstants wall{scene_.wall_law, dt};
+  const WallConstants wall{scene_.wall_law, dt};
   const std::size_t wall_count = walls_.size();
   std::vector<WallState>& wall_state = wall_state_;
   wall_state.resize(wall_count);
@@ -276,23 +310,27 @@ void Simulation::advance_variant(std::int64_t steps) {
       wall_state[w] = WallState::at(walls_[w], V::moving_walls ? t : 0.0);
     const auto n = static_cast<std::uint32_t>(p.size());
     constexpr std::uint32_t block = 64;  // particles whose touching pairs are computed in one loop
-    for (std::uint32_t first = 0; first < n; first += block) {
-      const std::uint32_t last = std::min(n, first + block);
-      pair_contacts_block<V::friction, V::rolling>(first, last, p, list_, pair, pair_scratch_,
-                                                   block_sums_.data());
-      for (std::uint32_t i = first; i < last; ++i) {
-        ContactSum& sum = block_sums_[i - first];
-        for (std::size_t w = 0; w < wall_count; ++w)
-          wall_contact<V::friction, V::rolling>(i, w, wall_state[w], p, wall, sum);
-        p.fx[i] = sum.fx, p.fy[i] = sum.fy, p.fz[i] = sum.fz;
-        p.tx[i] = sum.tx, p.ty[i] = sum.ty, p.tz[i] = sum.tz;
-        p.ex[i] = sum.ex, p.ey[i] = sum.ey, p.ez[i] = sum.ez;
-        if (sum.runaway || !std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz))
-          throw NumericalFailure(
-              std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz)
-                  ? fmt::format("overlap of particle {} is above half the smaller radius", p.id[i])
-                  : fmt::format("force on particle {} is not finite", p.id[i]),
-              p.id[i], step_);
+    if constexpr (V::canonical) {
+      for (std::uint32_t first = 0; first < n; first += block) {
+        const std::uint32_t last = std::min(n, first + block);
+        pair_contacts_block<V::friction, V::rolling>(first, last, p, list_, pair, pair_scratch_,
+                                                     block_sums_.data());
+        for (std::uint32_t i = first; i < last; ++i)
+          finish_particle<V>(i, wall_state, wall, block_sums_[i - first]);
+      }
+    } else {
+      for (auto* a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz, &p.ex, &p.ey, &p.ez})
+        std::fill(a->begin(), a->end(), 0.0);
+      const ForceArrays f{p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(),
+                          p.tz.data(), p.ex.data(), p.ey.data(), p.ez.data()};
+      bool runaway = false;
+      for (std::uint32_t first = 0; first < n; first += block)
+        runaway |= pair_contacts_scatter<V::friction, V::rolling>(first, std::min(n, first + block),
+                                                                  p, list_, pair, pair_scratch_, f);
+      for (std::uint32_t i = 0; i < n; ++i) {
+        ContactSum sum{p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i], p.tz[i],
+                       p.ex[i], p.ey[i], p.ez[i], runaway && pair_overlap_runs_away(i)};
+        finish_particle<V>(i, wall_state, wall, sum);
       }
     }
     times_.contacts += seconds_since(start);

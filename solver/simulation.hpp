@@ -81,6 +81,12 @@ class Simulation {
   void remove_escaped(const std::vector<std::uint8_t>& keep);
   template <class V>
   void advance_variant(std::int64_t steps);
+  // Adds the wall contacts to a particle's pair sums, stores them and checks them.
+  template <class V>
+  void finish_particle(std::uint32_t i, const std::vector<WallState>& wall_state,
+                       const WallConstants& wall, ContactSum& sum);
+  // Whether one of particle i's pair overlaps is above half the smaller radius.
+  bool pair_overlap_runs_away(std::uint32_t i) const;
 
   Scene scene_;
   KernelVariant variant_;

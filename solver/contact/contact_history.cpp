@@ -1,7 +1,6 @@
 #include "contact/contact_history.hpp"
 
 #include <algorithm>
-#include <numeric>
 
 namespace screendem {
 
@@ -17,20 +16,32 @@ void export_history(const ParticleStore& particles, const NeighbourList& list,
                     ContactHistory& history) {
   history.clear();
   if (list.offset.size() != particles.size() + 1) return;  // no list yet
-  thread_local std::vector<std::uint32_t> by_id;
-  by_id.resize(particles.size());
-  std::iota(by_id.begin(), by_id.end(), 0u);
-  std::sort(by_id.begin(), by_id.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return particles.id[a] < particles.id[b]; });
-  for (std::uint32_t i : by_id) {
-    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
-      if (list.shear_x[e] == 0.0 && list.shear_y[e] == 0.0 && list.shear_z[e] == 0.0) continue;
-      history.owner.push_back(particles.id[i]);
-      history.partner.push_back(list.partner_id[e]);
-      history.shear_x.push_back(list.shear_x[e]);
-      history.shear_y.push_back(list.shear_y[e]);
-      history.shear_z.push_back(list.shear_z[e]);
-    }
+  // Each spring in both orientations (the partner's is the exact negative): with
+  // simulation.canonical_order = false only the entry that computes a pair holds its spring, and
+  // which entry that is can change with the storage order at the next rebuild.
+  struct Spring {
+    GlobalId owner, partner;
+    double x, y, z;
+  };
+  thread_local std::vector<Spring> springs;
+  springs.clear();
+  for (std::uint32_t e = 0; e < list.entries(); ++e) {
+    if (list.shear_x[e] == 0.0 && list.shear_y[e] == 0.0 && list.shear_z[e] == 0.0) continue;
+    const GlobalId owner = particles.id[list.owner[e]], partner = list.partner_id[e];
+    springs.push_back({owner, partner, list.shear_x[e], list.shear_y[e], list.shear_z[e]});
+    springs.push_back({partner, owner, -list.shear_x[e], -list.shear_y[e], -list.shear_z[e]});
+  }
+  auto key_less = [](const Spring& a, const Spring& b) {
+    return a.owner != b.owner ? a.owner < b.owner : a.partner < b.partner;
+  };
+  std::sort(springs.begin(), springs.end(), key_less);
+  for (std::size_t k = 0; k < springs.size(); ++k) {
+    if (k > 0 && !key_less(springs[k - 1], springs[k])) continue;  // the same pair twice
+    history.owner.push_back(springs[k].owner);
+    history.partner.push_back(springs[k].partner);
+    history.shear_x.push_back(springs[k].x);
+    history.shear_y.push_back(springs[k].y);
+    history.shear_z.push_back(springs[k].z);
   }
 }
 

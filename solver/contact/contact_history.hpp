@@ -10,7 +10,7 @@
 namespace screendem {
 
 struct ContactHistory {
-  // sorted by (owner, partner); only springs that are not zero
+  // sorted by (owner, partner); only springs that are not zero, each in both orientations
   std::vector<GlobalId> owner, partner;
   std::vector<double> shear_x, shear_y, shear_z;
   std::size_t size() const { return owner.size(); }

@@ -48,23 +48,27 @@ struct PairBlockScratch {
   std::vector<std::uint32_t> entry;   // touching list entries, in list order
   std::vector<std::uint32_t> touches;  // per entry of the block: 1 if it touches
   std::vector<double> fx, fy, fz, tx, ty, tz, ex, ey, ez, overlap;
+  std::vector<double> partner_tx, partner_ty, partner_tz;  // torque on the partner (scatter mode)
   void reserve(std::size_t n) {
     if (entry.size() >= n) return;
     entry.resize(n);
     touches.resize(n);
-    for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &ex, &ey, &ez, &overlap}) v->resize(n);
+    for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &ex, &ey, &ez, &overlap, &partner_tx, &partner_ty,
+                    &partner_tz})
+      v->resize(n);
   }
 };
 
-// Contact sums of particles first .. last-1 against all their partners, in three passes:
+// Passes 1 and 2 for the entries of particles first .. last-1:
 // 1. find the entries that touch (cheap: positions and radii) and release the springs of the others;
 // 2. compute the touching entries of the whole block in one loop that vectorises (no branch, no
-//    reduction, gathers from the packed PartnerView);
-// 3. add each particle's results one by one in list order, i.e. the partners' global-id order.
-template <bool Friction, bool Rolling>
-inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const ParticleStore& p,
-                                NeighbourList& list, const PairConstants& c, PairBlockScratch& o,
-                                ContactSum* sums) {
+//    reduction, gathers from the packed PartnerView).
+// Scatter = true takes only the entries whose partner comes later in storage (each pair once) and
+// also records the partner's torque. Returns the number of touching entries in o.
+template <bool Friction, bool Rolling, bool Scatter>
+inline std::uint32_t compute_touching_entries(std::uint32_t first, std::uint32_t last,
+                                              const ParticleStore& p, NeighbourList& list,
+                                              const PairConstants& c, PairBlockScratch& o) {
   const double kn = c.law.normal_stiffness, kt = c.law.tangential_stiffness, mu = c.law.friction;
   const double mu_roll = c.law.rolling_friction, dt = c.dt;
   const PartnerView* __restrict view = p.view.data();
@@ -86,6 +90,7 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
     minimum_image(dx, dy, dz, c);
     const double reach = pi.radius + pj.radius;
     touches[k] = dx * dx + dy * dy + dz * dz < reach * reach;
+    if constexpr (Scatter) touches[k] &= block_partner[k] > block_owner[k];
   }
   if constexpr (Friction) {
     // a spring whose contact ended is released; as a mask, not a branch: about a third of the
@@ -116,6 +121,8 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
   double *__restrict otx = o.tx.data(), *__restrict oty = o.ty.data(), *__restrict otz = o.tz.data();
   double *__restrict oex = o.ex.data(), *__restrict oey = o.ey.data(), *__restrict oez = o.ez.data();
   double* __restrict oov = o.overlap.data();
+  double *__restrict optx = o.partner_tx.data(), *__restrict opty = o.partner_ty.data(),
+         *__restrict optz = o.partner_tz.data();
 #pragma omp simd
   for (std::uint32_t k = 0; k < touching_count; ++k) {
     const std::uint32_t e = touching_entry[k];
@@ -142,7 +149,7 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
     const double fn = spring - damping[e] * vn;
     const double edge = contact_edge_correction(overlap, vn, spring, damping[e], dt);
     double cx = fn * nx, cy = fn * ny, cz = fn * nz;
-    double mx = 0.0, my = 0.0, mz = 0.0;
+    double mx = 0.0, my = 0.0, mz = 0.0, pmx = 0.0, pmy = 0.0, pmz = 0.0;
     if constexpr (Friction) {
       double sx = shear_x[e], sy = shear_y[e], sz = shear_z[e], ftx, fty, ftz;
       tangential_spring(sx, sy, sz, nx, ny, nz, rx - vn * nx, ry - vn * ny, rz - vn * nz, kt,
@@ -155,11 +162,18 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
       mx = -(ai * (ny * ftz - nz * fty));
       my = -(ai * (nz * ftx - nx * ftz));
       mz = -(ai * (nx * fty - ny * ftx));
+      // and on j, (-a_j (-n)) x (-F_t) = -(a_j n x F_t)
+      pmx = -(aj * (ny * ftz - nz * fty));
+      pmy = -(aj * (nz * ftx - nx * ftz));
+      pmz = -(aj * (nx * fty - ny * ftx));
     }
     if constexpr (Rolling) {
+      double rmx = 0.0, rmy = 0.0, rmz = 0.0;
       rolling_torque(wxi - wxj, wyi - wyj, wzi - wzj, nx, ny, nz,
                      mu_roll * (ri * rj / (ri + rj)) * std::fabs(fn), pi.inv_inertia + pj.inv_inertia,
-                     dt, mx, my, mz);
+                     dt, rmx, rmy, rmz);
+      mx += rmx, my += rmy, mz += rmz;
+      pmx -= rmx, pmy -= rmy, pmz -= rmz;  // the rolling torque is antisymmetric
     }
     ofx[k] = touching ? cx : 0.0, ofy[k] = touching ? cy : 0.0, ofz[k] = touching ? cz : 0.0;
     otx[k] = touching ? mx : 0.0, oty[k] = touching ? my : 0.0, otz[k] = touching ? mz : 0.0;
@@ -167,7 +181,27 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
     oez[k] = touching ? edge * nz : 0.0;
     // overlap beyond half the smaller radius (positive: runaway)
     oov[k] = touching ? overlap - 0.5 * std::min(ri, rj) : -1.0;
+    if constexpr (Scatter) {
+      optx[k] = touching ? pmx : 0.0, opty[k] = touching ? pmy : 0.0, optz[k] = touching ? pmz : 0.0;
+    }
   }
+  return touching_count;
+}
+
+// Contact sums of particles first .. last-1 against all their partners: passes 1 and 2, then
+// 3. add each particle's results one by one in list order, i.e. the partners' global-id order.
+template <bool Friction, bool Rolling>
+inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const ParticleStore& p,
+                                NeighbourList& list, const PairConstants& c, PairBlockScratch& o,
+                                ContactSum* sums) {
+  const std::uint32_t touching_count =
+      compute_touching_entries<Friction, Rolling, false>(first, last, p, list, c, o);
+  const std::uint32_t* __restrict touching_entry = o.entry.data();
+  const std::uint32_t* __restrict owner = list.owner.data();
+  const double *__restrict ofx = o.fx.data(), *__restrict ofy = o.fy.data(), *__restrict ofz = o.fz.data();
+  const double *__restrict otx = o.tx.data(), *__restrict oty = o.ty.data(), *__restrict otz = o.tz.data();
+  const double *__restrict oex = o.ex.data(), *__restrict oey = o.ey.data(), *__restrict oez = o.ez.data();
+  const double* __restrict oov = o.overlap.data();
 
   // pass 3
   std::uint32_t k = 0;
@@ -183,6 +217,38 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
     }
     s.runaway = worst > 0.0;
   }
+}
+
+// The arrays a scatter adds into (forces, torques, edge corrections of every particle).
+struct ForceArrays {
+  double *fx, *fy, *fz, *tx, *ty, *tz, *ex, *ey, *ez;
+};
+
+// simulation.canonical_order = false: each pair of particles first .. last-1 with a later partner
+// is computed once and added to both sides in list order (Newton's third law). Faster, but the sums
+// then run in storage order, so results depend on the rank count. Returns whether any overlap ran
+// away.
+template <bool Friction, bool Rolling>
+inline bool pair_contacts_scatter(std::uint32_t first, std::uint32_t last, const ParticleStore& p,
+                                  NeighbourList& list, const PairConstants& c, PairBlockScratch& o,
+                                  const ForceArrays& f) {
+  const std::uint32_t touching_count =
+      compute_touching_entries<Friction, Rolling, true>(first, last, p, list, c, o);
+  bool runaway = false;
+  for (std::uint32_t k = 0; k < touching_count; ++k) {
+    const std::uint32_t e = o.entry[k];
+    const std::uint32_t i = list.owner[e], j = list.partner[e];
+    f.fx[i] += o.fx[k], f.fy[i] += o.fy[k], f.fz[i] += o.fz[k];
+    f.fx[j] -= o.fx[k], f.fy[j] -= o.fy[k], f.fz[j] -= o.fz[k];
+    if constexpr (Friction || Rolling) {
+      f.tx[i] += o.tx[k], f.ty[i] += o.ty[k], f.tz[i] += o.tz[k];
+      f.tx[j] += o.partner_tx[k], f.ty[j] += o.partner_ty[k], f.tz[j] += o.partner_tz[k];
+    }
+    f.ex[i] += o.ex[k], f.ey[i] += o.ey[k], f.ez[i] += o.ez[k];
+    f.ex[j] -= o.ex[k], f.ey[j] -= o.ey[k], f.ez[j] -= o.ez[k];
+    runaway |= o.overlap[k] > 0.0;
+  }
+  return runaway;
 }
 
 // One particle's contact sums added to sum (tests and single calls; the time loop uses blocks).

@@ -10,12 +10,14 @@ struct KernelVariant {
   bool friction = false;      // tangential springs (particle or wall friction > 0)
   bool rolling = false;       // rolling resistance
   bool moving_walls = false;  // any wall vibrates
+  bool canonical = true;      // sums in partner-id order (false: each pair once, scattered)
 
   std::string name() const {
     std::string n = "spheres";
     n += friction ? "+friction" : "+frictionless";
     if (rolling) n += "+rolling";
     n += moving_walls ? "+moving_walls" : "+static_walls";
+    if (!canonical) n += "+scatter";
     n += "+single_rank";
     return n;
   }

@@ -46,6 +46,7 @@ struct Scene {
   Eigen::Vector3d gravity{0, 0, -9.81};
   std::uint64_t seed = 1;
   std::optional<double> skin;  // empty: half the smallest radius
+  bool canonical_order = true;  // false: each pair once, sums in storage order (rank-dependent)
   // [[materials]], [contact], [contact.wall]
   std::vector<Material> materials;
   ContactLaw particle_law, wall_law;

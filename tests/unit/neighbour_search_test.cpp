@@ -89,19 +89,24 @@ TEST(NeighbourSearch, ThousandSpheresInOneCell) {
   expect_same_as_brute_force(all, box, 0.0003);
 }
 
-TEST(NeighbourSearch, HistorySurvivesARebuildThatReordersParticles) {
+// A spring value that encodes its pair and is antisymmetric, as a real spring is: f(j, i) = -f(i, j).
+double encoded_spring(GlobalId i, GlobalId j) {
+  return (static_cast<double>(i) - static_cast<double>(j)) * (1.0 + 1e-3 * static_cast<double>((i + j) % 97));
+}
+
+void expect_history_survives_reorder(bool only_one_side) {
   CellBox box{{0, 0, 0}, {0.02, 0.02, 0.02}, {false, false, false}};
   ParticleStore p = random_particles(400, box, 0.0008, 0.0012, 4);
   NeighbourSearch search(box, 0.0005, 0.0012);
   NeighbourList list;
   search.rebuild(p, list, 1.0);
-  // give every entry a spring that encodes its pair
   for (std::uint32_t i = 0; i < p.size(); ++i)
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
-      list.shear_x[e] = static_cast<double>(p.id[i]) + 1e-4 * static_cast<double>(list.partner_id[e]);
+      // with canonical_order = false only the side that computes the pair holds its spring
+      list.shear_x[e] = only_one_side && list.partner[e] < i ? 0.0 : encoded_spring(p.id[i], list.partner_id[e]);
   ContactHistory history;
   export_history(p, list, history);
-  // shuffle the storage order, rebuild, import
+  // shuffle the storage order, rebuild, import: every entry, both sides, gets its spring back
   std::vector<std::uint32_t> order(p.size());
   for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = (k * 37) % static_cast<std::uint32_t>(order.size());
   p.permute(order);
@@ -110,8 +115,16 @@ TEST(NeighbourSearch, HistorySurvivesARebuildThatReordersParticles) {
   std::size_t checked = 0;
   for (std::uint32_t i = 0; i < p.size(); ++i)
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e, ++checked)
-      ASSERT_EQ(list.shear_x[e], static_cast<double>(p.id[i]) + 1e-4 * static_cast<double>(list.partner_id[e]));
+      ASSERT_EQ(list.shear_x[e], encoded_spring(p.id[i], list.partner_id[e]));
   EXPECT_GT(checked, 100u);
+}
+
+TEST(NeighbourSearch, HistorySurvivesARebuildThatReordersParticles) {
+  expect_history_survives_reorder(false);
+}
+
+TEST(NeighbourSearch, HistoryHeldByOneSideReachesBothAfterARebuild) {
+  expect_history_survives_reorder(true);
 }
 
 }  // namespace

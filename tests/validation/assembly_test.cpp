@@ -39,19 +39,29 @@ Totals totals(const std::filesystem::path& file) {
   return t;
 }
 
-TEST(E1, EnergyAndMomentumOfAnElasticGas) {
-  const auto start = fresh_output_dir("E1_start"), end = fresh_output_dir("E1_end");
+class E1 : public ::testing::TestWithParam<bool> {};
+
+// Both summation modes: canonical partner-id order (the default) and each pair once, scattered.
+TEST_P(E1, EnergyAndMomentumOfAnElasticGas) {
+  const std::string mode = GetParam() ? "canonical" : "scatter";
+  const std::string set = std::string("simulation.canonical_order=") + (GetParam() ? "true" : "false");
+  const auto start = fresh_output_dir("E1_start_" + mode), end = fresh_output_dir("E1_end_" + mode);
   auto r = run_screendem({"run", config_path("validation/E1.toml"), "--out", start.string(), "--quiet",
-                          "--end-time", "0"});
+                          "--end-time", "0", "--set", set});
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  r = run_screendem({"run", config_path("validation/E1.toml"), "--out", end.string(), "--quiet"});
+  r = run_screendem({"run", config_path("validation/E1.toml"), "--out", end.string(), "--quiet", "--set", set});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const Totals before = totals(start / "final_state.csv"), after = totals(end / "final_state.csv");
   EXPECT_LT(std::fabs(after.energy - before.energy) / before.energy, 1e-4);
   for (int a = 0; a < 3; ++a)
     EXPECT_LT(std::fabs(after.momentum[a] - before.momentum[a]) / before.momentum_scale, 1e-12);
-  EXPECT_EQ(read_json(end / "summary.json")["particles_final"].get<int>(), 1000);
+  const auto summary = read_json(end / "summary.json");
+  EXPECT_EQ(summary["particles_final"].get<int>(), 1000);
+  EXPECT_EQ(summary["kernel_variant"].get<std::string>().find("scatter") != std::string::npos, !GetParam());
 }
+
+INSTANTIATE_TEST_SUITE_P(SummationOrder, E1, ::testing::Bool(),
+                         [](const auto& param_info) { return param_info.param ? "canonical" : "scatter"; });
 
 }  // namespace
 }  // namespace screendem::testing
