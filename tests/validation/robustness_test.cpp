@@ -52,3 +52,29 @@ TEST(Runaway, NotFiniteInputIsRefused) {
 
 }  // namespace
 }  // namespace screendem::testing
+
+namespace screendem::testing {
+namespace {
+
+TEST(Determinism, TheStateDoesNotDependOnTheNeighbourSkin) {
+  std::string digest;
+  long long rebuilds[2] = {0, 0};
+  int k = 0;
+  for (const char* skin : {"simulation.skin=auto", "simulation.skin=0.0002"}) {
+    const auto out = fresh_output_dir(std::string("pile_") + std::to_string(k));
+    const auto r = run_screendem({"run", config_path("validation/pile.toml"), "--out", out.string(), "--quiet",
+                                  "--set", skin});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto summary = read_json(out / "summary.json");
+    EXPECT_EQ(summary["particles_final"].get<int>(), 216);
+    rebuilds[k++] = summary["neighbour_rebuilds"].get<long long>();
+    if (digest.empty())
+      digest = summary["state_digest"].get<std::string>();
+    else
+      EXPECT_EQ(summary["state_digest"].get<std::string>(), digest);
+  }
+  EXPECT_NE(rebuilds[0], rebuilds[1]);  // the lists really were rebuilt at other steps
+}
+
+}  // namespace
+}  // namespace screendem::testing
