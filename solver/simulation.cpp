@@ -309,7 +309,7 @@ void Simulation::advance_variant(std::int64_t steps) {
     for (std::size_t w = 0; w < wall_count; ++w)
       wall_state[w] = WallState::at(walls_[w], V::moving_walls ? t : 0.0);
     const auto n = static_cast<std::uint32_t>(p.size());
-    constexpr std::uint32_t block = 64;  // particles whose touching pairs are computed in one loop
+    constexpr std::uint32_t block = pair_block;
     if constexpr (V::canonical) {
       for (std::uint32_t first = 0; first < n; first += block) {
         const std::uint32_t last = std::min(n, first + block);

@@ -104,7 +104,9 @@ class Simulation {
   std::vector<std::uint8_t> keep_;
   std::vector<WallState> wall_state_;
   PairBlockScratch pair_scratch_;
-  std::vector<ContactSum> block_sums_ = std::vector<ContactSum>(64);
+  // particles whose touching pairs are computed in one loop (256 measured a little faster than 64)
+  static constexpr std::uint32_t pair_block = 256;
+  std::vector<ContactSum> block_sums_ = std::vector<ContactSum>(pair_block);
 };
 
 }  // namespace screendem
