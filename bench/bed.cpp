@@ -68,18 +68,23 @@ int main(int argc, char** argv) {
     }
     std::printf("PSPS scatter %.0f\n", static_cast<double>(scatter.particles().size()) *
                                            static_cast<double>(timed_steps) / scatter_wall);
-    std::printf("canonical order costs %.3f (scatter PSPS / canonical PSPS)\n", wall / scatter_wall);
+    std::printf("canonical order costs %.3f (scatter PSPS / canonical PSPS)\n",
+                wall / scatter_wall);
   }
   const PhaseTimes after = sim.phase_times();
-  const double neighbour = after.neighbour - before.neighbour, contacts = after.contacts - before.contacts,
+  const double neighbour = after.neighbour - before.neighbour,
+               contacts = after.contacts - before.contacts,
                integration = after.integration - before.integration;
   const double phases = neighbour + contacts + integration;
   const double per_particle = 1.0 / static_cast<double>(sim.particles().size());
-  std::printf("particles %zu, list entries per particle %.2f (touching %.2f), rebuilds during timing %lld\n",
-              sim.particles().size(), static_cast<double>(sim.neighbours().entries()) * per_particle,
-              touching_per_particle(sim), static_cast<long long>(sim.rebuilds() - rebuilds));
+  std::printf(
+      "particles %zu, list entries per particle %.2f (touching %.2f), rebuilds during timing "
+      "%lld\n",
+      sim.particles().size(), static_cast<double>(sim.neighbours().entries()) * per_particle,
+      touching_per_particle(sim), static_cast<long long>(sim.rebuilds() - rebuilds));
   std::printf("phases: neighbour %.1f %%, contacts %.1f %%, integration %.1f %%\n",
               100 * neighbour / phases, 100 * contacts / phases, 100 * integration / phases);
-  std::printf("PSPS %.0f\n", static_cast<double>(sim.particles().size()) * static_cast<double>(timed_steps) / wall);
+  std::printf("PSPS %.0f\n", static_cast<double>(sim.particles().size()) *
+                                 static_cast<double>(timed_steps) / wall);
   return 0;
 }

@@ -26,7 +26,8 @@ void contact_kernel(benchmark::State& state) {
   ParticleStore particles = settled_bed().particles();
   NeighbourList list = settled_bed().neighbours();
   const Scene scene = bench::bed_scene(4);
-  const PairConstants c{scene.particle_law, 1e-5, {0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}};
+  const PairConstants c{
+      scene.particle_law, 1e-5, {0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}};
   PairBlockScratch scratch;
   std::vector<ContactSum> sums(64);
   const auto n = static_cast<std::uint32_t>(particles.size());

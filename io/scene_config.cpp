@@ -1,8 +1,9 @@
 #include "io/scene_config.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 #include <limits>
 #include <sstream>
 
@@ -33,12 +34,14 @@ ContactLaw read_law(TomlReader& r, const ContactLaw* base) {
   };
   law.normal_stiffness =
       r.number("normal_stiffness", from_base(&ContactLaw::normal_stiffness), positive, "> 0 N/m");
-  law.restitution = r.number("restitution", from_base(&ContactLaw::restitution),
-                             [](double e) { return e > 0.0 && e <= 1.0; }, "0 < e <= 1");
-  const double ratio = r.number("tangential_stiffness_ratio",
-                                base ? std::optional(base->tangential_stiffness / base->normal_stiffness)
-                                     : std::optional(2.0 / 7.0),
-                                non_negative, ">= 0 (k_t / k_n)");
+  law.restitution = r.number(
+      "restitution", from_base(&ContactLaw::restitution),
+      [](double e) { return e > 0.0 && e <= 1.0; }, "0 < e <= 1");
+  const double ratio =
+      r.number("tangential_stiffness_ratio",
+               base ? std::optional(base->tangential_stiffness / base->normal_stiffness)
+                    : std::optional(2.0 / 7.0),
+               non_negative, ">= 0 (k_t / k_n)");
   law.tangential_stiffness = ratio * law.normal_stiffness;
   law.friction = r.number("friction", base ? std::optional(base->friction) : std::optional(0.0),
                           non_negative, ">= 0");
@@ -50,7 +53,8 @@ ContactLaw read_law(TomlReader& r, const ContactLaw* base) {
   return law;
 }
 
-Eigen::Vector3d unit(TomlReader& r, const std::string& key, std::optional<Eigen::Vector3d> fallback) {
+Eigen::Vector3d unit(TomlReader& r, const std::string& key,
+                     std::optional<Eigen::Vector3d> fallback) {
   const Eigen::Vector3d v = r.vector3(key, fallback);
   if (!(v.norm() > 0.0) || !v.allFinite()) r.fail(key, "must be a non-zero vector");
   return v.normalized();
@@ -59,8 +63,8 @@ Eigen::Vector3d unit(TomlReader& r, const std::string& key, std::optional<Eigen:
 void check_inside(const Scene& s, TomlReader& r, const std::string& key, const Eigen::Vector3d& x) {
   for (int a = 0; a < 3; ++a)
     if (!s.periodic[a] && (x[a] < s.domain_lower[a] || x[a] > s.domain_upper[a]))
-      r.fail(key, fmt::format("[{:g}, {:g}, {:g}] is outside the domain [{:g}, {:g}] along {}", x.x(),
-                              x.y(), x.z(), s.domain_lower[a], s.domain_upper[a], "xyz"[a]));
+      r.fail(key, fmt::format("[{:g}, {:g}, {:g}] is outside the domain [{:g}, {:g}] along {}",
+                              x.x(), x.y(), x.z(), s.domain_lower[a], s.domain_upper[a], "xyz"[a]));
 }
 
 }  // namespace
@@ -93,15 +97,18 @@ void apply_override(toml::table& table, const std::string& assignment, const std
         index = a->size();
       }
       if (index >= a->size())
-        throw ConfigError(fmt::format("{}: --set {}: '{}' is not an index of that array (0..{})", file,
-                                      assignment, parts[k], a->size() == 0 ? 0 : a->size() - 1));
+        throw ConfigError(fmt::format("{}: --set {}: '{}' is not an index of that array (0..{})",
+                                      file, assignment, parts[k],
+                                      a->size() == 0 ? 0 : a->size() - 1));
       here = a->get(index);
     } else {
-      throw ConfigError(fmt::format("{}: --set {}: '{}' is not a table", file, assignment, parts[k]));
+      throw ConfigError(
+          fmt::format("{}: --set {}: '{}' is not a table", file, assignment, parts[k]));
     }
   }
   auto t = here->as_table();
-  if (!t) throw ConfigError(fmt::format("{}: --set {}: the parent is not a table", file, assignment));
+  if (!t)
+    throw ConfigError(fmt::format("{}: --set {}: the parent is not a table", file, assignment));
   // the value keeps its source (line 1 of "value = ...", no file), which marks it as from --set
   parsed.get("value")->visit([&](auto& v) { t->insert_or_assign(parts.back(), std::move(v)); });
 }
@@ -122,16 +129,16 @@ LoadedScene load_scene(const std::string& path, const std::vector<std::string>& 
   Scene& s = loaded.scene;
   s.name = std::filesystem::path(path).stem().string();
   TomlReader top(root, "", path);
-  top.refuse_unknown({"simulation", "materials", "contact", "domain", "particles", "lattices", "walls",
-                      "output", "screen", "feed", "shapes", "analysis", "parallel"});
+  top.refuse_unknown({"simulation", "materials", "contact", "domain", "particles", "lattices",
+                      "walls", "output", "screen", "feed", "shapes", "analysis", "parallel"});
 
   {
     TomlReader r(top.table("simulation"), "simulation", path);
     s.end_time = r.number("end_time", std::nullopt, non_negative, ">= 0 s");
     s.time_step = r.number_or_auto("time_step", positive, "a time step > 0 s");
-    s.time_step_fraction = r.number("time_step_fraction", 1.0 / 50.0,
-                                    [](double f) { return f > 0.0 && f <= 1.0; },
-                                    "0 < fraction <= 1 (of the shortest contact duration)");
+    s.time_step_fraction = r.number(
+        "time_step_fraction", 1.0 / 50.0, [](double f) { return f > 0.0 && f <= 1.0; },
+        "0 < fraction <= 1 (of the shortest contact duration)");
     s.gravity = r.vector3("gravity", Eigen::Vector3d(0, 0, -9.81));
     if (!s.gravity.allFinite()) r.fail("gravity", "must be finite");
     s.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0));
@@ -153,8 +160,8 @@ LoadedScene load_scene(const std::string& path, const std::vector<std::string>& 
     }
   }
   if (s.materials.empty())
-    throw ConfigError(fmt::format("{}: [[materials]]: at least one material (name, density) is required",
-                                  path));
+    throw ConfigError(
+        fmt::format("{}: [[materials]]: at least one material (name, density) is required", path));
 
   {
     TomlReader r(top.table("contact"), "contact", path);
@@ -211,9 +218,10 @@ LoadedScene load_scene(const std::string& path, const std::vector<std::string>& 
       l.velocity = r.vector3("velocity", Eigen::Vector3d::Zero());
       l.random_speed = r.number("random_speed", 0.0, non_negative, ">= 0 m/s");
       if (2.0 * l.radius + 2.0 * l.jitter > l.spacing)
-        r.fail("spacing", fmt::format("must be at least 2 (radius + jitter) = {:g} m so that no two "
-                                      "spheres start overlapping",
-                                      2.0 * (l.radius + l.jitter)));
+        r.fail("spacing",
+               fmt::format("must be at least 2 (radius + jitter) = {:g} m so that no two "
+                           "spheres start overlapping",
+                           2.0 * (l.radius + l.jitter)));
       check_inside(s, r, "origin", l.origin);
       const Eigen::Vector3d last =
           l.origin + l.spacing * Eigen::Vector3d(l.counts[0] - 1, l.counts[1] - 1, l.counts[2] - 1);

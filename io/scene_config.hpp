@@ -1,9 +1,11 @@
 #pragma once
-// Reads a scene from a TOML file plus --set overrides, strictly (DESIGN.md §4), into a Scene and the
-// effective configuration (file, overrides and filled-in defaults) that is written to config.toml.
+// Reads a scene from a TOML file plus --set overrides, strictly (DESIGN.md §4), into a Scene and
+// the effective configuration (file, overrides and filled-in defaults) that is written to
+// config.toml.
+
+#include <toml++/toml.h>
 
 #include <string>
-#include <toml++/toml.h>
 #include <vector>
 
 #include "scene/scene.hpp"

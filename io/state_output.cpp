@@ -1,8 +1,9 @@
 #include "io/state_output.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstring>
-#include <fmt/format.h>
 #include <numeric>
 #include <vector>
 
@@ -41,21 +42,24 @@ void write_final_state(const std::filesystem::path& path, const ParticleStore& p
   write_atomically(path, [&](std::ostream& out) {
     out << "id,x,y,z,vx,vy,vz,wx,wy,wz,radius,mass\n";
     for (std::uint32_t i : id_order(p))
-      out << fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
-                         "{:.17g},{:.17g}\n",
-                         p.id[i], p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i],
-                         p.wz[i], p.radius[i], p.mass[i]);
+      out << fmt::format(
+          "{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
+          "{:.17g},{:.17g}\n",
+          p.id[i], p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i],
+          p.radius[i], p.mass[i]);
   });
 }
 
-void write_trace_header(std::ostream& out) { out << "t,id,x,y,z,vx,vy,vz,wx,wy,wz\n"; }
+void write_trace_header(std::ostream& out) {
+  out << "t,id,x,y,z,vx,vy,vz,wx,wy,wz\n";
+}
 
 void write_trace_rows(std::ostream& out, double t, const ParticleStore& p) {
   for (std::uint32_t i : id_order(p))
-    out << fmt::format("{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
-                       "{:.17g}\n",
-                       t, p.id[i], p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.wx[i],
-                       p.wy[i], p.wz[i]);
+    out << fmt::format(
+        "{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
+        "{:.17g}\n",
+        t, p.id[i], p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i]);
 }
 
 }  // namespace screendem

@@ -9,8 +9,8 @@ TomlReader::TomlReader(toml::table& table, std::string name, std::string file)
 
 std::string TomlReader::where(const toml::node& node) const {
   const auto& source = node.source();
-  if (source.begin.line == 0) return fmt::format("{}: ", file_);            // a filled-in table
-  if (!source.path) return fmt::format("{}: --set: ", file_);              // from the command line
+  if (source.begin.line == 0) return fmt::format("{}: ", file_);  // a filled-in table
+  if (!source.path) return fmt::format("{}: --set: ", file_);     // from the command line
   return fmt::format("{}:{}:{}: ", file_, source.begin.line, source.begin.column);
 }
 
@@ -69,7 +69,8 @@ std::int64_t TomlReader::integer(const std::string& key, std::optional<std::int6
   }
   auto i = node->as_integer();
   if (!i) fail(key, fmt::format("must be an integer >= {}", minimum));
-  if (i->get() < minimum) fail(key, fmt::format("is {}; allowed: an integer >= {}", i->get(), minimum));
+  if (i->get() < minimum)
+    fail(key, fmt::format("is {}; allowed: an integer >= {}", i->get(), minimum));
   return i->get();
 }
 
@@ -182,7 +183,8 @@ toml::array* TomlReader::array_of_tables(const std::string& key) {
   toml::node* node = find(key);
   if (!node) return nullptr;
   auto a = node->as_array();
-  if (!a || !a->is_array_of_tables()) fail(key, fmt::format("must be an array of tables ([[{}]])", dotted(key)));
+  if (!a || !a->is_array_of_tables())
+    fail(key, fmt::format("must be an array of tables ([[{}]])", dotted(key)));
   return a;
 }
 

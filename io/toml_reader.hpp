@@ -3,13 +3,13 @@
 // range, defaults are written back (so the table becomes the effective configuration), and any key
 // that was not read is an error at its own line and column.
 
+#include <toml++/toml.h>
+
+#include <Eigen/Core>
 #include <functional>
 #include <optional>
 #include <set>
 #include <string>
-#include <toml++/toml.h>
-
-#include <Eigen/Core>
 
 #include "io/config_error.hpp"
 
@@ -52,7 +52,9 @@ class TomlReader {
   const std::string& file() const { return file_; }
 
  private:
-  std::string dotted(const std::string& key) const { return name_.empty() ? key : name_ + "." + key; }
+  std::string dotted(const std::string& key) const {
+    return name_.empty() ? key : name_ + "." + key;
+  }
   toml::node* find(const std::string& key);
 
   toml::table& table_;

@@ -1,7 +1,8 @@
 // screendem check: validate a scene and print what it will cost, without running it.
 
-#include <cstdio>
 #include <fmt/format.h>
+
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -18,7 +19,8 @@ int check_command(const CheckOptions& options) {
   const std::size_t particles = particle_count(scene);
   // per particle: ~35 doubles of state; per list entry (about 12 partners): index, id, damping,
   // spring (3 doubles); walls: 3 doubles each
-  const double bytes_per_particle = 35 * 8 + 2 + 12 * (4 + 8 + 8 + 24) + 24.0 * static_cast<double>(scene.walls.size());
+  const double bytes_per_particle =
+      35 * 8 + 2 + 12 * (4 + 8 + 8 + 24) + 24.0 * static_cast<double>(scene.walls.size());
   const double memory = bytes_per_particle * static_cast<double>(particles);
   const double steps = scene.end_time / plan.time_step;
 
@@ -50,8 +52,9 @@ int check_command(const CheckOptions& options) {
   std::printf("shortest contact:      %.6g s\n", plan.shortest_contact_duration);
   std::printf("critical time step:    %.6g s\n", plan.stability_limit);
   std::printf("chosen time step:      %.6g s (%s)\n", plan.time_step,
-              plan.automatic ? fmt::format("auto, T_c / {:g}", 1.0 / scene.time_step_fraction).c_str()
-                             : "configured");
+              plan.automatic
+                  ? fmt::format("auto, T_c / {:g}", 1.0 / scene.time_step_fraction).c_str()
+                  : "configured");
   std::printf("steps to end time:     %.0f\n", steps);
   std::printf("memory estimate:       %.3g MB\n", memory / 1e6);
   return 0;

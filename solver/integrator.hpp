@@ -14,10 +14,10 @@ inline void kick_drift(ParticleStore& p, double dt, double gx, double gy, double
   const double half = 0.5 * dt;
   const std::size_t n = p.size();
   {
-    double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
-    double *__restrict vx = p.vx.data(), *__restrict vy = p.vy.data(), *__restrict vz = p.vz.data();
-    double *__restrict pvx = p.pvx.data(), *__restrict pvy = p.pvy.data(), *__restrict pvz = p.pvz.data();
-    const double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
+    double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict z = p.z.data();
+    double* __restrict vx = p.vx.data(), * __restrict vy = p.vy.data(), * __restrict vz = p.vz.data();
+    double* __restrict pvx = p.pvx.data(), * __restrict pvy = p.pvy.data(), * __restrict pvz = p.pvz.data();
+    const double* __restrict fx = p.fx.data(), * __restrict fy = p.fy.data(), * __restrict fz = p.fz.data();
     const double* __restrict inv_mass = p.inv_mass.data();
     for (std::size_t i = 0; i < n; ++i) {
       const double ax = fx[i] * inv_mass[i] + gx, ay = fy[i] * inv_mass[i] + gy,
@@ -27,12 +27,13 @@ inline void kick_drift(ParticleStore& p, double dt, double gx, double gy, double
       pvx[i] = vx[i] + half * ax, pvy[i] = vy[i] + half * ay, pvz[i] = vz[i] + half * az;
     }
   }
-  double *__restrict wx = p.wx.data(), *__restrict wy = p.wy.data(), *__restrict wz = p.wz.data();
-  double *__restrict pwx = p.pwx.data(), *__restrict pwy = p.pwy.data(), *__restrict pwz = p.pwz.data();
-  const double *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
+  double* __restrict wx = p.wx.data(), * __restrict wy = p.wy.data(), * __restrict wz = p.wz.data();
+  double* __restrict pwx = p.pwx.data(), * __restrict pwy = p.pwy.data(), * __restrict pwz = p.pwz.data();
+  const double* __restrict tx = p.tx.data(), * __restrict ty = p.ty.data(), * __restrict tz = p.tz.data();
   const double* __restrict inv_inertia = p.inv_inertia.data();
   for (std::size_t i = 0; i < n; ++i) {
-    const double bx = tx[i] * inv_inertia[i], by = ty[i] * inv_inertia[i], bz = tz[i] * inv_inertia[i];
+    const double bx = tx[i] * inv_inertia[i], by = ty[i] * inv_inertia[i],
+                 bz = tz[i] * inv_inertia[i];
     wx[i] += half * bx, wy[i] += half * by, wz[i] += half * bz;
     pwx[i] = wx[i] + half * bx, pwy[i] = wy[i] + half * by, pwz[i] = wz[i] + half * bz;
   }
@@ -44,12 +45,13 @@ inline void kick_drift(ParticleStore& p, double dt, double gx, double gy, double
 inline void kick(ParticleStore& p, double dt, double gx, double gy, double gz) {
   const double half = 0.5 * dt;
   const std::size_t n = p.size();
-  double *__restrict vx = p.vx.data(), *__restrict vy = p.vy.data(), *__restrict vz = p.vz.data();
-  double *__restrict wx = p.wx.data(), *__restrict wy = p.wy.data(), *__restrict wz = p.wz.data();
-  const double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
-  const double *__restrict ex = p.ex.data(), *__restrict ey = p.ey.data(), *__restrict ez = p.ez.data();
-  const double *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
-  const double *__restrict inv_mass = p.inv_mass.data(), *__restrict inv_inertia = p.inv_inertia.data();
+  double* __restrict vx = p.vx.data(), * __restrict vy = p.vy.data(), * __restrict vz = p.vz.data();
+  double* __restrict wx = p.wx.data(), * __restrict wy = p.wy.data(), * __restrict wz = p.wz.data();
+  const double* __restrict fx = p.fx.data(), * __restrict fy = p.fy.data(), * __restrict fz = p.fz.data();
+  const double* __restrict ex = p.ex.data(), * __restrict ey = p.ey.data(), * __restrict ez = p.ez.data();
+  const double* __restrict tx = p.tx.data(), * __restrict ty = p.ty.data(), * __restrict tz = p.tz.data();
+  const double* __restrict inv_mass = p.inv_mass.data(), * __restrict inv_inertia =
+                                                             p.inv_inertia.data();
   for (std::size_t i = 0; i < n; ++i) {
     vx[i] += half * ((fx[i] + ex[i]) * inv_mass[i] + gx);
     vy[i] += half * ((fy[i] + ey[i]) * inv_mass[i] + gy);
@@ -72,10 +74,10 @@ struct DriftCheck {
   bool moved_far = false, outside = false, not_finite = false;
 };
 
-inline DriftCheck check_drift(const ParticleStore& p, double rebuild_distance2, const double lower[3],
-                              const double upper[3]) {
+inline DriftCheck check_drift(const ParticleStore& p, double rebuild_distance2,
+                              const double lower[3], const double upper[3]) {
   const std::size_t n = p.size();
-  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
+  const double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict z = p.z.data();
   const double *__restrict rx = p.ref_x.data(), *__restrict ry = p.ref_y.data(),
                *__restrict rz = p.ref_z.data();
   int moved_far = 0, outside = 0, not_finite = 0;  // int flags: or-reductions that vectorise

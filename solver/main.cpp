@@ -1,8 +1,9 @@
 // screendem: DEM of continuous vibrating screens. The command line of DESIGN.md §4.
 
+#include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
-#include <fmt/format.h>
 
 #include "commands.hpp"
 

@@ -1,10 +1,11 @@
 // screendem run: the time loop with trace and progress, then summary.json and final_state.csv.
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -21,9 +22,8 @@ std::int64_t steps_for(double duration, double dt) {
   // a duration that is a whole number of steps up to round-off gives exactly that number
   const double steps = duration / dt;
   const double nearest = std::round(steps);
-  return static_cast<std::int64_t>(std::fabs(steps - nearest) < 1e-9 * std::max(1.0, steps)
-                                       ? nearest
-                                       : std::ceil(steps));
+  return static_cast<std::int64_t>(
+      std::fabs(steps - nearest) < 1e-9 * std::max(1.0, steps) ? nearest : std::ceil(steps));
 }
 
 nlohmann::json summary_of(const Simulation& sim, double wall_seconds, const std::string& status) {
@@ -47,8 +47,8 @@ nlohmann::json summary_of(const Simulation& sim, double wall_seconds, const std:
   j["mass_escaped_kg"] = sim.mass_escaped();
   j["particles_escaped"] = sim.count_escaped();
   j["neighbour_rebuilds"] = sim.rebuilds();
-  j["phase_seconds"] = {{"neighbour", t.neighbour}, {"contacts", t.contacts},
-                        {"integration", t.integration}};
+  j["phase_seconds"] = {
+      {"neighbour", t.neighbour}, {"contacts", t.contacts}, {"integration", t.integration}};
   j["state_digest"] = state_digest(p);
   j["kernel_variant"] = sim.variant().name();
   return j;
@@ -58,7 +58,8 @@ nlohmann::json summary_of(const Simulation& sim, double wall_seconds, const std:
 
 int run_command(const RunOptions& options) {
   if (!options.restart.empty()) {
-    std::fprintf(stderr, "screendem: --restart: checkpoints are not available yet in this version\n");
+    std::fprintf(stderr,
+                 "screendem: --restart: checkpoints are not available yet in this version\n");
     return 2;
   }
   auto prepared = prepare_scene(options.config, options.overrides, options.end_time, true);
@@ -72,7 +73,8 @@ int run_command(const RunOptions& options) {
                  "duration (%.4g s): contacts are resolved by fewer than 10 steps\n",
                  sim.time_step(), plan.shortest_contact_duration);
 
-  const fs::path out = options.out.empty() ? fs::path("output") / scene.name : fs::path(options.out);
+  const fs::path out =
+      options.out.empty() ? fs::path("output") / scene.name : fs::path(options.out);
   try {
     fs::create_directories(out);
     write_atomically(out / "config.toml",
@@ -84,7 +86,9 @@ int run_command(const RunOptions& options) {
 
   const std::int64_t total_steps = steps_for(scene.end_time, sim.time_step());
   const std::int64_t trace_every =
-      scene.trace_interval > 0.0 ? std::max<std::int64_t>(1, std::llround(scene.trace_interval / sim.time_step())) : 0;
+      scene.trace_interval > 0.0
+          ? std::max<std::int64_t>(1, std::llround(scene.trace_interval / sim.time_step()))
+          : 0;
   std::optional<StagedFile> trace;
   if (trace_every) {
     trace.emplace(out / "trace.csv");
@@ -94,7 +98,9 @@ int run_command(const RunOptions& options) {
 
   const auto start = std::chrono::steady_clock::now();
   auto last_progress = start;
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   std::string status = "done";
   int exit_code = 0;
   try {
@@ -109,14 +115,16 @@ int run_command(const RunOptions& options) {
         last_progress = now;
         const double wall = elapsed();
         const double done = static_cast<double>(sim.step()) / static_cast<double>(total_steps);
-        std::fprintf(stderr, "t = %.4f s of %.4f s, %.0f steps/s, %.3g PSPS, %zu particles, ETA %.0f s\n",
+        std::fprintf(stderr,
+                     "t = %.4f s of %.4f s, %.0f steps/s, %.3g PSPS, %zu particles, ETA %.0f s\n",
                      sim.time(), scene.end_time, static_cast<double>(sim.step()) / wall,
                      static_cast<double>(sim.particle_steps()) / wall, sim.particles().size(),
                      wall * (1.0 - done) / std::max(done, 1e-9));
       }
     }
   } catch (const NumericalFailure& failure) {
-    std::fprintf(stderr, "screendem: numerical failure at step %lld (t = %.9g s), particle %llu: %s\n",
+    std::fprintf(stderr,
+                 "screendem: numerical failure at step %lld (t = %.9g s), particle %llu: %s\n",
                  static_cast<long long>(failure.step), sim.time(),
                  static_cast<unsigned long long>(failure.particle_id), failure.what());
     status = fmt::format("numerical failure at step {}, particle {}: {}", failure.step,

@@ -1,7 +1,8 @@
 #include "scene_setup.hpp"
 
-#include <cstdio>
 #include <fmt/format.h>
+
+#include <cstdio>
 
 #include "io/config_error.hpp"
 
@@ -14,9 +15,12 @@ std::optional<PreparedScene> prepare_scene(const std::string& config,
   try {
     prepared.loaded = load_scene(config, overrides);
     if (end_time) {
-      if (!(*end_time >= 0.0)) throw ConfigError(fmt::format("--end-time {}: must be >= 0 s", *end_time));
+      if (!(*end_time >= 0.0))
+        throw ConfigError(fmt::format("--end-time {}: must be >= 0 s", *end_time));
       prepared.loaded.scene.end_time = *end_time;
-      prepared.loaded.effective.at_path("simulation").as_table()->insert_or_assign("end_time", *end_time);
+      prepared.loaded.effective.at_path("simulation")
+          .as_table()
+          ->insert_or_assign("end_time", *end_time);
     }
     prepared.time_step = plan_time_step(prepared.loaded.scene);
     require_stable(prepared.time_step);

@@ -1,11 +1,12 @@
 #include "simulation.hpp"
 
+#include <fmt/format.h>
+#include <xmmintrin.h>
+
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <limits>
 #include <numbers>
-#include <xmmintrin.h>
 
 #include "contact/pair_contact.hpp"
 #include "contact/wall_contact.hpp"
@@ -61,7 +62,8 @@ TimeStepReport plan_time_step(const Scene& scene) {
   report.shortest_contact_duration = std::numeric_limits<double>::infinity();
   report.stability_limit = std::numeric_limits<double>::infinity();
   for (const auto& d : report.durations) {
-    report.shortest_contact_duration = std::min(report.shortest_contact_duration, d.contact_duration);
+    report.shortest_contact_duration =
+        std::min(report.shortest_contact_duration, d.contact_duration);
     report.stability_limit = std::min(report.stability_limit, d.stability_limit);
   }
   report.automatic = !scene.time_step.has_value();
@@ -71,7 +73,8 @@ TimeStepReport plan_time_step(const Scene& scene) {
     report.time_step = report.shortest_contact_duration * scene.time_step_fraction;
   } else {
     throw std::invalid_argument(
-        "simulation.time_step = \"auto\" needs a contact in the scene; give a time step in seconds");
+        "simulation.time_step = \"auto\" needs a contact in the scene; give a time step in "
+        "seconds");
   }
   return report;
 }
@@ -108,9 +111,9 @@ Simulation::Simulation(const Scene& scene)
                       scene.periodic},
               1.0, 0.0),
       walls_(scene.walls) {
-  // A bed at rest decays its velocities and springs exponentially into subnormal numbers, which cost
-  // ~100 cycles per operation: flush them to zero (FTZ and DAZ, as -ffast-math does at start-up).
-  // Every rank sets the same mode, so results stay identical across rank counts.
+  // A bed at rest decays its velocities and springs exponentially into subnormal numbers, which
+  // cost ~100 cycles per operation: flush them to zero (FTZ and DAZ, as -ffast-math does at
+  // start-up). Every rank sets the same mode, so results stay identical across rank counts.
   _mm_setcsr(_mm_getcsr() | 0x8040);
   const TimeStepReport plan = plan_time_step(scene);
   require_stable(plan);
@@ -173,9 +176,8 @@ void Simulation::create_particles(const Scene& scene) {
           auto uniform = [&](std::uint64_t stream) {
             return 2.0 * counter_uniform(scene.seed, lattice_index, stream) - 1.0;
           };
-          const Eigen::Vector3d x =
-              l.origin + l.spacing * Eigen::Vector3d(ix, iy, iz) +
-              l.jitter * Eigen::Vector3d(uniform(0), uniform(1), uniform(2));
+          const Eigen::Vector3d x = l.origin + l.spacing * Eigen::Vector3d(ix, iy, iz) +
+                                    l.jitter * Eigen::Vector3d(uniform(0), uniform(1), uniform(2));
           const Eigen::Vector3d v =
               l.velocity + l.random_speed * Eigen::Vector3d(uniform(3), uniform(4), uniform(5));
           set(x, v, Eigen::Vector3d::Zero(), l.radius, l.material, false);
@@ -223,7 +225,8 @@ struct VariantDispatch {
 }  // namespace
 
 void Simulation::advance(std::int64_t steps) {
-  const bool flags[4] = {variant_.friction, variant_.rolling, variant_.moving_walls, variant_.canonical};
+  const bool flags[4] = {variant_.friction, variant_.rolling, variant_.moving_walls,
+                         variant_.canonical};
   VariantDispatch<>::run(flags, [&](auto v) { advance_variant<decltype(v)>(steps); });
 }
 
@@ -251,7 +254,8 @@ bool Simulation::pair_overlap_runs_away(std::uint32_t i) const {
     double d[3] = {p.x[i] - p.x[j], p.y[i] - p.y[j], p.z[i] - p.z[j]};
     for (int a = 0; a < 3; ++a)
       d[a] -= search_.box().length(a) * std::nearbyint(d[a] * search_.inv_length()[a]);
-    const double overlap = p.radius[i] + p.radius[j] - std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    const double overlap =
+        p.radius[i] + p.radius[j] - std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     if (overlap > 0.5 * std::min(p.radius[i], p.radius[j])) return true;
   }
   return false;
@@ -270,9 +274,8 @@ void Simulation::advance_variant(std::int64_t steps) {
     upper[a] = box.periodic[a] ? inf : box.upper[a];
   }
   const double rebuild_distance2 = 0.25 * search_.skin() * search_.skin();
-  const PairConstants pair{scene_.particle_law, dt,
-                           {box.length(0), box.length(1), box.length(2)},
-                           search_.inv_length()};
+  const PairConstants pair{
+      scene_.particle_law, dt, {box.length(0), box.length(1), box.length(2)}, search_.inv_length()};
   const WallConstants wall{scene_.wall_law, dt};
   const std::size_t wall_count = walls_.size();
   std::vector<WallState>& wall_state = wall_state_;
@@ -296,7 +299,8 @@ void Simulation::advance_variant(std::int64_t steps) {
       start = std::chrono::steady_clock::now();
       if (check.outside) {
         keep_.resize(n);
-        for (std::size_t i = 0; i < n; ++i) keep_[i] = inside_box(p.x[i], p.y[i], p.z[i], lower, upper);
+        for (std::size_t i = 0; i < n; ++i)
+          keep_[i] = inside_box(p.x[i], p.y[i], p.z[i], lower, upper);
         remove_escaped(keep_);
       } else if (check.moved_far) {
         rebuild_neighbours();
@@ -328,8 +332,8 @@ void Simulation::advance_variant(std::int64_t steps) {
         runaway |= pair_contacts_scatter<V::friction, V::rolling>(first, std::min(n, first + block),
                                                                   p, list_, pair, pair_scratch_, f);
       for (std::uint32_t i = 0; i < n; ++i) {
-        ContactSum sum{p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i], p.tz[i],
-                       p.ex[i], p.ey[i], p.ez[i], runaway && pair_overlap_runs_away(i)};
+        ContactSum sum{p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i],
+                       p.tz[i], p.ex[i], p.ey[i], p.ez[i], runaway && pair_overlap_runs_away(i)};
         finish_particle<V>(i, wall_state, wall, sum);
       }
     }

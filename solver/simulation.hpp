@@ -1,5 +1,6 @@
 #pragma once
-// The state of a run on one rank and the time step of DESIGN.md §2, instantiated per kernel variant.
+// The state of a run on one rank and the time step of DESIGN.md §2, instantiated per kernel
+// variant.
 
 #include <array>
 #include <chrono>

@@ -56,8 +56,8 @@ void import_history(const ParticleStore& particles, const ContactHistory& histor
     auto first = std::lower_bound(history.owner.begin(), history.owner.end(), me);
     auto h = static_cast<std::size_t>(first - history.owner.begin());
     // both the particle's entries and its history run in ascending partner id: merge them
-    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1] && h < history.size() &&
-                                           history.owner[h] == me;) {
+    for (std::uint32_t e = list.offset[i];
+         e < list.offset[i + 1] && h < history.size() && history.owner[h] == me;) {
       if (history.partner[h] < list.partner_id[e]) {
         ++h;  // the pair drifted out of range: its spring was already zero when it separated
       } else if (history.partner[h] > list.partner_id[e]) {

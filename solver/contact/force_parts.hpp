@@ -11,8 +11,8 @@ namespace screendem {
 // tangential velocity times dt, caps the force -k_t s at `limit` = mu |F_n| (sliding), and returns
 // the force in f. s is updated in place.
 inline void tangential_spring(double& sx, double& sy, double& sz, double nx, double ny, double nz,
-                              double vtx, double vty, double vtz, double kt, double limit, double dt,
-                              double& fx, double& fy, double& fz) {
+                              double vtx, double vty, double vtz, double kt, double limit,
+                              double dt, double& fx, double& fy, double& fz) {
   constexpr double tiny = 1e-300;
   const double along = sx * nx + sy * ny + sz * nz;
   const double length2 = sx * sx + sy * sy + sz * sz;

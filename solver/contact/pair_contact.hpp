@@ -20,8 +20,8 @@
 
 #include "contact/contact_edges.hpp"
 #include "contact/contact_law.hpp"
-#include "contact/force_parts.hpp"
 #include "contact/contact_sum.hpp"
+#include "contact/force_parts.hpp"
 #include "particles/neighbour_list.hpp"
 #include "particles/particle_store.hpp"
 
@@ -45,7 +45,7 @@ inline void minimum_image(double& dx, double& dy, double& dz, const PairConstant
 // Work space of pair_contacts_block: the touching entries of a block of particles, compacted,
 // and their results. Sized once for the largest block; reused every step.
 struct PairBlockScratch {
-  std::vector<std::uint32_t> entry;   // touching list entries, in list order
+  std::vector<std::uint32_t> entry;    // touching list entries, in list order
   std::vector<std::uint32_t> touches;  // per entry of the block: 1 if it touches
   std::vector<double> fx, fy, fz, tx, ty, tz, ex, ey, ez, overlap;
   std::vector<double> partner_tx, partner_ty, partner_tz;  // torque on the partner (scatter mode)
@@ -60,7 +60,8 @@ struct PairBlockScratch {
 };
 
 // Passes 1 and 2 for the entries of particles first .. last-1:
-// 1. find the entries that touch (cheap: positions and radii) and release the springs of the others;
+// 1. find the entries that touch (cheap: positions and radii) and release the springs of the
+// others;
 // 2. compute the touching entries of the whole block in one loop that vectorises (no branch, no
 //    reduction, gathers from the packed PartnerView).
 // Scatter = true takes only the entries whose partner comes later in storage (each pair once) and
@@ -117,9 +118,9 @@ inline std::uint32_t compute_touching_entries(std::uint32_t first, std::uint32_t
   const double* __restrict damping = list.damping.data();
   double *__restrict shear_x = list.shear_x.data(), *__restrict shear_y = list.shear_y.data(),
          *__restrict shear_z = list.shear_z.data();
-  double *__restrict ofx = o.fx.data(), *__restrict ofy = o.fy.data(), *__restrict ofz = o.fz.data();
-  double *__restrict otx = o.tx.data(), *__restrict oty = o.ty.data(), *__restrict otz = o.tz.data();
-  double *__restrict oex = o.ex.data(), *__restrict oey = o.ey.data(), *__restrict oez = o.ez.data();
+  double* __restrict ofx = o.fx.data(), * __restrict ofy = o.fy.data(), * __restrict ofz = o.fz.data();
+  double* __restrict otx = o.tx.data(), * __restrict oty = o.ty.data(), * __restrict otz = o.tz.data();
+  double* __restrict oex = o.ex.data(), * __restrict oey = o.ey.data(), * __restrict oez = o.ez.data();
   double* __restrict oov = o.overlap.data();
   double *__restrict optx = o.partner_tx.data(), *__restrict opty = o.partner_ty.data(),
          *__restrict optz = o.partner_tz.data();
@@ -170,8 +171,8 @@ inline std::uint32_t compute_touching_entries(std::uint32_t first, std::uint32_t
     if constexpr (Rolling) {
       double rmx = 0.0, rmy = 0.0, rmz = 0.0;
       rolling_torque(wxi - wxj, wyi - wyj, wzi - wzj, nx, ny, nz,
-                     mu_roll * (ri * rj / (ri + rj)) * std::fabs(fn), pi.inv_inertia + pj.inv_inertia,
-                     dt, rmx, rmy, rmz);
+                     mu_roll * (ri * rj / (ri + rj)) * std::fabs(fn),
+                     pi.inv_inertia + pj.inv_inertia, dt, rmx, rmy, rmz);
       mx += rmx, my += rmy, mz += rmz;
       pmx -= rmx, pmy -= rmy, pmz -= rmz;  // the rolling torque is antisymmetric
     }
@@ -182,7 +183,8 @@ inline std::uint32_t compute_touching_entries(std::uint32_t first, std::uint32_t
     // overlap beyond half the smaller radius (positive: runaway)
     oov[k] = touching ? overlap - 0.5 * std::min(ri, rj) : -1.0;
     if constexpr (Scatter) {
-      optx[k] = touching ? pmx : 0.0, opty[k] = touching ? pmy : 0.0, optz[k] = touching ? pmz : 0.0;
+      optx[k] = touching ? pmx : 0.0, opty[k] = touching ? pmy : 0.0,
+      optz[k] = touching ? pmz : 0.0;
     }
   }
   return touching_count;
@@ -198,9 +200,9 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
       compute_touching_entries<Friction, Rolling, false>(first, last, p, list, c, o);
   const std::uint32_t* __restrict touching_entry = o.entry.data();
   const std::uint32_t* __restrict owner = list.owner.data();
-  const double *__restrict ofx = o.fx.data(), *__restrict ofy = o.fy.data(), *__restrict ofz = o.fz.data();
-  const double *__restrict otx = o.tx.data(), *__restrict oty = o.ty.data(), *__restrict otz = o.tz.data();
-  const double *__restrict oex = o.ex.data(), *__restrict oey = o.ey.data(), *__restrict oez = o.ez.data();
+  const double* __restrict ofx = o.fx.data(), * __restrict ofy = o.fy.data(), * __restrict ofz = o.fz.data();
+  const double* __restrict otx = o.tx.data(), * __restrict oty = o.ty.data(), * __restrict otz = o.tz.data();
+  const double* __restrict oex = o.ex.data(), * __restrict oey = o.ey.data(), * __restrict oez = o.ez.data();
   const double* __restrict oov = o.overlap.data();
 
   // pass 3

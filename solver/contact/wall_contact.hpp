@@ -1,6 +1,7 @@
 #pragma once
 // Particle-plane contacts: the same law as between particles, the wall an infinite mass moving with
-// its prescribed (analytic) velocity (PHYSICS.md §2). The lever arm is a = r - overlap/2, as for pairs.
+// its prescribed (analytic) velocity (PHYSICS.md §2). The lever arm is a = r - overlap/2, as for
+// pairs.
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +9,8 @@
 
 #include "contact/contact_edges.hpp"
 #include "contact/contact_law.hpp"
-#include "contact/force_parts.hpp"
 #include "contact/contact_sum.hpp"
+#include "contact/force_parts.hpp"
 #include "geometry/plane_wall.hpp"
 #include "particles/particle_store.hpp"
 
@@ -29,7 +30,7 @@ struct WallState {
     const Eigen::Vector3d p = wall.point + wall.displacement(t);
     const Eigen::Vector3d u = wall.velocity(t);
     return {p.x(), p.y(), p.z(), wall.normal.x(), wall.normal.y(), wall.normal.z(),
-            u.x(),  u.y(), u.z()};
+            u.x(), u.y(), u.z()};
   }
 };
 
@@ -37,7 +38,8 @@ template <bool Friction, bool Rolling>
 inline void wall_contact(std::uint32_t i, std::size_t w, const WallState& s, ParticleStore& p,
                          const WallConstants& c, ContactSum& sum) {
   const double ri = p.radius[i];
-  const double overlap = ri - ((p.x[i] - s.px) * s.nx + (p.y[i] - s.py) * s.ny + (p.z[i] - s.pz) * s.nz);
+  const double overlap =
+      ri - ((p.x[i] - s.px) * s.nx + (p.y[i] - s.py) * s.ny + (p.z[i] - s.pz) * s.nz);
   if (!(overlap > 0.0)) {
     if constexpr (Friction) {
       double* shear = &p.wall_shear[3 * (i * p.walls + w)];
@@ -62,8 +64,8 @@ inline void wall_contact(std::uint32_t i, std::size_t w, const WallState& s, Par
     double* shear = &p.wall_shear[3 * (i * p.walls + w)];
     double ftx, fty, ftz;
     tangential_spring(shear[0], shear[1], shear[2], nx, ny, nz, rx - vn * nx, ry - vn * ny,
-                      rz - vn * nz, c.law.tangential_stiffness, c.law.friction * std::fabs(fn), c.dt,
-                      ftx, fty, ftz);
+                      rz - vn * nz, c.law.tangential_stiffness, c.law.friction * std::fabs(fn),
+                      c.dt, ftx, fty, ftz);
     sum.fx += ftx, sum.fy += fty, sum.fz += ftz;
     sum.tx += -(a * (ny * ftz - nz * fty));
     sum.ty += -(a * (nz * ftx - nx * ftz));

@@ -50,7 +50,8 @@ void NeighbourSearch::sort_by_cell(ParticleStore& p) {
   // counting sort, stable: within a cell the previous order is kept
   thread_local std::vector<std::uint32_t> fill;
   fill.assign(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_particle_[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < n; ++i)
+    order_[fill[cell_of_particle_[i]]++] = static_cast<std::uint32_t>(i);
   p.permute(order_);
 }
 
@@ -71,15 +72,15 @@ void NeighbourSearch::build_stencil(int cx, int cy, int cz) {
           }
         }
         if (!inside) continue;
-        stencil_.push_back(static_cast<std::uint32_t>((k[2] * cells_[1] + k[1]) * cells_[0] + k[0]));
+        stencil_.push_back(
+            static_cast<std::uint32_t>((k[2] * cells_[1] + k[1]) * cells_[0] + k[0]));
       }
   // fewer than three cells along a periodic axis: the same cell appears twice
   std::sort(stencil_.begin(), stencil_.end());
   stencil_.erase(std::unique(stencil_.begin(), stencil_.end()), stencil_.end());
 }
 
-void NeighbourSearch::rebuild(ParticleStore& p, NeighbourList& list,
-                              double damping_per_sqrt_mass) {
+void NeighbourSearch::rebuild(ParticleStore& p, NeighbourList& list, double damping_per_sqrt_mass) {
   wrap_periodic(p);
   sort_by_cell(p);
   const std::size_t n = p.size();

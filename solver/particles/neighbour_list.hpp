@@ -8,9 +8,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "particles/staggered_allocator.hpp"
-
 #include "particles/particle_store.hpp"
+#include "particles/staggered_allocator.hpp"
 
 namespace screendem {
 
@@ -24,10 +23,10 @@ struct CellBox {
 struct NeighbourList {
   // CSR: partners of particle i are entries offset[i] .. offset[i+1]-1.
   HotVector<std::uint32_t> offset;
-  HotVector<std::uint32_t> owner;       // storage index of the particle the entry belongs to
-  HotVector<std::uint32_t> partner;     // storage index of the partner
-  HotVector<GlobalId> partner_id;       // its global id (the sort key, and the history key)
-  HotVector<double> damping;            // gamma_n of the pair, N s/m
+  HotVector<std::uint32_t> owner;    // storage index of the particle the entry belongs to
+  HotVector<std::uint32_t> partner;  // storage index of the partner
+  HotVector<GlobalId> partner_id;    // its global id (the sort key, and the history key)
+  HotVector<double> damping;         // gamma_n of the pair, N s/m
   HotVector<double> shear_x, shear_y, shear_z;  // tangential spring displacement, m (history)
 
   std::size_t entries() const { return partner.size(); }

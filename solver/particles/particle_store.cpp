@@ -7,11 +7,12 @@ namespace {
 
 template <class Fn>
 void for_each_array(ParticleStore& s, Fn&& fn) {
-  for (auto* a : {&s.x,   &s.y,   &s.z,     &s.vx,    &s.vy,     &s.vz,          &s.wx,
-                  &s.wy,  &s.wz,  &s.pvx,   &s.pvy,   &s.pvz,    &s.pwx,         &s.pwy,
-                  &s.pwz, &s.fx,  &s.fy,    &s.fz,    &s.tx,     &s.ty,          &s.tz, &s.ex, &s.ey, &s.ez,
-                  &s.ref_x, &s.ref_y, &s.ref_z, &s.radius, &s.mass, &s.inv_mass, &s.inv_inertia,
-                  &s.wall_damping})
+  for (auto* a :
+       {&s.x,    &s.y,        &s.z,           &s.vx,          &s.vy,    &s.vz,    &s.wx,
+        &s.wy,   &s.wz,       &s.pvx,         &s.pvy,         &s.pvz,   &s.pwx,   &s.pwy,
+        &s.pwz,  &s.fx,       &s.fy,          &s.fz,          &s.tx,    &s.ty,    &s.tz,
+        &s.ex,   &s.ey,       &s.ez,          &s.ref_x,       &s.ref_y, &s.ref_z, &s.radius,
+        &s.mass, &s.inv_mass, &s.inv_inertia, &s.wall_damping})
     fn(*a);
   fn(s.id);
   fn(s.material);
@@ -27,7 +28,8 @@ void ParticleStore::resize(std::size_t n) {
 
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   for_each_array(*this, [&order](auto& a) {
-    // A scratch per element type, reused across rebuilds: no allocation once the store has its size.
+    // A scratch per element type, reused across rebuilds: no allocation once the store has its
+    // size.
     thread_local std::remove_reference_t<decltype(a)> old;
     old.assign(a.begin(), a.end());
     for (std::size_t k = 0; k < order.size(); ++k) a[k] = old[order[k]];
@@ -36,7 +38,8 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   old_shear.assign(wall_shear.begin(), wall_shear.end());
   const std::size_t stride = 3 * walls;
   for (std::size_t k = 0; k < order.size(); ++k)
-    for (std::size_t c = 0; c < stride; ++c) wall_shear[k * stride + c] = old_shear[order[k] * stride + c];
+    for (std::size_t c = 0; c < stride; ++c)
+      wall_shear[k * stride + c] = old_shear[order[k] * stride + c];
 }
 
 void ParticleStore::compact(const std::vector<std::uint8_t>& keep) {
@@ -50,7 +53,8 @@ void ParticleStore::compact(const std::vector<std::uint8_t>& keep) {
   std::size_t out = 0;
   for (std::size_t k = 0; k < keep.size(); ++k)
     if (keep[k]) {
-      for (std::size_t c = 0; c < stride; ++c) wall_shear[out * stride + c] = wall_shear[k * stride + c];
+      for (std::size_t c = 0; c < stride; ++c)
+        wall_shear[out * stride + c] = wall_shear[k * stride + c];
       ++out;
     }
   wall_shear.resize(out * stride);

@@ -13,7 +13,8 @@ namespace screendem {
 using GlobalId = std::uint64_t;
 
 // What a partner's side of a contact reads, packed so that one partner costs one or two cache lines
-// instead of eleven; refreshed from the arrays below after every drift (and, later, sent as a ghost).
+// instead of eleven; refreshed from the arrays below after every drift (and, later, sent as a
+// ghost).
 struct PartnerView {
   double x, y, z, radius;
   double vx, vy, vz;  // predicted velocity
@@ -36,7 +37,7 @@ struct ParticleStore {
   HotVector<double> ref_x, ref_y, ref_z;
   // properties
   HotVector<double> radius, mass, inv_mass, inv_inertia;  // inv_inertia = 0: rotation locked
-  HotVector<double> wall_damping;  // gamma_n against walls (m* = m), N s/m
+  HotVector<double> wall_damping;                         // gamma_n against walls (m* = m), N s/m
   HotVector<GlobalId> id;
   HotVector<std::uint16_t> material;
   // tangential spring against each plane wall, 3 * walls values per particle, m
@@ -48,7 +49,8 @@ struct ParticleStore {
   std::size_t size() const { return id.size(); }
   // Copies position, radius, predicted velocities and inverse inertia of particle i into view[i].
   void refresh_view(std::size_t i) {
-    view[i] = {x[i], y[i], z[i], radius[i], pvx[i], pvy[i], pvz[i], pwx[i], pwy[i], pwz[i], inv_inertia[i], 0.0};
+    view[i] = {x[i],   y[i],   z[i],   radius[i], pvx[i],         pvy[i],
+               pvz[i], pwx[i], pwy[i], pwz[i],    inv_inertia[i], 0.0};
   }
   void resize(std::size_t n);
   // Reorders every array so that new position k holds what was at old position order[k].

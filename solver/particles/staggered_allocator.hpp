@@ -1,8 +1,9 @@
 #pragma once
 // An allocator that starts each array at a different offset within a 4 KiB page. Large arrays come
-// straight from mmap, all at the same page offset; the thirty-odd per-particle arrays the integrator
-// streams through then map to the same L1 sets and alias each other's stores (4K aliasing). Measured
-// on the bed benchmark, that made the integration loops the slowest part of the step.
+// straight from mmap, all at the same page offset; the thirty-odd per-particle arrays the
+// integrator streams through then map to the same L1 sets and alias each other's stores (4K
+// aliasing). Measured on the bed benchmark, that made the integration loops the slowest part of the
+// step.
 
 #include <atomic>
 #include <cstddef>
@@ -28,7 +29,9 @@ struct StaggeredAllocator {
     reinterpret_cast<void**>(data)[-1] = raw;
     return reinterpret_cast<T*>(data);
   }
-  void deallocate(T* p, std::size_t) noexcept { ::operator delete(reinterpret_cast<void**>(p)[-1]); }
+  void deallocate(T* p, std::size_t) noexcept {
+    ::operator delete(reinterpret_cast<void**>(p)[-1]);
+  }
   template <class U>
   bool operator==(const StaggeredAllocator<U>&) const {
     return true;

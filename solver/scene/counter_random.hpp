@@ -7,8 +7,10 @@
 namespace screendem {
 
 // SplitMix64 finaliser over the three keys.
-constexpr std::uint64_t counter_hash(std::uint64_t seed, std::uint64_t index, std::uint64_t stream) {
-  std::uint64_t z = seed * 0x9E3779B97F4A7C15ull ^ (index + 0x632BE59BD9B4E019ull) * 0xBF58476D1CE4E5B9ull ^
+constexpr std::uint64_t counter_hash(std::uint64_t seed, std::uint64_t index,
+                                     std::uint64_t stream) {
+  std::uint64_t z = seed * 0x9E3779B97F4A7C15ull ^
+                    (index + 0x632BE59BD9B4E019ull) * 0xBF58476D1CE4E5B9ull ^
                     (stream + 1) * 0x94D049BB133111EBull;
   for (int round = 0; round < 2; ++round) {
     z ^= z >> 30;

@@ -32,7 +32,7 @@ struct LatticeSpec {
   double spacing = 0.0;
   double radius = 0.0;
   int material = 0;
-  double jitter = 0.0;        // each coordinate moved by uniform(-jitter, jitter), m
+  double jitter = 0.0;  // each coordinate moved by uniform(-jitter, jitter), m
   Eigen::Vector3d velocity{0, 0, 0};
   double random_speed = 0.0;  // each velocity component plus uniform(-random_speed, random_speed)
 };
@@ -45,7 +45,7 @@ struct Scene {
   double time_step_fraction = 1.0 / 50.0;
   Eigen::Vector3d gravity{0, 0, -9.81};
   std::uint64_t seed = 1;
-  std::optional<double> skin;  // empty: half the smallest radius
+  std::optional<double> skin;   // empty: half the smallest radius
   bool canonical_order = true;  // false: each pair once, sums in storage order (rank-dependent)
   // [[materials]], [contact], [contact.wall]
   std::vector<Material> materials;

@@ -1,8 +1,8 @@
 // Bad input gives "file:line:column: message" and exit code 2 (DESIGN.md §4), through the program.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include <fmt/format.h>
 #include <fstream>
 #include <sstream>
 
@@ -25,7 +25,8 @@ std::pair<std::string, int> variant_of_n3(const std::string& name, const std::st
   const auto at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   text.replace(at, from.size(), to);
-  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+  const int line =
+      1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
   const auto dir = fresh_output_dir("config_" + name);
   const std::string path = (dir / "scene.toml").string();
   std::ofstream(path) << text;
@@ -37,7 +38,8 @@ void expect_refused(const std::string& name, const std::string& from, const std:
   const auto [path, line] = variant_of_n3(name, from, to);
   for (std::string command : {"check", "run"}) {
     std::vector<std::string> args{command, path};
-    if (command == "run") args.insert(args.end(), {"--out", fresh_output_dir("config_out_" + name).string()});
+    if (command == "run")
+      args.insert(args.end(), {"--out", fresh_output_dir("config_out_" + name).string()});
     const auto r = run_screendem(args);
     SCOPED_TRACE(fmt::format("{} {}", command, name));
     EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -68,7 +70,8 @@ TEST(Config, RestitutionOutsideZeroToOneIsAnError) {
 }
 
 TEST(Config, NonPositiveRadiusIsAnError) {
-  expect_refused("radius", "radius = 0.0025", "radius = 0.0", "particles.radius: is 0; allowed: > 0 m");
+  expect_refused("radius", "radius = 0.0025", "radius = 0.0",
+                 "particles.radius: is 0; allowed: > 0 m");
 }
 
 TEST(Config, SyntaxErrorNamesItsPlace) {
@@ -80,17 +83,20 @@ TEST(Config, UnknownSectionIsAnError) {
 }
 
 TEST(Config, SetOverridesAreValidatedLikeTheFile) {
-  auto r = run_screendem({"check", config_path("validation/N3.toml"), "--set", "contact.restitution=2"});
+  auto r =
+      run_screendem({"check", config_path("validation/N3.toml"), "--set", "contact.restitution=2"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("--set"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("contact.restitution: is 2; allowed: 0 < e <= 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("contact.restitution: is 2; allowed: 0 < e <= 1"), std::string::npos)
+      << r.output;
   r = run_screendem({"check", config_path("validation/N3.toml"), "--set", "contact.bogus=1"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("contact.bogus: unknown key"), std::string::npos) << r.output;
   r = run_screendem({"check", config_path("validation/N3.toml"), "--set", "no_equals_sign"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("expected KEY=VALUE"), std::string::npos) << r.output;
-  r = run_screendem({"check", config_path("validation/N3.toml"), "--set", "simulation.time_step=auto"});
+  r = run_screendem(
+      {"check", config_path("validation/N3.toml"), "--set", "simulation.time_step=auto"});
   EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
@@ -109,13 +115,14 @@ TEST(Config, MissingFileAndBadCommandLineExit2) {
 
 TEST(Config, EffectiveConfigurationIsWrittenWithDefaultsAndRerunsIdentically) {
   const auto out = fresh_output_dir("effective");
-  auto r = run_screendem({"run", config_path("validation/N3.toml"), "--out", out.string(), "--quiet",
-                          "--set", "contact.restitution=0.3"});
+  auto r = run_screendem({"run", config_path("validation/N3.toml"), "--out", out.string(),
+                          "--quiet", "--set", "contact.restitution=0.3"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto again = fresh_output_dir("effective_again");
   r = run_screendem({"run", (out / "config.toml").string(), "--out", again.string(), "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(read_json(out / "summary.json")["state_digest"], read_json(again / "summary.json")["state_digest"]);
+  EXPECT_EQ(read_json(out / "summary.json")["state_digest"],
+            read_json(again / "summary.json")["state_digest"]);
 }
 
 }  // namespace

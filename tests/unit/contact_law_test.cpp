@@ -1,10 +1,10 @@
 // Derived quantities of the contact law against the N3 table (VALIDATION.md).
 
+#include "contact/contact_law.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "contact/contact_law.hpp"
 
 namespace screendem {
 namespace {

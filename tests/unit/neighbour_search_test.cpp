@@ -79,8 +79,8 @@ TEST(NeighbourSearch, PeriodicAxesMatchBruteForceWithMinimumImage) {
 TEST(NeighbourSearch, ThousandSpheresInOneCell) {
   // one large sphere makes the cells big; a thousand small ones crowd a single cell
   CellBox box{{0, 0, 0}, {0.1, 0.1, 0.1}, {false, false, false}};
-  ParticleStore p = random_particles(1000, CellBox{{0.001, 0.001, 0.001}, {0.02, 0.02, 0.02}, {}}, 0.0002,
-                                     0.0008, 3);
+  ParticleStore p = random_particles(1000, CellBox{{0.001, 0.001, 0.001}, {0.02, 0.02, 0.02}, {}},
+                                     0.0002, 0.0008, 3);
   const std::size_t n = p.size();
   ParticleStore all = p;
   all.resize(n + 1);
@@ -89,9 +89,11 @@ TEST(NeighbourSearch, ThousandSpheresInOneCell) {
   expect_same_as_brute_force(all, box, 0.0003);
 }
 
-// A spring value that encodes its pair and is antisymmetric, as a real spring is: f(j, i) = -f(i, j).
+// A spring value that encodes its pair and is antisymmetric, as a real spring is: f(j, i) = -f(i,
+// j).
 double encoded_spring(GlobalId i, GlobalId j) {
-  return (static_cast<double>(i) - static_cast<double>(j)) * (1.0 + 1e-3 * static_cast<double>((i + j) % 97));
+  return (static_cast<double>(i) - static_cast<double>(j)) *
+         (1.0 + 1e-3 * static_cast<double>((i + j) % 97));
 }
 
 void expect_history_survives_reorder(bool only_one_side) {
@@ -103,12 +105,14 @@ void expect_history_survives_reorder(bool only_one_side) {
   for (std::uint32_t i = 0; i < p.size(); ++i)
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
       // with canonical_order = false only the side that computes the pair holds its spring
-      list.shear_x[e] = only_one_side && list.partner[e] < i ? 0.0 : encoded_spring(p.id[i], list.partner_id[e]);
+      list.shear_x[e] =
+          only_one_side && list.partner[e] < i ? 0.0 : encoded_spring(p.id[i], list.partner_id[e]);
   ContactHistory history;
   export_history(p, list, history);
   // shuffle the storage order, rebuild, import: every entry, both sides, gets its spring back
   std::vector<std::uint32_t> order(p.size());
-  for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = (k * 37) % static_cast<std::uint32_t>(order.size());
+  for (std::uint32_t k = 0; k < order.size(); ++k)
+    order[k] = (k * 37) % static_cast<std::uint32_t>(order.size());
   p.permute(order);
   search.rebuild(p, list, 1.0);
   import_history(p, history, list);

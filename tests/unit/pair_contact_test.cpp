@@ -1,12 +1,13 @@
-// The particle-particle and particle-wall kernels on single configurations with hand-computed forces,
-// and the exact antisymmetry that makes results independent of which side computes a pair.
+// The particle-particle and particle-wall kernels on single configurations with hand-computed
+// forces, and the exact antisymmetry that makes results independent of which side computes a pair.
+
+#include "contact/pair_contact.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "contact/pair_contact.hpp"
 #include "contact/wall_contact.hpp"
 
 namespace screendem {
@@ -50,7 +51,7 @@ TEST(PairContact, NormalSpringAndDashpotByHand) {
   Pair pair(1e5, 0.0, 0.0, 2.0);
   pair.place(0, 0.0, 0.0, 0.0, 0.002);
   pair.place(1, 0.0039, 0.0, 0.0, 0.002);  // overlap 1e-4 m along -x from i's side
-  pair.p.pvx[0] = 0.5;                    // approaching at 0.5 m/s: v_n = (v_i - v_j).n = -0.5
+  pair.p.pvx[0] = 0.5;                     // approaching at 0.5 m/s: v_n = (v_i - v_j).n = -0.5
   const ContactSum s = pair.on(0, false);
   // n = (x_i - x_j)/|.| = -x; F_n = (k delta - gamma v_n) n = (10 + 1) N along -x
   EXPECT_NEAR(s.fx, -(1e5 * 1e-4 + 2.0 * 0.5), 1e-12);
@@ -149,7 +150,8 @@ TEST(WallContact, PlaneSpringDashpotAgainstAMovingWall) {
   wall.amplitude = 0.001, wall.frequency = 10.0;  // velocity at t = 0: A 2 pi f = 0.0628 m/s up
   const WallState state = WallState::at(wall, 0.0);
   ContactSum s;
-  wall_contact<false, false>(0, 0, state, p, WallConstants{ContactLaw{1e5, 0.5, 0.0, 0.0, 0.0}, 1e-6}, s);
+  wall_contact<false, false>(0, 0, state, p,
+                             WallConstants{ContactLaw{1e5, 0.5, 0.0, 0.0, 0.0}, 1e-6}, s);
   const double vn = -0.2 - 0.001 * 2.0 * M_PI * 10.0;
   EXPECT_NEAR(s.fz, 1e5 * 1e-4 - 3.0 * vn, 1e-12);
 }

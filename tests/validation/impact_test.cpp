@@ -1,10 +1,10 @@
 // N3 (VALIDATION.md): a sphere on a fixed plane at every row of the table, and two spheres head-on.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "screendem_process.hpp"
 
@@ -39,7 +39,8 @@ Impact impact(double e, double phi, double dt, const std::string& tag) {
   Impact result{};
   result.dt = dt;
   result.restitution = trace.at("vz").back() / speed;
-  const auto steps_in_contact = std::count_if(z.begin(), z.end(), [](double zi) { return zi < radius; });
+  const auto steps_in_contact =
+      std::count_if(z.begin(), z.end(), [](double zi) { return zi < radius; });
   result.contact_duration = static_cast<double>(steps_in_contact) * dt;
   result.max_overlap = radius - *std::min_element(z.begin(), z.end());
   return result;
@@ -88,9 +89,9 @@ TEST(N3, ClampedForceWouldBeToldApart) {
 TEST(N3, HeadOnSpheresReboundWithTheSameRestitutionAndConserveMomentum) {
   for (double e : {0.2, 0.6, 1.0}) {
     const auto out = fresh_output_dir(fmt::format("N3_head_on_{}", e));
-    const auto r = run_screendem({"run", config_path("validation/N3_head_on.toml"), "--out",
-                                  out.string(), "--quiet", "--set",
-                                  fmt::format("contact.restitution={}", e)});
+    const auto r =
+        run_screendem({"run", config_path("validation/N3_head_on.toml"), "--out", out.string(),
+                       "--quiet", "--set", fmt::format("contact.restitution={}", e)});
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const auto s = read_csv(out / "final_state.csv");
     const double m = s.at("mass")[0];

@@ -1,8 +1,7 @@
 // X1 and runaway detection (VALIDATION.md, DESIGN.md §4 exit codes) through `screendem run`.
 
-#include <gtest/gtest.h>
-
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include "screendem_process.hpp"
 
@@ -11,21 +10,23 @@ namespace {
 
 TEST(X1, TimeStepAboveTheStabilityLimitIsRefusedBeforeTheFirstStep) {
   const auto out = fresh_output_dir("X1");
-  const auto r = run_screendem({"run", config_path("validation/N3.toml"), "--out", out.string(), "--set",
-                                "contact.restitution=1.0", "--set", "simulation.time_step=3.56e-5"});
+  const auto r =
+      run_screendem({"run", config_path("validation/N3.toml"), "--out", out.string(), "--set",
+                     "contact.restitution=1.0", "--set", "simulation.time_step=3.56e-5"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("stability limit 3.23604e-05 s"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));
   // with damping the limit is lower still, and check refuses too
-  const auto c = run_screendem({"check", config_path("validation/N3.toml"), "--set", "simulation.time_step=3.0e-5"});
+  const auto c = run_screendem(
+      {"check", config_path("validation/N3.toml"), "--set", "simulation.time_step=3.0e-5"});
   EXPECT_EQ(c.exit_code, 2) << c.output;
   EXPECT_NE(c.output.find("stability limit 2.75809e-05 s"), std::string::npos) << c.output;
 }
 
 TEST(X1, TimeStepAboveATenthOfTheContactDurationWarns) {
   const auto out = fresh_output_dir("X1_warn");
-  const auto r = run_screendem({"run", config_path("validation/N3.toml"), "--out", out.string(), "--set",
-                                "simulation.time_step=8e-6"});
+  const auto r = run_screendem({"run", config_path("validation/N3.toml"), "--out", out.string(),
+                                "--set", "simulation.time_step=8e-6"});
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("warning: time step"), std::string::npos) << r.output;
 }
@@ -33,8 +34,8 @@ TEST(X1, TimeStepAboveATenthOfTheContactDurationWarns) {
 TEST(Runaway, OverlapBeyondHalfTheRadiusStopsTheRunWithExit3) {
   // 200 m/s into a soft plane with the time step chosen for 3.9 m/s: the overlap runs away
   const auto out = fresh_output_dir("runaway");
-  const auto r = run_screendem({"run", config_path("validation/N3.toml"), "--out", out.string(), "--set",
-                                "particles.0.velocity=[0.0, 0.0, -200.0]"});
+  const auto r = run_screendem({"run", config_path("validation/N3.toml"), "--out", out.string(),
+                                "--set", "particles.0.velocity=[0.0, 0.0, -200.0]"});
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("particle 0"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("at step"), std::string::npos) << r.output;
@@ -62,8 +63,8 @@ TEST(Determinism, TheStateDoesNotDependOnTheNeighbourSkin) {
   int k = 0;
   for (const char* skin : {"simulation.skin=auto", "simulation.skin=0.0002"}) {
     const auto out = fresh_output_dir(std::string("pile_") + std::to_string(k));
-    const auto r = run_screendem({"run", config_path("validation/pile.toml"), "--out", out.string(), "--quiet",
-                                  "--set", skin});
+    const auto r = run_screendem({"run", config_path("validation/pile.toml"), "--out", out.string(),
+                                  "--quiet", "--set", skin});
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const auto summary = read_json(out / "summary.json");
     EXPECT_EQ(summary["particles_final"].get<int>(), 216);

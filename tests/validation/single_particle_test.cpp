@@ -1,9 +1,9 @@
 // P1, P4, P5 (VALIDATION.md) through `screendem run`.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fmt/format.h>
 #include <numbers>
 
 #include "screendem_process.hpp"
@@ -17,7 +17,8 @@ TEST(P1, SlideToRollTimeDistanceAndFinalSpeed) {
   const double v0 = 1.0, mu = 0.3, R = 0.005;
   const double t_star = 2.0 * v0 / (7.0 * mu * g);  // 0.097083 s
   const auto out = fresh_output_dir("P1");
-  const auto r = run_screendem({"run", config_path("validation/P1.toml"), "--out", out.string(), "--quiet"});
+  const auto r =
+      run_screendem({"run", config_path("validation/P1.toml"), "--out", out.string(), "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto trace = read_csv(out / "trace.csv");
   const auto &t = trace.at("t"), &vx = trace.at("vx"), &wy = trace.at("wy"), &x = trace.at("x");
@@ -42,8 +43,8 @@ class P4 : public ::testing::TestWithParam<double> {};
 TEST_P(P4, VelocityVerletIsExactInFreeFall) {
   const double dt = GetParam();
   const auto out = fresh_output_dir(fmt::format("P4_{}", dt));
-  const auto r = run_screendem({"run", config_path("validation/P4.toml"), "--out", out.string(), "--quiet",
-                                "--set", fmt::format("simulation.time_step={}", dt)});
+  const auto r = run_screendem({"run", config_path("validation/P4.toml"), "--out", out.string(),
+                                "--quiet", "--set", fmt::format("simulation.time_step={}", dt)});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto s = read_csv(out / "final_state.csv");
   const auto summary = read_json(out / "summary.json");
@@ -52,12 +53,14 @@ TEST_P(P4, VelocityVerletIsExactInFreeFall) {
   EXPECT_NEAR(s.at("vz")[0], -g * 0.4, 1e-9);                  // -3.924 m/s
 }
 
-INSTANTIATE_TEST_SUITE_P(TimeSteps, P4, ::testing::Values(1e-4, 1e-6),
-                         [](const auto& param_info) { return param_info.param > 1e-5 ? "dt1e4" : "dt1e6"; });
+INSTANTIATE_TEST_SUITE_P(TimeSteps, P4, ::testing::Values(1e-4, 1e-6), [](const auto& param_info) {
+  return param_info.param > 1e-5 ? "dt1e4" : "dt1e6";
+});
 
 TEST(P5, StaticOverlapIsWeightOverStiffness) {
   const auto out = fresh_output_dir("P5");
-  const auto r = run_screendem({"run", config_path("validation/P5.toml"), "--out", out.string(), "--quiet"});
+  const auto r =
+      run_screendem({"run", config_path("validation/P5.toml"), "--out", out.string(), "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto s = read_csv(out / "final_state.csv");
   const double m = 2500.0 * 4.0 / 3.0 * std::numbers::pi * std::pow(0.005, 3);
@@ -74,8 +77,8 @@ namespace {
 
 TEST(Domain, ASphereThatFallsOutOfTheBoxIsRemovedAsEscaped) {
   const auto out = fresh_output_dir("escaped");
-  const auto r = run_screendem({"run", config_path("validation/P4.toml"), "--out", out.string(), "--quiet",
-                                "--set", "domain.lower=[-0.1, -0.1, 0.5]"});
+  const auto r = run_screendem({"run", config_path("validation/P4.toml"), "--out", out.string(),
+                                "--quiet", "--set", "domain.lower=[-0.1, -0.1, 0.5]"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto summary = read_json(out / "summary.json");
   EXPECT_EQ(summary["particles_final"].get<int>(), 0);
