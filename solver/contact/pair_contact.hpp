@@ -47,13 +47,14 @@ inline void minimum_image(double& dx, double& dy, double& dz, const PairConstant
 struct PairBlockScratch {
   std::vector<std::uint32_t> entry;    // touching list entries, in list order
   std::vector<std::uint32_t> touches;  // per entry of the block: 1 if it touches
-  std::vector<double> fx, fy, fz, tx, ty, tz, ex, ey, ez, overlap;
+  std::vector<double> fx, fy, fz, tx, ty, tz, ex, ey, ez;
+  std::vector<double> excess;  // overlap minus half the smaller radius (> 0: runaway)
   std::vector<double> partner_tx, partner_ty, partner_tz;  // torque on the partner (scatter mode)
   void reserve(std::size_t n) {
     if (entry.size() >= n) return;
     entry.resize(n);
     touches.resize(n);
-    for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &ex, &ey, &ez, &overlap, &partner_tx, &partner_ty,
+    for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &ex, &ey, &ez, &excess, &partner_tx, &partner_ty,
                     &partner_tz})
       v->resize(n);
   }
@@ -121,7 +122,7 @@ inline std::uint32_t compute_touching_entries(std::uint32_t first, std::uint32_t
   double* __restrict ofx = o.fx.data(), * __restrict ofy = o.fy.data(), * __restrict ofz = o.fz.data();
   double* __restrict otx = o.tx.data(), * __restrict oty = o.ty.data(), * __restrict otz = o.tz.data();
   double* __restrict oex = o.ex.data(), * __restrict oey = o.ey.data(), * __restrict oez = o.ez.data();
-  double* __restrict oov = o.overlap.data();
+  double* __restrict oov = o.excess.data();
   double *__restrict optx = o.partner_tx.data(), *__restrict opty = o.partner_ty.data(),
          *__restrict optz = o.partner_tz.data();
 #pragma omp simd
@@ -203,7 +204,7 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
   const double* __restrict ofx = o.fx.data(), * __restrict ofy = o.fy.data(), * __restrict ofz = o.fz.data();
   const double* __restrict otx = o.tx.data(), * __restrict oty = o.ty.data(), * __restrict otz = o.tz.data();
   const double* __restrict oex = o.ex.data(), * __restrict oey = o.ey.data(), * __restrict oez = o.ez.data();
-  const double* __restrict oov = o.overlap.data();
+  const double* __restrict oov = o.excess.data();
 
   // pass 3
   std::uint32_t k = 0;
@@ -248,7 +249,7 @@ inline bool pair_contacts_scatter(std::uint32_t first, std::uint32_t last, const
     }
     f.ex[i] += o.ex[k], f.ey[i] += o.ey[k], f.ez[i] += o.ez[k];
     f.ex[j] -= o.ex[k], f.ey[j] -= o.ey[k], f.ez[j] -= o.ez[k];
-    runaway |= o.overlap[k] > 0.0;
+    runaway |= o.excess[k] > 0.0;
   }
   return runaway;
 }
