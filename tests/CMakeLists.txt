@@ -23,7 +23,8 @@ add_executable(validation_tests
   validation/impact_test.cpp
   validation/single_particle_test.cpp
   validation/assembly_test.cpp
-  validation/robustness_test.cpp)
+  validation/robustness_test.cpp
+  validation/vibration_test.cpp)
 target_link_libraries(validation_tests PRIVATE screendem_test_support GTest::gtest_main)
 gtest_discover_tests(validation_tests TEST_PREFIX "validation." DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS validation)
