@@ -1,7 +1,6 @@
 #include "simulation.hpp"
 
 #include <fmt/format.h>
-#include <xmmintrin.h>
 
 #include <algorithm>
 #include <cmath>
@@ -111,10 +110,6 @@ Simulation::Simulation(const Scene& scene)
                       scene.periodic},
               1.0, 0.0),
       walls_(scene.walls) {
-  // A bed at rest decays its velocities and springs exponentially into subnormal numbers, which
-  // cost ~100 cycles per operation: flush them to zero (FTZ and DAZ, as -ffast-math does at
-  // start-up). Every rank sets the same mode, so results stay identical across rank counts.
-  _mm_setcsr(_mm_getcsr() | 0x8040);
   const TimeStepReport plan = plan_time_step(scene);
   require_stable(plan);
   dt_ = plan.time_step;
@@ -139,7 +134,8 @@ Simulation::Simulation(const Scene& scene)
           "xyz"[a], box.length(a), 2.0 * (2.0 * max_radius + skin)));
   search_ = NeighbourSearch(box, skin, max_radius);
   rebuild_neighbours();
-  // forces at t = 0, so that the first half step has them
+  // forces at t = 0, so that the first half step has them (this also advances the springs by one
+  // v_t dt, so a restart must restore the forces instead of calling it again)
   advance(0);
 }
 
@@ -184,22 +180,17 @@ void Simulation::create_particles(const Scene& scene) {
         }
 }
 
-void Simulation::rebuild_neighbours() {
+void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
+  // the springs leave the old list by pair of ids and come back into the new one
   if (variant_.friction) export_history(particles_, list_, history_);
-  search_.rebuild(particles_, list_, particle_damping_);
-  if (variant_.friction) import_history(particles_, history_, list_);
-  ++rebuilds_;
-}
-
-void Simulation::remove_escaped(const std::vector<std::uint8_t>& keep) {
-  // history of the removed particles' partners is dropped at the rebuild that follows
-  if (variant_.friction) export_history(particles_, list_, history_);
-  for (std::size_t i = 0; i < keep.size(); ++i)
-    if (!keep[i]) {
-      mass_escaped_ += particles_.mass[i];
-      ++count_escaped_;
-    }
-  particles_.compact(keep);
+  if (keep) {
+    for (std::size_t i = 0; i < keep->size(); ++i)
+      if (!(*keep)[i]) {
+        mass_escaped_ += particles_.mass[i];
+        ++count_escaped_;
+      }
+    particles_.compact(*keep);  // a removed particle's springs find no entry and are dropped
+  }
   search_.rebuild(particles_, list_, particle_damping_);
   if (variant_.friction) import_history(particles_, history_, list_);
   ++rebuilds_;
@@ -239,23 +230,21 @@ void Simulation::finish_particle(std::uint32_t i, const std::vector<WallState>& 
   p.fx[i] = sum.fx, p.fy[i] = sum.fy, p.fz[i] = sum.fz;
   p.tx[i] = sum.tx, p.ty[i] = sum.ty, p.tz[i] = sum.tz;
   p.ex[i] = sum.ex, p.ey[i] = sum.ey, p.ez[i] = sum.ez;
-  if (sum.runaway || !std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz))
+  const bool finite = std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz);
+  if (sum.runaway || !finite)
     throw NumericalFailure(
-        std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz)
-            ? fmt::format("overlap of particle {} is above half the smaller radius", p.id[i])
-            : fmt::format("force on particle {} is not finite", p.id[i]),
+        finite ? fmt::format("overlap of particle {} is above half the smaller radius", p.id[i])
+               : fmt::format("force on particle {} is not finite", p.id[i]),
         p.id[i], step_);
 }
 
-bool Simulation::pair_overlap_runs_away(std::uint32_t i) const {
+bool Simulation::pair_overlap_runs_away(std::uint32_t i, const PairConstants& pair) const {
   const auto& p = particles_;
   for (std::uint32_t e = list_.offset[i]; e < list_.offset[i + 1]; ++e) {
     const std::uint32_t j = list_.partner[e];
-    double d[3] = {p.x[i] - p.x[j], p.y[i] - p.y[j], p.z[i] - p.z[j]};
-    for (int a = 0; a < 3; ++a)
-      d[a] -= search_.box().length(a) * std::nearbyint(d[a] * search_.inv_length()[a]);
-    const double overlap =
-        p.radius[i] + p.radius[j] - std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+    minimum_image(dx, dy, dz, pair);
+    const double overlap = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
     if (overlap > 0.5 * std::min(p.radius[i], p.radius[j])) return true;
   }
   return false;
@@ -281,7 +270,7 @@ void Simulation::advance_variant(std::int64_t steps) {
   std::vector<WallState>& wall_state = wall_state_;
   wall_state.resize(wall_count);
 
-  // steps == 0 computes the forces of the current state only (start-up and restart)
+  // steps == 0 computes the forces of the current state only (start-up)
   for (std::int64_t s = 0; s <= steps; ++s) {
     if (s > 0) {
       const std::size_t n = p.size();
@@ -301,7 +290,7 @@ void Simulation::advance_variant(std::int64_t steps) {
         keep_.resize(n);
         for (std::size_t i = 0; i < n; ++i)
           keep_[i] = inside_box(p.x[i], p.y[i], p.z[i], lower, upper);
-        remove_escaped(keep_);
+        rebuild_neighbours(&keep_);
       } else if (check.moved_far) {
         rebuild_neighbours();
       }
@@ -332,8 +321,9 @@ void Simulation::advance_variant(std::int64_t steps) {
         runaway |= pair_contacts_scatter<V::friction, V::rolling>(first, std::min(n, first + block),
                                                                   p, list_, pair, pair_scratch_, f);
       for (std::uint32_t i = 0; i < n; ++i) {
-        ContactSum sum{p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i],
-                       p.tz[i], p.ex[i], p.ey[i], p.ez[i], runaway && pair_overlap_runs_away(i)};
+        ContactSum sum{
+            p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i],
+            p.tz[i], p.ex[i], p.ey[i], p.ez[i], runaway && pair_overlap_runs_away(i, pair)};
         finish_particle<V>(i, wall_state, wall, sum);
       }
     }

@@ -78,8 +78,9 @@ class Simulation {
 
  private:
   void create_particles(const Scene& scene);
-  void rebuild_neighbours();
-  void remove_escaped(const std::vector<std::uint8_t>& keep);
+  // Re-sorts and rebuilds the list, carrying the springs over; with keep, first removes the
+  // particles whose flag is 0 (counted as escaped).
+  void rebuild_neighbours(const std::vector<std::uint8_t>* keep = nullptr);
   template <class V>
   void advance_variant(std::int64_t steps);
   // Adds the wall contacts to a particle's pair sums, stores them and checks them.
@@ -87,7 +88,7 @@ class Simulation {
   void finish_particle(std::uint32_t i, const std::vector<WallState>& wall_state,
                        const WallConstants& wall, ContactSum& sum);
   // Whether one of particle i's pair overlaps is above half the smaller radius.
-  bool pair_overlap_runs_away(std::uint32_t i) const;
+  bool pair_overlap_runs_away(std::uint32_t i, const PairConstants& pair) const;
 
   Scene scene_;
   KernelVariant variant_;

@@ -36,7 +36,9 @@ class NeighbourSearch {
  public:
   NeighbourSearch(CellBox box, double skin, double max_radius);
 
-  // Wraps periodic coordinates into the box, sorts the particles by cell and rebuilds the list
+  // Wraps periodic coordinates into the box (this changes their bits, so the rebuild steps are part
+  // of the state: a restart must rebuild exactly where the uninterrupted run did), sorts the
+  // particles by cell and rebuilds the list
   // (history not carried: see contact_history.hpp). gamma_n of a pair is
   // damping_per_sqrt_mass * sqrt(m*), m* the pair's effective mass.
   void rebuild(ParticleStore& particles, NeighbourList& list, double damping_per_sqrt_mass);
