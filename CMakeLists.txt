@@ -23,6 +23,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+add_subdirectory(analysis)
 add_subdirectory(solver)
 add_subdirectory(io)
 

@@ -2,7 +2,9 @@ add_library(screendem_io
   toml_reader.cpp
   scene_config.cpp
   atomic_file.cpp
-  state_output.cpp)
+  state_output.cpp
+  screen_config.cpp
+  results_output.cpp)
 target_include_directories(screendem_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(screendem_io PUBLIC screendem_solver tomlplusplus::tomlplusplus fmt::fmt
+target_link_libraries(screendem_io PUBLIC screendem_solver screendem_analysis tomlplusplus::tomlplusplus fmt::fmt
                       nlohmann_json::nlohmann_json)

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "io/config_error.hpp"
+#include "io/screen_config.hpp"
 #include "io/toml_reader.hpp"
 
 namespace screendem {
@@ -16,15 +17,6 @@ namespace {
 const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
 const auto non_negative = [](double v) { return v >= 0.0 && std::isfinite(v); };
 const auto finite = [](double v) { return std::isfinite(v); };
-
-int material_index(const Scene& scene, TomlReader& r) {
-  const std::string name = r.string("material", scene.materials.front().name);
-  for (std::size_t m = 0; m < scene.materials.size(); ++m)
-    if (scene.materials[m].name == name) return static_cast<int>(m);
-  std::string names;
-  for (const auto& m : scene.materials) names += (names.empty() ? "" : ", ") + m.name;
-  r.fail("material", fmt::format("\"{}\" is not a material; defined: {}", name, names));
-}
 
 ContactLaw read_law(TomlReader& r, const ContactLaw* base) {
   ContactLaw law;
@@ -68,6 +60,15 @@ void check_inside(const Scene& s, TomlReader& r, const std::string& key, const E
 }
 
 }  // namespace
+
+int material_index(const Scene& scene, TomlReader& r) {
+  const std::string name = r.string("material", scene.materials.front().name);
+  for (std::size_t m = 0; m < scene.materials.size(); ++m)
+    if (scene.materials[m].name == name) return static_cast<int>(m);
+  std::string names;
+  for (const auto& m : scene.materials) names += (names.empty() ? "" : ", ") + m.name;
+  r.fail("material", fmt::format("\"{}\" is not a material; defined: {}", name, names));
+}
 
 void apply_override(toml::table& table, const std::string& assignment, const std::string& file) {
   const auto equals = assignment.find('=');
@@ -174,15 +175,32 @@ LoadedScene load_scene(const std::string& path, const std::vector<std::string>& 
     w.finish();
   }
 
-  {
-    TomlReader r(top.table("domain"), "domain", path);
-    s.domain_lower = r.vector3("lower", std::nullopt);
-    s.domain_upper = r.vector3("upper", std::nullopt);
-    s.periodic = r.bool3("periodic", {false, false, false});
-    for (int a = 0; a < 3; ++a)
-      if (!(s.domain_upper[a] > s.domain_lower[a]))
-        r.fail("upper", fmt::format("must be above domain.lower along {}", "xyz"[a]));
-    r.finish();
+  if (top.has("screen")) {
+    if (top.has("domain"))
+      top.fail("domain", "a screen scene derives its domain from [screen]; remove [domain]");
+    TomlReader screen(top.table("screen"), "screen", path);
+    read_screen(screen, s);
+    if (top.has("feed")) {
+      TomlReader feed(top.table("feed"), "feed", path);
+      read_feed(feed, s);
+    }
+    TomlReader analysis(top.table("analysis"), "analysis", path);
+    read_analysis(analysis, s);
+    derive_screen_domain(s);
+  } else {
+    for (const char* needs_screen : {"feed", "analysis"})
+      if (top.has(needs_screen))
+        top.fail(needs_screen, "needs a [screen] to feed and to analyse");
+    {
+      TomlReader r(top.table("domain"), "domain", path);
+      s.domain_lower = r.vector3("lower", std::nullopt);
+      s.domain_upper = r.vector3("upper", std::nullopt);
+      s.periodic = r.bool3("periodic", {false, false, false});
+      for (int a = 0; a < 3; ++a)
+        if (!(s.domain_upper[a] > s.domain_lower[a]))
+          r.fail("upper", fmt::format("must be above domain.lower along {}", "xyz"[a]));
+      r.finish();
+    }
   }
 
   if (toml::array* particles = top.array_of_tables("particles")) {
@@ -259,7 +277,7 @@ LoadedScene load_scene(const std::string& path, const std::vector<std::string>& 
     r.finish();
   }
 
-  for (const char* later : {"screen", "feed", "shapes", "analysis", "parallel"})
+  for (const char* later : {"shapes", "parallel"})
     if (top.has(later))
       top.fail(later, "this section is not available yet in this version of screendem");
   top.finish();

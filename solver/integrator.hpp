@@ -91,4 +91,17 @@ inline DriftCheck check_drift(const ParticleStore& p, double rebuild_distance2,
   return {moved_far != 0, outside != 0, not_finite != 0};
 }
 
+// Screen scenes, after the drift: the time a particle first crosses x = 0 (its entry onto the mesh)
+// and the deck-frame x where its centre last went below z = 0 (where it passed, if it does).
+inline void track_deck_crossings(ParticleStore& p, double t, double shift_x, double shift_z) {
+  const std::size_t n = p.size();
+  const double* __restrict x = p.x.data(), * __restrict z = p.z.data();
+  double* __restrict entry = p.entry_time.data(), * __restrict cross = p.cross_x.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double xd = x[i] - shift_x;
+    entry[i] = entry[i] != entry[i] && xd >= 0.0 ? t : entry[i];  // x != x: NaN, not entered
+    cross[i] = z[i] - shift_z < 0.0 ? (cross[i] != cross[i] ? xd : cross[i]) : NAN;
+  }
+}
+
 }  // namespace screendem

@@ -9,7 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "analysis/screening_results.hpp"
 #include "io/atomic_file.hpp"
+#include "io/results_output.hpp"
 #include "io/state_output.hpp"
 #include "scene_setup.hpp"
 
@@ -31,7 +33,7 @@ nlohmann::json summary_of(const Simulation& sim, double wall_seconds, const std:
   double mass = 0.0;
   for (double m : p.mass) mass += m;
   const PhaseTimes& t = sim.phase_times();
-  const double loop = t.neighbour + t.contacts + t.integration;
+  const double loop = t.neighbour + t.contacts + t.integration + t.screen;
   nlohmann::json j;
   j["version"] = SCREENDEM_VERSION;
   j["status"] = status;
@@ -43,12 +45,23 @@ nlohmann::json summary_of(const Simulation& sim, double wall_seconds, const std:
   j["particle_steps_per_second"] =
       loop > 0.0 ? static_cast<double>(sim.particle_steps()) / loop : 0.0;
   j["particles_final"] = p.size();
+  const MassBalance& b = sim.balance();
+  j["mass_fed_kg"] = b.fed_kg;
+  j["mass_underflow_kg"] = b.underflow_kg;
+  j["mass_overflow_kg"] = b.overflow_kg;
+  j["mass_escaped_kg"] = b.escaped_kg;
   j["mass_on_deck_kg"] = mass;
-  j["mass_escaped_kg"] = sim.mass_escaped();
-  j["particles_escaped"] = sim.count_escaped();
+  j["particles_fed"] = b.fed;
+  j["particles_underflow"] = b.underflow;
+  j["particles_overflow"] = b.overflow;
+  j["particles_escaped"] = b.escaped;
+  j["feed_backlog"] = sim.feed_backlog();
   j["neighbour_rebuilds"] = sim.rebuilds();
   j["phase_seconds"] = {
       {"neighbour", t.neighbour}, {"contacts", t.contacts}, {"integration", t.integration}};
+  j["phase_seconds"]["screen"] = t.screen;
+  // one rank: its own loop time is min, mean and max (issue 4 measures every rank)
+  j["load_balance"] = {{"min", loop}, {"mean", loop}, {"max", loop}};
   j["state_digest"] = state_digest(p);
   j["kernel_variant"] = sim.variant().name();
   return j;
@@ -115,10 +128,15 @@ int run_command(const RunOptions& options) {
         last_progress = now;
         const double wall = elapsed();
         const double done = static_cast<double>(sim.step()) / static_cast<double>(total_steps);
+        const MassBalance& b = sim.balance();
         std::fprintf(stderr,
-                     "t = %.4f s of %.4f s, %.0f steps/s, %.3g PSPS, %zu particles, ETA %.0f s\n",
+                     "t = %.4f s of %.4f s, %.0f steps/s, %.3g PSPS, %zu particles on deck, "
+                     "fed %lld = on deck + underflow %lld + overflow %lld + escaped %lld, "
+                     "ETA %.0f s\n",
                      sim.time(), scene.end_time, static_cast<double>(sim.step()) / wall,
                      static_cast<double>(sim.particle_steps()) / wall, sim.particles().size(),
+                     static_cast<long long>(b.fed), static_cast<long long>(b.underflow),
+                     static_cast<long long>(b.overflow), static_cast<long long>(b.escaped),
                      wall * (1.0 - done) / std::max(done, 1e-9));
       }
     }
@@ -141,7 +159,13 @@ int run_command(const RunOptions& options) {
     } else if (scene.final_state) {
       write_final_state(out / "final_state.csv", sim.particles());
     }
-    const nlohmann::json summary = summary_of(sim, wall, status);
+    nlohmann::json summary = summary_of(sim, wall, status);
+    if (const ScreeningRecord* record = sim.record()) {
+      const ScreeningResults results =
+          screening_results(*record, scene.analysis.steady_from, sim.time());
+      write_results(out / "results", *record, results, sim.balance_samples());
+      add_results(summary, results);
+    }
     write_atomically(out / "summary.json", [&](std::ostream& s) { s << summary.dump(2) << "\n"; });
     if (!options.quiet)
       std::fprintf(stderr, "screendem: %lld steps in %.2f s (%.3g PSPS); results in %s\n",

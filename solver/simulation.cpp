@@ -23,25 +23,37 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-template <bool Friction, bool Rolling, bool MovingWalls, bool Canonical>
+template <bool Friction, bool Rolling, bool MovingWalls, bool Canonical, bool Screen>
 struct Variant {
   static constexpr bool friction = Friction, rolling = Rolling, moving_walls = MovingWalls,
-                        canonical = Canonical;
+                        canonical = Canonical, screen = Screen;
 };
+
+constexpr double not_a_number = std::numeric_limits<double>::quiet_NaN();
+
+// (radius, mass) of every kind of sphere the scene can hold: explicit, lattices and feed classes.
+std::vector<std::pair<double, double>> sphere_kinds(const Scene& scene) {
+  std::vector<std::pair<double, double>> kinds;
+  for (const auto& s : scene.particles)
+    kinds.emplace_back(s.radius, sphere_mass(s.radius, scene.materials[s.material].density));
+  for (const auto& l : scene.lattices)
+    kinds.emplace_back(l.radius, sphere_mass(l.radius, scene.materials[l.material].density));
+  if (scene.feed)
+    for (const auto& c : scene.feed->classes)
+      kinds.emplace_back(0.5 * c.diameter, sphere_mass(0.5 * c.diameter,
+                                                       scene.materials[scene.feed->material].density));
+  std::sort(kinds.begin(), kinds.end());
+  kinds.erase(std::unique(kinds.begin(), kinds.end()), kinds.end());
+  return kinds;
+}
 
 }  // namespace
 
 TimeStepReport plan_time_step(const Scene& scene) {
   TimeStepReport report;
-  // The masses and radii that can meet: every explicit sphere and every lattice's sphere.
-  std::vector<std::pair<double, double>> kinds;  // (radius, mass)
-  for (const auto& s : scene.particles)
-    kinds.emplace_back(s.radius, sphere_mass(s.radius, scene.materials[s.material].density));
-  for (const auto& l : scene.lattices)
-    kinds.emplace_back(l.radius, sphere_mass(l.radius, scene.materials[l.material].density));
-  std::sort(kinds.begin(), kinds.end());
-  kinds.erase(std::unique(kinds.begin(), kinds.end()), kinds.end());
-  const std::size_t count = particle_count(scene);
+  // the masses and radii that can meet
+  const auto kinds = sphere_kinds(scene);
+  const std::size_t count = particle_count(scene) + (scene.feed ? 2 : 0);
 
   auto add = [&](std::string pair, const ContactLaw& law, double reduced_mass) {
     report.durations.push_back({std::move(pair), reduced_mass, contact_duration(law, reduced_mass),
@@ -54,7 +66,7 @@ TimeStepReport plan_time_step(const Scene& scene) {
         add(fmt::format("particle-particle r={:g}+{:g} m", kinds[a].first, kinds[b].first),
             scene.particle_law, ma * mb / (ma + mb));
       }
-  if (!scene.walls.empty())
+  if (!scene.walls.empty() || scene.screen)
     for (const auto& [radius, mass] : kinds)
       add(fmt::format("particle-wall r={:g} m", radius), scene.wall_law, mass);
 
@@ -85,6 +97,8 @@ KernelVariant choose_variant(const Scene& scene) {
   v.moving_walls = std::any_of(scene.walls.begin(), scene.walls.end(),
                                [](const PlaneWall& w) { return w.vibrates(); });
   v.canonical = scene.canonical_order;
+  v.screen = scene.screen.has_value();
+  v.moving_walls |= v.screen && scene.screen->amplitude > 0.0 && scene.screen->frequency > 0.0;
   return v;
 }
 
@@ -117,14 +131,16 @@ Simulation::Simulation(const Scene& scene)
   variant_ = choose_variant(scene);
   particle_damping_ = damping_per_sqrt_mass(scene.particle_law);
 
-  create_particles(scene);
+  gravity_ = scene.screen ? scene.screen->deck_gravity(scene.gravity) : scene.gravity;
   double max_radius = 0.0, min_radius = std::numeric_limits<double>::infinity();
-  for (double r : particles_.radius) {
-    max_radius = std::max(max_radius, r);
-    min_radius = std::min(min_radius, r);
+  for (const auto& [radius, mass] : sphere_kinds(scene)) {
+    max_radius = std::max(max_radius, radius);
+    min_radius = std::min(min_radius, radius);
   }
-  if (particles_.size() == 0) min_radius = max_radius = 1.0;
+  if (!std::isfinite(min_radius)) min_radius = max_radius = 1.0;
   const double skin = scene.skin.value_or(0.5 * min_radius);
+  if (scene.screen) set_up_screen(skin, max_radius);
+  create_particles(scene);
   const CellBox box = search_.box();
   for (int a = 0; a < 3; ++a)
     if (box.periodic[a] && box.length(a) < 2.0 * (2.0 * max_radius + skin))
@@ -137,6 +153,39 @@ Simulation::Simulation(const Scene& scene)
   // forces at t = 0, so that the first half step has them (this also advances the springs by one
   // v_t dt, so a restart must restore the forces instead of calling it again)
   advance(0);
+}
+
+void Simulation::set_up_screen(double skin, double max_radius) {
+  const ScreenSpec& s = *scene_.screen;
+  auto deck_wall = [&](Eigen::Vector3d point, Eigen::Vector3d normal) {
+    PlaneWall w;
+    w.point = point;
+    w.normal = normal;
+    w.amplitude = s.amplitude;
+    w.frequency = s.frequency;
+    w.direction = s.stroke_direction();
+    walls_.push_back(w);
+  };
+  deck_wall({-s.feed_length, 0, 0}, {1, 0, 0});  // the back wall of the feed end
+  if (!s.periodic_width) {
+    deck_wall({0, 0, 0}, {0, 1, 0});
+    deck_wall({0, s.width, 0}, {0, -1, 0});
+  }
+  deck_ = DeckConstants::of(s, variant_.friction ? DeckConstants::slots_for(s, max_radius) : 0);
+  particles_.deck_slots = deck_.slots;
+  sink_depth_ = s.wire_diameter + max_radius;
+  ScreenLayout layout;
+  if (scene_.feed)
+    for (const auto& c : scene_.feed->classes) layout.diameters.push_back(c.diameter);
+  layout.length = s.length;
+  layout.bins = scene_.analysis.bins > 0
+                    ? scene_.analysis.bins
+                    : std::max(1, static_cast<int>(std::lround(s.length / s.pitch())));
+  layout.block_duration = scene_.analysis.block_duration;
+  record_.emplace(layout);
+  if (scene_.feed)
+    feeder_.emplace(*scene_.feed, s, scene_.materials[scene_.feed->material].density,
+                    scene_.seed, skin);
 }
 
 void Simulation::create_particles(const Scene& scene) {
@@ -158,7 +207,9 @@ void Simulation::create_particles(const Scene& scene) {
     p.pvx[k] = p.vx[k], p.pvy[k] = p.vy[k], p.pvz[k] = p.vz[k];
     p.pwx[k] = p.wx[k], p.pwy[k] = p.wy[k], p.pwz[k] = p.wz[k];
     p.material[k] = static_cast<std::uint16_t>(material);
-    p.id[k] = k;
+    p.size_class[k] = static_cast<std::uint16_t>(scene.feed ? scene.feed->classes.size() : 0);
+    p.entry_time[k] = p.cross_x[k] = not_a_number;
+    p.id[k] = next_id_++;
     p.refresh_view(k);
     ++k;
   };
@@ -186,14 +237,85 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
   if (keep) {
     for (std::size_t i = 0; i < keep->size(); ++i)
       if (!(*keep)[i]) {
-        mass_escaped_ += particles_.mass[i];
-        ++count_escaped_;
+        const RemovalEvent e = removal_of(static_cast<std::uint32_t>(i));
+        ++balance_.count(e.kind);
+        balance_.mass(e.kind) += e.mass;
+        if (record_) record_->removed(e);
       }
     particles_.compact(*keep);  // a removed particle's springs find no entry and are dropped
   }
   search_.rebuild(particles_, list_, particle_damping_);
   if (variant_.friction) import_history(particles_, history_, list_);
   ++rebuilds_;
+}
+
+RemovalEvent Simulation::removal_of(std::uint32_t i) const {
+  const auto& p = particles_;
+  RemovalEvent e;
+  e.t = time();
+  e.id = p.id[i];
+  e.size_class = p.size_class[i];
+  e.mass = p.mass[i];
+  e.residence = e.t - p.entry_time[i];  // NaN when it never crossed x = 0
+  e.x = p.x[i];
+  if (scene_.screen) {
+    const Eigen::Vector3d shift = scene_.screen->displacement(e.t);
+    e.x = p.x[i] - shift.x();
+    if (p.z[i] - shift.z() < -sink_depth_) {
+      e.kind = ExitKind::underflow;
+      if (std::isfinite(p.cross_x[i])) e.x = p.cross_x[i];
+    } else if (e.x > scene_.screen->length) {
+      e.kind = ExitKind::overflow;
+    }
+  }
+  return e;
+}
+
+void Simulation::feed_particles() {
+  const double t = time();
+  const ScreenSpec& s = *scene_.screen;
+  const Eigen::Vector3d shift = s.displacement(t), u = s.velocity(t);
+  auto& p = particles_;
+  near_inlet_.clear();
+  const double from_z = feeder_->nearby_from_z() + shift.z();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.z[i] > from_z) near_inlet_.push_back({p.x[i], p.y[i], p.z[i], p.radius[i]});
+  placed_.clear();
+  feeder_->place(t, shift, u, near_inlet_, placed_);
+  const double wall_damping_per_sqrt_mass = damping_per_sqrt_mass(scene_.wall_law);
+  for (const FeedPlacement& f : placed_) {
+    const std::size_t k = p.size();
+    p.resize(k + 1);  // zero forces, free springs
+    p.x[k] = p.ref_x[k] = f.x, p.y[k] = p.ref_y[k] = f.y, p.z[k] = p.ref_z[k] = f.z;
+    p.vx[k] = p.pvx[k] = f.vx, p.vy[k] = p.pvy[k] = f.vy, p.vz[k] = p.pvz[k] = f.vz;
+    p.radius[k] = f.radius;
+    p.mass[k] = f.mass;
+    p.inv_mass[k] = 1.0 / f.mass;
+    p.inv_inertia[k] = 1.0 / (0.4 * f.mass * f.radius * f.radius);
+    p.wall_damping[k] = wall_damping_per_sqrt_mass * std::sqrt(f.mass);
+    p.material[k] = static_cast<std::uint16_t>(scene_.feed->material);
+    p.size_class[k] = static_cast<std::uint16_t>(f.size_class);
+    p.entry_time[k] = f.x - shift.x() >= 0.0 ? t : not_a_number;
+    p.cross_x[k] = not_a_number;
+    p.id[k] = next_id_++;
+    p.refresh_view(k);
+    // no partners until the next rebuild: the feeder left more than a skin around it
+    list_.offset.push_back(list_.offset.back());
+    ++balance_.fed;
+    balance_.fed_kg += f.mass;
+    record_->fed(t, f.size_class, f.mass);
+  }
+}
+
+void Simulation::sample_screen() {
+  const auto& p = particles_;
+  const double t = time();
+  double on_deck_kg = 0.0;
+  for (double m : p.mass) on_deck_kg += m;
+  balance_samples_.push_back(
+      {t, static_cast<std::int64_t>(p.size()), on_deck_kg, balance_});
+  record_->sample(t, p.x.data(), p.vx.data(), p.mass.data(), p.size_class.data(), p.size(),
+                  scene_.screen->displacement(t).x());
 }
 
 namespace {
@@ -203,7 +325,7 @@ template <bool... Chosen>
 struct VariantDispatch {
   template <class Run>
   static void run(const bool* flags, Run&& run_variant) {
-    if constexpr (sizeof...(Chosen) == 4) {
+    if constexpr (sizeof...(Chosen) == 5) {
       run_variant(Variant<Chosen...>{});
     } else if (*flags) {
       VariantDispatch<Chosen..., true>::run(flags + 1, run_variant);
@@ -216,17 +338,19 @@ struct VariantDispatch {
 }  // namespace
 
 void Simulation::advance(std::int64_t steps) {
-  const bool flags[4] = {variant_.friction, variant_.rolling, variant_.moving_walls,
-                         variant_.canonical};
+  const bool flags[5] = {variant_.friction, variant_.rolling, variant_.moving_walls,
+                         variant_.canonical, variant_.screen};
   VariantDispatch<>::run(flags, [&](auto v) { advance_variant<decltype(v)>(steps); });
 }
 
 template <class V>
 void Simulation::finish_particle(std::uint32_t i, const std::vector<WallState>& wall_state,
-                                 const WallConstants& wall, ContactSum& sum) {
+                                 const DeckState& deck, const WallConstants& wall,
+                                 ContactSum& sum) {
   auto& p = particles_;
   for (std::size_t w = 0; w < wall_state.size(); ++w)
     wall_contact<V::friction, V::rolling>(i, w, wall_state[w], p, wall, sum);
+  if constexpr (V::screen) deck_contacts<V::friction, V::rolling>(i, deck_, deck, p, wall, sum);
   p.fx[i] = sum.fx, p.fy[i] = sum.fy, p.fz[i] = sum.fz;
   p.tx[i] = sum.tx, p.ty[i] = sum.ty, p.tz[i] = sum.tz;
   p.ex[i] = sum.ex, p.ey[i] = sum.ey, p.ez[i] = sum.ez;
@@ -254,7 +378,7 @@ template <class V>
 void Simulation::advance_variant(std::int64_t steps) {
   auto& p = particles_;
   const double dt = dt_;
-  const double gx = scene_.gravity.x(), gy = scene_.gravity.y(), gz = scene_.gravity.z();
+  const double gx = gravity_.x(), gy = gravity_.y(), gz = gravity_.z();
   const CellBox& box = search_.box();
   const double inf = std::numeric_limits<double>::infinity();
   double lower[3], upper[3];
@@ -276,8 +400,15 @@ void Simulation::advance_variant(std::int64_t steps) {
       const std::size_t n = p.size();
       auto start = std::chrono::steady_clock::now();
       kick_drift(p, dt, gx, gy, gz);
-      const DriftCheck check = check_drift(p, rebuild_distance2, lower, upper);
       ++step_;
+      if constexpr (V::screen) {
+        // the sinks move with the deck: overflow past x = L, underflow below the deck
+        const Eigen::Vector3d shift = scene_.screen->displacement(time());
+        upper[0] = scene_.screen->length + shift.x();
+        lower[2] = -sink_depth_ + shift.z();
+        track_deck_crossings(p, time(), shift.x(), shift.z());
+      }
+      const DriftCheck check = check_drift(p, rebuild_distance2, lower, upper);
       particle_steps_ += static_cast<std::int64_t>(n);
       if (check.not_finite)
         for (std::size_t i = 0; i < n; ++i)
@@ -301,6 +432,8 @@ void Simulation::advance_variant(std::int64_t steps) {
     const double t = time();
     for (std::size_t w = 0; w < wall_count; ++w)
       wall_state[w] = WallState::at(walls_[w], V::moving_walls ? t : 0.0);
+    DeckState deck;
+    if constexpr (V::screen) deck = DeckState::at(*scene_.screen, V::moving_walls ? t : 0.0);
     const auto n = static_cast<std::uint32_t>(p.size());
     constexpr std::uint32_t block = pair_block;
     if constexpr (V::canonical) {
@@ -309,7 +442,7 @@ void Simulation::advance_variant(std::int64_t steps) {
         pair_contacts_block<V::friction, V::rolling>(first, last, p, list_, pair, pair_scratch_,
                                                      block_sums_.data());
         for (std::uint32_t i = first; i < last; ++i)
-          finish_particle<V>(i, wall_state, wall, block_sums_[i - first]);
+          finish_particle<V>(i, wall_state, deck, wall, block_sums_[i - first]);
       }
     } else {
       for (auto* a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz, &p.ex, &p.ey, &p.ez})
@@ -324,7 +457,7 @@ void Simulation::advance_variant(std::int64_t steps) {
         ContactSum sum{
             p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i],
             p.tz[i], p.ex[i], p.ey[i], p.ez[i], runaway && pair_overlap_runs_away(i, pair)};
-        finish_particle<V>(i, wall_state, wall, sum);
+        finish_particle<V>(i, wall_state, deck, wall, sum);
       }
     }
     times_.contacts += seconds_since(start);
@@ -333,6 +466,12 @@ void Simulation::advance_variant(std::int64_t steps) {
       start = std::chrono::steady_clock::now();
       kick(p, dt, gx, gy, gz);
       times_.integration += seconds_since(start);
+      if constexpr (V::screen) {
+        start = std::chrono::steady_clock::now();
+        if (feeder_ && feeder_->due(time())) feed_particles();
+        if (step_ % scene_.analysis.interval == 0) sample_screen();
+        times_.screen += seconds_since(start);
+      }
     }
   }
 }

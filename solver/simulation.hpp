@@ -7,15 +7,19 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <optional>
 #include <vector>
 
 #include "contact/contact_history.hpp"
+#include "analysis/screening_record.hpp"
 #include "contact/contact_law.hpp"
+#include "contact/deck_contact.hpp"
 #include "contact/pair_contact.hpp"
 #include "contact/wall_contact.hpp"
 #include "geometry/plane_wall.hpp"
 #include "particles/neighbour_list.hpp"
 #include "particles/particle_store.hpp"
+#include "scene/feeder.hpp"
 #include "scene/kernel_variant.hpp"
 #include "scene/scene.hpp"
 
@@ -32,6 +36,7 @@ struct NumericalFailure : std::runtime_error {
 // Wall-clock seconds spent per phase of the step.
 struct PhaseTimes {
   double neighbour = 0.0, contacts = 0.0, integration = 0.0;
+  double screen = 0.0;  // feed and samples
 };
 
 // What the scene needs before the first step: time step and its limits (also printed by check).
@@ -55,6 +60,27 @@ std::size_t particle_count(const Scene& scene);
 // Throws std::invalid_argument naming the limit when the time step is above it.
 void require_stable(const TimeStepReport& plan);
 
+// Where the mass went; fed = on deck + underflow + overflow + escaped at every step.
+struct MassBalance {
+  std::int64_t fed = 0, underflow = 0, overflow = 0, escaped = 0;  // particles
+  double fed_kg = 0, underflow_kg = 0, overflow_kg = 0, escaped_kg = 0;
+  std::int64_t& count(ExitKind k) {
+    return k == ExitKind::underflow ? underflow : k == ExitKind::overflow ? overflow : escaped;
+  }
+  double& mass(ExitKind k) {
+    return k == ExitKind::underflow ? underflow_kg
+                                    : k == ExitKind::overflow ? overflow_kg : escaped_kg;
+  }
+};
+
+// One sample of the balance (every analysis.interval steps of a screen run).
+struct BalanceSample {
+  double t;
+  std::int64_t on_deck;
+  double on_deck_kg;
+  MassBalance balance;
+};
+
 class Simulation {
  public:
   // Builds the particles, walls and time step; throws std::invalid_argument on a bad scene.
@@ -70,23 +96,36 @@ class Simulation {
   const PhaseTimes& phase_times() const { return times_; }
   std::int64_t rebuilds() const { return rebuilds_; }
   std::int64_t particle_steps() const { return particle_steps_; }
-  double mass_escaped() const { return mass_escaped_; }
-  std::int64_t count_escaped() const { return count_escaped_; }
+  const MassBalance& balance() const { return balance_; }
+  // Screen scenes: the record of events and samples, and the balance samples (else empty).
+  const ScreeningRecord* record() const { return record_ ? &*record_ : nullptr; }
+  const std::vector<BalanceSample>& balance_samples() const { return balance_samples_; }
+  const Scene& scene() const { return scene_; }
+  // Particles the feed owes (due but not yet let in by a crowded inlet).
+  std::int64_t feed_backlog() const { return feeder_ ? feeder_->backlog(time()) : 0; }
 
   const ParticleStore& particles() const { return particles_; }
   const NeighbourList& neighbours() const { return list_; }
 
  private:
   void create_particles(const Scene& scene);
+  // The screen's deck constants, its vibrating walls (back wall, side walls) and its feed.
+  void set_up_screen(double skin, double max_radius);
   // Re-sorts and rebuilds the list, carrying the springs over; with keep, first removes the
-  // particles whose flag is 0 (counted as escaped).
+  // particles whose flag is 0, each recorded as an event.
   void rebuild_neighbours(const std::vector<std::uint8_t>* keep = nullptr);
+  // Where particle i goes when it leaves: underflow, overflow or escaped.
+  RemovalEvent removal_of(std::uint32_t i) const;
+  // Inserts what the feed has due now (screen scenes).
+  void feed_particles();
+  // Adds a balance sample and a statistics sample.
+  void sample_screen();
   template <class V>
   void advance_variant(std::int64_t steps);
   // Adds the wall contacts to a particle's pair sums, stores them and checks them.
   template <class V>
   void finish_particle(std::uint32_t i, const std::vector<WallState>& wall_state,
-                       const WallConstants& wall, ContactSum& sum);
+                       const DeckState& deck, const WallConstants& wall, ContactSum& sum);
   // Whether one of particle i's pair overlaps is above half the smaller radius.
   bool pair_overlap_runs_away(std::uint32_t i, const PairConstants& pair) const;
 
@@ -101,8 +140,18 @@ class Simulation {
   std::vector<PlaneWall> walls_;
   double particle_damping_ = 0.0;  // gamma_n per sqrt(m*) between particles
   PhaseTimes times_;
-  std::int64_t rebuilds_ = 0, particle_steps_ = 0, count_escaped_ = 0;
-  double mass_escaped_ = 0.0;
+  std::int64_t rebuilds_ = 0, particle_steps_ = 0;
+  MassBalance balance_;
+  Eigen::Vector3d gravity_{0, 0, 0};  // in the frame the particles move in
+  // screen scenes
+  DeckConstants deck_;
+  double sink_depth_ = 0.0;  // a centre this far below the deck (z < -sink_depth) has passed
+  std::optional<Feeder> feeder_;
+  std::optional<ScreeningRecord> record_;
+  std::vector<BalanceSample> balance_samples_;
+  std::vector<std::array<double, 4>> near_inlet_;
+  std::vector<FeedPlacement> placed_;
+  GlobalId next_id_ = 0;
   std::vector<std::uint8_t> keep_;
   std::vector<WallState> wall_state_;
   PairBlockScratch pair_scratch_;

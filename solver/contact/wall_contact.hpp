@@ -34,25 +34,19 @@ struct WallState {
   }
 };
 
+// The contact of particle i with an infinite-mass surface moving at u, once its geometry is known:
+// unit normal n from the surface toward the particle's centre, overlap > 0, and the particle's
+// tangential spring against this surface in shear[0..2].
 template <bool Friction, bool Rolling>
-inline void wall_contact(std::uint32_t i, std::size_t w, const WallState& s, ParticleStore& p,
-                         const WallConstants& c, ContactSum& sum) {
+inline void surface_contact(std::uint32_t i, double nx, double ny, double nz, double overlap,
+                            double ux, double uy, double uz, double* shear, const ParticleStore& p,
+                            const WallConstants& c, ContactSum& sum) {
   const double ri = p.radius[i];
-  const double overlap =
-      ri - ((p.x[i] - s.px) * s.nx + (p.y[i] - s.py) * s.ny + (p.z[i] - s.pz) * s.nz);
-  if (!(overlap > 0.0)) {
-    if constexpr (Friction) {
-      double* shear = &p.wall_shear[3 * (i * p.walls + w)];
-      shear[0] = shear[1] = shear[2] = 0.0;
-    }
-    return;
-  }
-  const double nx = s.nx, ny = s.ny, nz = s.nz;
   const double a = ri - 0.5 * overlap;
   const double wx = p.pwx[i], wy = p.pwy[i], wz = p.pwz[i];
-  const double rx = (p.pvx[i] - s.ux) - a * (wy * nz - wz * ny);
-  const double ry = (p.pvy[i] - s.uy) - a * (wz * nx - wx * nz);
-  const double rz = (p.pvz[i] - s.uz) - a * (wx * ny - wy * nx);
+  const double rx = (p.pvx[i] - ux) - a * (wy * nz - wz * ny);
+  const double ry = (p.pvy[i] - uy) - a * (wz * nx - wx * nz);
+  const double rz = (p.pvz[i] - uz) - a * (wx * ny - wy * nx);
   const double vn = rx * nx + ry * ny + rz * nz;
   const double spring = c.law.normal_stiffness * overlap;
   const double fn = spring - p.wall_damping[i] * vn;
@@ -61,7 +55,6 @@ inline void wall_contact(std::uint32_t i, std::size_t w, const WallState& s, Par
   sum.ex += edge * nx, sum.ey += edge * ny, sum.ez += edge * nz;
   sum.runaway |= overlap > 0.5 * ri;
   if constexpr (Friction) {
-    double* shear = &p.wall_shear[3 * (i * p.walls + w)];
     double ftx, fty, ftz;
     tangential_spring(shear[0], shear[1], shear[2], nx, ny, nz, rx - vn * nx, ry - vn * ny,
                       rz - vn * nz, c.law.tangential_stiffness, c.law.friction * std::fabs(fn),
@@ -75,6 +68,20 @@ inline void wall_contact(std::uint32_t i, std::size_t w, const WallState& s, Par
     rolling_torque(wx, wy, wz, nx, ny, nz, c.law.rolling_friction * ri * std::fabs(fn),
                    p.inv_inertia[i], c.dt, sum.tx, sum.ty, sum.tz);
   }
+}
+
+template <bool Friction, bool Rolling>
+inline void wall_contact(std::uint32_t i, std::size_t w, const WallState& s, ParticleStore& p,
+                         const WallConstants& c, ContactSum& sum) {
+  const double overlap =
+      p.radius[i] - ((p.x[i] - s.px) * s.nx + (p.y[i] - s.py) * s.ny + (p.z[i] - s.pz) * s.nz);
+  double* shear = Friction ? &p.wall_shear[3 * (i * p.walls + w)] : nullptr;
+  if (!(overlap > 0.0)) {
+    if constexpr (Friction) shear[0] = shear[1] = shear[2] = 0.0;
+    return;
+  }
+  surface_contact<Friction, Rolling>(i, s.nx, s.ny, s.nz, overlap, s.ux, s.uy, s.uz, shear, p, c,
+                                     sum);
 }
 
 }  // namespace screendem

@@ -12,18 +12,27 @@ void for_each_array(ParticleStore& s, Fn&& fn) {
         &s.wy,   &s.wz,       &s.pvx,         &s.pvy,         &s.pvz,   &s.pwx,   &s.pwy,
         &s.pwz,  &s.fx,       &s.fy,          &s.fz,          &s.tx,    &s.ty,    &s.tz,
         &s.ex,   &s.ey,       &s.ez,          &s.ref_x,       &s.ref_y, &s.ref_z, &s.radius,
-        &s.mass, &s.inv_mass, &s.inv_inertia, &s.wall_damping})
+        &s.mass, &s.inv_mass, &s.inv_inertia, &s.wall_damping, &s.entry_time, &s.cross_x})
     fn(*a);
   fn(s.id);
   fn(s.material);
+  fn(s.size_class);
   fn(s.view);
+}
+
+// Arrays with `stride` values per particle.
+template <class Fn>
+void for_each_strided(ParticleStore& s, Fn&& fn) {
+  fn(s.wall_shear, 3 * s.walls);
+  fn(s.deck_key, s.deck_slots);
+  fn(s.deck_shear, 3 * s.deck_slots);
 }
 
 }  // namespace
 
 void ParticleStore::resize(std::size_t n) {
   for_each_array(*this, [n](auto& a) { a.resize(n); });
-  wall_shear.resize(3 * walls * n);
+  for_each_strided(*this, [n](auto& a, std::size_t stride) { a.resize(stride * n); });
 }
 
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
@@ -34,12 +43,12 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
     old.assign(a.begin(), a.end());
     for (std::size_t k = 0; k < order.size(); ++k) a[k] = old[order[k]];
   });
-  thread_local std::vector<double> old_shear;
-  old_shear.assign(wall_shear.begin(), wall_shear.end());
-  const std::size_t stride = 3 * walls;
-  for (std::size_t k = 0; k < order.size(); ++k)
-    for (std::size_t c = 0; c < stride; ++c)
-      wall_shear[k * stride + c] = old_shear[order[k] * stride + c];
+  for_each_strided(*this, [&order](auto& a, std::size_t stride) {
+    thread_local std::remove_reference_t<decltype(a)> old;
+    old.assign(a.begin(), a.end());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      for (std::size_t c = 0; c < stride; ++c) a[k * stride + c] = old[order[k] * stride + c];
+  });
 }
 
 void ParticleStore::compact(const std::vector<std::uint8_t>& keep) {
@@ -49,15 +58,15 @@ void ParticleStore::compact(const std::vector<std::uint8_t>& keep) {
       if (keep[k]) a[out++] = a[k];
     a.resize(out);
   });
-  const std::size_t stride = 3 * walls;
-  std::size_t out = 0;
-  for (std::size_t k = 0; k < keep.size(); ++k)
-    if (keep[k]) {
-      for (std::size_t c = 0; c < stride; ++c)
-        wall_shear[out * stride + c] = wall_shear[k * stride + c];
-      ++out;
-    }
-  wall_shear.resize(out * stride);
+  for_each_strided(*this, [&keep](auto& a, std::size_t stride) {
+    std::size_t out = 0;
+    for (std::size_t k = 0; k < keep.size(); ++k)
+      if (keep[k]) {
+        for (std::size_t c = 0; c < stride; ++c) a[out * stride + c] = a[k * stride + c];
+        ++out;
+      }
+    a.resize(out * stride);
+  });
 }
 
 }  // namespace screendem

@@ -43,6 +43,15 @@ struct ParticleStore {
   // tangential spring against each plane wall, 3 * walls values per particle, m
   HotVector<double> wall_shear;
   std::size_t walls = 0;
+  // screen scenes: size class (feed order; explicit particles get the class count), time of the
+  // first crossing of x = 0 (NaN before), deck-frame x where the centre last went below z = 0 (NaN
+  // while above)
+  HotVector<std::uint16_t> size_class;
+  HotVector<double> entry_time, cross_x;
+  // springs against the deck's wires: deck_slots per particle, key 0 = free (deck_contact.hpp)
+  HotVector<std::int32_t> deck_key;
+  HotVector<double> deck_shear;  // 3 per slot, m
+  std::size_t deck_slots = 0;
 
   HotVector<PartnerView> view;  // one per particle, see PartnerView
 

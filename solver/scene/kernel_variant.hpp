@@ -11,9 +11,11 @@ struct KernelVariant {
   bool rolling = false;       // rolling resistance
   bool moving_walls = false;  // any wall vibrates
   bool canonical = true;      // sums in partner-id order (false: each pair once, scattered)
+  bool screen = false;        // a wire deck, a feed and sinks
 
   std::string name() const {
     std::string n = "spheres";
+    if (screen) n += "+screen";
     n += friction ? "+friction" : "+frictionless";
     if (rolling) n += "+rolling";
     n += moving_walls ? "+moving_walls" : "+static_walls";

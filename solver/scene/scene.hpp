@@ -10,6 +10,7 @@
 
 #include "contact/contact_law.hpp"
 #include "geometry/plane_wall.hpp"
+#include "geometry/screen_deck.hpp"
 
 namespace screendem {
 
@@ -37,6 +38,30 @@ struct LatticeSpec {
   double random_speed = 0.0;  // each velocity component plus uniform(-random_speed, random_speed)
 };
 
+// [feed]: a constant mass flow of spheres in discrete size classes (PHYSICS.md §3).
+struct SizeClass {
+  double diameter = 0.0;       // m
+  double mass_fraction = 0.0;  // of the feed's mass flow
+};
+
+struct FeedSpec {
+  double mass_flow_rate = 0.0;  // kg/s, the whole width
+  double inlet_length = 0.0;    // m, from the upstream end
+  double drop_height = 0.0;     // m, of the centres above the deck
+  Eigen::Vector3d inlet_velocity{0, 0, 0};  // deck frame, relative to the deck, m/s
+  double random_velocity = 0.0;  // each component plus uniform(-this, this), m/s
+  int material = 0;
+  std::vector<SizeClass> classes;
+};
+
+// [analysis]: the screening results of PHYSICS.md §4.
+struct AnalysisSpec {
+  int bins = 0;                         // along the mesh; 0 = one per pitch
+  int interval = 100;                   // steps between samples of hold-up and velocities
+  std::optional<double> steady_from;    // empty: "auto"
+  double block_duration = 1.0;          // s, for steady-state detection and the spread
+};
+
 struct Scene {
   std::string name;  // the config file's stem
   // [simulation]
@@ -57,6 +82,10 @@ struct Scene {
   std::vector<ParticleSpec> particles;
   std::vector<LatticeSpec> lattices;
   std::vector<PlaneWall> walls;
+  // [screen], [feed], [analysis]
+  std::optional<ScreenSpec> screen;
+  std::optional<FeedSpec> feed;
+  AnalysisSpec analysis;
   // [output]
   bool final_state = true;
   double trace_interval = 0.0;  // s of simulated time; 0 = no trace

@@ -1,0 +1,2 @@
+add_library(screendem_analysis screening_record.cpp screening_results.cpp)
+target_include_directories(screendem_analysis PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,156 @@
+#include "io/screen_config.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace screendem {
+namespace {
+
+const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+const auto non_negative = [](double v) { return v >= 0.0 && std::isfinite(v); };
+
+// Room around the deck: thrown or falling particles stay inside the cells' box.
+double deck_margin(const Scene& s) {
+  double largest = 0.0;
+  if (s.feed)
+    for (const auto& c : s.feed->classes) largest = std::max(largest, c.diameter);
+  return std::max(0.05, 2.0 * (largest + s.screen->amplitude));
+}
+
+}  // namespace
+
+void read_screen(TomlReader& r, Scene& s) {
+  ScreenSpec d;
+  d.length = r.number("length", std::nullopt, positive, "> 0 m (mesh from x = 0 to x = length)");
+  d.aperture = r.number("aperture", std::nullopt, positive, "> 0 m (clear opening)");
+  d.wire_diameter = r.number("wire_diameter", std::nullopt, positive, "> 0 m");
+  d.width = r.number("width", std::nullopt, positive, "> 0 m");
+  d.inclination_deg = r.number(
+      "inclination_deg", 0.0, [](double a) { return a >= 0.0 && a < 60.0; },
+      "0 <= degrees < 60 (sloping down toward the discharge)");
+  const std::string shape = r.string("wire_shape", "round");
+  if (shape == "round")
+    d.wire_shape = WireShape::round;
+  else if (shape == "square")
+    d.wire_shape = WireShape::square;
+  else
+    r.fail("wire_shape", fmt::format("is \"{}\"; allowed: \"round\" or \"square\"", shape));
+  const std::string mesh = r.string("mesh", "square");
+  if (mesh == "square")
+    d.mesh = MeshKind::square;
+  else if (mesh == "slots")
+    d.mesh = MeshKind::slots;
+  else
+    r.fail("mesh", fmt::format("is \"{}\"; allowed: \"square\" (wires both ways) or \"slots\" "
+                               "(wires along the deck only)",
+                               mesh));
+  d.periodic_width = r.boolean("periodic_width", true);
+  d.feed_length = r.number("feed_length", 0.1, non_negative, ">= 0 m (solid plate before the mesh)");
+  const double pitch = d.pitch();
+  if (d.length < pitch)
+    r.fail("length", fmt::format("is {:g} m, shorter than one pitch (aperture + wire_diameter = "
+                                 "{:g} m)",
+                                 d.length, pitch));
+  if (d.periodic_width) {
+    const double pitches = d.width / pitch;
+    if (std::fabs(pitches - std::round(pitches)) > 1e-6 * std::max(1.0, pitches) ||
+        std::round(pitches) < 1.0)
+      r.fail("width",
+             fmt::format("is {:g} m = {:.4g} pitches; a periodic width must be a whole number of "
+                         "pitches (aperture + wire_diameter = {:g} m), e.g. {:g} or {:g} m",
+                         d.width, pitches, pitch, std::max(1.0, std::floor(pitches)) * pitch,
+                         std::ceil(pitches) * pitch));
+  }
+  d.height = r.number("height", 0.25, positive, "> 0 m (top of the domain above the deck)");
+  {
+    TomlReader v(r.table("vibration"), "screen.vibration", r.file());
+    d.amplitude = v.number("amplitude", 0.0, non_negative, ">= 0 m (half stroke)");
+    d.frequency = v.number("frequency", 0.0, non_negative, ">= 0 Hz");
+    d.stroke_angle_deg = v.number(
+        "stroke_angle_deg", 45.0, [](double b) { return b >= 0.0 && b <= 90.0; },
+        "0 <= degrees <= 90 (from the deck, toward the discharge and up)");
+    v.finish();
+  }
+  r.finish();
+  s.screen = d;
+}
+
+void read_feed(TomlReader& r, Scene& s) {
+  const ScreenSpec& d = *s.screen;
+  FeedSpec f;
+  f.mass_flow_rate = r.number("mass_flow_rate", std::nullopt, positive, "> 0 kg/s (whole width)");
+  const double upstream = d.feed_length + d.length;
+  f.inlet_length = r.number(
+      "inlet_length", std::min(0.1, upstream),
+      [&](double v) { return v > 0.0 && v <= upstream; },
+      fmt::format("0 < m <= feed_length + length = {:g}", upstream));
+  f.drop_height = r.number("drop_height", 0.05, positive, "> 0 m (centres above the deck)");
+  f.inlet_velocity = r.vector3("inlet_velocity", Eigen::Vector3d::Zero());
+  if (!f.inlet_velocity.allFinite()) r.fail("inlet_velocity", "must be finite");
+  f.random_velocity = r.number("random_velocity", 0.01, non_negative, ">= 0 m/s");
+  f.material = material_index(s, r);
+  toml::array* classes = r.array_of_tables("size_classes");
+  if (!classes || classes->empty())
+    r.fail("size_classes", "at least one [[feed.size_classes]] (diameter, mass_fraction) is "
+                           "required");
+  double total = 0.0, largest = 0.0;
+  for (auto& node : *classes) {
+    TomlReader c(*node.as_table(), "feed.size_classes", r.file());
+    SizeClass k;
+    k.diameter = c.number("diameter", std::nullopt, positive, "> 0 m");
+    k.mass_fraction = c.number(
+        "mass_fraction", std::nullopt, [](double v) { return v > 0.0 && v <= 1.0; }, "0 < f <= 1");
+    if (c.has("shape"))
+      c.fail("shape", "clump shapes are not available yet; size classes are spheres");
+    for (const auto& other : f.classes)
+      if (other.diameter == k.diameter)
+        c.fail("diameter", fmt::format("{:g} m is given twice", k.diameter));
+    total += k.mass_fraction;
+    largest = std::max(largest, k.diameter);
+    f.classes.push_back(k);
+    c.finish();
+  }
+  if (std::fabs(total - 1.0) > 1e-6)
+    r.fail("size_classes",
+           fmt::format("the mass fractions sum to {:.6g}; they must sum to 1", total));
+  std::sort(f.classes.begin(), f.classes.end(),
+            [](const SizeClass& a, const SizeClass& b) { return a.diameter < b.diameter; });
+  if (f.inlet_length < largest)
+    r.fail("inlet_length", fmt::format("is {:g} m, shorter than the largest diameter {:g} m",
+                                       f.inlet_length, largest));
+  if (d.periodic_width ? d.width < largest : d.width < 1.01 * largest)
+    r.fail("size_classes", fmt::format("the largest diameter {:g} m does not fit in the width "
+                                       "{:g} m",
+                                       largest, d.width));
+  const double lowest = 0.5 * largest + d.wire_radius() + d.amplitude;
+  if (f.drop_height <= lowest || f.drop_height + 1.5 * largest >= d.height)
+    r.fail("drop_height",
+           fmt::format("is {:g} m; the largest sphere must start clear of the vibrating deck and "
+                       "below the domain top (centres enter up to one diameter higher): {:g} m < "
+                       "drop_height < screen.height - 1.5 diameters = {:g} m",
+                       f.drop_height, lowest, d.height - 1.5 * largest));
+  r.finish();
+  s.feed = f;
+}
+
+void read_analysis(TomlReader& r, Scene& s) {
+  AnalysisSpec a;
+  a.bins = static_cast<int>(r.integer("bins", 0, 0));
+  a.interval = static_cast<int>(r.integer("interval", 100, 1));
+  a.steady_from = r.number_or_auto("steady_state", non_negative, "a start time >= 0 s");
+  a.block_duration = r.number("block_duration", 1.0, positive, "> 0 s");
+  r.finish();
+  s.analysis = a;
+}
+
+void derive_screen_domain(Scene& s) {
+  const ScreenSpec& d = *s.screen;
+  const double margin = deck_margin(s);
+  s.domain_lower = {-d.feed_length - margin, 0.0, -d.wire_diameter - margin};
+  s.domain_upper = {d.length + margin, d.width, d.height};
+  s.periodic = {false, d.periodic_width, false};
+}
+
+}  // namespace screendem

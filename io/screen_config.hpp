@@ -1,0 +1,22 @@
+#pragma once
+// Reading [screen], [feed] and [analysis] (DESIGN.md §4, PHYSICS.md §3-4), with the same strictness
+// as the rest of the config; a screen scene derives its domain from the deck.
+
+#include "io/toml_reader.hpp"
+#include "scene/scene.hpp"
+
+namespace screendem {
+
+// [screen] and [screen.vibration] into scene.screen.
+void read_screen(TomlReader& screen, Scene& scene);
+// [feed] and its [[feed.size_classes]] into scene.feed (needs scene.screen and the materials).
+void read_feed(TomlReader& feed, Scene& scene);
+// [analysis] into scene.analysis.
+void read_analysis(TomlReader& analysis, Scene& scene);
+// The box a screen scene runs in: the deck with room around it, periodic across when the width is.
+void derive_screen_domain(Scene& scene);
+
+// The index of the material named by key "material" (default: the first material).
+int material_index(const Scene& scene, TomlReader& reader);
+
+}  // namespace screendem

@@ -1,0 +1,149 @@
+#pragma once
+// Particle contacts with the screen deck: the wires of the mesh and the solid feed plate, found by
+// the O(1) lattice lookup of PHYSICS.md §3 (only wires whose index is within reach of x/p and y/p),
+// never by a search over wires. Each contact is the wall law of wall_contact.hpp against a body
+// moving rigidly with the deck.
+//
+// A wire contact's tangential spring lives in one of the particle's deck slots, keyed by the wire
+// (3 * index + kind), so it follows the contact from step to step.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "contact/wall_contact.hpp"
+#include "geometry/screen_deck.hpp"
+
+namespace screendem {
+
+struct DeckConstants {
+  double pitch = 0.0, wire_radius = 0.0, length = 0.0, feed_length = 0.0;
+  int wires_across = 0;      // wires along x per period of the width (periodic) or the last index
+  int last_cross_wire = 0;   // wires along y at x = i p, i = 0 .. last_cross_wire
+  bool periodic_width = true, square_wires = false, cross_wires = true;
+  std::uint32_t slots = 0;   // spring slots per particle
+
+  static DeckConstants of(const ScreenSpec& s, std::uint32_t slots) {
+    DeckConstants d;
+    d.pitch = s.pitch();
+    d.wire_radius = s.wire_radius();
+    d.length = s.length;
+    d.feed_length = s.feed_length;
+    d.wires_across = static_cast<int>(std::lround(s.width / d.pitch));
+    d.last_cross_wire = static_cast<int>(std::floor(s.length / d.pitch * (1.0 + 1e-12)));
+    d.periodic_width = s.periodic_width;
+    d.square_wires = s.wire_shape == WireShape::square;
+    d.cross_wires = s.mesh == MeshKind::square;
+    d.slots = slots;
+    return d;
+  }
+  // Wires one sphere of radius r can touch at once: those within r + d_w/2 in x and in y.
+  static std::uint32_t slots_for(const ScreenSpec& s, double max_radius) {
+    const double reach = max_radius + s.wire_radius();
+    const auto per_axis = static_cast<std::uint32_t>(std::floor(2.0 * reach / s.pitch())) + 1;
+    return (s.mesh == MeshKind::square ? 2 : 1) * per_axis + 1;  // + the feed plate
+  }
+};
+
+// The deck's displacement and velocity at the current time (deck frame, y components are 0).
+struct DeckState {
+  double sx = 0, sz = 0, ux = 0, uz = 0;
+  static DeckState at(const ScreenSpec& s, double t) {
+    const Eigen::Vector3d d = s.displacement(t), u = s.velocity(t);
+    return {d.x(), d.z(), u.x(), u.z()};
+  }
+};
+
+template <bool Friction, bool Rolling>
+inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckState& s,
+                          ParticleStore& p, const WallConstants& c, ContactSum& sum) {
+  const double r = p.radius[i], rw = d.wire_radius, reach = r + rw;
+  // position relative to the deck at rest
+  const double x = p.x[i] - s.sx, y = p.y[i], z = p.z[i] - s.sz;
+  std::int32_t* keys = Friction ? &p.deck_key[i * d.slots] : nullptr;
+  double* springs = Friction ? &p.deck_shear[3 * i * d.slots] : nullptr;
+  std::uint32_t used = 0;  // bit q: slot q holds a contact of this step
+
+  // one candidate: dx, dy, dz from the body's core (wire axis, box or plate surface) to the centre
+  auto touch = [&](std::int32_t key, double dx, double dy, double dz, double core_radius) {
+    const double distance2 = dx * dx + dy * dy + dz * dz;
+    const double contact = r + core_radius;
+    if (!(distance2 < contact * contact)) return;
+    double distance = std::sqrt(distance2), nx, ny, nz, overlap;
+    if (distance > 1e-9 * r) {
+      nx = dx / distance, ny = dy / distance, nz = dz / distance;
+      overlap = contact - distance;
+    } else {  // centre inside a square wire: push up through its top face
+      nx = 0.0, ny = 0.0, nz = 1.0;
+      overlap = r + (rw - z);
+    }
+    double scratch[3] = {0.0, 0.0, 0.0};
+    double* spring = scratch;
+    if constexpr (Friction) {
+      std::uint32_t q = 0;
+      while (q < d.slots && keys[q] != key) ++q;
+      if (q == d.slots) {  // a new contact takes a free slot
+        q = 0;
+        while (q < d.slots && (keys[q] != 0 || (used >> q & 1u))) ++q;
+        if (q < d.slots) {
+          keys[q] = key;
+          springs[3 * q] = springs[3 * q + 1] = springs[3 * q + 2] = 0.0;
+        }
+      }
+      if (q < d.slots) {
+        used |= 1u << q;
+        spring = &springs[3 * q];
+      }
+    }
+    surface_contact<Friction, Rolling>(i, nx, ny, nz, overlap, s.ux, 0.0, s.uz, spring, p, c, sum);
+  };
+
+  if (z < reach) {
+    const double pitch = d.pitch;
+    // wires along x at y = j p, from x = 0 to L
+    const int j_first = static_cast<int>(std::ceil((y - reach) / pitch));
+    const int j_last = static_cast<int>(std::floor((y + reach) / pitch));
+    const double cx = std::clamp(x, 0.0, d.length);
+    for (int j = j_first; j <= j_last; ++j) {
+      int index = j;
+      if (d.periodic_width) {
+        index = j % d.wires_across;
+        if (index < 0) index += d.wires_across;
+      } else if (j < 0 || j > d.wires_across) {
+        continue;
+      }
+      const double wy = j * pitch;
+      const std::int32_t key = 3 * index + 1;
+      if (d.square_wires)
+        touch(key, x - cx, y - std::clamp(y, wy - rw, wy + rw), z - std::clamp(z, -rw, rw), 0.0);
+      else
+        touch(key, x - cx, y - wy, z, rw);
+    }
+    // wires along y at x = i p
+    if (d.cross_wires) {
+      const int i_first = std::max(0, static_cast<int>(std::ceil((x - reach) / pitch)));
+      const int i_last =
+          std::min(d.last_cross_wire, static_cast<int>(std::floor((x + reach) / pitch)));
+      for (int k = i_first; k <= i_last; ++k) {
+        const double wx = k * pitch;
+        const std::int32_t key = 3 * k + 2;
+        if (d.square_wires)
+          touch(key, x - std::clamp(x, wx - rw, wx + rw), 0.0, z - std::clamp(z, -rw, rw), 0.0);
+        else
+          touch(key, x - wx, 0.0, z, rw);
+      }
+    }
+    // the feed plate: its top face at the wires' top, from x = -feed_length to 0
+    if (d.feed_length > 0.0 && x < r)
+      touch(3, x - std::clamp(x, -d.feed_length, 0.0), 0.0, z - rw, 0.0);
+  }
+  if constexpr (Friction) {
+    for (std::uint32_t q = 0; q < d.slots; ++q)
+      if (!(used >> q & 1u) && keys[q] != 0) {
+        keys[q] = 0;
+        springs[3 * q] = springs[3 * q + 1] = springs[3 * q + 2] = 0.0;
+      }
+  }
+}
+
+}  // namespace screendem

@@ -1,0 +1,98 @@
+#include "scene/feeder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "scene/counter_random.hpp"
+
+namespace screendem {
+namespace {
+
+// the feed's streams of the counter generator, apart from the lattice's (0..5)
+constexpr std::uint64_t feed_stream = 16;
+constexpr int attempts_per_particle = 8;
+
+}  // namespace
+
+Feeder::Feeder(const FeedSpec& feed, const ScreenSpec& screen, double density, std::uint64_t seed,
+               double skin)
+    : feed_(feed), screen_(screen), seed_(seed), skin_(skin) {
+  for (const auto& c : feed.classes) {
+    const double r = 0.5 * c.diameter;
+    classes_.push_back({r, density * 4.0 / 3.0 * std::numbers::pi * r * r * r,
+                        feed.mass_flow_rate * c.mass_fraction});
+    largest_radius_ = std::max(largest_radius_, r);
+  }
+}
+
+std::int64_t Feeder::due_count(const ClassState& c, double t) const {
+  // the small relative slack makes a count that is whole up to round-off come out whole
+  return static_cast<std::int64_t>(std::floor(c.rate * t / c.mass * (1.0 + 1e-12)));
+}
+
+std::int64_t Feeder::backlog(double t) const {
+  std::int64_t n = 0;
+  for (const auto& c : classes_) n += due_count(c, t) - c.inserted;
+  return n;
+}
+
+bool Feeder::due(double t) const {
+  for (const auto& c : classes_)
+    if (c.inserted < due_count(c, t)) return true;
+  return false;
+}
+
+double Feeder::nearby_from_z() const {
+  return feed_.drop_height - 2.0 * largest_radius_ - skin_;
+}
+
+void Feeder::place(double t, const Eigen::Vector3d& shift, const Eigen::Vector3d& deck_velocity,
+                   const std::vector<std::array<double, 4>>& nearby,
+                   std::vector<FeedPlacement>& placed) {
+  const std::size_t placed_before = placed.size();
+  const double width = screen_.width, upstream = -screen_.feed_length;
+  auto clear = [&](double x, double y, double z, double r) {
+    auto gap_ok = [&](double ox, double oy, double oz, double orad) {
+      double dy = y - oy;
+      if (screen_.periodic_width) dy -= width * std::nearbyint(dy / width);
+      const double dx = x - ox, dz = z - oz, reach = r + orad + skin_;
+      return dx * dx + dy * dy + dz * dz > reach * reach;
+    };
+    for (const auto& o : nearby)
+      if (!gap_ok(o[0], o[1], o[2], o[3])) return false;
+    for (std::size_t k = placed_before; k < placed.size(); ++k)
+      if (!gap_ok(placed[k].x, placed[k].y, placed[k].z, placed[k].radius)) return false;
+    return true;
+  };
+  // classes in turn, one particle each, so that a crowded inlet delays all classes alike
+  bool progress = true;
+  while (progress) {
+    progress = false;
+    for (std::size_t c = 0; c < classes_.size(); ++c) {
+      ClassState& k = classes_[c];
+      if (k.inserted >= due_count(k, t)) continue;
+      const double r = k.radius;
+      for (int attempt = 0; attempt < attempts_per_particle; ++attempt) {
+        const std::uint64_t n = attempts_++;
+        auto u = [&](std::uint64_t s) { return counter_uniform(seed_, n, feed_stream + s); };
+        const double x = upstream + r + u(0) * (feed_.inlet_length - 2.0 * r);
+        const double y = screen_.periodic_width ? u(1) * width : r + u(1) * (width - 2.0 * r);
+        const double z = feed_.drop_height + 2.0 * largest_radius_ * u(5);
+        const double lx = x + shift.x(), ly = y + shift.y(), lz = z + shift.z();
+        if (!clear(lx, ly, lz, r)) continue;
+        const double jitter = feed_.random_velocity;
+        placed.push_back({lx, ly, lz, r, k.mass,
+                          deck_velocity.x() + feed_.inlet_velocity.x() + jitter * (2 * u(2) - 1),
+                          deck_velocity.y() + feed_.inlet_velocity.y() + jitter * (2 * u(3) - 1),
+                          deck_velocity.z() + feed_.inlet_velocity.z() + jitter * (2 * u(4) - 1),
+                          static_cast<int>(c)});
+        ++k.inserted;
+        progress = true;
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace screendem

@@ -1,0 +1,63 @@
+#pragma once
+// The feed of PHYSICS.md §3: each size class enters at its constant mass rate (the count due by
+// time t is floor(rate t / particle mass)), at drop_height above the deck over the inlet stretch,
+// with the deck's velocity plus the inlet velocity plus a small random part. Centres enter between
+// drop_height and drop_height plus the largest diameter, which spreads them over a layer. Positions come from a
+// counter-based generator keyed by (seed, attempt number), so they do not depend on ranks or on
+// restarts. A particle is placed only with a gap of more than the neighbour skin to every other
+// particle, so it can join the neighbour list at the next rebuild; a crowded inlet defers it.
+
+#include <cstdint>
+#include <vector>
+
+#include "geometry/screen_deck.hpp"
+#include "scene/scene.hpp"
+
+namespace screendem {
+
+struct FeedPlacement {
+  double x, y, z, radius, mass;
+  double vx, vy, vz;
+  int size_class;
+};
+
+class Feeder {
+ public:
+  Feeder(const FeedSpec& feed, const ScreenSpec& screen, double density, std::uint64_t seed,
+         double skin);
+
+  // Whether any particle is due by time t.
+  bool due(double t) const;
+  // Particles due by time t that a crowded inlet has not yet let in.
+  std::int64_t backlog(double t) const;
+  // Places what is due by time t (lab = deck frame at rest plus the deck displacement), against the
+  // particles whose centres are given (only those high enough to be near the inlet matter);
+  // appends the placements to `placed`.
+  void place(double t, const Eigen::Vector3d& deck_shift, const Eigen::Vector3d& deck_velocity,
+             const std::vector<std::array<double, 4>>& nearby, std::vector<FeedPlacement>& placed);
+  // Lowest centre height (deck frame) a placed particle can have, minus the largest reach: the
+  // particles below cannot be near a placement.
+  double nearby_from_z() const;
+
+  double class_mass(int c) const { return classes_[c].mass; }
+  double class_radius(int c) const { return classes_[c].radius; }
+  std::int64_t inserted(int c) const { return classes_[c].inserted; }
+  std::uint64_t attempts() const { return attempts_; }
+
+ private:
+  struct ClassState {
+    double radius, mass, rate;  // rate in kg/s
+    std::int64_t inserted = 0;
+  };
+  std::int64_t due_count(const ClassState& c, double t) const;
+
+  FeedSpec feed_;
+  ScreenSpec screen_;
+  std::uint64_t seed_;
+  double skin_;
+  double largest_radius_ = 0.0;
+  std::vector<ClassState> classes_;
+  std::uint64_t attempts_ = 0;  // the generator's counter
+};
+
+}  // namespace screendem
