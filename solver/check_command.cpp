@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -16,7 +18,26 @@ int check_command(const CheckOptions& options) {
   const Scene& scene = prepared->loaded.scene;
   const TimeStepReport& plan = prepared->time_step;
   const KernelVariant variant = choose_variant(scene);
-  const std::size_t particles = particle_count(scene);
+  std::size_t particles = particle_count(scene);
+  // a screen: the throw theory, and the feed's particle rate and expected hold-up
+  std::optional<ThrowTheory> theory;
+  double feed_per_second = 0.0, expected_holdup = 0.0;
+  if (scene.screen) {
+    theory = throw_theory(*scene.screen, scene.gravity.norm());
+    if (scene.feed) {
+      const double density = scene.materials[scene.feed->material].density;
+      for (const auto& k : scene.feed->classes) {
+        const double mass = density * std::numbers::pi / 6.0 * std::pow(k.diameter, 3);
+        feed_per_second += scene.feed->mass_flow_rate * k.mass_fraction / mass;
+      }
+      // everything on the deck for the time the throw theory needs to carry it over the deck
+      const double speed = std::isfinite(theory->transport_velocity) && theory->transport_velocity > 0
+                               ? theory->transport_velocity
+                               : 0.1;
+      expected_holdup = feed_per_second * (scene.screen->length + scene.screen->feed_length) / speed;
+      particles += static_cast<std::size_t>(expected_holdup);
+    }
+  }
   // per particle: ~35 doubles of state; per list entry (about 12 partners): index, id, damping,
   // spring (3 doubles); walls: 3 doubles each
   const double bytes_per_particle =
@@ -34,6 +55,14 @@ int check_command(const CheckOptions& options) {
     j["shortest_contact_duration_s"] = plan.shortest_contact_duration;
     j["steps"] = steps;
     j["memory_bytes"] = memory;
+    if (theory) {
+      j["throw_number"] = theory->throw_number;
+      j["lift_off_phase_deg"] = theory->lift_off_phase_deg;
+      j["flight_phase_deg"] = theory->flight_phase_deg;
+      j["theoretical_transport_velocity_m_s"] = theory->transport_velocity;
+      j["feed_particles_per_second"] = feed_per_second;
+      j["expected_holdup_particles"] = expected_holdup;
+    }
     for (const auto& d : plan.durations)
       j["contacts"].push_back({{"pair", d.pair},
                                {"reduced_mass_kg", d.reduced_mass},
@@ -44,7 +73,24 @@ int check_command(const CheckOptions& options) {
   }
   std::printf("%s: valid\n", options.config.c_str());
   std::printf("kernel variant:        %s\n", variant.name().c_str());
-  std::printf("particles at start:    %zu\n", particles);
+  std::printf("particles at start:    %zu\n", particle_count(scene));
+  if (theory) {
+    std::printf("throw number K_v:      %.4f\n", theory->throw_number);
+    if (theory->throw_number > 1.0) {
+      std::printf("lift-off phase:        %.2f deg (asin(1/K_v))\n", theory->lift_off_phase_deg);
+      std::printf("flight phase:          %.2f deg\n", theory->flight_phase_deg);
+    } else {
+      std::printf("lift-off:              none, K_v <= 1: particles stay on the deck\n");
+    }
+    if (std::isfinite(theory->transport_velocity))
+      std::printf("transport velocity:    %.4f m/s (point-mass throw theory)\n",
+                  theory->transport_velocity);
+    else
+      std::printf("transport velocity:    no theory for K_v >= 3.297 (several flights per period)\n");
+    if (scene.feed)
+      std::printf("feed:                  %.0f particles/s, about %.0f on the deck at steady state\n",
+                  feed_per_second, expected_holdup);
+  }
   std::printf("contacts:\n");
   for (const auto& d : plan.durations)
     std::printf("  %-40s m* = %.6g kg, T_c = %.6g s, stable dt < %.6g s\n", d.pair.c_str(),

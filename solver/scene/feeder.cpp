@@ -65,33 +65,37 @@ void Feeder::place(double t, const Eigen::Vector3d& shift, const Eigen::Vector3d
       if (!gap_ok(placed[k].x, placed[k].y, placed[k].z, placed[k].radius)) return false;
     return true;
   };
-  // classes in turn, one particle each, so that a crowded inlet delays all classes alike
-  bool progress = true;
-  while (progress) {
-    progress = false;
+  // the class furthest behind goes next; when it finds no room the inlet waits for the next step,
+  // so a crowded inlet delays every class alike and the feed keeps its composition
+  for (;;) {
+    int next = -1;
+    std::int64_t most_behind = 0;
     for (std::size_t c = 0; c < classes_.size(); ++c) {
-      ClassState& k = classes_[c];
-      if (k.inserted >= due_count(k, t)) continue;
-      const double r = k.radius;
-      for (int attempt = 0; attempt < attempts_per_particle; ++attempt) {
-        const std::uint64_t n = attempts_++;
-        auto u = [&](std::uint64_t s) { return counter_uniform(seed_, n, feed_stream + s); };
-        const double x = upstream + r + u(0) * (feed_.inlet_length - 2.0 * r);
-        const double y = screen_.periodic_width ? u(1) * width : r + u(1) * (width - 2.0 * r);
-        const double z = feed_.drop_height + 2.0 * largest_radius_ * u(5);
-        const double lx = x + shift.x(), ly = y + shift.y(), lz = z + shift.z();
-        if (!clear(lx, ly, lz, r)) continue;
-        const double jitter = feed_.random_velocity;
-        placed.push_back({lx, ly, lz, r, k.mass,
-                          deck_velocity.x() + feed_.inlet_velocity.x() + jitter * (2 * u(2) - 1),
-                          deck_velocity.y() + feed_.inlet_velocity.y() + jitter * (2 * u(3) - 1),
-                          deck_velocity.z() + feed_.inlet_velocity.z() + jitter * (2 * u(4) - 1),
-                          static_cast<int>(c)});
-        ++k.inserted;
-        progress = true;
-        break;
-      }
+      const std::int64_t behind = due_count(classes_[c], t) - classes_[c].inserted;
+      if (behind > most_behind) most_behind = behind, next = static_cast<int>(c);
     }
+    if (next < 0) return;
+    ClassState& k = classes_[next];
+    const double r = k.radius;
+    bool placed_one = false;
+    for (int attempt = 0; attempt < attempts_per_particle && !placed_one; ++attempt) {
+      const std::uint64_t n = attempts_++;
+      auto u = [&](std::uint64_t s) { return counter_uniform(seed_, n, feed_stream + s); };
+      const double x = upstream + r + u(0) * (feed_.inlet_length - 2.0 * r);
+      const double y = screen_.periodic_width ? u(1) * width : r + u(1) * (width - 2.0 * r);
+      const double z = feed_.drop_height + 2.0 * largest_radius_ * u(5);
+      const double lx = x + shift.x(), ly = y + shift.y(), lz = z + shift.z();
+      if (!clear(lx, ly, lz, r)) continue;
+      const double jitter = feed_.random_velocity;
+      placed.push_back({lx, ly, lz, r, k.mass,
+                        deck_velocity.x() + feed_.inlet_velocity.x() + jitter * (2 * u(2) - 1),
+                        deck_velocity.y() + feed_.inlet_velocity.y() + jitter * (2 * u(3) - 1),
+                        deck_velocity.z() + feed_.inlet_velocity.z() + jitter * (2 * u(4) - 1),
+                        next});
+      ++k.inserted;
+      placed_one = true;
+    }
+    if (!placed_one) return;
   }
 }
 
