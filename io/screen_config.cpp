@@ -96,7 +96,9 @@ void read_feed(TomlReader& r, Scene& s) {
     r.fail("size_classes", "at least one [[feed.size_classes]] (diameter, mass_fraction) is "
                            "required");
   double total = 0.0, largest = 0.0;
+  toml::table* last_class = nullptr;
   for (auto& node : *classes) {
+    last_class = node.as_table();
     TomlReader c(*node.as_table(), "feed.size_classes", r.file());
     SizeClass k;
     k.diameter = c.number("diameter", std::nullopt, positive, "> 0 m");
@@ -113,8 +115,9 @@ void read_feed(TomlReader& r, Scene& s) {
     c.finish();
   }
   if (std::fabs(total - 1.0) > 1e-6)
-    r.fail("size_classes",
-           fmt::format("the mass fractions sum to {:.6g}; they must sum to 1", total));
+    TomlReader(*last_class, "feed.size_classes", r.file())
+        .fail("mass_fraction",
+              fmt::format("the mass fractions sum to {:.6g}; they must sum to 1", total));
   std::sort(f.classes.begin(), f.classes.end(),
             [](const SizeClass& a, const SizeClass& b) { return a.diameter < b.diameter; });
   if (f.inlet_length < largest)

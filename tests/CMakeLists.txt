@@ -24,7 +24,22 @@ add_executable(validation_tests
   validation/single_particle_test.cpp
   validation/assembly_test.cpp
   validation/robustness_test.cpp
-  validation/vibration_test.cpp)
+  validation/vibration_test.cpp
+  validation/screen_deck_test.cpp)
 target_link_libraries(validation_tests PRIVATE screendem_test_support GTest::gtest_main)
 gtest_discover_tests(validation_tests TEST_PREFIX "validation." DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS validation)
+
+# the screen section: one run made by a ctest fixture, read by several tests
+set(SCREEN_SECTION_OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/output/screen_section")
+add_test(NAME validation.screen_section_run
+         COMMAND screendem run ${PROJECT_SOURCE_DIR}/configs/validation/screen_section.toml
+                 --out ${SCREEN_SECTION_OUTPUT} --quiet --set analysis.steady_state=1.5)
+set_tests_properties(validation.screen_section_run PROPERTIES FIXTURES_SETUP screen_section
+                     LABELS validation)
+add_executable(screen_section_tests validation/screen_section_test.cpp)
+target_link_libraries(screen_section_tests PRIVATE screendem_test_support GTest::gtest_main)
+target_compile_definitions(screen_section_tests PRIVATE
+                           SCREENDEM_SCREEN_SECTION_OUTPUT="${SCREEN_SECTION_OUTPUT}")
+gtest_discover_tests(screen_section_tests TEST_PREFIX "validation." DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS validation FIXTURES_REQUIRED screen_section)

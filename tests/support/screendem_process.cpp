@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -44,6 +45,46 @@ std::filesystem::path fresh_output_dir(const std::string& name) {
   return dir;
 }
 
+namespace {
+
+// A cell as a number ("nan" included); text (e.g. an event's kind) reads as NaN, see read_csv_text.
+double number_or_nan(const std::string& cell) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(cell, &used);
+    return used == cell.size() ? v : std::nan("");
+  } catch (const std::exception&) {
+    return std::nan("");
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> read_csv_text(const std::filesystem::path& path,
+                                       const std::string& column) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  std::string line;
+  std::getline(in, line);
+  std::stringstream header(line);
+  std::size_t index = 0;
+  bool found = false;
+  for (std::string name; std::getline(header, name, ','); ++index)
+    if (name == column) {
+      found = true;
+      break;
+    }
+  if (!found) throw std::runtime_error(path.string() + ": no column " + column);
+  std::vector<std::string> values;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string cell;
+    for (std::size_t k = 0; k <= index; ++k) std::getline(row, cell, ',');
+    values.push_back(cell);
+  }
+  return values;
+}
+
 std::map<std::string, std::vector<double>> read_csv(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path.string());
@@ -57,7 +98,7 @@ std::map<std::string, std::vector<double>> read_csv(const std::filesystem::path&
     std::stringstream row(line);
     std::size_t k = 0;
     for (std::string cell; std::getline(row, cell, ',') && k < names.size(); ++k)
-      columns[names[k]].push_back(std::stod(cell));
+      columns[names[k]].push_back(number_or_nan(cell));
   }
   return columns;
 }

@@ -11,17 +11,19 @@
 namespace screendem::testing {
 namespace {
 
-std::string n3_text() {
-  std::ifstream in(config_path("validation/N3.toml"));
+std::string config_text(const std::string& config) {
+  std::ifstream in(config_path(config));
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
 }
 
-// Writes N3.toml with `from` replaced by `to`; returns the path and the 1-based line of the change.
-std::pair<std::string, int> variant_of_n3(const std::string& name, const std::string& from,
-                                          const std::string& to) {
-  std::string text = n3_text();
+// Writes the config (N3.toml unless named) with `from` replaced by `to`; returns the path and the
+// 1-based line of the change.
+std::pair<std::string, int> variant_of(const std::string& name, const std::string& from,
+                                       const std::string& to,
+                                       const std::string& config = "validation/N3.toml") {
+  std::string text = config_text(config);
   const auto at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   text.replace(at, from.size(), to);
@@ -34,8 +36,9 @@ std::pair<std::string, int> variant_of_n3(const std::string& name, const std::st
 }
 
 void expect_refused(const std::string& name, const std::string& from, const std::string& to,
-                    const std::string& message) {
-  const auto [path, line] = variant_of_n3(name, from, to);
+                    const std::string& message,
+                    const std::string& config = "validation/N3.toml") {
+  const auto [path, line] = variant_of(name, from, to, config);
   for (std::string command : {"check", "run"}) {
     std::vector<std::string> args{command, path};
     if (command == "run")
@@ -123,6 +126,24 @@ TEST(Config, EffectiveConfigurationIsWrittenWithDefaultsAndRerunsIdentically) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(read_json(out / "summary.json")["state_digest"],
             read_json(again / "summary.json")["state_digest"]);
+}
+
+TEST(ConfigErrors, ScreenGeometryAndFeedAreChecked) {
+  const std::string screen = "validation/screen_section.toml";
+  expect_refused("width_not_whole_pitches", "width = 0.03", "width = 0.031",
+                 "a periodic width must be a whole number of pitches", screen);
+  expect_refused("negative_aperture", "aperture = 0.006", "aperture = -0.006",
+                 "screen.aperture: is -0.006; allowed: > 0 m", screen);
+  expect_refused("fractions_not_one", "mass_fraction = 0.4", "mass_fraction = 0.5",
+                 "the mass fractions sum to 1.1; they must sum to 1", screen);
+  expect_refused("wire_shape", "wire_shape = \"round\"", "wire_shape = \"oval\"",
+                 "allowed: \"round\" or \"square\"", screen);
+  expect_refused("drop_height", "drop_height = 0.03", "drop_height = 0.003",
+                 "feed.drop_height: is 0.003 m", screen);
+  expect_refused("unknown_screen_key", "feed_length = 0.06", "feed_lenght = 0.06",
+                 "screen.feed_lenght: unknown key", screen);
+  expect_refused("domain_with_screen", "[screen]\n", "[domain]\nlower = [0, 0, 0]\n[screen]\n",
+                 "a screen scene derives its domain from [screen]", screen);
 }
 
 }  // namespace
