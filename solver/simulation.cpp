@@ -437,13 +437,17 @@ void Simulation::advance_variant(std::int64_t steps) {
     const auto n = static_cast<std::uint32_t>(p.size());
     constexpr std::uint32_t block = pair_block;
     if constexpr (V::canonical) {
+      std::chrono::steady_clock::duration walls{};
       for (std::uint32_t first = 0; first < n; first += block) {
         const std::uint32_t last = std::min(n, first + block);
         pair_contacts_block<V::friction, V::rolling>(first, last, p, list_, pair, pair_scratch_,
                                                      block_sums_.data());
+        const auto walls_start = std::chrono::steady_clock::now();
         for (std::uint32_t i = first; i < last; ++i)
           finish_particle<V>(i, wall_state, deck, wall, block_sums_[i - first]);
+        walls += std::chrono::steady_clock::now() - walls_start;
       }
+      times_.wall_contacts += std::chrono::duration<double>(walls).count();
     } else {
       for (auto* a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz, &p.ex, &p.ey, &p.ez})
         std::fill(a->begin(), a->end(), 0.0);
@@ -453,12 +457,14 @@ void Simulation::advance_variant(std::int64_t steps) {
       for (std::uint32_t first = 0; first < n; first += block)
         runaway |= pair_contacts_scatter<V::friction, V::rolling>(first, std::min(n, first + block),
                                                                   p, list_, pair, pair_scratch_, f);
+      const auto walls_start = std::chrono::steady_clock::now();
       for (std::uint32_t i = 0; i < n; ++i) {
         ContactSum sum{
             p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i],
             p.tz[i], p.ex[i], p.ey[i], p.ez[i], runaway && pair_overlap_runs_away(i, pair)};
         finish_particle<V>(i, wall_state, deck, wall, sum);
       }
+      times_.wall_contacts += seconds_since(walls_start);
     }
     times_.contacts += seconds_since(start);
 

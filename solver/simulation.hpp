@@ -36,7 +36,8 @@ struct NumericalFailure : std::runtime_error {
 // Wall-clock seconds spent per phase of the step.
 struct PhaseTimes {
   double neighbour = 0.0, contacts = 0.0, integration = 0.0;
-  double screen = 0.0;  // feed and samples
+  double wall_contacts = 0.0;  // the part of contacts spent on walls and the deck
+  double screen = 0.0;         // feed and samples
 };
 
 // What the scene needs before the first step: time step and its limits (also printed by check).

@@ -43,3 +43,9 @@ target_compile_definitions(screen_section_tests PRIVATE
                            SCREENDEM_SCREEN_SECTION_OUTPUT="${SCREEN_SECTION_OUTPUT}")
 gtest_discover_tests(screen_section_tests TEST_PREFIX "validation." DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS validation FIXTURES_REQUIRED screen_section)
+
+# the plots of a screen run (scripts/plot_results, Debian's python3-matplotlib)
+add_test(NAME validation.plot_results
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/plot_results ${SCREEN_SECTION_OUTPUT})
+set_tests_properties(validation.plot_results PROPERTIES FIXTURES_REQUIRED screen_section
+                     LABELS validation PASS_REGULAR_EXPRESSION "partition.png")
