@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "analysis/screening_results.hpp"
 #include "io/atomic_file.hpp"
+#include "io/results_h5.hpp"
 #include "io/results_output.hpp"
 #include "io/state_output.hpp"
 #include "scene_setup.hpp"
@@ -164,6 +165,7 @@ int run_command(const RunOptions& options) {
       const ScreeningResults results =
           screening_results(*record, scene.analysis.steady_from, sim.time());
       write_results(out / "results", *record, results, sim.balance_samples());
+      write_results_h5(out / "results.h5", *record, results);
       add_results(summary, results);
     }
     write_atomically(out / "summary.json", [&](std::ostream& s) { s << summary.dump(2) << "\n"; });

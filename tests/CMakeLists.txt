@@ -49,3 +49,9 @@ add_test(NAME validation.plot_results
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/plot_results ${SCREEN_SECTION_OUTPUT})
 set_tests_properties(validation.plot_results PROPERTIES FIXTURES_REQUIRED screen_section
                      LABELS validation PASS_REGULAR_EXPRESSION "partition.png")
+
+# results.h5 holds the same numbers as results/*.csv (read with h5py)
+add_test(NAME validation.results_h5
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/scripts/check_results_h5 ${SCREEN_SECTION_OUTPUT})
+set_tests_properties(validation.results_h5 PROPERTIES FIXTURES_REQUIRED screen_section
+                     LABELS validation PASS_REGULAR_EXPRESSION "results.h5 matches")
