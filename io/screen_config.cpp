@@ -24,8 +24,23 @@ double deck_margin(const Scene& s) {
 void read_screen(TomlReader& r, Scene& s) {
   ScreenSpec d;
   d.length = r.number("length", std::nullopt, positive, "> 0 m (mesh from x = 0 to x = length)");
-  d.aperture = r.number("aperture", std::nullopt, positive, "> 0 m (clear opening)");
   d.wire_diameter = r.number("wire_diameter", std::nullopt, positive, "> 0 m");
+  // the mesh is given by its clear aperture, or by its pitch (aperture = pitch - wire diameter)
+  std::optional<double> pitch_given;
+  if (r.has("pitch")) {
+    pitch_given = r.number("pitch", std::nullopt, positive, "> 0 m (aperture + wire_diameter)");
+    if (d.wire_diameter >= *pitch_given)
+      r.fail("wire_diameter",
+             fmt::format("is {:g} m, thicker than the pitch {:g} m; allowed: less than the pitch",
+                         d.wire_diameter, *pitch_given));
+  }
+  d.aperture = r.number("aperture",
+                        pitch_given ? std::optional(*pitch_given - d.wire_diameter) : std::nullopt,
+                        positive, "> 0 m (clear opening)");
+  if (pitch_given && std::fabs(d.aperture + d.wire_diameter - *pitch_given) > 1e-9 * *pitch_given)
+    r.fail("pitch", fmt::format("is {:g} m, but aperture + wire_diameter = {:g} m; give two of the "
+                                "three",
+                                *pitch_given, d.aperture + d.wire_diameter));
   d.width = r.number("width", std::nullopt, positive, "> 0 m");
   d.inclination_deg = r.number(
       "inclination_deg", 0.0, [](double a) { return a >= 0.0 && a < 60.0; },

@@ -136,6 +136,10 @@ TEST(ConfigErrors, ScreenGeometryAndFeedAreChecked) {
                  "screen.aperture: is -0.006; allowed: > 0 m", screen);
   expect_refused("fractions_not_one", "mass_fraction = 0.4", "mass_fraction = 0.5",
                  "the mass fractions sum to 1.1; they must sum to 1", screen);
+  expect_refused("wire_thicker_than_pitch", "wire_diameter = 0.0015",
+                 "wire_diameter = 0.008\npitch = 0.0075", "thicker than the pitch 0.0075 m", screen);
+  expect_refused("pitch_disagrees", "wire_diameter = 0.0015", "pitch = 0.008\nwire_diameter = 0.0015",
+                 "screen.pitch: is 0.008 m, but aperture + wire_diameter = 0.0075 m", screen);
   expect_refused("wire_shape", "wire_shape = \"round\"", "wire_shape = \"oval\"",
                  "allowed: \"round\" or \"square\"", screen);
   expect_refused("drop_height", "drop_height = 0.03", "drop_height = 0.003",

@@ -164,5 +164,25 @@ TEST(V, BelowThrowNumberOneTheSphereStaysOnTheDeck) {
   }
 }
 
+TEST(Inclination, SphereSlidesDownTheInclinedFeedPlateAtGSinAlphaMinusMuGCosAlpha) {
+  // the V deck at rest, inclined 20 deg, wall friction 0.1 < tan 20 deg, rotation locked: gravity in
+  // the deck frame is g (sin a, 0, -cos a), so the sphere slides at a = g (sin a - mu cos a)
+  const double alpha = 20.0 * std::numbers::pi / 180.0, mu = 0.1, t = 0.2;
+  const auto s = run_final_state(
+      "inclination", "validation/V_deck.toml",
+      {"screen.vibration.amplitude=0.0", "screen.inclination_deg=20.0", "contact.wall.friction=0.1",
+       "particles.0.velocity=[0.0, 0.0, 0.0]", "simulation.end_time=0.2",
+       "particles.0.position=[-1.15, 0.018, " + std::to_string(0.006 - 1.2e-7) + "]"});
+  const double a = g * (std::sin(alpha) - mu * std::cos(alpha));
+  EXPECT_NEAR(s.at("vx")[0], a * t, 2e-3 * a * t);
+  EXPECT_NEAR(s.at("x")[0] + 1.15, 0.5 * a * t * t, 2e-3 * 0.5 * a * t * t);
+  const auto c = run_screendem({"check", config_path("validation/V_deck.toml"), "--json", "--set",
+                                "screen.inclination_deg=10.0"});
+  const auto j = nlohmann::json::parse(c.output);
+  // K_v grows by 1 / cos(alpha), and v by (1 + tan a tan b) (PHYSICS.md §3)
+  EXPECT_NEAR(j["throw_number"].get<double>(), 2.5611 / std::cos(10 * std::numbers::pi / 180),
+              1e-3);
+}
+
 }  // namespace
 }  // namespace screendem::testing

@@ -164,5 +164,22 @@ TEST(ScreenSquareWires, SquareWiresScreenToo) {
   EXPECT_EQ(s["size_classes"][2]["underflow_kg"].get<double>(), 0.0);
 }
 
+TEST(ScreenSideWalls, SideWallsKeepEverySphereOnTheDeck) {
+  const auto out = fresh_output_dir("screen_side_walls");
+  const auto r = run_screendem({"run", config_path(section), "--out", out.string(), "--quiet",
+                                "--set", "screen.periodic_width=false", "--set",
+                                "simulation.end_time=1.5", "--set", "output.final_state=true"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto s = read_json(out / "summary.json");
+  EXPECT_EQ(s["mass_escaped_kg"].get<double>(), 0.0);
+  EXPECT_GT(s["mass_underflow_kg"].get<double>(), 0.0);
+  const auto state = read_csv(out / "final_state.csv");
+  for (std::size_t i = 0; i < state.at("y").size(); ++i) {
+    // inside the walls, up to the contact overlap
+    EXPECT_GT(state.at("y")[i], 0.99 * state.at("radius")[i]);
+    EXPECT_LT(state.at("y")[i], 0.03 - 0.99 * state.at("radius")[i]);
+  }
+}
+
 }  // namespace
 }  // namespace screendem::testing
