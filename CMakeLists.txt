@@ -32,6 +32,7 @@ endif()
 
 add_subdirectory(analysis)
 add_subdirectory(solver)
+add_subdirectory(partitioning)
 add_subdirectory(io)
 
 option(SCREENDEM_TESTS "build the tests" ON)

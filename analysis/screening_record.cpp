@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "analysis/fixed_point.hpp"
+
 namespace screendem {
 
 const char* exit_kind_name(ExitKind kind) {
@@ -26,31 +28,31 @@ Block& ScreeningRecord::block_at(double t) {
   const std::size_t c = classes(), cb = c * static_cast<std::size_t>(layout_.bins);
   while (blocks_.size() <= k) {
     Block b;
-    for (auto* v : {&b.fed_kg, &b.underflow_kg, &b.overflow_kg, &b.escaped_kg, &b.holdup_kg_sum,
-                    &b.velocity_sum, &b.velocity_count})
-      v->assign(c, 0.0);
-    for (auto* v : {&b.underflow_kg_by_bin, &b.slice_velocity_sum, &b.slice_count})
-      v->assign(cb, 0.0);
+    for (auto* v : {&b.fed, &b.underflow, &b.overflow, &b.escaped, &b.holdup_sum, &b.velocity_sum,
+                    &b.velocity_count})
+      v->assign(c, 0);
+    for (auto* v : {&b.underflow_by_bin, &b.slice_velocity_sum, &b.slice_count}) v->assign(cb, 0);
     blocks_.push_back(std::move(b));
   }
   return blocks_[k];
 }
 
 void ScreeningRecord::fed(double t, int size_class, double mass) {
-  if (size_class < static_cast<int>(classes())) block_at(t).fed_kg[size_class] += mass;
+  if (size_class < static_cast<int>(classes())) block_at(t).fed[size_class] += mass_units(mass);
 }
 
 void ScreeningRecord::removed(const RemovalEvent& e) {
   events_.push_back(e);
   if (e.size_class >= static_cast<int>(classes())) return;
   Block& b = block_at(e.t);
+  const std::int64_t m = mass_units(e.mass);
   switch (e.kind) {
     case ExitKind::underflow:
-      b.underflow_kg[e.size_class] += e.mass;
-      b.underflow_kg_by_bin[e.size_class * layout_.bins + bin_of(e.x)] += e.mass;
+      b.underflow[e.size_class] += m;
+      b.underflow_by_bin[e.size_class * layout_.bins + bin_of(e.x)] += m;
       break;
-    case ExitKind::overflow: b.overflow_kg[e.size_class] += e.mass; break;
-    case ExitKind::escaped: b.escaped_kg[e.size_class] += e.mass; break;
+    case ExitKind::overflow: b.overflow[e.size_class] += m; break;
+    case ExitKind::escaped: b.escaped[e.size_class] += m; break;
   }
 }
 
@@ -61,14 +63,15 @@ void ScreeningRecord::sample(double t, const double* x, const double* vx, const 
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k = size_class[i];
     if (k >= c) continue;
-    b.holdup_kg_sum[k] += mass[i];
+    b.holdup_sum[k] += mass_units(mass[i]);
     const double xd = x[i] - deck_shift;
     if (xd < 0.0 || xd > layout_.length) continue;
-    b.velocity_sum[k] += vx[i];
-    b.velocity_count[k] += 1.0;
+    const std::int64_t v = speed_units(vx[i]);
+    b.velocity_sum[k] += v;
+    b.velocity_count[k] += 1;
     const std::size_t slice = k * layout_.bins + bin_of(xd);
-    b.slice_velocity_sum[slice] += vx[i];
-    b.slice_count[slice] += 1.0;
+    b.slice_velocity_sum[slice] += v;
+    b.slice_count[slice] += 1;
   }
   ++b.samples;
 }

@@ -31,12 +31,14 @@ struct ScreenLayout {
 };
 
 // Sums over one block of simulated time [k T, (k+1) T); per class c, per bin b at c * bins + b.
+// Masses and velocities in the integer units of fixed_point.hpp, so that the sums (and their
+// reduction across ranks) do not depend on the order of the terms.
 struct Block {
-  std::vector<double> fed_kg, underflow_kg, overflow_kg, escaped_kg;
-  std::vector<double> underflow_kg_by_bin;
-  std::vector<double> holdup_kg_sum;                 // over samples, whole deck
-  std::vector<double> velocity_sum, velocity_count;  // particles over the mesh, 0 <= x <= L
-  std::vector<double> slice_velocity_sum, slice_count;
+  std::vector<std::int64_t> fed, underflow, overflow, escaped;  // mass units
+  std::vector<std::int64_t> underflow_by_bin;
+  std::vector<std::int64_t> holdup_sum;                      // over samples, whole deck
+  std::vector<std::int64_t> velocity_sum, velocity_count;    // over the mesh, 0 <= x <= L
+  std::vector<std::int64_t> slice_velocity_sum, slice_count;
   std::int64_t samples = 0;
 };
 

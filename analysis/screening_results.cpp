@@ -5,12 +5,18 @@
 #include <limits>
 #include <numeric>
 
+#include "analysis/fixed_point.hpp"
+
 namespace screendem {
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
 double sum(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
+double kg(std::int64_t units) { return mass_kg(units); }
+double kg(const std::vector<std::int64_t>& v) {
+  return mass_kg(std::accumulate(v.begin(), v.end(), std::int64_t{0}));
+}
 
 double standard_deviation(const std::vector<double>& values) {
   std::vector<double> v;
@@ -45,19 +51,18 @@ double diameter_at(const std::vector<ClassResult>& c, double level) {
 
 std::optional<std::size_t> steady_state_block(const std::vector<Block>& blocks) {
   auto holdup = [](const Block& b) {
-    return b.samples ? sum(b.holdup_kg_sum) / static_cast<double>(b.samples) : 0.0;
+    return b.samples ? kg(b.holdup_sum) / static_cast<double>(b.samples) : 0.0;
   };
   for (std::size_t k = 0; k + 3 <= blocks.size(); ++k) {
     const Block &a = blocks[k], &b = blocks[k + 1], &c = blocks[k + 2];
     bool balanced = true;
     for (const Block* x : {&a, &b, &c}) {
-      const double fed = sum(x->fed_kg);
-      balanced &= fed > 0.0 &&
-                  std::fabs(fed - sum(x->overflow_kg) - sum(x->underflow_kg)) / fed < 0.02;
+      const double fed = kg(x->fed);
+      balanced &= fed > 0.0 && std::fabs(fed - kg(x->overflow) - kg(x->underflow)) / fed < 0.02;
     }
     if (balanced && variation(holdup(a), holdup(b), holdup(c)) < 0.02 &&
-        variation(sum(a.underflow_kg), sum(b.underflow_kg), sum(c.underflow_kg)) < 0.05 &&
-        variation(sum(a.overflow_kg), sum(b.overflow_kg), sum(c.overflow_kg)) < 0.05)
+        variation(kg(a.underflow), kg(b.underflow), kg(c.underflow)) < 0.05 &&
+        variation(kg(a.overflow), kg(b.overflow), kg(c.overflow)) < 0.05)
       return k;
   }
   return std::nullopt;
@@ -115,27 +120,30 @@ ScreeningResults screening_results(const ScreeningRecord& record,
     std::vector<std::vector<double>> retained_blocks(bins + 1);
     for (std::size_t b = first; b < blocks.size(); ++b) {
       const Block& x = blocks[b];
-      k.feed_kg += x.fed_kg[c];
-      k.underflow_kg += x.underflow_kg[c];
-      k.overflow_kg += x.overflow_kg[c];
-      k.escaped_kg += x.escaped_kg[c];
-      velocity_sum += x.velocity_sum[c];
-      velocity_count += x.velocity_count[c];
-      all_fed_by_block[b] += x.fed_kg[c];
+      const double fed = kg(x.fed[c]);
+      k.feed_kg += fed;
+      k.underflow_kg += kg(x.underflow[c]);
+      k.overflow_kg += kg(x.overflow[c]);
+      k.escaped_kg += kg(x.escaped[c]);
+      velocity_sum += speed_m_s(x.velocity_sum[c]);
+      velocity_count += static_cast<double>(x.velocity_count[c]);
+      all_fed_by_block[b] += fed;
       double passed = 0.0;
       retained_blocks[0].push_back(1.0);
       for (std::size_t s = 0; s < bins; ++s) {
-        const double u = x.underflow_kg_by_bin[c * bins + s];
+        const double u = kg(x.underflow_by_bin[c * bins + s]);
         under_by_bin[s] += u;
         all_under_by_block[b][s] += u;
-        slice_sum[s] += x.slice_velocity_sum[c * bins + s];
-        slice_count[s] += x.slice_count[c * bins + s];
+        slice_sum[s] += speed_m_s(x.slice_velocity_sum[c * bins + s]);
+        slice_count[s] += static_cast<double>(x.slice_count[c * bins + s]);
         passed += u;
-        retained_blocks[s + 1].push_back(x.fed_kg[c] > 0 ? 1.0 - passed / x.fed_kg[c] : nan);
+        retained_blocks[s + 1].push_back(fed > 0 ? 1.0 - passed / fed : nan);
       }
-      partition_blocks.push_back(x.fed_kg[c] > 0 ? x.overflow_kg[c] / x.fed_kg[c] : nan);
-      velocity_blocks.push_back(x.velocity_count[c] > 0 ? x.velocity_sum[c] / x.velocity_count[c]
-                                                        : nan);
+      partition_blocks.push_back(fed > 0 ? kg(x.overflow[c]) / fed : nan);
+      velocity_blocks.push_back(x.velocity_count[c] > 0
+                                    ? speed_m_s(x.velocity_sum[c]) /
+                                          static_cast<double>(x.velocity_count[c])
+                                    : nan);
     }
     k.feed_rate = duration > 0 ? k.feed_kg / duration : nan;
     double passed = 0.0;
@@ -202,8 +210,8 @@ ScreeningResults screening_results(const ScreeningRecord& record,
     double sum_v = 0.0, count = 0.0;
     for (std::size_t c = 0; c < classes; ++c)
       for (std::size_t b = first; b < blocks.size(); ++b) {
-        sum_v += blocks[b].slice_velocity_sum[c * bins + s];
-        count += blocks[b].slice_count[c * bins + s];
+        sum_v += speed_m_s(blocks[b].slice_velocity_sum[c * bins + s]);
+        count += static_cast<double>(blocks[b].slice_count[c * bins + s]);
       }
     r.slice_velocity_all.push_back(count > 0 ? sum_v / count : nan);
   }

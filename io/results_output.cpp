@@ -85,9 +85,10 @@ void write_results(const fs::path& directory, const ScreeningRecord& record,
     for (const auto& b : balance)
       s << number(b.t) << "," << b.balance.fed << "," << b.on_deck << "," << b.balance.underflow
         << "," << b.balance.overflow << "," << b.balance.escaped << ","
-        << number(b.balance.fed_kg) << "," << number(b.on_deck_kg) << ","
-        << number(b.balance.underflow_kg) << "," << number(b.balance.overflow_kg) << ","
-        << number(b.balance.escaped_kg) << "\n";
+        << number(mass_kg(b.balance.fed_mass)) << "," << number(mass_kg(b.on_deck_mass)) << ","
+        << number(mass_kg(b.balance.underflow_mass)) << ","
+        << number(mass_kg(b.balance.overflow_mass)) << ","
+        << number(mass_kg(b.balance.escaped_mass)) << "\n";
   });
 }
 

@@ -1,13 +1,18 @@
-add_library(screendem_solver
+# the particle data and the physics kernels; partitioning/ builds on these
+add_library(screendem_core
   particles/particle_store.cpp
   particles/neighbour_list.cpp
   contact/contact_law.cpp
   contact/contact_history.cpp
   geometry/screen_deck.cpp
-  scene/feeder.cpp
-  simulation.cpp)
-target_include_directories(screendem_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(screendem_solver PUBLIC Eigen3::Eigen fmt::fmt screendem_analysis)
+  scene/feeder.cpp)
+target_include_directories(screendem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
+target_link_libraries(screendem_core PUBLIC Eigen3::Eigen fmt::fmt)
+
+# the time loop, over the core, the decomposition and the screening analysis
+add_library(screendem_solver simulation.cpp)
+target_link_libraries(screendem_solver PUBLIC screendem_core screendem_analysis
+                      screendem_partitioning)
 
 add_executable(screendem main.cpp scene_setup.cpp run_command.cpp check_command.cpp)
 target_link_libraries(screendem PRIVATE screendem_solver screendem_io CLI11::CLI11)

@@ -31,8 +31,8 @@ std::int64_t steps_for(double duration, double dt) {
 
 nlohmann::json summary_of(const Simulation& sim, double wall_seconds, const std::string& status) {
   const auto& p = sim.particles();
-  double mass = 0.0;
-  for (double m : p.mass) mass += m;
+  std::int64_t mass = 0;
+  for (double m : p.mass) mass += mass_units(m);
   const PhaseTimes& t = sim.phase_times();
   const double loop = t.neighbour + t.contacts + t.integration + t.screen;
   nlohmann::json j;
@@ -47,11 +47,11 @@ nlohmann::json summary_of(const Simulation& sim, double wall_seconds, const std:
       loop > 0.0 ? static_cast<double>(sim.particle_steps()) / loop : 0.0;
   j["particles_final"] = p.size();
   const MassBalance& b = sim.balance();
-  j["mass_fed_kg"] = b.fed_kg;
-  j["mass_underflow_kg"] = b.underflow_kg;
-  j["mass_overflow_kg"] = b.overflow_kg;
-  j["mass_escaped_kg"] = b.escaped_kg;
-  j["mass_on_deck_kg"] = mass;
+  j["mass_fed_kg"] = mass_kg(b.fed_mass);
+  j["mass_underflow_kg"] = mass_kg(b.underflow_mass);
+  j["mass_overflow_kg"] = mass_kg(b.overflow_mass);
+  j["mass_escaped_kg"] = mass_kg(b.escaped_mass);
+  j["mass_on_deck_kg"] = mass_kg(mass);
   j["particles_fed"] = b.fed;
   j["particles_underflow"] = b.underflow;
   j["particles_overflow"] = b.overflow;

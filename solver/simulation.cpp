@@ -235,13 +235,17 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
   // the springs leave the old list by pair of ids and come back into the new one
   if (variant_.friction) export_history(particles_, list_, history_);
   if (keep) {
+    // in id order, so that sums over removals do not depend on the storage order
+    removed_.clear();
     for (std::size_t i = 0; i < keep->size(); ++i)
-      if (!(*keep)[i]) {
-        const RemovalEvent e = removal_of(static_cast<std::uint32_t>(i));
-        ++balance_.count(e.kind);
-        balance_.mass(e.kind) += e.mass;
-        if (record_) record_->removed(e);
-      }
+      if (!(*keep)[i]) removed_.push_back(removal_of(static_cast<std::uint32_t>(i)));
+    std::sort(removed_.begin(), removed_.end(),
+              [](const RemovalEvent& a, const RemovalEvent& b) { return a.id < b.id; });
+    for (const RemovalEvent& e : removed_) {
+      ++balance_.count(e.kind);
+      balance_.mass(e.kind) += mass_units(e.mass);
+      if (record_) record_->removed(e);
+    }
     particles_.compact(*keep);  // a removed particle's springs find no entry and are dropped
   }
   search_.rebuild(particles_, list_, particle_damping_);
@@ -302,7 +306,7 @@ void Simulation::feed_particles() {
     // no partners until the next rebuild: the feeder left more than a skin around it
     list_.offset.push_back(list_.offset.back());
     ++balance_.fed;
-    balance_.fed_kg += f.mass;
+    balance_.fed_mass += mass_units(f.mass);
     record_->fed(t, f.size_class, f.mass);
   }
 }
@@ -310,10 +314,9 @@ void Simulation::feed_particles() {
 void Simulation::sample_screen() {
   const auto& p = particles_;
   const double t = time();
-  double on_deck_kg = 0.0;
-  for (double m : p.mass) on_deck_kg += m;
-  balance_samples_.push_back(
-      {t, static_cast<std::int64_t>(p.size()), on_deck_kg, balance_});
+  std::int64_t on_deck_mass = 0;
+  for (double m : p.mass) on_deck_mass += mass_units(m);
+  balance_samples_.push_back({t, static_cast<std::int64_t>(p.size()), on_deck_mass, balance_});
   record_->sample(t, p.x.data(), p.vx.data(), p.mass.data(), p.size_class.data(), p.size(),
                   scene_.screen->displacement(t).x());
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "contact/contact_history.hpp"
+#include "analysis/fixed_point.hpp"
 #include "analysis/screening_record.hpp"
 #include "contact/contact_law.hpp"
 #include "contact/deck_contact.hpp"
@@ -61,24 +62,24 @@ std::size_t particle_count(const Scene& scene);
 // Throws std::invalid_argument naming the limit when the time step is above it.
 void require_stable(const TimeStepReport& plan);
 
-// Where the mass went; fed = on deck + underflow + overflow + escaped at every step.
+// Where the mass went; fed = on deck + underflow + overflow + escaped at every step, exactly: masses
+// are counted in the integer units of analysis/fixed_point.hpp.
 struct MassBalance {
   std::int64_t fed = 0, underflow = 0, overflow = 0, escaped = 0;  // particles
-  double fed_kg = 0, underflow_kg = 0, overflow_kg = 0, escaped_kg = 0;
+  std::int64_t fed_mass = 0, underflow_mass = 0, overflow_mass = 0, escaped_mass = 0;
   std::int64_t& count(ExitKind k) {
     return k == ExitKind::underflow ? underflow : k == ExitKind::overflow ? overflow : escaped;
   }
-  double& mass(ExitKind k) {
-    return k == ExitKind::underflow ? underflow_kg
-                                    : k == ExitKind::overflow ? overflow_kg : escaped_kg;
+  std::int64_t& mass(ExitKind k) {
+    return k == ExitKind::underflow ? underflow_mass
+                                    : k == ExitKind::overflow ? overflow_mass : escaped_mass;
   }
 };
 
 // One sample of the balance (every analysis.interval steps of a screen run).
 struct BalanceSample {
   double t;
-  std::int64_t on_deck;
-  double on_deck_kg;
+  std::int64_t on_deck, on_deck_mass;
   MassBalance balance;
 };
 
@@ -152,6 +153,7 @@ class Simulation {
   std::vector<BalanceSample> balance_samples_;
   std::vector<std::array<double, 4>> near_inlet_;
   std::vector<FeedPlacement> placed_;
+  std::vector<RemovalEvent> removed_;
   GlobalId next_id_ = 0;
   std::vector<std::uint8_t> keep_;
   std::vector<WallState> wall_state_;

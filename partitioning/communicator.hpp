@@ -1,0 +1,70 @@
+#pragma once
+// The few collective operations the time loop needs, over MPI_COMM_WORLD. Every one of them is
+// exact (integer or bitwise reductions, or data moved unchanged), so no result depends on the
+// rank count. A single-rank run never calls them (DESIGN.md §2).
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace screendem {
+
+class Communicator {
+ public:
+  // MPI_Init if needed (the executable's main owns the lifetime: see MpiSession).
+  Communicator();
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+
+  // Bitwise OR of the flags over all ranks.
+  std::uint32_t any(std::uint32_t flags) const;
+  // Element-wise integer sums over all ranks, in place.
+  void sum(std::vector<std::int64_t>& values) const;
+  std::int64_t sum(std::int64_t value) const;
+  std::int64_t max(std::int64_t value) const;
+  double max(double value) const;
+  double min(double value) const;
+  // Every rank's bytes, concatenated in rank order, on every rank.
+  std::vector<std::byte> all_gather(const std::vector<std::byte>& mine) const;
+  // Every rank's bytes on rank 0, concatenated in rank order (empty elsewhere).
+  std::vector<std::byte> gather(const std::vector<std::byte>& mine) const;
+  // outgoing[r] goes to rank r; returns what each rank sent here, concatenated in rank order.
+  std::vector<std::byte> exchange(const std::vector<std::vector<std::byte>>& outgoing) const;
+  // Sends to the lower and upper neighbour (rank - 1, rank + 1; none at the ends) and receives
+  // from them in the same call: returns {from lower, from upper}.
+  std::pair<std::vector<std::byte>, std::vector<std::byte>> swap_with_neighbours(
+      const std::vector<std::byte>& to_lower, const std::vector<std::byte>& to_upper) const;
+  // Rank 0's bytes on every rank.
+  void broadcast(std::vector<std::byte>& bytes) const;
+
+ private:
+  int rank_ = 0, size_ = 1;
+};
+
+// MPI_Init in the constructor, MPI_Finalize in the destructor (only if this session initialised).
+class MpiSession {
+ public:
+  MpiSession(int& argc, char**& argv);
+  ~MpiSession();
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+
+ private:
+  bool initialised_here_ = false;
+};
+
+// Raw bytes of trivially copyable values, for the messages above.
+template <class T>
+void append_bytes(std::vector<std::byte>& out, const T& value) {
+  const auto* p = reinterpret_cast<const std::byte*>(&value);
+  out.insert(out.end(), p, p + sizeof(T));
+}
+template <class T>
+T read_bytes(const std::byte*& in) {
+  T value;
+  std::copy(in, in + sizeof(T), reinterpret_cast<std::byte*>(&value));
+  in += sizeof(T);
+  return value;
+}
+
+}  // namespace screendem
