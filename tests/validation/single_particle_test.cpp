@@ -84,7 +84,8 @@ TEST(Domain, ASphereThatFallsOutOfTheBoxIsRemovedAsEscaped) {
   EXPECT_EQ(summary["particles_final"].get<int>(), 0);
   EXPECT_EQ(summary["particles_escaped"].get<int>(), 1);
   const double m = 2500.0 * 4.0 / 3.0 * std::numbers::pi * std::pow(0.005, 3);
-  EXPECT_NEAR(summary["mass_escaped_kg"].get<double>(), m, 1e-15);
+  // masses are counted in whole units of 1e-12 kg (analysis/fixed_point.hpp): the nearest one
+  EXPECT_NEAR(summary["mass_escaped_kg"].get<double>(), m, 0.5e-12);
   EXPECT_EQ(summary["mass_on_deck_kg"].get<double>(), 0.0);
 }
 
