@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "analysis/fixed_point.hpp"
 
@@ -74,6 +75,65 @@ void ScreeningRecord::sample(double t, const double* x, const double* vx, const 
     b.slice_count[slice] += 1;
   }
   ++b.samples;
+}
+
+namespace {
+
+template <class T>
+void put(std::vector<std::byte>& out, const T& v) {
+  const std::size_t at = out.size();
+  out.resize(at + sizeof(T));
+  std::memcpy(out.data() + at, &v, sizeof(T));
+}
+template <class T>
+T take(const std::byte*& in) {
+  T v;
+  std::memcpy(&v, in, sizeof(T));
+  in += sizeof(T);
+  return v;
+}
+
+template <class Fn>
+void for_each_sum(Block& b, Fn&& fn) {
+  for (auto* v : {&b.fed, &b.underflow, &b.overflow, &b.escaped, &b.underflow_by_bin, &b.holdup_sum,
+                  &b.velocity_sum, &b.velocity_count, &b.slice_velocity_sum, &b.slice_count})
+    fn(*v);
+}
+
+}  // namespace
+
+std::vector<std::byte> ScreeningRecord::to_bytes() const {
+  std::vector<std::byte> out;
+  put(out, static_cast<std::uint64_t>(events_.size()));
+  for (const auto& e : events_) put(out, e);
+  put(out, static_cast<std::uint64_t>(blocks_.size()));
+  for (Block b : blocks_) {
+    put(out, b.samples);
+    for_each_sum(b, [&](std::vector<std::int64_t>& v) {
+      for (std::int64_t x : v) put(out, x);
+    });
+  }
+  return out;
+}
+
+void ScreeningRecord::merge_from(const std::vector<std::byte>& bytes, int ranks) {
+  const std::byte* in = bytes.data();
+  for (int r = 0; r < ranks; ++r) {
+    const auto events = take<std::uint64_t>(in);
+    for (std::uint64_t k = 0; k < events; ++k) events_.push_back(take<RemovalEvent>(in));
+    const auto blocks = take<std::uint64_t>(in);
+    for (std::uint64_t k = 0; k < blocks; ++k) {
+      Block& b = block_at((static_cast<double>(k) + 0.5) * layout_.block_duration);
+      const auto samples = take<std::int64_t>(in);
+      b.samples = std::max(b.samples, samples);  // every rank samples at the same steps
+      for_each_sum(b, [&](std::vector<std::int64_t>& v) {
+        for (std::int64_t& x : v) x += take<std::int64_t>(in);
+      });
+    }
+  }
+  std::stable_sort(events_.begin(), events_.end(), [](const RemovalEvent& a, const RemovalEvent& b) {
+    return a.t != b.t ? a.t < b.t : a.id < b.id;
+  });
 }
 
 }  // namespace screendem

@@ -54,6 +54,12 @@ class ScreeningRecord {
   void sample(double t, const double* x, const double* vx, const double* mass,
               const std::uint16_t* size_class, std::size_t n, double deck_shift);
 
+  // The record as bytes, and the sum of records from several ranks: blocks add up (the samples
+  // count is every rank's, taken once), events are merged in (time, id) order.
+  std::vector<std::byte> to_bytes() const;
+  // Reads the records of `ranks` ranks, concatenated, into this one (which must be empty).
+  void merge_from(const std::vector<std::byte>& bytes, int ranks);
+
   const ScreenLayout& layout() const { return layout_; }
   std::size_t classes() const { return layout_.diameters.size(); }
   const std::vector<RemovalEvent>& events() const { return events_; }

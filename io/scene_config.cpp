@@ -277,7 +277,21 @@ LoadedScene load_scene(const std::string& path, const std::vector<std::string>& 
     r.finish();
   }
 
-  for (const char* later : {"shapes", "parallel"})
+  {
+    TomlReader r(top.table("parallel"), "parallel", path);
+    const std::string partitioner = r.string("partitioner", "metis");
+    if (partitioner != "metis" && partitioner != "prefix")
+      r.fail("partitioner",
+             fmt::format("is \"{}\"; allowed: \"metis\" or \"prefix\"", partitioner));
+    s.parallel.metis = partitioner == "metis";
+    s.parallel.rebalance_interval = r.integer("rebalance_interval", 2000, 1);
+    s.parallel.imbalance_tolerance = r.number(
+        "imbalance_tolerance", 1.1, [](double v) { return v >= 1.0 && std::isfinite(v); },
+        ">= 1 (max / mean cost per rank)");
+    r.finish();
+  }
+
+  for (const char* later : {"shapes"})
     if (top.has(later))
       top.fail(later, "this section is not available yet in this version of screendem");
   top.finish();

@@ -41,6 +41,13 @@ MpiSession::~MpiSession() {
   if (initialised_here_ && !finalized) MPI_Finalize();
 }
 
+int Communicator::world_size() {
+  if (!initialised()) return 1;
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  return size;
+}
+
 Communicator::Communicator() {
   if (!initialised()) MPI_Init(nullptr, nullptr);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);

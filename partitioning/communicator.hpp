@@ -5,12 +5,15 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace screendem {
 
 class Communicator {
  public:
+  // The number of ranks, 1 when MPI was not initialised (tests and benchmarks of one rank).
+  static int world_size();
   // MPI_Init if needed (the executable's main owns the lifetime: see MpiSession).
   Communicator();
   int rank() const { return rank_; }
@@ -56,13 +59,14 @@ class MpiSession {
 // Raw bytes of trivially copyable values, for the messages above.
 template <class T>
 void append_bytes(std::vector<std::byte>& out, const T& value) {
-  const auto* p = reinterpret_cast<const std::byte*>(&value);
-  out.insert(out.end(), p, p + sizeof(T));
+  const std::size_t at = out.size();
+  out.resize(at + sizeof(T));
+  std::memcpy(out.data() + at, &value, sizeof(T));
 }
 template <class T>
 T read_bytes(const std::byte*& in) {
   T value;
-  std::copy(in, in + sizeof(T), reinterpret_cast<std::byte*>(&value));
+  std::memcpy(&value, in, sizeof(T));
   in += sizeof(T);
   return value;
 }

@@ -1,5 +1,6 @@
 #pragma once
-// Velocity Verlet for spheres (PHYSICS.md §1), as simple loops over the arrays that vectorise.
+// Velocity Verlet for spheres (PHYSICS.md §1), as simple loops over the arrays that vectorise. They
+// run over the particles this rank owns, [first_owned, size()).
 
 #include <cmath>
 #include <cstddef>
@@ -12,14 +13,14 @@ namespace screendem {
 // (v + a dt/2 with the old a), which the dashpot and the friction spring see.
 inline void kick_drift(ParticleStore& p, double dt, double gx, double gy, double gz) {
   const double half = 0.5 * dt;
-  const std::size_t n = p.size();
+  const std::size_t first = p.first_owned, n = p.size();
   {
     double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict z = p.z.data();
     double* __restrict vx = p.vx.data(), * __restrict vy = p.vy.data(), * __restrict vz = p.vz.data();
     double* __restrict pvx = p.pvx.data(), * __restrict pvy = p.pvy.data(), * __restrict pvz = p.pvz.data();
     const double* __restrict fx = p.fx.data(), * __restrict fy = p.fy.data(), * __restrict fz = p.fz.data();
     const double* __restrict inv_mass = p.inv_mass.data();
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = first; i < n; ++i) {
       const double ax = fx[i] * inv_mass[i] + gx, ay = fy[i] * inv_mass[i] + gy,
                    az = fz[i] * inv_mass[i] + gz;
       vx[i] += half * ax, vy[i] += half * ay, vz[i] += half * az;
@@ -31,20 +32,20 @@ inline void kick_drift(ParticleStore& p, double dt, double gx, double gy, double
   double* __restrict pwx = p.pwx.data(), * __restrict pwy = p.pwy.data(), * __restrict pwz = p.pwz.data();
   const double* __restrict tx = p.tx.data(), * __restrict ty = p.ty.data(), * __restrict tz = p.tz.data();
   const double* __restrict inv_inertia = p.inv_inertia.data();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = first; i < n; ++i) {
     const double bx = tx[i] * inv_inertia[i], by = ty[i] * inv_inertia[i],
                  bz = tz[i] * inv_inertia[i];
     wx[i] += half * bx, wy[i] += half * by, wz[i] += half * bz;
     pwx[i] = wx[i] + half * bx, pwy[i] = wy[i] + half * by, pwz[i] = wz[i] + half * bz;
   }
-  for (std::size_t i = 0; i < n; ++i) p.refresh_view(i);
+  for (std::size_t i = first; i < n; ++i) p.refresh_view(i);
 }
 
 // Second half: v += a dt/2 with the new forces (plus the contact-edge correction, which acts in
 // this half only).
 inline void kick(ParticleStore& p, double dt, double gx, double gy, double gz) {
   const double half = 0.5 * dt;
-  const std::size_t n = p.size();
+  const std::size_t first = p.first_owned, n = p.size();
   double* __restrict vx = p.vx.data(), * __restrict vy = p.vy.data(), * __restrict vz = p.vz.data();
   double* __restrict wx = p.wx.data(), * __restrict wy = p.wy.data(), * __restrict wz = p.wz.data();
   const double* __restrict fx = p.fx.data(), * __restrict fy = p.fy.data(), * __restrict fz = p.fz.data();
@@ -52,7 +53,7 @@ inline void kick(ParticleStore& p, double dt, double gx, double gy, double gz) {
   const double* __restrict tx = p.tx.data(), * __restrict ty = p.ty.data(), * __restrict tz = p.tz.data();
   const double* __restrict inv_mass = p.inv_mass.data(), * __restrict inv_inertia =
                                                              p.inv_inertia.data();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = first; i < n; ++i) {
     vx[i] += half * ((fx[i] + ex[i]) * inv_mass[i] + gx);
     vy[i] += half * ((fy[i] + ey[i]) * inv_mass[i] + gy);
     vz[i] += half * ((fz[i] + ez[i]) * inv_mass[i] + gz);
@@ -76,12 +77,12 @@ struct DriftCheck {
 
 inline DriftCheck check_drift(const ParticleStore& p, double rebuild_distance2,
                               const double lower[3], const double upper[3]) {
-  const std::size_t n = p.size();
+  const std::size_t first = p.first_owned, n = p.size();
   const double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict z = p.z.data();
   const double *__restrict rx = p.ref_x.data(), *__restrict ry = p.ref_y.data(),
                *__restrict rz = p.ref_z.data();
   int moved_far = 0, outside = 0, not_finite = 0;  // int flags: or-reductions that vectorise
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = first; i < n; ++i) {
     const double dx = x[i] - rx[i], dy = y[i] - ry[i], dz = z[i] - rz[i];
     moved_far |= dx * dx + dy * dy + dz * dz > rebuild_distance2;
     outside |= !inside_box(x[i], y[i], z[i], lower, upper);
@@ -94,10 +95,10 @@ inline DriftCheck check_drift(const ParticleStore& p, double rebuild_distance2,
 // Screen scenes, after the drift: the time a particle first crosses x = 0 (its entry onto the mesh)
 // and the deck-frame x where its centre last went below z = 0 (where it passed, if it does).
 inline void track_deck_crossings(ParticleStore& p, double t, double shift_x, double shift_z) {
-  const std::size_t n = p.size();
+  const std::size_t first = p.first_owned, n = p.size();
   const double* __restrict x = p.x.data(), * __restrict z = p.z.data();
   double* __restrict entry = p.entry_time.data(), * __restrict cross = p.cross_x.data();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = first; i < n; ++i) {
     const double xd = x[i] - shift_x;
     entry[i] = entry[i] != entry[i] && xd >= 0.0 ? t : entry[i];  // x != x: NaN, not entered
     cross[i] = z[i] - shift_z < 0.0 ? (cross[i] != cross[i] ? xd : cross[i]) : NAN;

@@ -3,12 +3,20 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <optional>
 #include <cstdio>
 
 #include "commands.hpp"
+#include "partitioning/communicator.hpp"
 
 int main(int argc, char** argv) {
   using namespace screendem;
+  // MPI only under mpirun/mpiexec (Open MPI sets OMPI_COMM_WORLD_SIZE, PMIx launchers PMIX_RANK):
+  // a plain `screendem` is one rank and never initialises MPI
+  std::optional<MpiSession> mpi;
+  if (std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMIX_RANK") || std::getenv("PMI_SIZE"))
+    mpi.emplace(argc, argv);
   CLI::App app{"screendem: DEM of continuous vibrating screens"};
   app.set_version_flag("--version", std::string("screendem ") + SCREENDEM_VERSION);
   app.require_subcommand(1);

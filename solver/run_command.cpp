@@ -1,4 +1,6 @@
-// screendem run: the time loop with trace and progress, then summary.json and final_state.csv.
+// screendem run: the time loop with trace and progress, then summary.json, the screening results
+// and final_state.csv. With several ranks every rank runs the loop and the collective gathers;
+// rank 0 writes the files.
 
 #include <fmt/format.h>
 
@@ -8,8 +10,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "commands.hpp"
 #include "analysis/screening_results.hpp"
+#include "commands.hpp"
 #include "io/atomic_file.hpp"
 #include "io/results_h5.hpp"
 #include "io/results_output.hpp"
@@ -29,24 +31,27 @@ std::int64_t steps_for(double duration, double dt) {
       std::fabs(steps - nearest) < 1e-9 * std::max(1.0, steps) ? nearest : std::ceil(steps));
 }
 
-nlohmann::json summary_of(const Simulation& sim, double wall_seconds, const std::string& status) {
-  const auto& p = sim.particles();
-  std::int64_t mass = 0;
-  for (double m : p.mass) mass += mass_units(m);
+// Collective: every rank calls it; the summary is complete on rank 0.
+nlohmann::json summary_of(const Simulation& sim, const ParticleStore& all, double wall_seconds,
+                          const std::string& status) {
   const PhaseTimes& t = sim.phase_times();
-  const double loop = t.neighbour + t.contacts + t.integration + t.screen;
+  const MassBalance b = sim.global_balance();
+  const std::array<double, 3> loop = sim.loop_seconds_per_rank();
+  const std::int64_t particle_steps = sim.global_particle_steps();
+  std::int64_t mass = 0;
+  for (double m : all.mass) mass += mass_units(m);
   nlohmann::json j;
   j["version"] = SCREENDEM_VERSION;
   j["status"] = status;
-  j["ranks"] = 1;
+  j["ranks"] = sim.ranks();
   j["steps"] = sim.step();
   j["time_step_s"] = sim.time_step();
   j["sim_time_s"] = sim.time();
   j["wall_time_s"] = wall_seconds;
+  // particle-steps of all ranks over the loop time of the slowest
   j["particle_steps_per_second"] =
-      loop > 0.0 ? static_cast<double>(sim.particle_steps()) / loop : 0.0;
-  j["particles_final"] = p.size();
-  const MassBalance& b = sim.balance();
+      loop[2] > 0.0 ? static_cast<double>(particle_steps) / loop[2] : 0.0;
+  j["particles_final"] = all.size();
   j["mass_fed_kg"] = mass_kg(b.fed_mass);
   j["mass_underflow_kg"] = mass_kg(b.underflow_mass);
   j["mass_overflow_kg"] = mass_kg(b.overflow_mass);
@@ -58,13 +63,15 @@ nlohmann::json summary_of(const Simulation& sim, double wall_seconds, const std:
   j["particles_escaped"] = b.escaped;
   j["feed_backlog"] = sim.feed_backlog();
   j["neighbour_rebuilds"] = sim.rebuilds();
-  j["phase_seconds"] = {
-      {"neighbour", t.neighbour}, {"contacts", t.contacts}, {"integration", t.integration}};
-  j["phase_seconds"]["screen"] = t.screen;
-  // one rank: its own loop time is min, mean and max (issue 4 measures every rank)
-  j["load_balance"] = {{"min", loop}, {"mean", loop}, {"max", loop}};
-  j["state_digest"] = state_digest(p);
-  j["kernel_variant"] = sim.variant().name();
+  j["phase_seconds"] = {{"neighbour", t.neighbour},
+                        {"contacts", t.contacts},
+                        {"wall_contacts", t.wall_contacts},
+                        {"integration", t.integration},
+                        {"screen", t.screen}};
+  j["load_balance"] = {{"min", loop[0]}, {"mean", loop[1]}, {"max", loop[2]}};
+  j["repartitions"] = sim.repartitions();
+  j["state_digest"] = state_digest(all);
+  j["kernel_variant"] = sim.variant().name() + (sim.ranks() > 1 ? "+ranks" : "");
   return j;
 }
 
@@ -79,9 +86,10 @@ int run_command(const RunOptions& options) {
   auto prepared = prepare_scene(options.config, options.overrides, options.end_time, true);
   if (!prepared) return 2;
   Simulation& sim = *prepared->simulation;
+  const bool writer = sim.rank() == 0;
   const Scene& scene = prepared->loaded.scene;
   const TimeStepReport& plan = prepared->time_step;
-  if (sim.time_step() > plan.shortest_contact_duration / 10.0)
+  if (writer && sim.time_step() > plan.shortest_contact_duration / 10.0)
     std::fprintf(stderr,
                  "screendem: warning: time step %.4g s is above a tenth of the shortest contact "
                  "duration (%.4g s): contacts are resolved by fewer than 10 steps\n",
@@ -89,14 +97,19 @@ int run_command(const RunOptions& options) {
 
   const fs::path out =
       options.out.empty() ? fs::path("output") / scene.name : fs::path(options.out);
-  try {
-    fs::create_directories(out);
-    write_atomically(out / "config.toml",
-                     [&](std::ostream& s) { s << prepared->loaded.effective << "\n"; });
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "screendem: cannot write to %s: %s\n", out.c_str(), e.what());
-    return 2;
+  int cannot_write = 0;
+  if (writer) {
+    try {
+      fs::create_directories(out);
+      write_atomically(out / "config.toml",
+                       [&](std::ostream& s) { s << prepared->loaded.effective << "\n"; });
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "screendem: cannot write to %s: %s\n", out.c_str(), e.what());
+      cannot_write = 1;
+    }
   }
+  if (sim.ranks() > 1) cannot_write = static_cast<int>(sim.broadcast_flag(cannot_write != 0));
+  if (cannot_write) return 2;
 
   const std::int64_t total_steps = steps_for(scene.end_time, sim.time_step());
   const std::int64_t trace_every =
@@ -104,10 +117,16 @@ int run_command(const RunOptions& options) {
           ? std::max<std::int64_t>(1, std::llround(scene.trace_interval / sim.time_step()))
           : 0;
   std::optional<StagedFile> trace;
+  auto trace_rows = [&] {
+    const ParticleStore all = sim.gather_particles();
+    if (writer) write_trace_rows(trace->stream(), sim.time(), all);
+  };
   if (trace_every) {
-    trace.emplace(out / "trace.csv");
-    write_trace_header(trace->stream());
-    write_trace_rows(trace->stream(), sim.time(), sim.particles());
+    if (writer) {
+      trace.emplace(out / "trace.csv");
+      write_trace_header(trace->stream());
+    }
+    trace_rows();
   }
 
   const auto start = std::chrono::steady_clock::now();
@@ -122,49 +141,61 @@ int run_command(const RunOptions& options) {
       std::int64_t chunk = std::min<std::int64_t>(total_steps - sim.step(), 2000);
       if (trace_every) chunk = std::min(chunk, trace_every - sim.step() % trace_every);
       sim.advance(chunk);
-      if (trace_every && sim.step() % trace_every == 0)
-        write_trace_rows(trace->stream(), sim.time(), sim.particles());
+      if (trace_every && sim.step() % trace_every == 0) trace_rows();
       const auto now = std::chrono::steady_clock::now();
-      if (!options.quiet && std::chrono::duration<double>(now - last_progress).count() > 2.0) {
+      // rank 0's clock decides, and every rank joins the sums it prints
+      bool report = !options.quiet && std::chrono::duration<double>(now - last_progress).count() > 2.0;
+      if (sim.ranks() > 1) report = sim.broadcast_flag(report);
+      if (report) {
         last_progress = now;
+        const MassBalance b = sim.global_balance();
+        const std::int64_t on_deck = b.fed - b.underflow - b.overflow - b.escaped;
+        const std::int64_t particle_steps = sim.global_particle_steps();
         const double wall = elapsed();
         const double done = static_cast<double>(sim.step()) / static_cast<double>(total_steps);
-        const MassBalance& b = sim.balance();
-        std::fprintf(stderr,
-                     "t = %.4f s of %.4f s, %.0f steps/s, %.3g PSPS, %zu particles on deck, "
-                     "fed %lld = on deck + underflow %lld + overflow %lld + escaped %lld, "
-                     "ETA %.0f s\n",
-                     sim.time(), scene.end_time, static_cast<double>(sim.step()) / wall,
-                     static_cast<double>(sim.particle_steps()) / wall, sim.particles().size(),
-                     static_cast<long long>(b.fed), static_cast<long long>(b.underflow),
-                     static_cast<long long>(b.overflow), static_cast<long long>(b.escaped),
-                     wall * (1.0 - done) / std::max(done, 1e-9));
+        if (writer)
+          std::fprintf(stderr,
+                       "t = %.4f s of %.4f s, %.0f steps/s, %.3g PSPS, %lld particles on deck, "
+                       "fed %lld = on deck + underflow %lld + overflow %lld + escaped %lld, "
+                       "ETA %.0f s\n",
+                       sim.time(), scene.end_time, static_cast<double>(sim.step()) / wall,
+                       static_cast<double>(particle_steps) / wall,
+                       static_cast<long long>(on_deck), static_cast<long long>(b.fed),
+                       static_cast<long long>(b.underflow), static_cast<long long>(b.overflow),
+                       static_cast<long long>(b.escaped),
+                       wall * (1.0 - done) / std::max(done, 1e-9));
       }
     }
   } catch (const NumericalFailure& failure) {
-    std::fprintf(stderr,
-                 "screendem: numerical failure at step %lld (t = %.9g s), particle %llu: %s\n",
-                 static_cast<long long>(failure.step), sim.time(),
-                 static_cast<unsigned long long>(failure.particle_id), failure.what());
+    if (writer)
+      std::fprintf(stderr,
+                   "screendem: numerical failure at step %lld (t = %.9g s), particle %llu: %s\n",
+                   static_cast<long long>(failure.step), sim.time(),
+                   static_cast<unsigned long long>(failure.particle_id), failure.what());
     status = fmt::format("numerical failure at step {}, particle {}: {}", failure.step,
                          failure.particle_id, failure.what());
     exit_code = 3;
   }
 
   const double wall = elapsed();
+  // collective: every rank takes part, rank 0 writes
+  const ParticleStore all = sim.gather_particles();
+  nlohmann::json summary = summary_of(sim, all, wall, status);
+  const std::optional<ScreeningRecord> record = sim.global_record();
+  const std::vector<BalanceSample> balance = sim.global_balance_samples();
+  if (!writer) return exit_code;
   try {
     if (trace) trace->commit();
     if (exit_code == 3) {
       // the emergency state: what the particles were when the failure was found
-      write_final_state(out / "emergency_state.csv", sim.particles());
+      write_final_state(out / "emergency_state.csv", all);
     } else if (scene.final_state) {
-      write_final_state(out / "final_state.csv", sim.particles());
+      write_final_state(out / "final_state.csv", all);
     }
-    nlohmann::json summary = summary_of(sim, wall, status);
-    if (const ScreeningRecord* record = sim.record()) {
+    if (record) {
       const ScreeningResults results =
           screening_results(*record, scene.analysis.steady_from, sim.time());
-      write_results(out / "results", *record, results, sim.balance_samples());
+      write_results(out / "results", *record, results, balance);
       write_results_h5(out / "results.h5", *record, results);
       add_results(summary, results);
     }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -140,7 +141,6 @@ Simulation::Simulation(const Scene& scene)
   if (!std::isfinite(min_radius)) min_radius = max_radius = 1.0;
   const double skin = scene.skin.value_or(0.5 * min_radius);
   if (scene.screen) set_up_screen(skin, max_radius);
-  create_particles(scene);
   const CellBox box = search_.box();
   for (int a = 0; a < 3; ++a)
     if (box.periodic[a] && box.length(a) < 2.0 * (2.0 * max_radius + skin))
@@ -149,6 +149,8 @@ Simulation::Simulation(const Scene& scene)
           "(2 x (largest diameter + skin) = {:g} m)",
           "xyz"[a], box.length(a), 2.0 * (2.0 * max_radius + skin)));
   search_ = NeighbourSearch(box, skin, max_radius);
+  if (Communicator::world_size() > 1) set_up_decomposition(2.0 * max_radius + skin);
+  create_particles(scene);
   rebuild_neighbours();
   // forces at t = 0, so that the first half step has them (this also advances the springs by one
   // v_t dt, so a restart must restore the forces instead of calling it again)
@@ -188,6 +190,84 @@ void Simulation::set_up_screen(double skin, double max_radius) {
                     scene_.seed, skin);
 }
 
+void Simulation::set_up_decomposition(double cutoff) {
+  if (scene_.periodic[0])
+    throw std::invalid_argument(
+        "a periodic x cannot be cut into slabs along x yet: run this scene on one rank");
+  if (!scene_.canonical_order)
+    throw std::invalid_argument(
+        "simulation.canonical_order = false gives results that depend on the rank count: it runs "
+        "on one rank only");
+  // cells a quarter cutoff wide: a slab is at least four of them
+  min_cells_ = 4;
+  cell_width_ = cutoff / min_cells_;
+  first_cell_x_ = scene_.domain_lower.x();
+  const auto cells = static_cast<std::size_t>(
+      std::max(1.0, std::ceil((scene_.domain_upper.x() - first_cell_x_) / cell_width_)));
+  // the initial cost: the particles the scene starts with, and for a screen the deck, where the
+  // feed will be (re-partitioning follows the measured cost)
+  std::vector<std::int64_t> cost(cells, 0);
+  auto cell_of = [&](double x) {
+    return std::min(cells - 1, static_cast<std::size_t>(std::max(0.0, (x - first_cell_x_) / cell_width_)));
+  };
+  for (const auto& s : scene_.particles) cost[cell_of(s.position.x())] += 16;
+  for (const auto& l : scene_.lattices)
+    for (int ix = 0; ix < l.counts[0]; ++ix)
+      cost[cell_of(l.origin.x() + ix * l.spacing)] += 16 * l.counts[1] * l.counts[2];
+  for (std::size_t k = 0; k < cells; ++k) {
+    const double x = first_cell_x_ + (static_cast<double>(k) + 0.5) * cell_width_;
+    cost[k] += scene_.screen ? (x >= -scene_.screen->feed_length && x <= scene_.screen->length) : 1;
+  }
+  const int ranks = Communicator::world_size();
+  std::vector<std::int64_t> traffic(cells, 1);
+  split_ = scene_.parallel.metis ? metis_partition(cost, traffic, ranks, min_cells_)
+                                 : prefix_partition(cost, ranks, min_cells_);
+  decomposition_.emplace(slabs_of(split_, first_cell_x_, cell_width_), cutoff);
+}
+
+std::vector<std::int64_t> Simulation::cell_costs() const {
+  const auto cells = static_cast<std::size_t>(split_.back());
+  std::vector<std::int64_t> cost(cells, 0);
+  const auto& p = particles_;
+  for (std::size_t i = p.first_owned; i < p.size(); ++i) {
+    const auto k = std::min(
+        cells - 1, static_cast<std::size_t>(std::max(0.0, (p.x[i] - first_cell_x_) / cell_width_)));
+    const std::int64_t entries =
+        i + 1 < list_.offset.size() ? list_.offset[i + 1] - list_.offset[i] : 0;
+    cost[k] += 4 + entries;  // a particle's own work, and its partners
+  }
+  decomposition_->communicator().sum(cost);
+  return cost;
+}
+
+void Simulation::rebalance() {
+  if (step_ - last_rebalance_ < scene_.parallel.rebalance_interval) return;
+  last_rebalance_ = step_;
+  const std::vector<std::int64_t> cost = cell_costs();
+  if (imbalance(cost, split_) <= scene_.parallel.imbalance_tolerance) return;
+  const int ranks = decomposition_->ranks();
+  CellSplit split = scene_.parallel.metis
+                        ? metis_partition(cost, std::vector<std::int64_t>(cost.size(), 1), ranks,
+                                          min_cells_)
+                        : prefix_partition(cost, ranks, min_cells_);
+  if (imbalance(cost, split) >= imbalance(cost, split_)) return;  // no better
+  split_ = split;
+  decomposition_->set_slabs(slabs_of(split_, first_cell_x_, cell_width_));
+  ++repartitions_;
+}
+
+void Simulation::raise_failures() {
+  const auto& comm = decomposition_->communicator();
+  const bool mine = pending_failure_.has_value();
+  if (!comm.any(mine ? 1u : 0u)) return;
+  // every rank learns the smallest failing particle id; the failing ranks keep their message
+  const double id = comm.min(mine ? static_cast<double>(pending_failure_->particle_id) : 1e300);
+  if (mine) throw *pending_failure_;
+  throw NumericalFailure(fmt::format("numerical failure of particle {} on another rank",
+                                     static_cast<GlobalId>(id)),
+                         static_cast<GlobalId>(id), step_);
+}
+
 void Simulation::create_particles(const Scene& scene) {
   particles_.walls = walls_.size();
   particles_.resize(particle_count(scene));
@@ -196,6 +276,8 @@ void Simulation::create_particles(const Scene& scene) {
   auto set = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& v, const Eigen::Vector3d& w,
                  double radius, int material, bool fixed_rotation) {
     auto& p = particles_;
+    const GlobalId id = next_id_++;  // ids count every particle, wherever it lives
+    if (decomposition_ && decomposition_->slabs().owner_of(x.x()) != decomposition_->rank()) return;
     p.x[k] = x.x(), p.y[k] = x.y(), p.z[k] = x.z();
     p.vx[k] = v.x(), p.vy[k] = v.y(), p.vz[k] = v.z();
     p.wx[k] = w.x(), p.wy[k] = w.y(), p.wz[k] = w.z();
@@ -209,7 +291,7 @@ void Simulation::create_particles(const Scene& scene) {
     p.material[k] = static_cast<std::uint16_t>(material);
     p.size_class[k] = static_cast<std::uint16_t>(scene.feed ? scene.feed->classes.size() : 0);
     p.entry_time[k] = p.cross_x[k] = not_a_number;
-    p.id[k] = next_id_++;
+    p.id[k] = id;
     p.refresh_view(k);
     ++k;
   };
@@ -229,11 +311,14 @@ void Simulation::create_particles(const Scene& scene) {
               l.velocity + l.random_speed * Eigen::Vector3d(uniform(3), uniform(4), uniform(5));
           set(x, v, Eigen::Vector3d::Zero(), l.radius, l.material, false);
         }
+  particles_.resize(k);
 }
 
 void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
   // the springs leave the old list by pair of ids and come back into the new one
   if (variant_.friction) export_history(particles_, list_, history_);
+  if (decomposition_) rebalance();  // needs the old list (its costs)
+  particles_.drop_ghosts();  // keep is indexed over the owned particles
   if (keep) {
     // in id order, so that sums over removals do not depend on the storage order
     removed_.clear();
@@ -248,7 +333,14 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
     }
     particles_.compact(*keep);  // a removed particle's springs find no entry and are dropped
   }
-  search_.rebuild(particles_, list_, particle_damping_);
+  if (decomposition_) {
+    decomposition_->migrate(particles_, history_);
+    search_.prepare(particles_);
+    decomposition_->gather_ghosts(particles_);
+    search_.build(particles_, list_, particle_damping_);
+  } else {
+    search_.rebuild(particles_, list_, particle_damping_);
+  }
   if (variant_.friction) import_history(particles_, history_, list_);
   ++rebuilds_;
 }
@@ -282,12 +374,23 @@ void Simulation::feed_particles() {
   auto& p = particles_;
   near_inlet_.clear();
   const double from_z = feeder_->nearby_from_z() + shift.z();
-  for (std::size_t i = 0; i < p.size(); ++i)
+  for (std::size_t i = p.first_owned; i < p.size(); ++i)
     if (p.z[i] > from_z) near_inlet_.push_back({p.x[i], p.y[i], p.z[i], p.radius[i]});
+  if (decomposition_) {
+    // every rank places the same particles against all ranks' particles near the inlet, and keeps
+    // those in its slab
+    std::vector<std::byte> mine;
+    for (const auto& q : near_inlet_) append_bytes(mine, q);
+    const std::vector<std::byte> all = decomposition_->communicator().all_gather(mine);
+    near_inlet_.resize(all.size() / sizeof(near_inlet_[0]));
+    std::memcpy(near_inlet_.data(), all.data(), all.size());
+  }
   placed_.clear();
   feeder_->place(t, shift, u, near_inlet_, placed_);
   const double wall_damping_per_sqrt_mass = damping_per_sqrt_mass(scene_.wall_law);
   for (const FeedPlacement& f : placed_) {
+    const GlobalId id = next_id_++;
+    if (decomposition_ && decomposition_->slabs().owner_of(f.x) != decomposition_->rank()) continue;
     const std::size_t k = p.size();
     p.resize(k + 1);  // zero forces, free springs
     p.x[k] = p.ref_x[k] = f.x, p.y[k] = p.ref_y[k] = f.y, p.z[k] = p.ref_z[k] = f.z;
@@ -301,7 +404,7 @@ void Simulation::feed_particles() {
     p.size_class[k] = static_cast<std::uint16_t>(f.size_class);
     p.entry_time[k] = f.x - shift.x() >= 0.0 ? t : not_a_number;
     p.cross_x[k] = not_a_number;
-    p.id[k] = next_id_++;
+    p.id[k] = id;
     p.refresh_view(k);
     // no partners until the next rebuild: the feeder left more than a skin around it
     list_.offset.push_back(list_.offset.back());
@@ -315,10 +418,11 @@ void Simulation::sample_screen() {
   const auto& p = particles_;
   const double t = time();
   std::int64_t on_deck_mass = 0;
-  for (double m : p.mass) on_deck_mass += mass_units(m);
-  balance_samples_.push_back({t, static_cast<std::int64_t>(p.size()), on_deck_mass, balance_});
-  record_->sample(t, p.x.data(), p.vx.data(), p.mass.data(), p.size_class.data(), p.size(),
-                  scene_.screen->displacement(t).x());
+  for (std::size_t i = p.first_owned; i < p.size(); ++i) on_deck_mass += mass_units(p.mass[i]);
+  balance_samples_.push_back({t, static_cast<std::int64_t>(owned()), on_deck_mass, balance_});
+  const std::size_t f = p.first_owned;
+  record_->sample(t, p.x.data() + f, p.vx.data() + f, p.mass.data() + f, p.size_class.data() + f,
+                  owned(), scene_.screen->displacement(t).x());
 }
 
 namespace {
@@ -400,7 +504,7 @@ void Simulation::advance_variant(std::int64_t steps) {
   // steps == 0 computes the forces of the current state only (start-up)
   for (std::int64_t s = 0; s <= steps; ++s) {
     if (s > 0) {
-      const std::size_t n = p.size();
+      const std::size_t first_owned = p.first_owned, n = p.size();
       auto start = std::chrono::steady_clock::now();
       kick_drift(p, dt, gx, gy, gz);
       ++step_;
@@ -411,22 +515,33 @@ void Simulation::advance_variant(std::int64_t steps) {
         lower[2] = -sink_depth_ + shift.z();
         track_deck_crossings(p, time(), shift.x(), shift.z());
       }
-      const DriftCheck check = check_drift(p, rebuild_distance2, lower, upper);
-      particle_steps_ += static_cast<std::int64_t>(n);
+      DriftCheck check = check_drift(p, rebuild_distance2, lower, upper);
+      particle_steps_ += static_cast<std::int64_t>(n - first_owned);
       if (check.not_finite)
-        for (std::size_t i = 0; i < n; ++i)
-          if (!std::isfinite(p.x[i] + p.y[i] + p.z[i]))
-            throw NumericalFailure(fmt::format("position of particle {} is not finite", p.id[i]),
-                                   p.id[i], step_);
+        for (std::size_t i = first_owned; i < n; ++i)
+          if (!std::isfinite(p.x[i] + p.y[i] + p.z[i])) {
+            NumericalFailure failure(
+                fmt::format("position of particle {} is not finite", p.id[i]), p.id[i], step_);
+            if (!decomposition_) throw failure;
+            if (!pending_failure_) pending_failure_ = failure;
+          }
       times_.integration += seconds_since(start);
       start = std::chrono::steady_clock::now();
+      if (decomposition_) {
+        // rebuild and remove on every rank at the same steps: where one rank needs it
+        const std::uint32_t any = decomposition_->communicator().any(
+            (check.moved_far ? 1u : 0u) | (check.outside ? 2u : 0u));
+        check.moved_far = any & 1u, check.outside = any & 2u;
+      }
       if (check.outside) {
-        keep_.resize(n);
-        for (std::size_t i = 0; i < n; ++i)
-          keep_[i] = inside_box(p.x[i], p.y[i], p.z[i], lower, upper);
+        keep_.resize(n - first_owned);
+        for (std::size_t i = first_owned; i < n; ++i)
+          keep_[i - first_owned] = inside_box(p.x[i], p.y[i], p.z[i], lower, upper);
         rebuild_neighbours(&keep_);
       } else if (check.moved_far) {
         rebuild_neighbours();
+      } else if (decomposition_) {
+        decomposition_->refresh_ghosts(p);
       }
       times_.neighbour += seconds_since(start);
     }
@@ -441,7 +556,8 @@ void Simulation::advance_variant(std::int64_t steps) {
     constexpr std::uint32_t block = pair_block;
     if constexpr (V::canonical) {
       std::chrono::steady_clock::duration walls{};
-      for (std::uint32_t first = 0; first < n; first += block) {
+      try {
+      for (auto first = static_cast<std::uint32_t>(p.first_owned); first < n; first += block) {
         const std::uint32_t last = std::min(n, first + block);
         pair_contacts_block<V::friction, V::rolling>(first, last, p, list_, pair, pair_scratch_,
                                                      block_sums_.data());
@@ -450,7 +566,12 @@ void Simulation::advance_variant(std::int64_t steps) {
           finish_particle<V>(i, wall_state, deck, wall, block_sums_[i - first]);
         walls += std::chrono::steady_clock::now() - walls_start;
       }
+      } catch (const NumericalFailure& failure) {
+        if (!decomposition_) throw;
+        if (!pending_failure_) pending_failure_ = failure;
+      }
       times_.wall_contacts += std::chrono::duration<double>(walls).count();
+      if (decomposition_) raise_failures();
     } else {
       for (auto* a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz, &p.ex, &p.ey, &p.ez})
         std::fill(a->begin(), a->end(), 0.0);
@@ -483,6 +604,85 @@ void Simulation::advance_variant(std::int64_t steps) {
       }
     }
   }
+}
+
+}  // namespace screendem
+
+namespace screendem {
+
+ParticleStore Simulation::gather_particles() const {
+  ParticleStore all;
+  all.walls = particles_.walls;
+  all.deck_slots = particles_.deck_slots;
+  ParticleStore& mine = const_cast<ParticleStore&>(particles_);  // pack reads only
+  if (!decomposition_) {
+    all = particles_;
+    return all;
+  }
+  std::vector<std::byte> bytes;
+  for (std::size_t i = mine.first_owned; i < mine.size(); ++i) mine.pack(i, bytes);
+  const std::vector<std::byte> gathered = decomposition_->communicator().gather(bytes);
+  for (const std::byte* in = gathered.data(); in < gathered.data() + gathered.size();)
+    in = all.unpack(in);
+  return all;
+}
+
+MassBalance Simulation::global_balance() const {
+  if (!decomposition_) return balance_;
+  std::vector<std::int64_t> v{balance_.fed,      balance_.underflow,      balance_.overflow,
+                              balance_.escaped,  balance_.fed_mass,       balance_.underflow_mass,
+                              balance_.overflow_mass, balance_.escaped_mass};
+  decomposition_->communicator().sum(v);
+  return {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]};
+}
+
+std::vector<BalanceSample> Simulation::global_balance_samples() const {
+  if (!decomposition_) return balance_samples_;
+  // every rank sampled at the same steps: add them up field by field
+  std::vector<std::int64_t> v;
+  for (const auto& s : balance_samples_)
+    for (std::int64_t x : {s.on_deck, s.on_deck_mass, s.balance.fed, s.balance.underflow,
+                           s.balance.overflow, s.balance.escaped, s.balance.fed_mass,
+                           s.balance.underflow_mass, s.balance.overflow_mass,
+                           s.balance.escaped_mass})
+      v.push_back(x);
+  decomposition_->communicator().sum(v);
+  std::vector<BalanceSample> all(balance_samples_.size());
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const std::int64_t* x = &v[10 * k];
+    all[k] = {balance_samples_[k].t, x[0], x[1], {x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9]}};
+  }
+  return all;
+}
+
+std::optional<ScreeningRecord> Simulation::global_record() const {
+  if (!record_) return std::nullopt;
+  if (!decomposition_) return record_;
+  const auto& comm = decomposition_->communicator();
+  const std::vector<std::byte> all = comm.gather(record_->to_bytes());
+  ScreeningRecord merged(record_->layout());
+  if (comm.rank() == 0) merged.merge_from(all, comm.size());
+  return merged;
+}
+
+bool Simulation::broadcast_flag(bool flag) const {
+  if (!decomposition_) return flag;
+  std::vector<std::byte> bytes{flag ? std::byte{1} : std::byte{0}};
+  decomposition_->communicator().broadcast(bytes);
+  return bytes[0] != std::byte{0};
+}
+
+std::int64_t Simulation::global_particle_steps() const {
+  return decomposition_ ? decomposition_->communicator().sum(particle_steps_) : particle_steps_;
+}
+
+std::array<double, 3> Simulation::loop_seconds_per_rank() const {
+  const double loop = times_.neighbour + times_.contacts + times_.integration + times_.screen;
+  if (!decomposition_) return {loop, loop, loop};
+  const auto& comm = decomposition_->communicator();
+  std::vector<std::int64_t> micro{static_cast<std::int64_t>(loop * 1e6)};
+  comm.sum(micro);
+  return {comm.min(loop), static_cast<double>(micro[0]) * 1e-6 / comm.size(), comm.max(loop)};
 }
 
 }  // namespace screendem

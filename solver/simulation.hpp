@@ -18,6 +18,7 @@
 #include "contact/pair_contact.hpp"
 #include "contact/wall_contact.hpp"
 #include "geometry/plane_wall.hpp"
+#include "partitioning/decomposition.hpp"
 #include "particles/neighbour_list.hpp"
 #include "particles/particle_store.hpp"
 #include "scene/feeder.hpp"
@@ -103,6 +104,24 @@ class Simulation {
   const ScreeningRecord* record() const { return record_ ? &*record_ : nullptr; }
   const std::vector<BalanceSample>& balance_samples() const { return balance_samples_; }
   const Scene& scene() const { return scene_; }
+
+  // With several ranks (collective calls: every rank must make them, in the same order):
+  int rank() const { return decomposition_ ? decomposition_->rank() : 0; }
+  int ranks() const { return decomposition_ ? decomposition_->ranks() : 1; }
+  // Every rank's owned particles, on rank 0 (a copy of the store with one rank; empty elsewhere).
+  ParticleStore gather_particles() const;
+  // The balance, its samples and the screening record summed over the ranks, on rank 0.
+  MassBalance global_balance() const;
+  std::vector<BalanceSample> global_balance_samples() const;
+  std::optional<ScreeningRecord> global_record() const;
+  std::int64_t global_particle_steps() const;
+  // min, mean and max over the ranks of the time-loop seconds
+  std::array<double, 3> loop_seconds_per_rank() const;
+  std::int64_t repartitions() const { return repartitions_; }
+  // Rank 0's flag on every rank.
+  bool broadcast_flag(bool flag) const;
+  // Owned particles of this rank (the store also holds ghosts).
+  std::size_t owned() const { return particles_.size() - particles_.first_owned; }
   // Particles the feed owes (due but not yet let in by a crowded inlet).
   std::int64_t feed_backlog() const { return feeder_ ? feeder_->backlog(time()) : 0; }
 
@@ -113,6 +132,14 @@ class Simulation {
   void create_particles(const Scene& scene);
   // The screen's deck constants, its vibrating walls (back wall, side walls) and its feed.
   void set_up_screen(double skin, double max_radius);
+  // Several ranks: the slabs, from the initial particles' cost (refuses scenes it cannot split).
+  void set_up_decomposition(double cutoff);
+  // Cost of each thin cell along x (particles and their list entries), summed over the ranks.
+  std::vector<std::int64_t> cell_costs() const;
+  // Re-partitions when the cells' cost is out of balance (at rebuilds, at most every interval).
+  void rebalance();
+  // Raises on every rank a numerical failure that one rank found in this step.
+  void raise_failures();
   // Re-sorts and rebuilds the list, carrying the springs over; with keep, first removes the
   // particles whose flag is 0, each recorded as an event.
   void rebuild_neighbours(const std::vector<std::uint8_t>* keep = nullptr);
@@ -155,6 +182,13 @@ class Simulation {
   std::vector<FeedPlacement> placed_;
   std::vector<RemovalEvent> removed_;
   GlobalId next_id_ = 0;
+  // several ranks
+  std::optional<Decomposition> decomposition_;
+  double cell_width_ = 0.0, first_cell_x_ = 0.0;
+  int min_cells_ = 1;
+  CellSplit split_;
+  std::int64_t last_rebalance_ = 0, repartitions_ = 0;
+  std::optional<NumericalFailure> pending_failure_;
   std::vector<std::uint8_t> keep_;
   std::vector<WallState> wall_state_;
   PairBlockScratch pair_scratch_;

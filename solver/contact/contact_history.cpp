@@ -12,6 +12,35 @@ void ContactHistory::clear() {
   shear_z.clear();
 }
 
+void ContactHistory::sort() {
+  std::vector<std::size_t> order(size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [this](std::size_t a, std::size_t b) {
+    return owner[a] != owner[b] ? owner[a] < owner[b] : partner[a] < partner[b];
+  });
+  auto reorder = [&order](auto& v) {
+    auto old = v;
+    for (std::size_t k = 0; k < order.size(); ++k) v[k] = old[order[k]];
+  };
+  reorder(owner);
+  reorder(partner);
+  reorder(shear_x);
+  reorder(shear_y);
+  reorder(shear_z);
+  // a pair's row can arrive twice (from the migrating owner and from the local partner): the
+  // values are the same, keep one
+  std::size_t out = 0;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (out > 0 && owner[out - 1] == owner[k] && partner[out - 1] == partner[k]) continue;
+    owner[out] = owner[k], partner[out] = partner[k];
+    shear_x[out] = shear_x[k], shear_y[out] = shear_y[k], shear_z[out] = shear_z[k];
+    ++out;
+  }
+  for (auto* v : {&shear_x, &shear_y, &shear_z}) v->resize(out);
+  owner.resize(out);
+  partner.resize(out);
+}
+
 void export_history(const ParticleStore& particles, const NeighbourList& list,
                     ContactHistory& history) {
   history.clear();

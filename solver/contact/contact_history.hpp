@@ -16,6 +16,8 @@ struct ContactHistory {
   std::vector<double> shear_x, shear_y, shear_z;
   std::size_t size() const { return owner.size(); }
   void clear();
+  // Restores the (owner, partner) order after rows were appended (migration).
+  void sort();
 };
 
 // Collects the non-zero springs of the list, sorted by (owner id, partner id).

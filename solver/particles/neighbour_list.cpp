@@ -81,6 +81,11 @@ void NeighbourSearch::build_stencil(int cx, int cy, int cz) {
 }
 
 void NeighbourSearch::rebuild(ParticleStore& p, NeighbourList& list, double damping_per_sqrt_mass) {
+  prepare(p);
+  build(p, list, damping_per_sqrt_mass);
+}
+
+void NeighbourSearch::prepare(ParticleStore& p) {
   wrap_periodic(p);
   sort_by_cell(p);
   const std::size_t n = p.size();
@@ -90,6 +95,24 @@ void NeighbourSearch::rebuild(ParticleStore& p, NeighbourList& list, double damp
     p.ref_z[i] = p.z[i];
     p.refresh_view(i);  // wrapped positions
   }
+}
+
+void NeighbourSearch::build(ParticleStore& p, NeighbourList& list, double damping_per_sqrt_mass) {
+  const std::size_t n = p.size();
+  // every particle, ghosts included, bucketed by cell (the store itself is not reordered here)
+  cell_of_particle_.resize(n);
+  std::fill(cell_start_.begin(), cell_start_.end(), 0u);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell_of_particle_[i] = cell_of(p.x[i], p.y[i], p.z[i]);
+    ++cell_start_[cell_of_particle_[i] + 1];
+  }
+  for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+  members_.resize(n);
+  thread_local std::vector<std::uint32_t> fill;
+  fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    members_[fill[cell_of_particle_[i]]++] = static_cast<std::uint32_t>(i);
+
   list.offset.assign(n + 1, 0u);
   list.owner.clear();
   list.partner.clear();
@@ -98,8 +121,8 @@ void NeighbourSearch::rebuild(ParticleStore& p, NeighbourList& list, double damp
   const double il[3] = {inv_length_[0], inv_length_[1], inv_length_[2]};
   const double len[3] = {box_.length(0), box_.length(1), box_.length(2)};
   int last_cell = -1;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const int cell = static_cast<int>(cell_of_particle_[order_[i]]);
+  for (auto i = static_cast<std::uint32_t>(p.first_owned); i < n; ++i) {
+    const int cell = static_cast<int>(cell_of_particle_[i]);
     if (cell != last_cell) {
       const int cx = cell % cells_[0], cy = (cell / cells_[0]) % cells_[1],
                 cz = cell / (cells_[0] * cells_[1]);
@@ -108,7 +131,8 @@ void NeighbourSearch::rebuild(ParticleStore& p, NeighbourList& list, double damp
     }
     candidates_.clear();
     for (std::uint32_t c : stencil_) {
-      for (std::uint32_t j = cell_start_[c]; j < cell_start_[c + 1]; ++j) {
+      for (std::uint32_t m = cell_start_[c]; m < cell_start_[c + 1]; ++m) {
+        const std::uint32_t j = members_[m];
         if (j == i) continue;
         double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
         dx -= len[0] * std::nearbyint(dx * il[0]);

@@ -42,6 +42,11 @@ class NeighbourSearch {
   // (history not carried: see contact_history.hpp). gamma_n of a pair is
   // damping_per_sqrt_mass * sqrt(m*), m* the pair's effective mass.
   void rebuild(ParticleStore& particles, NeighbourList& list, double damping_per_sqrt_mass);
+  // The two halves of rebuild, for several ranks (ghosts arrive in between): wrap, sort by cell and
+  // take the reference positions (no ghosts present) ...
+  void prepare(ParticleStore& particles);
+  // ... then the lists of the owned particles, whose partners may be ghosts.
+  void build(ParticleStore& particles, NeighbourList& list, double damping_per_sqrt_mass);
 
   double skin() const { return skin_; }
   const CellBox& box() const { return box_; }
@@ -62,6 +67,7 @@ class NeighbourSearch {
   std::vector<std::uint32_t> cell_start_, cell_of_particle_, order_;
   std::vector<std::uint32_t> stencil_;  // neighbour cells of one cell, without repeats
   std::vector<std::uint32_t> candidates_;
+  std::vector<std::uint32_t> members_;  // particle indices bucketed by cell
 };
 
 }  // namespace screendem

@@ -69,4 +69,52 @@ void ParticleStore::compact(const std::vector<std::uint8_t>& keep) {
   });
 }
 
+void ParticleStore::pack(std::size_t i, std::vector<std::byte>& bytes) {
+  auto put = [&bytes](const void* data, std::size_t size) {
+    const std::size_t at = bytes.size();
+    bytes.resize(at + size);
+    std::memcpy(bytes.data() + at, data, size);
+  };
+  for_each_array(*this, [&](auto& a) { put(&a[i], sizeof(a[i])); });
+  for_each_strided(*this, [&](auto& a, std::size_t stride) {
+    if (stride) put(&a[i * stride], stride * sizeof(a[0]));
+  });
+}
+
+const std::byte* ParticleStore::unpack(const std::byte* bytes) {
+  const std::size_t k = size();
+  resize(k + 1);
+  for_each_array(*this, [&](auto& a) {
+    std::memcpy(&a[k], bytes, sizeof(a[k]));
+    bytes += sizeof(a[k]);
+  });
+  for_each_strided(*this, [&](auto& a, std::size_t stride) {
+    if (!stride) return;
+    std::memcpy(&a[k * stride], bytes, stride * sizeof(a[0]));
+    bytes += stride * sizeof(a[0]);
+  });
+  return bytes;
+}
+
+void ParticleStore::drop_ghosts() {
+  const std::size_t g = first_owned;
+  if (g == 0) return;
+  for_each_array(*this, [g](auto& a) { a.erase(a.begin(), a.begin() + static_cast<long>(g)); });
+  for_each_strided(*this, [g](auto& a, std::size_t stride) {
+    a.erase(a.begin(), a.begin() + static_cast<long>(g * stride));
+  });
+  first_owned = 0;
+}
+
+void ParticleStore::insert_ghosts(std::size_t count) {
+  for_each_array(*this, [count](auto& a) {
+    a.insert(a.begin(), count, typename std::remove_reference_t<decltype(a)>::value_type{});
+  });
+  for_each_strided(*this, [count](auto& a, std::size_t stride) {
+    a.insert(a.begin(), count * stride,
+             typename std::remove_reference_t<decltype(a)>::value_type{});
+  });
+  first_owned = count;
+}
+
 }  // namespace screendem

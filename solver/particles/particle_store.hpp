@@ -3,6 +3,7 @@
 // entry per particle, in storage order (cell order after each neighbour-list rebuild).
 
 #include <cstddef>
+#include <cstring>
 #include <cstdint>
 #include <vector>
 
@@ -55,6 +56,11 @@ struct ParticleStore {
 
   HotVector<PartnerView> view;  // one per particle, see PartnerView
 
+  // With several ranks the first `first_owned` entries are ghosts: copies of particles that other
+  // ranks own, within one cutoff of this rank's slab (only id, mass, radius, position and view are
+  // kept up to date). The particles this rank owns and integrates are [first_owned, size()).
+  std::size_t first_owned = 0;
+
   std::size_t size() const { return id.size(); }
   // Copies position, radius, predicted velocities and inverse inertia of particle i into view[i].
   void refresh_view(std::size_t i) {
@@ -66,6 +72,14 @@ struct ParticleStore {
   void permute(const std::vector<std::uint32_t>& order);
   // Keeps the particles whose keep flag is set, in order.
   void compact(const std::vector<std::uint8_t>& keep);
+  // Appends every value of particle i to bytes (migration to another rank).
+  void pack(std::size_t i, std::vector<std::byte>& bytes);
+  // Appends a particle written by pack; returns where the next one starts.
+  const std::byte* unpack(const std::byte* bytes);
+  // Removes the ghosts.
+  void drop_ghosts();
+  // Makes room for `count` ghosts in front of the owned particles (first_owned = count).
+  void insert_ghosts(std::size_t count);
 };
 
 }  // namespace screendem

@@ -62,6 +62,13 @@ struct AnalysisSpec {
   double block_duration = 1.0;          // s, for steady-state detection and the spread
 };
 
+// [parallel]: the slabs along x and their balance (DESIGN.md §3).
+struct ParallelSpec {
+  bool metis = true;                  // partitioner "metis", else "prefix" (exact 1-D split)
+  std::int64_t rebalance_interval = 2000;  // steps, at least, between re-partitions
+  double imbalance_tolerance = 1.1;   // re-partition above this max/mean cost per rank
+};
+
 struct Scene {
   std::string name;  // the config file's stem
   // [simulation]
@@ -86,6 +93,7 @@ struct Scene {
   std::optional<ScreenSpec> screen;
   std::optional<FeedSpec> feed;
   AnalysisSpec analysis;
+  ParallelSpec parallel;
   // [output]
   bool final_state = true;
   double trace_interval = 0.0;  // s of simulated time; 0 = no trace

@@ -1,0 +1,114 @@
+#include "partitioning/decomposition.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+
+namespace screendem {
+namespace {
+
+// What a ghost carries: enough to find it as a partner and to compute a pair with it.
+struct GhostRecord {
+  GlobalId id;
+  double mass;
+  PartnerView view;
+};
+
+}  // namespace
+
+Decomposition::Decomposition(Slabs slabs, double cutoff) : slabs_(std::move(slabs)), cutoff_(cutoff) {}
+
+void Decomposition::migrate(ParticleStore& p, ContactHistory& history) {
+  const int me = rank();
+  std::vector<std::vector<std::byte>> outgoing(static_cast<std::size_t>(ranks()));
+  std::vector<std::uint8_t> keep(p.size(), 1);
+  bool any = false;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const int owner = slabs_.owner_of(p.x[i]);
+    if (owner == me) continue;
+    keep[i] = 0;
+    any = true;
+    auto& out = outgoing[static_cast<std::size_t>(owner)];
+    // the particle, then the history rows it owns
+    p.pack(i, out);
+    const GlobalId id = p.id[i];
+    const auto first = std::lower_bound(history.owner.begin(), history.owner.end(), id);
+    const auto last = std::upper_bound(first, history.owner.end(), id);
+    append_bytes(out, static_cast<std::uint64_t>(last - first));
+    for (auto it = first; it != last; ++it) {
+      const auto k = static_cast<std::size_t>(it - history.owner.begin());
+      append_bytes(out, history.partner[k]);
+      append_bytes(out, history.shear_x[k]);
+      append_bytes(out, history.shear_y[k]);
+      append_bytes(out, history.shear_z[k]);
+    }
+  }
+  if (any) p.compact(keep);
+  const std::vector<std::byte> received = comm_.exchange(outgoing);
+  if (received.empty()) return;
+  const std::byte* in = received.data();
+  const std::byte* end = in + received.size();
+  while (in < end) {
+    in = p.unpack(in);
+    const GlobalId id = p.id[p.size() - 1];
+    const auto rows = read_bytes<std::uint64_t>(in);
+    for (std::uint64_t k = 0; k < rows; ++k) {
+      history.owner.push_back(id);
+      history.partner.push_back(read_bytes<GlobalId>(in));
+      history.shear_x.push_back(read_bytes<double>(in));
+      history.shear_y.push_back(read_bytes<double>(in));
+      history.shear_z.push_back(read_bytes<double>(in));
+    }
+  }
+  history.sort();
+}
+
+void Decomposition::gather_ghosts(ParticleStore& p) {
+  const double lower = slab_lower(), upper = slab_upper();
+  send_lower_.clear();
+  send_upper_.clear();
+  to_lower_.clear();
+  to_upper_.clear();
+  for (std::size_t i = p.first_owned; i < p.size(); ++i) {
+    const GhostRecord g{p.id[i], p.mass[i], p.view[i]};
+    if (rank() > 0 && p.x[i] < lower + cutoff_) {
+      send_lower_.push_back(static_cast<std::uint32_t>(i));
+      append_bytes(to_lower_, g);
+    }
+    if (rank() + 1 < ranks() && p.x[i] >= upper - cutoff_) {
+      send_upper_.push_back(static_cast<std::uint32_t>(i));
+      append_bytes(to_upper_, g);
+    }
+  }
+  const auto [from_lower, from_upper] = comm_.swap_with_neighbours(to_lower_, to_upper_);
+  from_lower_ = from_lower.size() / sizeof(GhostRecord);
+  from_upper_ = from_upper.size() / sizeof(GhostRecord);
+  const std::size_t count = from_lower_ + from_upper_;
+  p.insert_ghosts(count);
+  for (auto& i : send_lower_) i += static_cast<std::uint32_t>(count);
+  for (auto& i : send_upper_) i += static_cast<std::uint32_t>(count);
+  std::size_t k = 0;
+  for (const auto* bytes : {&from_lower, &from_upper})
+    for (const std::byte* in = bytes->data(); in < bytes->data() + bytes->size(); ++k) {
+      const auto g = read_bytes<GhostRecord>(in);
+      p.id[k] = g.id;
+      p.mass[k] = g.mass;
+      p.view[k] = g.view;
+      p.x[k] = g.view.x, p.y[k] = g.view.y, p.z[k] = g.view.z;
+      p.radius[k] = g.view.radius;
+    }
+}
+
+void Decomposition::refresh_ghosts(ParticleStore& p) {
+  to_lower_.resize(send_lower_.size() * sizeof(PartnerView));
+  to_upper_.resize(send_upper_.size() * sizeof(PartnerView));
+  for (std::size_t k = 0; k < send_lower_.size(); ++k)
+    std::memcpy(&to_lower_[k * sizeof(PartnerView)], &p.view[send_lower_[k]], sizeof(PartnerView));
+  for (std::size_t k = 0; k < send_upper_.size(); ++k)
+    std::memcpy(&to_upper_[k * sizeof(PartnerView)], &p.view[send_upper_[k]], sizeof(PartnerView));
+  const auto [from_lower, from_upper] = comm_.swap_with_neighbours(to_lower_, to_upper_);
+  std::memcpy(&p.view[0], from_lower.data(), from_lower.size());
+  std::memcpy(&p.view[from_lower_], from_upper.data(), from_upper.size());
+}
+
+}  // namespace screendem

@@ -1,0 +1,51 @@
+#pragma once
+// The particles of a run spread over ranks by slabs along x (DESIGN.md §3), as named operations on
+// the particle store: `migrate` (particles that left the slab go to their new owner with the
+// springs they hold), `gather_ghosts` (copies of the neighbours' particles within one cutoff of the
+// slab's faces, put in front of the owned ones) and `refresh_ghosts` (their views, every step).
+// Only the owned particles are integrated; a pair across a face is computed on both sides from the
+// same bits.
+
+#include <cstdint>
+#include <vector>
+
+#include "contact/contact_history.hpp"
+#include "partitioning/communicator.hpp"
+#include "partitioning/slab_partition.hpp"
+#include "particles/particle_store.hpp"
+
+namespace screendem {
+
+class Decomposition {
+ public:
+  // cutoff: the largest interaction range (largest diameter + skin).
+  Decomposition(Slabs slabs, double cutoff);
+
+  const Communicator& communicator() const { return comm_; }
+  int rank() const { return comm_.rank(); }
+  int ranks() const { return comm_.size(); }
+  const Slabs& slabs() const { return slabs_; }
+  void set_slabs(Slabs slabs) { slabs_ = std::move(slabs); }
+  double slab_lower() const { return slabs_.lower_x[rank()]; }
+  double slab_upper() const { return slabs_.lower_x[rank() + 1]; }
+
+  // Sends every owned particle outside this slab to its owner, with the history rows it owns
+  // (owner id = its id); appends what arrives. Ghosts must have been dropped.
+  void migrate(ParticleStore& particles, ContactHistory& history);
+  // Puts the neighbours' particles within one cutoff of this slab in front as ghosts.
+  void gather_ghosts(ParticleStore& particles);
+  // Copies the current views of the owners into the ghosts.
+  void refresh_ghosts(ParticleStore& particles);
+  // Ghosts in front: from the lower neighbour, then from the upper one.
+  std::size_t ghosts() const { return from_lower_ + from_upper_; }
+
+ private:
+  Communicator comm_;
+  Slabs slabs_;
+  double cutoff_;
+  std::vector<std::uint32_t> send_lower_, send_upper_;  // owned particles others hold as ghosts
+  std::size_t from_lower_ = 0, from_upper_ = 0;
+  std::vector<std::byte> to_lower_, to_upper_;
+};
+
+}  // namespace screendem
