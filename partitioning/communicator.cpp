@@ -48,6 +48,13 @@ int Communicator::world_size() {
   return size;
 }
 
+int Communicator::world_rank() {
+  if (!initialised()) return 0;
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  return rank;
+}
+
 Communicator::Communicator() {
   if (!initialised()) MPI_Init(nullptr, nullptr);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);

@@ -14,6 +14,8 @@ class Communicator {
  public:
   // The number of ranks, 1 when MPI was not initialised (tests and benchmarks of one rank).
   static int world_size();
+  // This process's rank, 0 when MPI was not initialised.
+  static int world_rank();
   // MPI_Init if needed (the executable's main owns the lifetime: see MpiSession).
   Communicator();
   int rank() const { return rank_; }

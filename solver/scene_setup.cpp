@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "io/config_error.hpp"
+#include "partitioning/communicator.hpp"
 
 namespace screendem {
 
@@ -26,10 +27,12 @@ std::optional<PreparedScene> prepare_scene(const std::string& config,
     require_stable(prepared.time_step);
     if (build) prepared.simulation = std::make_unique<Simulation>(prepared.loaded.scene);
   } catch (const ConfigError& e) {
-    std::fprintf(stderr, "screendem: %s\n", e.what());
+    // every rank reads the same file and fails alike; one says so
+    if (Communicator::world_rank() == 0) std::fprintf(stderr, "screendem: %s\n", e.what());
     return std::nullopt;
   } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "screendem: %s: %s\n", config.c_str(), e.what());
+    if (Communicator::world_rank() == 0)
+      std::fprintf(stderr, "screendem: %s: %s\n", config.c_str(), e.what());
     return std::nullopt;
   }
   return prepared;

@@ -4,7 +4,8 @@ target_link_libraries(screendem_test_support PUBLIC nlohmann_json::nlohmann_json
 target_compile_definitions(screendem_test_support PUBLIC
   SCREENDEM_EXECUTABLE="$<TARGET_FILE:screendem>"
   SCREENDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  SCREENDEM_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+  SCREENDEM_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output"
+  SCREENDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 add_dependencies(screendem_test_support screendem)
 
 include(GoogleTest)
@@ -14,7 +15,8 @@ add_executable(unit_tests
   unit/contact_law_test.cpp
   unit/pair_contact_test.cpp
   unit/neighbour_search_test.cpp
-  unit/config_test.cpp)
+  unit/config_test.cpp
+  unit/partition_test.cpp)
 target_link_libraries(unit_tests PRIVATE screendem_io screendem_test_support GTest::gtest_main)
 gtest_discover_tests(unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
@@ -55,3 +57,8 @@ add_test(NAME validation.results_h5
          COMMAND ${PROJECT_SOURCE_DIR}/tests/scripts/check_results_h5 ${SCREEN_SECTION_OUTPUT})
 set_tests_properties(validation.results_h5 PROPERTIES FIXTURES_REQUIRED screen_section
                      LABELS validation PASS_REGULAR_EXPRESSION "results.h5 matches")
+
+# several ranks: screendem under mpiexec (tests/mpi), compared with one rank
+add_executable(mpi_tests mpi/ranks_test.cpp)
+target_link_libraries(mpi_tests PRIVATE screendem_test_support GTest::gtest_main)
+gtest_discover_tests(mpi_tests TEST_PREFIX "mpi." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mpi)

@@ -1,6 +1,7 @@
 #include "screendem_process.hpp"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -19,10 +20,16 @@ std::string quote(const std::string& s) {
 }
 }  // namespace
 
+ProcessResult run_command_line(const std::string& command);
+
 ProcessResult run_screendem(const std::vector<std::string>& arguments) {
   std::string command = quote(SCREENDEM_EXECUTABLE);
   for (const auto& a : arguments) command += " " + quote(a);
-  command += " 2>&1";
+  return run_command_line(command + " 2>&1");
+}
+
+// Runs a shell command line and collects its output and exit code.
+ProcessResult run_command_line(const std::string& command) {
   ProcessResult result;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) throw std::runtime_error("cannot start " + command);
@@ -32,6 +39,22 @@ ProcessResult run_screendem(const std::vector<std::string>& arguments) {
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return result;
+}
+
+ProcessResult run_screendem_ranks(int ranks, const std::vector<std::string>& arguments) {
+  std::string command = quote(SCREENDEM_MPIEXEC) + " --oversubscribe";
+  if (geteuid() == 0) command += " --allow-run-as-root";  // Open MPI refuses root otherwise
+  command += " -n " + std::to_string(ranks) + " " + quote(SCREENDEM_EXECUTABLE);
+  for (const auto& a : arguments) command += " " + quote(a);
+  return run_command_line(command + " 2>&1");
+}
+
+std::string file_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 std::string config_path(const std::string& relative) {

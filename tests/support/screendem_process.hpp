@@ -17,6 +17,12 @@ struct ProcessResult {
 // screendem with these arguments (config paths relative to the source tree's configs/).
 ProcessResult run_screendem(const std::vector<std::string>& arguments);
 
+// screendem under `mpiexec --oversubscribe -n ranks` (with --allow-run-as-root as root).
+ProcessResult run_screendem_ranks(int ranks, const std::vector<std::string>& arguments);
+
+// A whole file as bytes.
+std::string file_text(const std::filesystem::path& path);
+
 // Absolute path of a file under configs/.
 std::string config_path(const std::string& relative);
 

@@ -1,0 +1,110 @@
+// The same bits at any rank count (DESIGN.md §3): `mpiexec -n P screendem run` for P = 1..4 gives
+// the same state_digest, events and results/*.csv as one rank, with round and square wires,
+// periodic width and side walls, with re-partitioning during the run; migration keeps every
+// particle once and carries its springs across slab faces.
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "screendem_process.hpp"
+
+namespace screendem::testing {
+namespace {
+
+const std::vector<std::string> result_files{
+    "results/events.csv",    "results/partition.csv", "results/residual_mass_flow.csv",
+    "results/transport.csv", "results/residence.csv", "results/mass_balance.csv"};
+
+std::filesystem::path run_on(int ranks, const std::string& name, const std::string& config,
+                             const std::vector<std::string>& sets) {
+  const auto out = fresh_output_dir(name + "_P" + std::to_string(ranks));
+  std::vector<std::string> args{"run", config_path(config), "--out", out.string(), "--quiet"};
+  for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+  const auto r = run_screendem_ranks(ranks, args);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return out;
+}
+
+std::string digest(const std::filesystem::path& out) {
+  return read_json(out / "summary.json")["state_digest"].get<std::string>();
+}
+
+// P = 1 against each of `ranks`: digest and every results file byte for byte
+void expect_same_at(const std::vector<int>& ranks, const std::string& name,
+                    const std::string& config, const std::vector<std::string>& sets,
+                    const std::vector<std::string>& files) {
+  const auto one = run_on(1, name, config, sets);
+  for (int p : ranks) {
+    const auto many = run_on(p, name, config, sets);
+    SCOPED_TRACE(name + " at P = " + std::to_string(p));
+    EXPECT_EQ(digest(many), digest(one));
+    EXPECT_EQ(read_json(many / "summary.json")["ranks"].get<int>(), p);
+    for (const auto& f : files) EXPECT_EQ(file_text(many / f), file_text(one / f)) << f;
+  }
+}
+
+const std::string section = "validation/screen_section.toml";
+
+TEST(Ranks, ScreenSectionWithRoundWiresGivesTheSameBitsOnOneToFourRanks) {
+  // several hundred particles fed, passing and crossing slab faces; slabs re-partitioned
+  expect_same_at({2, 3, 4}, "round", section, {"simulation.end_time=0.8"}, result_files);
+}
+
+TEST(Ranks, SquareWiresGiveTheSameBitsOnThreeRanks) {
+  expect_same_at({3}, "square", section,
+                 {"simulation.end_time=0.6", "screen.wire_shape=\"square\""}, result_files);
+}
+
+TEST(Ranks, SideWallsGiveTheSameBitsOnTwoRanks) {
+  expect_same_at({2}, "side_walls", section,
+                 {"simulation.end_time=0.6", "screen.periodic_width=false"}, result_files);
+}
+
+TEST(Ranks, RepartitioningDoesNotChangeTheResults) {
+  // the same run on three ranks with the slabs re-cut often, and never
+  const auto often = run_on(3, "repartition_often", section,
+                            {"simulation.end_time=0.6", "parallel.rebalance_interval=200",
+                             "parallel.imbalance_tolerance=1.0"});
+  const auto never = run_on(3, "repartition_never", section,
+                            {"simulation.end_time=0.6", "parallel.imbalance_tolerance=1000.0"});
+  EXPECT_GT(read_json(often / "summary.json")["repartitions"].get<int>(), 3);
+  EXPECT_EQ(read_json(never / "summary.json")["repartitions"].get<int>(), 0);
+  EXPECT_EQ(digest(often), digest(never));
+  for (const auto& f : result_files) EXPECT_EQ(file_text(often / f), file_text(never / f)) << f;
+  // and the prefix split as the partitioner
+  const auto prefix = run_on(3, "repartition_prefix", section,
+                             {"simulation.end_time=0.6", "parallel.partitioner=\"prefix\""});
+  EXPECT_EQ(digest(prefix), digest(never));
+}
+
+TEST(Ranks, MigrationKeepsEveryParticleOnceAndItsSprings) {
+  // a frictional raft sliding across the slab faces: the trace (every particle, sorted by id,
+  // every 0.01 s) is the same file on one and on three ranks
+  const auto one = run_on(1, "slide", "validation/slide_across.toml", {});
+  const auto three = run_on(3, "slide", "validation/slide_across.toml", {});
+  EXPECT_EQ(file_text(three / "trace.csv"), file_text(one / "trace.csv"));
+  const auto trace = read_csv(three / "trace.csv");
+  std::map<double, std::set<double>> ids;
+  for (std::size_t k = 0; k < trace.at("t").size(); ++k) {
+    const bool fresh = ids[trace.at("t")[k]].insert(trace.at("id")[k]).second;
+    ASSERT_TRUE(fresh) << "particle " << trace.at("id")[k] << " twice at t = " << trace.at("t")[k];
+  }
+  for (const auto& [t, set] : ids) EXPECT_EQ(set.size(), 160u) << t;
+  // the raft did slide across faces: it moved more than a slab's minimum width
+  const auto state = read_csv(three / "final_state.csv");
+  EXPECT_GT(state.at("x")[0] - 0.02, 0.05);
+}
+
+TEST(Ranks, TooManyRanksForTheDeckIsRefused) {
+  // a 0.136 m domain with a 6 cm cutoff holds two slabs at most
+  const auto out = fresh_output_dir("too_many_ranks");
+  const auto r = run_screendem_ranks(3, {"run", config_path("validation/A1.toml"), "--out",
+                                         out.string(), "--set", "simulation.skin=0.05", "--set",
+                                         "screen.periodic_width=false"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("use at most 2 ranks"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace screendem::testing
