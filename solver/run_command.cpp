@@ -38,6 +38,7 @@ nlohmann::json summary_of(const Simulation& sim, const ParticleStore& all, doubl
   const MassBalance b = sim.global_balance();
   const std::array<double, 3> loop = sim.loop_seconds_per_rank();
   const std::int64_t particle_steps = sim.global_particle_steps();
+  const double loop_seconds = t.neighbour + t.contacts + t.integration + t.screen;
   std::int64_t mass = 0;
   for (double m : all.mass) mass += mass_units(m);
   nlohmann::json j;
@@ -48,9 +49,10 @@ nlohmann::json summary_of(const Simulation& sim, const ParticleStore& all, doubl
   j["time_step_s"] = sim.time_step();
   j["sim_time_s"] = sim.time();
   j["wall_time_s"] = wall_seconds;
-  // particle-steps of all ranks over the loop time of the slowest
+
+  // (every rank's loop takes as long as the slowest, which it waits for in the exchanges)
   j["particle_steps_per_second"] =
-      loop[2] > 0.0 ? static_cast<double>(particle_steps) / loop[2] : 0.0;
+      loop_seconds > 0.0 ? static_cast<double>(particle_steps) / loop_seconds : 0.0;
   j["particles_final"] = all.size();
   j["mass_fed_kg"] = mass_kg(b.fed_mass);
   j["mass_underflow_kg"] = mass_kg(b.underflow_mass);
@@ -67,7 +69,11 @@ nlohmann::json summary_of(const Simulation& sim, const ParticleStore& all, doubl
                         {"contacts", t.contacts},
                         {"wall_contacts", t.wall_contacts},
                         {"integration", t.integration},
-                        {"screen", t.screen}};
+                        {"screen", t.screen},
+                        {"halo", t.halo}};
+  // the share of rank 0's loop time in ghost refreshes and the step's reductions (part of
+  // neighbour and contacts)
+  j["halo_fraction"] = loop_seconds > 0 ? t.halo / loop_seconds : 0.0;
   j["load_balance"] = {{"min", loop[0]}, {"mean", loop[1]}, {"max", loop[2]}};
   j["repartitions"] = sim.repartitions();
   j["state_digest"] = state_digest(all);

@@ -529,9 +529,11 @@ void Simulation::advance_variant(std::int64_t steps) {
       start = std::chrono::steady_clock::now();
       if (decomposition_) {
         // rebuild and remove on every rank at the same steps: where one rank needs it
+        const auto halo_start = std::chrono::steady_clock::now();
         const std::uint32_t any = decomposition_->communicator().any(
             (check.moved_far ? 1u : 0u) | (check.outside ? 2u : 0u));
         check.moved_far = any & 1u, check.outside = any & 2u;
+        times_.halo += seconds_since(halo_start);
       }
       if (check.outside) {
         keep_.resize(n - first_owned);
@@ -541,7 +543,9 @@ void Simulation::advance_variant(std::int64_t steps) {
       } else if (check.moved_far) {
         rebuild_neighbours();
       } else if (decomposition_) {
+        const auto halo_start = std::chrono::steady_clock::now();
         decomposition_->refresh_ghosts(p);
+        times_.halo += seconds_since(halo_start);
       }
       times_.neighbour += seconds_since(start);
     }
@@ -571,7 +575,11 @@ void Simulation::advance_variant(std::int64_t steps) {
         if (!pending_failure_) pending_failure_ = failure;
       }
       times_.wall_contacts += std::chrono::duration<double>(walls).count();
-      if (decomposition_) raise_failures();
+      if (decomposition_) {
+        const auto halo_start = std::chrono::steady_clock::now();
+        raise_failures();
+        times_.halo += seconds_since(halo_start);
+      }
     } else {
       for (auto* a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz, &p.ex, &p.ey, &p.ez})
         std::fill(a->begin(), a->end(), 0.0);
@@ -677,7 +685,10 @@ std::int64_t Simulation::global_particle_steps() const {
 }
 
 std::array<double, 3> Simulation::loop_seconds_per_rank() const {
-  const double loop = times_.neighbour + times_.contacts + times_.integration + times_.screen;
+  // the work of the loop, without the time spent in the exchanges (where a rank waits for the
+  // slower one)
+  const double loop =
+      times_.neighbour + times_.contacts + times_.integration + times_.screen - times_.halo;
   if (!decomposition_) return {loop, loop, loop};
   const auto& comm = decomposition_->communicator();
   std::vector<std::int64_t> micro{static_cast<std::int64_t>(loop * 1e6)};

@@ -40,6 +40,7 @@ struct PhaseTimes {
   double neighbour = 0.0, contacts = 0.0, integration = 0.0;
   double wall_contacts = 0.0;  // the part of contacts spent on walls and the deck
   double screen = 0.0;         // feed and samples
+  double halo = 0.0;           // several ranks: ghost refresh and the step's flag reductions
 };
 
 // What the scene needs before the first step: time step and its limits (also printed by check).
@@ -115,7 +116,7 @@ class Simulation {
   std::vector<BalanceSample> global_balance_samples() const;
   std::optional<ScreeningRecord> global_record() const;
   std::int64_t global_particle_steps() const;
-  // min, mean and max over the ranks of the time-loop seconds
+  // min, mean and max over the ranks of the time-loop seconds outside the exchanges
   std::array<double, 3> loop_seconds_per_rank() const;
   std::int64_t repartitions() const { return repartitions_; }
   // Rank 0's flag on every rank.
