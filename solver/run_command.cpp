@@ -77,7 +77,7 @@ nlohmann::json summary_of(const Simulation& sim, const ParticleStore& all, doubl
   j["load_balance"] = {{"min", loop[0]}, {"mean", loop[1]}, {"max", loop[2]}};
   j["repartitions"] = sim.repartitions();
   j["state_digest"] = state_digest(all);
-  j["kernel_variant"] = sim.variant().name() + (sim.ranks() > 1 ? "+ranks" : "");
+  j["kernel_variant"] = sim.variant().name();
   return j;
 }
 

@@ -149,7 +149,10 @@ Simulation::Simulation(const Scene& scene)
           "(2 x (largest diameter + skin) = {:g} m)",
           "xyz"[a], box.length(a), 2.0 * (2.0 * max_radius + skin)));
   search_ = NeighbourSearch(box, skin, max_radius);
-  if (Communicator::world_size() > 1) set_up_decomposition(2.0 * max_radius + skin);
+  if (Communicator::world_size() > 1) {
+    set_up_decomposition(2.0 * max_radius + skin);
+    variant_.several_ranks = true;
+  }
   create_particles(scene);
   rebuild_neighbours();
   // forces at t = 0, so that the first half step has them (this also advances the springs by one
@@ -219,8 +222,7 @@ void Simulation::set_up_decomposition(double cutoff) {
     cost[k] += scene_.screen ? (x >= -scene_.screen->feed_length && x <= scene_.screen->length) : 1;
   }
   const int ranks = Communicator::world_size();
-  std::vector<std::int64_t> traffic(cells, 1);
-  split_ = scene_.parallel.metis ? metis_partition(cost, traffic, ranks, min_cells_)
+  split_ = scene_.parallel.metis ? metis_partition(cost, halo_traffic(cost), ranks, min_cells_)
                                  : prefix_partition(cost, ranks, min_cells_);
   decomposition_.emplace(slabs_of(split_, first_cell_x_, cell_width_), cutoff);
 }
@@ -240,16 +242,25 @@ std::vector<std::int64_t> Simulation::cell_costs() const {
   return cost;
 }
 
+std::vector<std::int64_t> Simulation::halo_traffic(const std::vector<std::int64_t>& cost) const {
+  // a face between cells c and c + 1 makes ghosts of what lies within one cutoff (min_cells_
+  // cells) on either side: the cost there stands for the traffic
+  const int cells = static_cast<int>(cost.size());
+  std::vector<std::int64_t> traffic(cost.size(), 0);
+  for (int c = 0; c < cells; ++c)
+    for (int k = std::max(0, c - min_cells_ + 1); k <= std::min(cells - 1, c + min_cells_); ++k)
+      traffic[c] += cost[k];
+  return traffic;
+}
+
 void Simulation::rebalance() {
   if (step_ - last_rebalance_ < scene_.parallel.rebalance_interval) return;
   last_rebalance_ = step_;
   const std::vector<std::int64_t> cost = cell_costs();
   if (imbalance(cost, split_) <= scene_.parallel.imbalance_tolerance) return;
   const int ranks = decomposition_->ranks();
-  CellSplit split = scene_.parallel.metis
-                        ? metis_partition(cost, std::vector<std::int64_t>(cost.size(), 1), ranks,
-                                          min_cells_)
-                        : prefix_partition(cost, ranks, min_cells_);
+  CellSplit split = scene_.parallel.metis ? metis_partition(cost, halo_traffic(cost), ranks, min_cells_)
+                                          : prefix_partition(cost, ranks, min_cells_);
   if (imbalance(cost, split) >= imbalance(cost, split_)) return;  // no better
   split_ = split;
   decomposition_->set_slabs(slabs_of(split_, first_cell_x_, cell_width_));
@@ -622,13 +633,13 @@ ParticleStore Simulation::gather_particles() const {
   ParticleStore all;
   all.walls = particles_.walls;
   all.deck_slots = particles_.deck_slots;
-  ParticleStore& mine = const_cast<ParticleStore&>(particles_);  // pack reads only
   if (!decomposition_) {
     all = particles_;
     return all;
   }
   std::vector<std::byte> bytes;
-  for (std::size_t i = mine.first_owned; i < mine.size(); ++i) mine.pack(i, bytes);
+  for (std::size_t i = particles_.first_owned; i < particles_.size(); ++i)
+    particles_.pack(i, bytes);
   const std::vector<std::byte> gathered = decomposition_->communicator().gather(bytes);
   for (const std::byte* in = gathered.data(); in < gathered.data() + gathered.size();)
     in = all.unpack(in);

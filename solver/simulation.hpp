@@ -137,6 +137,8 @@ class Simulation {
   void set_up_decomposition(double cutoff);
   // Cost of each thin cell along x (particles and their list entries), summed over the ranks.
   std::vector<std::int64_t> cell_costs() const;
+  // Edge weights of the cell chain for METIS: the cost within a cutoff of each face.
+  std::vector<std::int64_t> halo_traffic(const std::vector<std::int64_t>& cost) const;
   // Re-partitions when the cells' cost is out of balance (at rebuilds, at most every interval).
   void rebalance();
   // Raises on every rank a numerical failure that one rank found in this step.

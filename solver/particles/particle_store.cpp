@@ -5,8 +5,9 @@
 namespace screendem {
 namespace {
 
-template <class Fn>
-void for_each_array(ParticleStore& s, Fn&& fn) {
+// Every per-particle array of s (a const store gives const arrays).
+template <class Store, class Fn>
+void for_each_array(Store& s, Fn&& fn) {
   for (auto* a :
        {&s.x,    &s.y,        &s.z,           &s.vx,          &s.vy,    &s.vz,    &s.wx,
         &s.wy,   &s.wz,       &s.pvx,         &s.pvy,         &s.pvz,   &s.pwx,   &s.pwy,
@@ -21,8 +22,8 @@ void for_each_array(ParticleStore& s, Fn&& fn) {
 }
 
 // Arrays with `stride` values per particle.
-template <class Fn>
-void for_each_strided(ParticleStore& s, Fn&& fn) {
+template <class Store, class Fn>
+void for_each_strided(Store& s, Fn&& fn) {
   fn(s.wall_shear, 3 * s.walls);
   fn(s.deck_key, s.deck_slots);
   fn(s.deck_shear, 3 * s.deck_slots);
@@ -69,7 +70,7 @@ void ParticleStore::compact(const std::vector<std::uint8_t>& keep) {
   });
 }
 
-void ParticleStore::pack(std::size_t i, std::vector<std::byte>& bytes) {
+void ParticleStore::pack(std::size_t i, std::vector<std::byte>& bytes) const {
   auto put = [&bytes](const void* data, std::size_t size) {
     const std::size_t at = bytes.size();
     bytes.resize(at + size);

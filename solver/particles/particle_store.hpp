@@ -73,7 +73,7 @@ struct ParticleStore {
   // Keeps the particles whose keep flag is set, in order.
   void compact(const std::vector<std::uint8_t>& keep);
   // Appends every value of particle i to bytes (migration to another rank).
-  void pack(std::size_t i, std::vector<std::byte>& bytes);
+  void pack(std::size_t i, std::vector<std::byte>& bytes) const;
   // Appends a particle written by pack; returns where the next one starts.
   const std::byte* unpack(const std::byte* bytes);
   // Removes the ghosts.

@@ -12,6 +12,7 @@ struct KernelVariant {
   bool moving_walls = false;  // any wall vibrates
   bool canonical = true;      // sums in partner-id order (false: each pair once, scattered)
   bool screen = false;        // a wire deck, a feed and sinks
+  bool several_ranks = false; // slabs, ghosts and reductions (else no MPI call in the loop)
 
   std::string name() const {
     std::string n = "spheres";
@@ -20,7 +21,7 @@ struct KernelVariant {
     if (rolling) n += "+rolling";
     n += moving_walls ? "+moving_walls" : "+static_walls";
     if (!canonical) n += "+scatter";
-    n += "+single_rank";
+    n += several_ranks ? "+ranks" : "+single_rank";
     return n;
   }
 };
