@@ -5,7 +5,9 @@ add_library(screendem_io
   state_output.cpp
   screen_config.cpp
   results_output.cpp
-  results_h5.cpp)
+  results_h5.cpp
+  snapshot_writer.cpp
+  screen_mesh_writer.cpp)
 target_include_directories(screendem_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(screendem_io PUBLIC screendem_solver screendem_analysis tomlplusplus::tomlplusplus fmt::fmt
                       nlohmann_json::nlohmann_json)

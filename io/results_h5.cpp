@@ -6,26 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "io/hdf5_handle.hpp"
 #include "io/results_output.hpp"
 
 namespace screendem {
 namespace {
 
-// An HDF5 handle closed by its own close function when it goes out of scope.
-class Handle {
- public:
-  Handle(hid_t id, herr_t (*close)(hid_t), const std::string& what) : id_(id), close_(close) {
-    if (id < 0) throw std::runtime_error("HDF5: cannot " + what);
-  }
-  ~Handle() { close_(id_); }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  operator hid_t() const { return id_; }
-
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
-};
+using Handle = Hdf5Handle;
 
 template <class T>
 void write_dataset(hid_t group, const std::string& name, const std::vector<T>& values) {

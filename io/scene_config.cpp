@@ -269,9 +269,12 @@ LoadedScene load_scene(const std::string& path, const std::vector<std::string>& 
 
   {
     TomlReader r(top.table("output"), "output", path);
-    for (const char* later : {"snapshot_interval", "checkpoint_interval", "compression"})
-      if (r.has(later))
-        r.fail(later, "HDF5 snapshots and checkpoints are not available yet; remove this key");
+    for (const char* later : {"checkpoint_interval"})
+      if (r.has(later)) r.fail(later, "checkpoints are not available yet; remove this key");
+    s.snapshot_interval =
+        r.number("snapshot_interval", 0.0, non_negative, ">= 0 s (0: no particles.h5)");
+    s.compression = static_cast<int>(r.integer("compression", 4, 0));
+    if (s.compression > 9) r.fail("compression", "is above 9; allowed: deflate level 0 (none) to 9");
     s.final_state = r.boolean("final_state", true);
     s.trace_interval = r.number("trace_interval", 0.0, non_negative, ">= 0 s (0: no trace)");
     r.finish();

@@ -15,6 +15,8 @@
 #include "io/atomic_file.hpp"
 #include "io/results_h5.hpp"
 #include "io/results_output.hpp"
+#include "io/screen_mesh_writer.hpp"
+#include "io/snapshot_writer.hpp"
 #include "io/state_output.hpp"
 #include "scene_setup.hpp"
 
@@ -109,6 +111,7 @@ int run_command(const RunOptions& options) {
       fs::create_directories(out);
       write_atomically(out / "config.toml",
                        [&](std::ostream& s) { s << prepared->loaded.effective << "\n"; });
+      if (scene.screen) write_screen_mesh(out, *scene.screen);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "screendem: cannot write to %s: %s\n", out.c_str(), e.what());
       cannot_write = 1;
@@ -135,6 +138,25 @@ int run_command(const RunOptions& options) {
     trace_rows();
   }
 
+  const std::int64_t snapshot_every =
+      scene.snapshot_interval > 0.0
+          ? std::max<std::int64_t>(1, std::llround(scene.snapshot_interval / sim.time_step()))
+          : 0;
+  std::optional<SnapshotWriter> snapshots;
+  double snapshot_seconds = 0.0;
+  auto snapshot = [&] {
+    const auto begin = std::chrono::steady_clock::now();
+    snapshots->write(sim.time(), sim.step(), sim.particles());
+    snapshot_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  };
+  if (snapshot_every) {
+    snapshots.emplace(out, scene.compression,
+                      scene.screen ? LabFrame::of_inclination(scene.screen->inclination())
+                                   : LabFrame{});
+    snapshot();
+  }
+
   const auto start = std::chrono::steady_clock::now();
   auto last_progress = start;
   auto elapsed = [&] {
@@ -146,8 +168,10 @@ int run_command(const RunOptions& options) {
     while (sim.step() < total_steps) {
       std::int64_t chunk = std::min<std::int64_t>(total_steps - sim.step(), 2000);
       if (trace_every) chunk = std::min(chunk, trace_every - sim.step() % trace_every);
+      if (snapshot_every) chunk = std::min(chunk, snapshot_every - sim.step() % snapshot_every);
       sim.advance(chunk);
       if (trace_every && sim.step() % trace_every == 0) trace_rows();
+      if (snapshot_every && sim.step() % snapshot_every == 0) snapshot();
       const auto now = std::chrono::steady_clock::now();
       // rank 0's clock decides, and every rank joins the sums it prints
       bool report = !options.quiet && std::chrono::duration<double>(now - last_progress).count() > 2.0;
@@ -187,6 +211,8 @@ int run_command(const RunOptions& options) {
   // collective: every rank takes part, rank 0 writes
   const ParticleStore all = sim.gather_particles();
   nlohmann::json summary = summary_of(sim, all, wall, status);
+  summary["output_seconds"] = {{"snapshots", snapshot_seconds}};
+  summary["snapshots"] = snapshots ? snapshots->snapshots() : 0;
   const std::optional<ScreeningRecord> record = sim.global_record();
   const std::vector<BalanceSample> balance = sim.global_balance_samples();
   if (!writer) return exit_code;

@@ -62,3 +62,26 @@ set_tests_properties(validation.results_h5 PROPERTIES FIXTURES_REQUIRED screen_s
 add_executable(mpi_tests mpi/ranks_test.cpp)
 target_link_libraries(mpi_tests PRIVATE screendem_test_support GTest::gtest_main)
 gtest_discover_tests(mpi_tests TEST_PREFIX "mpi." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mpi)
+
+# the quickstart's snapshots in ParaView and h5py (issue 5): one short run, then the checks
+set(QUICKSTART_OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/output/quickstart_snapshots")
+add_test(NAME validation.quickstart_snapshots_run
+         COMMAND screendem run ${PROJECT_SOURCE_DIR}/configs/quickstart.toml --out ${QUICKSTART_OUTPUT}
+                 --quiet --end-time 1.0 --set output.snapshot_interval=0.25)
+set_tests_properties(validation.quickstart_snapshots_run PROPERTIES FIXTURES_SETUP quickstart_snapshots
+                     LABELS validation)
+add_test(NAME validation.paraview_opens_the_snapshots
+         COMMAND xvfb-run -a pvbatch ${PROJECT_SOURCE_DIR}/tests/scripts/check_paraview.py
+                 ${QUICKSTART_OUTPUT} 0.25)
+add_test(NAME validation.particles_h5_ids_and_radii
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/scripts/check_particles_h5 ${QUICKSTART_OUTPUT})
+add_test(NAME validation.render_png
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/render ${QUICKSTART_OUTPUT})
+set_tests_properties(validation.paraview_opens_the_snapshots PROPERTIES
+                     FIXTURES_REQUIRED quickstart_snapshots LABELS validation
+                     PASS_REGULAR_EXPRESSION "paraview check passed")
+set_tests_properties(validation.particles_h5_ids_and_radii PROPERTIES
+                     FIXTURES_REQUIRED quickstart_snapshots LABELS validation
+                     PASS_REGULAR_EXPRESSION "particles.h5 checked")
+set_tests_properties(validation.render_png PROPERTIES FIXTURES_REQUIRED quickstart_snapshots
+                     LABELS validation PASS_REGULAR_EXPRESSION "render.png")

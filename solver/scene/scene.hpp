@@ -97,6 +97,9 @@ struct Scene {
   // [output]
   bool final_state = true;
   double trace_interval = 0.0;  // s of simulated time; 0 = no trace
+  double snapshot_interval = 0.0;    // s; 0 = no particles.h5
+  int compression = 4;               // deflate level of the snapshots, 0..9
+  double checkpoint_interval = 0.0;  // s; 0 = a checkpoint at the end (and on exit 3) only
 };
 
 }  // namespace screendem
