@@ -7,7 +7,8 @@ add_library(screendem_io
   results_output.cpp
   results_h5.cpp
   snapshot_writer.cpp
-  screen_mesh_writer.cpp)
+  screen_mesh_writer.cpp
+  checkpoint_file.cpp)
 target_include_directories(screendem_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(screendem_io PUBLIC screendem_solver screendem_analysis tomlplusplus::tomlplusplus fmt::fmt
                       nlohmann_json::nlohmann_json)

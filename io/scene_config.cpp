@@ -269,8 +269,8 @@ LoadedScene load_scene(const std::string& path, const std::vector<std::string>& 
 
   {
     TomlReader r(top.table("output"), "output", path);
-    for (const char* later : {"checkpoint_interval"})
-      if (r.has(later)) r.fail(later, "checkpoints are not available yet; remove this key");
+    s.checkpoint_interval = r.number("checkpoint_interval", 0.0, non_negative,
+                                     ">= 0 s (0: at the end of the run and on exit 3 only)");
     s.snapshot_interval =
         r.number("snapshot_interval", 0.0, non_negative, ">= 0 s (0: no particles.h5)");
     s.compression = static_cast<int>(r.integer("compression", 4, 0));

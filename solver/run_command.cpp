@@ -13,6 +13,7 @@
 #include "analysis/screening_results.hpp"
 #include "commands.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint_file.hpp"
 #include "io/results_h5.hpp"
 #include "io/results_output.hpp"
 #include "io/screen_mesh_writer.hpp"
@@ -86,13 +87,21 @@ nlohmann::json summary_of(const Simulation& sim, const ParticleStore& all, doubl
 }  // namespace
 
 int run_command(const RunOptions& options) {
-  if (!options.restart.empty()) {
-    std::fprintf(stderr,
-                 "screendem: --restart: checkpoints are not available yet in this version\n");
-    return 2;
-  }
-  auto prepared = prepare_scene(options.config, options.overrides, options.end_time, true);
+  auto prepared = prepare_scene(options.config, options.overrides, options.end_time,
+                                options.restart.empty());
   if (!prepared) return 2;
+  const std::string relevant_config = restart_relevant_config(prepared->loaded.effective);
+  if (!options.restart.empty()) {
+    // every rank reads the checkpoint and takes its slab of it
+    try {
+      const CheckpointState state = read_checkpoint(options.restart, relevant_config);
+      prepared->simulation = std::make_unique<Simulation>(prepared->loaded.scene, &state);
+    } catch (const std::exception& e) {
+      if (Communicator::world_rank() == 0)
+        std::fprintf(stderr, "screendem: --restart %s\n", e.what());
+      return 2;
+    }
+  }
   Simulation& sim = *prepared->simulation;
   const bool writer = sim.rank() == 0;
   const Scene& scene = prepared->loaded.scene;
@@ -157,6 +166,22 @@ int run_command(const RunOptions& options) {
     snapshot();
   }
 
+  const std::int64_t checkpoint_every =
+      scene.checkpoint_interval > 0.0
+          ? std::max<std::int64_t>(1, std::llround(scene.checkpoint_interval / sim.time_step()))
+          : 0;
+  double checkpoint_seconds = 0.0;
+  auto checkpoint = [&] {
+    const auto begin = std::chrono::steady_clock::now();
+    CheckpointState state = sim.checkpoint();  // collective
+    if (writer) {
+      state.config = relevant_config;
+      write_checkpoint(out / "checkpoint.h5", state);
+    }
+    checkpoint_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  };
+
   const auto start = std::chrono::steady_clock::now();
   auto last_progress = start;
   auto elapsed = [&] {
@@ -169,7 +194,11 @@ int run_command(const RunOptions& options) {
       std::int64_t chunk = std::min<std::int64_t>(total_steps - sim.step(), 2000);
       if (trace_every) chunk = std::min(chunk, trace_every - sim.step() % trace_every);
       if (snapshot_every) chunk = std::min(chunk, snapshot_every - sim.step() % snapshot_every);
+      if (checkpoint_every)
+        chunk = std::min(chunk, checkpoint_every - sim.step() % checkpoint_every);
       sim.advance(chunk);
+      if (checkpoint_every && sim.step() % checkpoint_every == 0 && sim.step() < total_steps)
+        checkpoint();
       if (trace_every && sim.step() % trace_every == 0) trace_rows();
       if (snapshot_every && sim.step() % snapshot_every == 0) snapshot();
       const auto now = std::chrono::steady_clock::now();
@@ -208,10 +237,18 @@ int run_command(const RunOptions& options) {
   }
 
   const double wall = elapsed();
+  // the end of every run, and the emergency checkpoint of exit 3
+  try {
+    checkpoint();
+  } catch (const std::exception& e) {
+    if (writer) std::fprintf(stderr, "screendem: writing checkpoint.h5 failed: %s\n", e.what());
+  }
   // collective: every rank takes part, rank 0 writes
   const ParticleStore all = sim.gather_particles();
   nlohmann::json summary = summary_of(sim, all, wall, status);
-  summary["output_seconds"] = {{"snapshots", snapshot_seconds}};
+  summary["output_seconds"] = {{"snapshots", snapshot_seconds}, {"checkpoints", checkpoint_seconds}};
+  summary["restarted_from"] = options.restart.empty() ? nlohmann::json(nullptr)
+                                                      : nlohmann::json(options.restart);
   summary["snapshots"] = snapshots ? snapshots->snapshots() : 0;
   const std::optional<ScreeningRecord> record = sim.global_record();
   const std::vector<BalanceSample> balance = sim.global_balance_samples();

@@ -118,7 +118,7 @@ void require_stable(const TimeStepReport& plan) {
         plan.time_step, plan.stability_limit, plan.stability_limit));
 }
 
-Simulation::Simulation(const Scene& scene)
+Simulation::Simulation(const Scene& scene, const CheckpointState* restart)
     : scene_(scene),
       search_(CellBox{{scene.domain_lower.x(), scene.domain_lower.y(), scene.domain_lower.z()},
                       {scene.domain_upper.x(), scene.domain_upper.y(), scene.domain_upper.z()},
@@ -153,11 +153,136 @@ Simulation::Simulation(const Scene& scene)
     set_up_decomposition(2.0 * max_radius + skin);
     variant_.several_ranks = true;
   }
+  if (restart) {
+    restore(*restart);
+    return;
+  }
   create_particles(scene);
   rebuild_neighbours();
   // forces at t = 0, so that the first half step has them (this also advances the springs by one
   // v_t dt, so a restart must restore the forces instead of calling it again)
   advance(0);
+}
+
+void Simulation::restore(const CheckpointState& s) {
+  if (s.time_step != dt_)
+    throw std::invalid_argument(fmt::format(
+        "the checkpoint's time step {:g} s differs from this scene's {:g} s", s.time_step, dt_));
+  step_ = s.step;
+  next_id_ = s.next_id;
+  last_rebalance_ = step_;
+  if (feeder_) feeder_->restore(s.feeder_attempts, s.feeder_inserted);
+  // every particle, then this rank's slab, cut by the checkpoint's own particles
+  ParticleStore all;
+  all.walls = particles_.walls = walls_.size();
+  all.deck_slots = particles_.deck_slots;
+  if (s.particles.size() != s.particle_count * all.packed_size())
+    throw std::invalid_argument(fmt::format(
+        "the checkpoint holds {} bytes for {} particles, this scene stores {} per particle",
+        s.particles.size(), s.particle_count, all.packed_size()));
+  const std::byte* in = s.particles.data();
+  for (std::uint64_t k = 0; k < s.particle_count; ++k) in = all.unpack(in);
+  if (decomposition_) {
+    std::vector<std::int64_t> cost(static_cast<std::size_t>(split_.back()), 1);
+    for (std::size_t i = 0; i < all.size(); ++i)
+      cost[std::min(cost.size() - 1, static_cast<std::size_t>(std::max(
+                                         0.0, (all.x[i] - first_cell_x_) / cell_width_)))] += 16;
+    split_ = scene_.parallel.metis ? metis_partition(cost, halo_traffic(cost),
+                                                     decomposition_->ranks(), min_cells_)
+                                   : prefix_partition(cost, decomposition_->ranks(), min_cells_);
+    decomposition_->set_slabs(slabs_of(split_, first_cell_x_, cell_width_));
+    std::vector<std::uint8_t> mine(all.size());
+    for (std::size_t i = 0; i < all.size(); ++i)
+      mine[i] = decomposition_->slabs().owner_of(all.x[i]) == decomposition_->rank();
+    all.compact(mine);
+  }
+  particles_ = std::move(all);
+  history_ = s.history;
+  // the totals live on rank 0 (the sums over ranks at the end add the others' increments)
+  const bool first = rank() == 0;
+  if (first && s.balance.size() == 8)
+    balance_ = {s.balance[0], s.balance[1], s.balance[2], s.balance[3],
+                s.balance[4], s.balance[5], s.balance[6], s.balance[7]};
+  for (std::size_t k = 0; k + 11 <= s.balance_samples.size(); k += 11) {
+    BalanceSample b{};
+    std::memcpy(&b.t, &s.balance_samples[k], sizeof(double));
+    if (first) {
+      const std::int64_t* x = &s.balance_samples[k + 1];
+      b.on_deck = x[0], b.on_deck_mass = x[1];
+      b.balance = {x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9]};
+    }
+    balance_samples_.push_back(b);
+  }
+  if (first && record_ && !s.record.empty()) record_->merge_from(s.record, 1);
+  if (s.counters.size() == 3) {
+    rebuilds_ = s.counters[0];
+    repartitions_ = s.counters[1];
+    if (first) particle_steps_ = s.counters[2];
+  }
+  // the list from the restored positions, without wrapping them or moving the reference positions
+  // of the skin test: the run goes on exactly as it would have
+  search_.sort(particles_);
+  if (decomposition_) decomposition_->gather_ghosts(particles_);
+  search_.build(particles_, list_, particle_damping_);
+  if (variant_.friction) import_history(particles_, history_, list_);
+}
+
+CheckpointState Simulation::checkpoint() const {
+  CheckpointState s;
+  s.step = step_;
+  s.time_step = dt_;
+  s.next_id = next_id_;
+  if (feeder_) {
+    s.feeder_attempts = feeder_->attempts();
+    for (std::size_t c = 0; c < feeder_->classes(); ++c)
+      s.feeder_inserted.push_back(feeder_->inserted(static_cast<int>(c)));
+  }
+  // particles and springs of every rank, on rank 0
+  std::vector<std::byte> particles, springs;
+  for (std::size_t i = particles_.first_owned; i < particles_.size(); ++i)
+    particles_.pack(i, particles);
+  ContactHistory local;
+  if (variant_.friction) export_history(particles_, list_, local);
+  for (std::size_t k = 0; k < local.size(); ++k) {
+    append_bytes(springs, local.owner[k]);
+    append_bytes(springs, local.partner[k]);
+    append_bytes(springs, local.shear_x[k]);
+    append_bytes(springs, local.shear_y[k]);
+    append_bytes(springs, local.shear_z[k]);
+  }
+  const std::uint64_t owned_here = owned();
+  if (decomposition_) {
+    const auto& comm = decomposition_->communicator();
+    particles = comm.gather(particles);
+    springs = comm.gather(springs);
+    s.particle_count = static_cast<std::uint64_t>(comm.sum(static_cast<std::int64_t>(owned_here)));
+  } else {
+    s.particle_count = owned_here;
+  }
+  s.particles = std::move(particles);
+  for (const std::byte* in = springs.data(); in < springs.data() + springs.size();) {
+    s.history.owner.push_back(read_bytes<GlobalId>(in));
+    s.history.partner.push_back(read_bytes<GlobalId>(in));
+    s.history.shear_x.push_back(read_bytes<double>(in));
+    s.history.shear_y.push_back(read_bytes<double>(in));
+    s.history.shear_z.push_back(read_bytes<double>(in));
+  }
+  s.history.sort();
+  const MassBalance b = global_balance();
+  s.balance = {b.fed,      b.underflow,      b.overflow,      b.escaped,
+               b.fed_mass, b.underflow_mass, b.overflow_mass, b.escaped_mass};
+  for (const BalanceSample& x : global_balance_samples()) {
+    std::int64_t t;
+    std::memcpy(&t, &x.t, sizeof(double));
+    for (std::int64_t v : {t, x.on_deck, x.on_deck_mass, x.balance.fed, x.balance.underflow,
+                           x.balance.overflow, x.balance.escaped, x.balance.fed_mass,
+                           x.balance.underflow_mass, x.balance.overflow_mass,
+                           x.balance.escaped_mass})
+      s.balance_samples.push_back(v);
+  }
+  if (const auto record = global_record()) s.record = record->to_bytes();
+  s.counters = {rebuilds_, repartitions_, global_particle_steps()};
+  return s;
 }
 
 void Simulation::set_up_screen(double skin, double max_radius) {
@@ -512,8 +637,11 @@ void Simulation::advance_variant(std::int64_t steps) {
   std::vector<WallState>& wall_state = wall_state_;
   wall_state.resize(wall_count);
 
-  // steps == 0 computes the forces of the current state only (start-up)
-  for (std::int64_t s = 0; s <= steps; ++s) {
+  // steps == 0 computes the forces of the current state only (start-up); otherwise each pass is
+  // one whole step and the forces of the step before are reused, never recomputed (a second
+  // evaluation would advance the springs twice, and the result would depend on how the run is cut
+  // into calls)
+  for (std::int64_t s = steps == 0 ? 0 : 1; s <= steps; ++s) {
     if (s > 0) {
       const std::size_t first_owned = p.first_owned, n = p.size();
       auto start = std::chrono::steady_clock::now();

@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "checkpoint_state.hpp"
 #include "contact/contact_history.hpp"
 #include "analysis/fixed_point.hpp"
 #include "analysis/screening_record.hpp"
@@ -87,8 +88,12 @@ struct BalanceSample {
 
 class Simulation {
  public:
-  // Builds the particles, walls and time step; throws std::invalid_argument on a bad scene.
-  explicit Simulation(const Scene& scene);
+  // Builds the particles, walls and time step; throws std::invalid_argument on a bad scene. With a
+  // checkpoint, continues from it instead (on any rank count).
+  explicit Simulation(const Scene& scene, const CheckpointState* restart = nullptr);
+
+  // Collective: the whole state, complete on rank 0.
+  CheckpointState checkpoint() const;
 
   // Advances by the given number of steps.
   void advance(std::int64_t steps);
@@ -131,6 +136,8 @@ class Simulation {
 
  private:
   void create_particles(const Scene& scene);
+  // The particles, springs, counters and statistics of a checkpoint (this rank's slab).
+  void restore(const CheckpointState& state);
   // The screen's deck constants, its vibrating walls (back wall, side walls) and its feed.
   void set_up_screen(double skin, double max_radius);
   // Several ranks: the slabs, from the initial particles' cost (refuses scenes it cannot split).

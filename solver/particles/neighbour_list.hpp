@@ -45,6 +45,8 @@ class NeighbourSearch {
   // The two halves of rebuild, for several ranks (ghosts arrive in between): wrap, sort by cell and
   // take the reference positions (no ghosts present) ...
   void prepare(ParticleStore& particles);
+  // Sorts by cell only: positions, views and reference positions keep their bits (a restart).
+  void sort(ParticleStore& particles) { sort_by_cell(particles); }
   // ... then the lists of the owned particles, whose partners may be ghosts.
   void build(ParticleStore& particles, NeighbourList& list, double damping_per_sqrt_mass);
 

@@ -82,6 +82,13 @@ void ParticleStore::pack(std::size_t i, std::vector<std::byte>& bytes) const {
   });
 }
 
+std::size_t ParticleStore::packed_size() const {
+  std::size_t bytes = 0;
+  for_each_array(*this, [&](auto& a) { bytes += sizeof(a[0]); });
+  for_each_strided(*this, [&](auto& a, std::size_t stride) { bytes += stride * sizeof(a[0]); });
+  return bytes;
+}
+
 const std::byte* ParticleStore::unpack(const std::byte* bytes) {
   const std::size_t k = size();
   resize(k + 1);

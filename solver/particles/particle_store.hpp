@@ -74,6 +74,8 @@ struct ParticleStore {
   void compact(const std::vector<std::uint8_t>& keep);
   // Appends every value of particle i to bytes (migration to another rank).
   void pack(std::size_t i, std::vector<std::byte>& bytes) const;
+  // Bytes pack writes per particle.
+  std::size_t packed_size() const;
   // Appends a particle written by pack; returns where the next one starts.
   const std::byte* unpack(const std::byte* bytes);
   // Removes the ghosts.

@@ -43,6 +43,13 @@ class Feeder {
   double class_radius(int c) const { return classes_[c].radius; }
   std::int64_t inserted(int c) const { return classes_[c].inserted; }
   std::uint64_t attempts() const { return attempts_; }
+  // A checkpoint's counters back in place.
+  void restore(std::uint64_t attempts, const std::vector<std::int64_t>& inserted) {
+    attempts_ = attempts;
+    for (std::size_t c = 0; c < classes_.size() && c < inserted.size(); ++c)
+      classes_[c].inserted = inserted[c];
+  }
+  std::size_t classes() const { return classes_.size(); }
 
  private:
   struct ClassState {

@@ -1,0 +1,180 @@
+#include "io/checkpoint_file.hpp"
+
+#include <fmt/format.h>
+#include <hdf5.h>
+
+#include <cstring>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/hdf5_handle.hpp"
+
+namespace screendem {
+namespace {
+
+constexpr std::int64_t format_version = 1;
+
+template <class T>
+hid_t type_of() {
+  if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
+  if constexpr (std::is_same_v<T, std::int64_t>) return H5T_NATIVE_INT64;
+  if constexpr (std::is_same_v<T, std::uint64_t>) return H5T_NATIVE_UINT64;
+  return H5T_NATIVE_UINT8;  // bytes
+}
+
+template <class T>
+void put(hid_t file, const char* name, const std::vector<T>& values) {
+  const hsize_t size = values.size();
+  Hdf5Handle space(H5Screate_simple(1, &size, nullptr), H5Sclose, "make a dataspace");
+  Hdf5Handle set(H5Dcreate2(file, name, type_of<T>(), space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                 H5Dclose, std::string("create ") + name);
+  if (size && H5Dwrite(set, type_of<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
+    throw std::runtime_error(std::string("HDF5: cannot write ") + name);
+}
+
+template <class T>
+std::vector<T> get(hid_t file, const char* name) {
+  const hid_t id = H5Dopen2(file, name, H5P_DEFAULT);
+  if (id < 0) throw std::runtime_error(fmt::format("it has no dataset '{}'", name));
+  Hdf5Handle set(id, H5Dclose, "open");
+  Hdf5Handle space(H5Dget_space(set), H5Sclose, "get a dataspace");
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  std::vector<T> values(static_cast<std::size_t>(std::max<hssize_t>(0, n)));
+  if (n > 0 && H5Dread(set, type_of<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
+    throw std::runtime_error(fmt::format("dataset '{}' cannot be read", name));
+  return values;
+}
+
+std::vector<std::uint8_t> bytes_of(const std::string& s) { return {s.begin(), s.end()}; }
+std::vector<std::uint8_t> bytes_of(const std::vector<std::byte>& b) {
+  std::vector<std::uint8_t> v(b.size());
+  std::memcpy(v.data(), b.data(), b.size());
+  return v;
+}
+
+// Every leaf of a TOML table as "dotted.key" -> its TOML text.
+void flatten(const toml::node& node, const std::string& prefix,
+             std::map<std::string, std::string>& out) {
+  if (const auto* t = node.as_table()) {
+    for (const auto& [k, v] : *t) flatten(v, prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str()), out);
+  } else if (const auto* a = node.as_array()) {
+    if (!a->empty() && a->front().is_table()) {
+      for (std::size_t i = 0; i < a->size(); ++i) flatten(*a->get(i), prefix + "." + std::to_string(i), out);
+    } else {
+      std::ostringstream s;
+      s << *a;
+      out[prefix] = s.str();
+    }
+  } else {
+    std::ostringstream s;
+    node.visit([&](const auto& v) { s << v; });
+    out[prefix] = s.str();
+  }
+}
+
+}  // namespace
+
+std::string restart_relevant_config(const toml::table& effective) {
+  toml::table t = effective;
+  if (auto* simulation = t["simulation"].as_table()) simulation->erase("end_time");
+  t.erase("output");
+  std::ostringstream s;
+  s << t;
+  return s.str();
+}
+
+void write_checkpoint(const std::filesystem::path& path, const CheckpointState& s) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const std::filesystem::path staging = path.string() + ".tmp";
+  {
+    Hdf5Handle file(H5Fcreate(staging.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+                    "create " + staging.string());
+    put(file, "format", std::vector<std::int64_t>{format_version});
+    put(file, "config", bytes_of(s.config));
+    put(file, "scalars",
+        std::vector<std::int64_t>{s.step, static_cast<std::int64_t>(s.next_id),
+                                  static_cast<std::int64_t>(s.feeder_attempts),
+                                  static_cast<std::int64_t>(s.particle_count)});
+    put(file, "time_step", std::vector<double>{s.time_step});
+    put(file, "feeder_inserted", s.feeder_inserted);
+    put(file, "particles", bytes_of(s.particles));
+    put(file, "history_owner", s.history.owner);
+    put(file, "history_partner", s.history.partner);
+    put(file, "history_shear_x", s.history.shear_x);
+    put(file, "history_shear_y", s.history.shear_y);
+    put(file, "history_shear_z", s.history.shear_z);
+    put(file, "balance", s.balance);
+    put(file, "balance_samples", s.balance_samples);
+    put(file, "record", bytes_of(s.record));
+    put(file, "counters", s.counters);
+    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error("HDF5: cannot flush");
+  }
+  std::filesystem::rename(staging, path);  // the previous checkpoint stays valid until here
+}
+
+CheckpointState read_checkpoint(const std::filesystem::path& path, const std::string& config) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const std::string where = path.string() + ": ";
+  if (!std::filesystem::is_regular_file(path))
+    throw std::runtime_error(where + "no such checkpoint file");
+  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (id < 0) throw std::runtime_error(where + "not a readable HDF5 checkpoint (truncated or corrupt?)");
+  Hdf5Handle file(id, H5Fclose, "open");
+  CheckpointState s;
+  try {
+    const auto format = get<std::int64_t>(file, "format");
+    if (format.size() != 1 || format[0] != format_version)
+      throw std::runtime_error("its format is not the one this version writes");
+    const auto text = get<std::uint8_t>(file, "config");
+    s.config.assign(text.begin(), text.end());
+    if (s.config != config) {
+      std::map<std::string, std::string> mine, theirs;
+      flatten(toml::parse(config), "", mine);
+      flatten(toml::parse(s.config), "", theirs);
+      std::string differences;
+      for (const auto& [key, value] : mine) {
+        const auto it = theirs.find(key);
+        const std::string other = it == theirs.end() ? "(absent)" : it->second;
+        if (other != value) differences += fmt::format("\n  {} = {} here, {} in the checkpoint", key, value, other);
+      }
+      for (const auto& [key, value] : theirs)
+        if (!mine.count(key)) differences += fmt::format("\n  {} is only in the checkpoint ({})", key, value);
+      throw std::runtime_error("it comes from another configuration:" + differences);
+    }
+    const auto scalars = get<std::int64_t>(file, "scalars");
+    const auto dt = get<double>(file, "time_step");
+    if (scalars.size() != 4 || dt.size() != 1) throw std::runtime_error("its scalars are damaged");
+    s.step = scalars[0];
+    s.next_id = static_cast<std::uint64_t>(scalars[1]);
+    s.feeder_attempts = static_cast<std::uint64_t>(scalars[2]);
+    s.particle_count = static_cast<std::uint64_t>(scalars[3]);
+    s.time_step = dt[0];
+    s.feeder_inserted = get<std::int64_t>(file, "feeder_inserted");
+    const auto particles = get<std::uint8_t>(file, "particles");
+    s.particles.resize(particles.size());
+    std::memcpy(s.particles.data(), particles.data(), particles.size());
+    s.history.owner = get<std::uint64_t>(file, "history_owner");
+    s.history.partner = get<std::uint64_t>(file, "history_partner");
+    s.history.shear_x = get<double>(file, "history_shear_x");
+    s.history.shear_y = get<double>(file, "history_shear_y");
+    s.history.shear_z = get<double>(file, "history_shear_z");
+    const std::size_t rows = s.history.owner.size();
+    if (s.history.partner.size() != rows || s.history.shear_x.size() != rows ||
+        s.history.shear_y.size() != rows || s.history.shear_z.size() != rows)
+      throw std::runtime_error("its contact history is damaged");
+    s.balance = get<std::int64_t>(file, "balance");
+    s.balance_samples = get<std::int64_t>(file, "balance_samples");
+    const auto record = get<std::uint8_t>(file, "record");
+    s.record.resize(record.size());
+    std::memcpy(s.record.data(), record.data(), record.size());
+    s.counters = get<std::int64_t>(file, "counters");
+  } catch (const toml::parse_error& e) {
+    throw std::runtime_error(where + "its configuration cannot be read: " + std::string(e.description()));
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(where + e.what());
+  }
+  return s;
+}
+
+}  // namespace screendem
