@@ -27,7 +27,8 @@ add_executable(validation_tests
   validation/assembly_test.cpp
   validation/robustness_test.cpp
   validation/vibration_test.cpp
-  validation/screen_deck_test.cpp)
+  validation/screen_deck_test.cpp
+  validation/restart_test.cpp)
 target_link_libraries(validation_tests PRIVATE screendem_test_support GTest::gtest_main)
 gtest_discover_tests(validation_tests TEST_PREFIX "validation." DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS validation)
@@ -78,10 +79,10 @@ add_test(NAME validation.particles_h5_ids_and_radii
 add_test(NAME validation.render_png
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/render ${QUICKSTART_OUTPUT})
 set_tests_properties(validation.paraview_opens_the_snapshots PROPERTIES
-                     FIXTURES_REQUIRED quickstart_snapshots LABELS validation
+                     FIXTURES_REQUIRED quickstart_snapshots LABELS validation RESOURCE_LOCK xvfb
                      PASS_REGULAR_EXPRESSION "paraview check passed")
 set_tests_properties(validation.particles_h5_ids_and_radii PROPERTIES
                      FIXTURES_REQUIRED quickstart_snapshots LABELS validation
                      PASS_REGULAR_EXPRESSION "particles.h5 checked")
 set_tests_properties(validation.render_png PROPERTIES FIXTURES_REQUIRED quickstart_snapshots
-                     LABELS validation PASS_REGULAR_EXPRESSION "render.png")
+                     LABELS validation RESOURCE_LOCK xvfb PASS_REGULAR_EXPRESSION "render.png")

@@ -106,5 +106,21 @@ TEST(Ranks, TooManyRanksForTheDeckIsRefused) {
   EXPECT_NE(r.output.find("use at most 2 ranks"), std::string::npos) << r.output;
 }
 
+TEST(Ranks, RestartContinuesBitForBitOnTheSameAndOnAnotherRankCount) {
+  const auto whole = run_on(1, "restart_whole", section, {"simulation.end_time=0.6"});
+  for (const auto& [before, after] : {std::pair{2, 2}, std::pair{2, 3}, std::pair{1, 3}}) {
+    const std::string name = "restart_" + std::to_string(before) + "_" + std::to_string(after);
+    const auto first = run_on(before, name + "_first", section, {"simulation.end_time=0.3"});
+    const auto out = fresh_output_dir(name);
+    const auto r = run_screendem_ranks(
+        after, {"run", config_path(section), "--out", out.string(), "--quiet", "--set",
+                "simulation.end_time=0.6", "--restart", (first / "checkpoint.h5").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    SCOPED_TRACE(name);
+    EXPECT_EQ(digest(out), digest(whole));
+    for (const auto& f : result_files) EXPECT_EQ(file_text(out / f), file_text(whole / f)) << f;
+  }
+}
+
 }  // namespace
 }  // namespace screendem::testing

@@ -1,0 +1,124 @@
+// Checkpoint and restart (DESIGN.md §4, VALIDATION.md "Restart") through `screendem run`: a run
+// continued from a checkpoint ends bit for bit where the uninterrupted run does; a run killed while
+// it writes a checkpoint restarts from the previous one; foreign and damaged checkpoints are refused.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include "screendem_process.hpp"
+
+namespace screendem::testing {
+namespace {
+
+const std::string section = "validation/screen_section.toml";
+const std::vector<std::string> compared{"results/events.csv", "results/partition.csv",
+                                        "results/residual_mass_flow.csv",
+                                        "results/mass_balance.csv", "results/residence.csv"};
+
+std::filesystem::path run(const std::string& name, std::vector<std::string> extra) {
+  const auto out = fresh_output_dir(name);
+  std::vector<std::string> args{"run", config_path(section), "--out", out.string(), "--quiet"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const auto r = run_screendem(args);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return out;
+}
+
+std::string digest(const std::filesystem::path& out) {
+  return read_json(out / "summary.json")["state_digest"].get<std::string>();
+}
+
+TEST(Restart, ContinuesBitForBit) {
+  const auto whole = run("restart_whole", {"--end-time", "0.8"});
+  const auto first = run("restart_first", {"--end-time", "0.4"});
+  ASSERT_TRUE(std::filesystem::exists(first / "checkpoint.h5"));
+  const auto second = run("restart_second",
+                          {"--end-time", "0.8", "--restart", (first / "checkpoint.h5").string()});
+  EXPECT_EQ(digest(second), digest(whole));
+  for (const auto& f : compared) EXPECT_EQ(file_text(second / f), file_text(whole / f)) << f;
+  EXPECT_EQ(read_json(second / "summary.json")["steps"], read_json(whole / "summary.json")["steps"]);
+}
+
+TEST(Restart, CheckpointsOnTheWayChangeNothing) {
+  const auto plain = run("checkpoints_none", {"--end-time", "0.5"});
+  const auto often = run("checkpoints_often",
+                         {"--end-time", "0.5", "--set", "output.checkpoint_interval=0.05"});
+  EXPECT_EQ(digest(often), digest(plain));
+}
+
+TEST(Restart, AKillDuringACheckpointWriteLeavesThePreviousOneValid) {
+  const auto whole = run("kill_whole", {"--end-time", "0.6"});
+  const auto out = fresh_output_dir("kill_run");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string config = config_path(section), dir = out.string();
+    execl(SCREENDEM_EXECUTABLE, SCREENDEM_EXECUTABLE, "run", config.c_str(), "--out", dir.c_str(),
+          "--quiet", "--end-time", "0.6", "--set", "output.checkpoint_interval=0.02",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // wait for a checkpoint to exist and the next one to be in the middle of its write, then kill
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  bool killed = false;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (std::filesystem::exists(out / "checkpoint.h5") &&
+        std::filesystem::exists(out / "checkpoint.h5.tmp")) {
+      kill(pid, SIGKILL);
+      killed = true;
+      break;
+    }
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) break;  // finished before we caught a write
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(killed) << "never saw a checkpoint being written";
+  ASSERT_TRUE(WIFSIGNALED(status));
+  // the half-written one is left behind under its temporary name; the previous one restarts
+  const auto resumed = run("kill_resumed", {"--end-time", "0.6", "--restart",
+                                            (out / "checkpoint.h5").string()});
+  EXPECT_EQ(digest(resumed), digest(whole));
+  for (const auto& f : compared) EXPECT_EQ(file_text(resumed / f), file_text(whole / f)) << f;
+}
+
+TEST(Restart, ForeignAndDamagedCheckpointsAreRefused) {
+  const auto first = run("refuse_first", {"--end-time", "0.1"});
+  const auto checkpoint = first / "checkpoint.h5";
+  // another contact law
+  auto r = run_screendem({"run", config_path(section), "--out",
+                          fresh_output_dir("refuse_foreign").string(), "--set",
+                          "contact.friction=0.3", "--restart", checkpoint.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("contact.friction = 0.2999"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("0.5 in the checkpoint"), std::string::npos) << r.output;
+  // another deck
+  r = run_screendem({"run", config_path(section), "--out",
+                     fresh_output_dir("refuse_deck").string(), "--set", "screen.wire_shape=\"square\"",
+                     "--restart", checkpoint.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("screen.wire_shape = 'square' here, 'round' in the checkpoint"),
+            std::string::npos)
+      << r.output;
+  // truncated
+  const auto dir = fresh_output_dir("refuse_damaged");
+  const std::string bytes = file_text(checkpoint);
+  std::ofstream(dir / "truncated.h5", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  std::ofstream(dir / "garbage.h5", std::ios::binary) << std::string(4096, 'x');
+  for (const char* name : {"truncated.h5", "garbage.h5", "missing.h5"}) {
+    r = run_screendem({"run", config_path(section), "--out", (dir / "out").string(), "--restart",
+                       (dir / name).string()});
+    EXPECT_EQ(r.exit_code, 2) << name << ": " << r.output;
+    EXPECT_NE(r.output.find("--restart"), std::string::npos) << r.output;
+  }
+}
+
+}  // namespace
+}  // namespace screendem::testing
