@@ -122,5 +122,18 @@ TEST(Ranks, RestartContinuesBitForBitOnTheSameAndOnAnotherRankCount) {
   }
 }
 
+TEST(Ranks, ANumericalFailureOnOneRankStopsEveryRankWithExit3) {
+  // fed at 300 m/s into the deck: an overlap runs away on the rank that owns the inlet
+  const auto out = fresh_output_dir("failure_P2");
+  const auto r = run_screendem_ranks(
+      2, {"run", config_path(section), "--out", out.string(), "--quiet", "--set",
+          "simulation.end_time=0.3", "--set", "feed.inlet_velocity=[0.0, 0.0, -300.0]"});
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("numerical failure at step"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("particle"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(out / "emergency_state.csv"));
+  EXPECT_TRUE(std::filesystem::exists(out / "checkpoint.h5"));
+}
+
 }  // namespace
 }  // namespace screendem::testing

@@ -41,6 +41,9 @@ TEST(Runaway, OverlapBeyondHalfTheRadiusStopsTheRunWithExit3) {
   EXPECT_NE(r.output.find("at step"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("overlap"), std::string::npos) << r.output;
   EXPECT_TRUE(std::filesystem::exists(out / "emergency_state.csv"));
+  // and the emergency checkpoint of the state at the failure
+  EXPECT_TRUE(std::filesystem::exists(out / "checkpoint.h5"));
+  EXPECT_FALSE(std::filesystem::exists(out / "checkpoint.h5.tmp"));
   const auto summary = read_json(out / "summary.json");
   EXPECT_NE(summary["status"].get<std::string>().find("numerical failure"), std::string::npos);
 }
