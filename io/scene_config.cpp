@@ -164,6 +164,47 @@ LoadedScene load_scene(const std::string& path, const std::vector<std::string>& 
     throw ConfigError(
         fmt::format("{}: [[materials]]: at least one material (name, density) is required", path));
 
+  if (toml::array* shapes = top.array_of_tables("shapes")) {
+    for (auto& node : *shapes) {
+      TomlReader r(*node.as_table(), "shapes", path);
+      ClumpTemplate t;
+      t.name = r.string("name", std::nullopt);
+      for (const auto& other : s.shapes)
+        if (other.name == t.name) r.fail("name", fmt::format("\"{}\" is defined twice", t.name));
+      if (r.has("spheres")) {
+        toml::array* spheres = r.table_array_of_arrays("spheres");
+        for (auto& row : *spheres) {
+          const auto* a = row.as_array();
+          if (!a || a->size() != 4)
+            r.fail("spheres", "each member is [x, y, z, radius] in the body frame");
+          double v[4];
+          for (std::size_t k = 0; k < 4; ++k) {
+            const auto value = a->get(k)->value<double>();
+            if (!value || !std::isfinite(*value))
+              r.fail("spheres", "each member is [x, y, z, radius]: four numbers");
+            v[k] = *value;
+          }
+          if (!(v[3] > 0.0)) r.fail("spheres", "a member's radius must be > 0");
+          t.members.push_back({{v[0], v[1], v[2]}, v[3]});
+        }
+        if (t.members.empty()) r.fail("spheres", "at least one member sphere");
+      } else {
+        const std::string builtin = r.string("builtin", std::nullopt);
+        const double aspect = r.number(
+            "aspect", 1.5, [](double a) { return a >= 1.0 && a <= 2.0; },
+            "1..2 (dimer: length / width)");
+        const int count = static_cast<int>(r.integer("count", 4, 2));
+        try {
+          t.members = builtin_template(builtin, aspect, count).members;
+        } catch (const std::invalid_argument& e) {
+          r.fail("builtin", e.what());
+        }
+      }
+      s.shapes.push_back(t);
+      r.finish();
+    }
+  }
+
   {
     TomlReader r(top.table("contact"), "contact", path);
     toml::table* wall_table = nullptr;
@@ -212,7 +253,8 @@ LoadedScene load_scene(const std::string& path, const std::vector<std::string>& 
       p.velocity = r.vector3("velocity", Eigen::Vector3d::Zero());
       p.angular_velocity = r.vector3("angular_velocity", Eigen::Vector3d::Zero());
       if (r.has("shape"))
-        r.fail("shape", "clump shapes are not available yet; give a radius (spheres only)");
+        r.fail("shape", "clumps do not move in the time loop yet ([[shapes]] are only checked); "
+                        "give a radius (spheres only)");
       p.radius = r.number("radius", std::nullopt, positive, "> 0 m");
       p.material = material_index(s, r);
       p.fixed_rotation = r.boolean("fixed_rotation", false);
@@ -294,9 +336,6 @@ LoadedScene load_scene(const std::string& path, const std::vector<std::string>& 
     r.finish();
   }
 
-  for (const char* later : {"shapes"})
-    if (top.has(later))
-      top.fail(later, "this section is not available yet in this version of screendem");
   top.finish();
   if (!std::isfinite(s.end_time)) top.fail("simulation", "end_time must be finite");
   return loaded;

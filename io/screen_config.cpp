@@ -120,7 +120,8 @@ void read_feed(TomlReader& r, Scene& s) {
     k.mass_fraction = c.number(
         "mass_fraction", std::nullopt, [](double v) { return v > 0.0 && v <= 1.0; }, "0 < f <= 1");
     if (c.has("shape"))
-      c.fail("shape", "clump shapes are not available yet; size classes are spheres");
+      c.fail("shape", "clumps do not move in the time loop yet ([[shapes]] are only checked); "
+                      "size classes are spheres");
     for (const auto& other : f.classes)
       if (other.diameter == k.diameter)
         c.fail("diameter", fmt::format("{:g} m is given twice", k.diameter));

@@ -179,6 +179,12 @@ toml::table& TomlReader::table(const std::string& key) {
   return *t;
 }
 
+toml::array* TomlReader::table_array_of_arrays(const std::string& key) {
+  toml::node* node = find(key);
+  if (!node || !node->is_array()) fail(key, "must be an array of [x, y, z, radius]");
+  return node->as_array();
+}
+
 toml::array* TomlReader::array_of_tables(const std::string& key) {
   toml::node* node = find(key);
   if (!node) return nullptr;

@@ -37,6 +37,8 @@ class TomlReader {
   // A sub-table (created empty when absent) or an array of tables (empty when absent).
   toml::table& table(const std::string& key);
   toml::array* array_of_tables(const std::string& key);
+  // An array (of arrays, e.g. member spheres); fails when the key holds something else.
+  toml::array* table_array_of_arrays(const std::string& key);
   bool has(const std::string& key) const { return table_.contains(key); }
 
   // Refuses every key that was not read.

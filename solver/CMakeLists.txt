@@ -5,7 +5,8 @@ add_library(screendem_core
   contact/contact_law.cpp
   contact/contact_history.cpp
   geometry/screen_deck.cpp
-  scene/feeder.cpp)
+  scene/feeder.cpp
+  bodies/clump_shape.cpp)
 target_include_directories(screendem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
 target_link_libraries(screendem_core PUBLIC Eigen3::Eigen fmt::fmt)
 

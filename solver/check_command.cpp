@@ -55,6 +55,19 @@ int check_command(const CheckOptions& options) {
     j["shortest_contact_duration_s"] = plan.shortest_contact_duration;
     j["steps"] = steps;
     j["memory_bytes"] = memory;
+    for (const auto& shape : scene.shapes) {
+      const MassProperties m = mass_properties(shape.members);
+      const double d = m.volume_equivalent_diameter;
+      j["shapes"].push_back({{"name", shape.name},
+                             {"members", shape.members.size()},
+                             {"volume_equivalent_diameter", d},
+                             {"sieve_diameter_over_d", m.sieve_diameter / d},
+                             {"principal_moments_over_V_d2",
+                              {m.principal_moments[0] / (m.volume * d * d),
+                               m.principal_moments[1] / (m.volume * d * d),
+                               m.principal_moments[2] / (m.volume * d * d)}},
+                             {"voxels_along_longest_extent", m.resolution}});
+    }
     if (theory) {
       j["throw_number"] = theory->throw_number;
       j["lift_off_phase_deg"] = theory->lift_off_phase_deg;
@@ -90,6 +103,16 @@ int check_command(const CheckOptions& options) {
     if (scene.feed)
       std::printf("feed:                  %.0f particles/s, about %.0f on the deck at steady state\n",
                   feed_per_second, expected_holdup);
+  }
+  for (const auto& shape : scene.shapes) {
+    // dimensionless, so that they hold for every size class the shape is scaled to
+    const MassProperties m = mass_properties(shape.members);
+    const double d = m.volume_equivalent_diameter, vd2 = m.volume * d * d;
+    std::printf("shape %-16s %zu spheres; sieve / volume-equivalent diameter %.4f; principal "
+                "moments / (V d^2) %.5f %.5f %.5f (%d voxels along its longest extent)\n",
+                shape.name.c_str(), shape.members.size(), m.sieve_diameter / d,
+                m.principal_moments[0] / vd2, m.principal_moments[1] / vd2,
+                m.principal_moments[2] / vd2, m.resolution);
   }
   std::printf("contacts:\n");
   for (const auto& d : plan.durations)

@@ -16,7 +16,8 @@ add_executable(unit_tests
   unit/pair_contact_test.cpp
   unit/neighbour_search_test.cpp
   unit/config_test.cpp
-  unit/partition_test.cpp)
+  unit/partition_test.cpp
+  unit/clump_test.cpp)
 target_link_libraries(unit_tests PRIVATE screendem_io screendem_test_support GTest::gtest_main)
 gtest_discover_tests(unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
@@ -72,7 +73,7 @@ add_test(NAME validation.quickstart_snapshots_run
 set_tests_properties(validation.quickstart_snapshots_run PROPERTIES FIXTURES_SETUP quickstart_snapshots
                      LABELS validation)
 add_test(NAME validation.paraview_opens_the_snapshots
-         COMMAND xvfb-run -a pvbatch ${PROJECT_SOURCE_DIR}/tests/scripts/check_paraview.py
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/with_xvfb pvbatch ${PROJECT_SOURCE_DIR}/tests/scripts/check_paraview.py
                  ${QUICKSTART_OUTPUT} 0.25)
 add_test(NAME validation.particles_h5_ids_and_radii
          COMMAND ${PROJECT_SOURCE_DIR}/tests/scripts/check_particles_h5 ${QUICKSTART_OUTPUT})

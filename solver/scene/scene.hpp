@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "bodies/clump_shape.hpp"
 #include "contact/contact_law.hpp"
 #include "geometry/plane_wall.hpp"
 #include "geometry/screen_deck.hpp"
@@ -85,6 +86,9 @@ struct Scene {
   // [domain]
   Eigen::Vector3d domain_lower{0, 0, 0}, domain_upper{0, 0, 0};
   std::array<bool, 3> periodic{false, false, false};
+  // [[shapes]]: clump templates (their mass properties are computed; the time loop does not move
+  // clumps yet)
+  std::vector<ClumpTemplate> shapes;
   // [[particles]], [[lattices]], [[walls]]
   std::vector<ParticleSpec> particles;
   std::vector<LatticeSpec> lattices;

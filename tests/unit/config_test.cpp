@@ -150,5 +150,34 @@ TEST(ConfigErrors, ScreenGeometryAndFeedAreChecked) {
                  "a screen scene derives its domain from [screen]", screen);
 }
 
+TEST(ConfigErrors, ShapesAreCheckedAndNotYetMoved) {
+  // [[shapes]] are read and their mass properties printed; using one in the time loop is refused
+  const std::string shapes =
+      "[[shapes]]\nname = \"d\"\nbuiltin = \"dimer\"\naspect = 2.0\n"
+      "[[shapes]]\nname = \"own\"\nspheres = [[0.0, 0.0, 0.0, 1.0], [1.0, 0.0, 0.0, 0.5]]\n";
+  const auto [path, line] = variant_of("shapes_ok", "[[particles]]", shapes + "[[particles]]");
+  const auto ok = run_screendem({"check", path});
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  // two touching spheres: sieve / volume-equivalent diameter 2 / (2 cbrt 2) = 0.7937
+  EXPECT_NE(ok.output.find("shape d                2 spheres; sieve / volume-equivalent diameter 0.79"),
+            std::string::npos)
+      << ok.output;
+  // the message points at the offending key, two lines into the inserted [[shapes]] table
+  for (const auto& [name, member, message] :
+       {std::tuple{"shape_builtin", std::string("builtin = \"banana\""),
+                   std::string("unknown built-in shape \"banana\"")},
+        std::tuple{"shape_member", std::string("spheres = [[0.0, 0.0, 1.0]]"),
+                   std::string("each member is [x, y, z, radius]")}}) {
+    const auto [bad, at] = variant_of(name, "[[particles]]",
+                                      "[[shapes]]\nname = \"x\"\n" + member + "\n[[particles]]");
+    const auto r = run_screendem({"check", bad});
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(fmt::format("{}:{}:", bad, at + 2)), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+  }
+  expect_refused("shape_in_particles", "radius = 0.0025", "shape = \"d\"",
+                 "clumps do not move in the time loop yet");
+}
+
 }  // namespace
 }  // namespace screendem::testing
