@@ -5,7 +5,10 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <numbers>
 #include <sstream>
+
+#include <Eigen/Geometry>
 
 #include "io/config_error.hpp"
 #include "io/screen_config.hpp"
@@ -252,10 +255,25 @@ LoadedScene load_scene(const std::string& path, const std::vector<std::string>& 
       check_inside(s, r, "position", p.position);
       p.velocity = r.vector3("velocity", Eigen::Vector3d::Zero());
       p.angular_velocity = r.vector3("angular_velocity", Eigen::Vector3d::Zero());
-      if (r.has("shape"))
-        r.fail("shape", "clumps do not move in the time loop yet ([[shapes]] are only checked); "
-                        "give a radius (spheres only)");
-      p.radius = r.number("radius", std::nullopt, positive, "> 0 m");
+      if (r.has("shape")) {
+        const std::string name = r.string("shape", std::nullopt);
+        for (std::size_t k = 0; k < s.shapes.size(); ++k)
+          if (s.shapes[k].name == name) p.shape = static_cast<int>(k);
+        if (p.shape < 0)
+          r.fail("shape", fmt::format("\"{}\" is not one of the [[shapes]]", name));
+        p.diameter = r.number("diameter", 0.0, non_negative,
+                              ">= 0 m (volume-equivalent; 0: the shape as given)");
+        const Eigen::Vector3d xyz = r.vector3("orientation_axis", Eigen::Vector3d(1, 0, 0));
+        const double angle = r.number("orientation_angle_deg", 0.0, finite, "degrees");
+        if (!(xyz.norm() > 0)) r.fail("orientation_axis", "must be a non-zero vector");
+        const Eigen::AngleAxisd turn(angle * std::numbers::pi / 180.0, xyz.normalized());
+        const Eigen::Quaterniond q(turn);
+        p.orientation = {q.w(), q.x(), q.y(), q.z()};
+        const MassProperties m = mass_properties(s.shapes[p.shape].members);
+        p.radius = 0.5 * (p.diameter > 0 ? p.diameter : m.volume_equivalent_diameter);
+      } else {
+        p.radius = r.number("radius", std::nullopt, positive, "> 0 m");
+      }
       p.material = material_index(s, r);
       p.fixed_rotation = r.boolean("fixed_rotation", false);
       if (!p.position.allFinite() || !p.velocity.allFinite() || !p.angular_velocity.allFinite())

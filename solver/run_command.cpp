@@ -171,7 +171,11 @@ int run_command(const RunOptions& options) {
           ? std::max<std::int64_t>(1, std::llround(scene.checkpoint_interval / sim.time_step()))
           : 0;
   double checkpoint_seconds = 0.0;
+  if (sim.has_clumps() && writer)
+    std::fprintf(stderr, "screendem: note: checkpoints of scenes with clumps are not available yet; "
+                         "none is written\n");
   auto checkpoint = [&] {
+    if (sim.has_clumps()) return;
     const auto begin = std::chrono::steady_clock::now();
     CheckpointState state = sim.checkpoint();  // collective
     if (writer) {

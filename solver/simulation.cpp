@@ -35,8 +35,17 @@ constexpr double not_a_number = std::numeric_limits<double>::quiet_NaN();
 // (radius, mass) of every kind of sphere the scene can hold: explicit, lattices and feed classes.
 std::vector<std::pair<double, double>> sphere_kinds(const Scene& scene) {
   std::vector<std::pair<double, double>> kinds;
-  for (const auto& s : scene.particles)
-    kinds.emplace_back(s.radius, sphere_mass(s.radius, scene.materials[s.material].density));
+  for (const auto& s : scene.particles) {
+    const double density = scene.materials[s.material].density;
+    if (s.shape < 0) {
+      kinds.emplace_back(s.radius, sphere_mass(s.radius, density));
+      continue;
+    }
+    // a clump's members: their own radius, the whole clump's mass
+    const ClumpTemplate t = scaled_to(scene.shapes[s.shape], 2.0 * s.radius);
+    const double mass = density * mass_properties(t.members).volume;
+    for (const auto& m : t.members) kinds.emplace_back(m.radius, mass);
+  }
   for (const auto& l : scene.lattices)
     kinds.emplace_back(l.radius, sphere_mass(l.radius, scene.materials[l.material].density));
   if (scene.feed)
@@ -165,6 +174,9 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart)
 }
 
 void Simulation::restore(const CheckpointState& s) {
+  for (const auto& spec : scene_.particles)
+    if (spec.shape >= 0)
+      throw std::invalid_argument("a scene with clumps cannot restart from a checkpoint yet");
   if (s.time_step != dt_)
     throw std::invalid_argument(fmt::format(
         "the checkpoint's time step {:g} s differs from this scene's {:g} s", s.time_step, dt_));
@@ -322,6 +334,9 @@ void Simulation::set_up_decomposition(double cutoff) {
   if (scene_.periodic[0])
     throw std::invalid_argument(
         "a periodic x cannot be cut into slabs along x yet: run this scene on one rank");
+  for (const auto& s : scene_.particles)
+    if (s.shape >= 0)
+      throw std::invalid_argument("clumps run on one rank only in this version");
   if (!scene_.canonical_order)
     throw std::invalid_argument(
         "simulation.canonical_order = false gives results that depend on the rank count: it runs "
@@ -431,8 +446,46 @@ void Simulation::create_particles(const Scene& scene) {
     p.refresh_view(k);
     ++k;
   };
+  std::size_t members = 0;
   for (const auto& s : scene.particles)
-    set(s.position, s.velocity, s.angular_velocity, s.radius, s.material, s.fixed_rotation);
+    if (s.shape >= 0) members += scene.shapes[s.shape].members.size() - 1;
+  particles_.resize(particles_.size() + members);
+  for (const auto& s : scene.particles) {
+    if (s.shape < 0) {
+      set(s.position, s.velocity, s.angular_velocity, s.radius, s.material, s.fixed_rotation);
+      continue;
+    }
+    // a clump: a body, and its members as spheres that follow it
+    const double density = scene.materials[s.material].density;
+    const ClumpTemplate t = scaled_to(scene.shapes[s.shape], 2.0 * s.radius);
+    const MassProperties m = mass_properties(t.members);
+    ClumpBody b;
+    b.position = s.position;
+    b.velocity = s.velocity;
+    b.mass = density * m.volume;
+    b.fixed_rotation = s.fixed_rotation;
+    b.rotation.inertia = density * m.principal_moments;
+    b.rotation.orientation =
+        Eigen::Quaterniond(s.orientation[0], s.orientation[1], s.orientation[2], s.orientation[3])
+            .normalized();
+    b.rotation.momentum_body = b.rotation.inertia.cwiseProduct(
+        b.rotation.orientation.conjugate() * s.angular_velocity);
+    const auto body_index = static_cast<std::int32_t>(bodies_.size());
+    for (const auto& member : t.members) {
+      // m.centre and axes are those of the already centred, principal template: identity
+      const Eigen::Vector3d x = b.position + b.rotation.orientation * member.centre;
+      const std::size_t k_before = k;
+      set(x, s.velocity, s.angular_velocity, member.radius, s.material, true);
+      if (k == k_before) continue;  // another rank's (clumps run on one rank)
+      auto& p = particles_;
+      p.body[k_before] = body_index + 1;
+      p.contact_mass[k_before] = b.mass;
+      p.wall_damping[k_before] = wall_damping_per_sqrt_mass * std::sqrt(b.mass);
+      b.members.push_back(p.id[k_before]);
+      b.offsets.push_back(member.centre);
+    }
+    bodies_.push_back(std::move(b));
+  }
   std::uint64_t lattice_index = 0;
   for (const auto& l : scene.lattices)
     for (int iz = 0; iz < l.counts[2]; ++iz)
@@ -458,8 +511,29 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
   if (keep) {
     // in id order, so that sums over removals do not depend on the storage order
     removed_.clear();
-    for (std::size_t i = 0; i < keep->size(); ++i)
-      if (!(*keep)[i]) removed_.push_back(removal_of(static_cast<std::uint32_t>(i)));
+    std::vector<std::uint8_t> clump_counted(bodies_.size(), 0);
+    for (std::size_t i = 0; i < keep->size(); ++i) {
+      if ((*keep)[i]) continue;
+      const std::int32_t body = particles_.body[i];
+      if (body == 0) {
+        removed_.push_back(removal_of(static_cast<std::uint32_t>(i)));
+      } else if (!clump_counted[body - 1]) {
+        // a clump leaves as one, with its whole mass: through the deck if any member did, else
+        // over the discharge if any member did, else escaped
+        clump_counted[body - 1] = 1;
+        const ClumpBody& b = bodies_[body - 1];
+        RemovalEvent e = removal_of(index_of_id_[b.members.front()]);
+        for (GlobalId id : b.members) {
+          const RemovalEvent m = removal_of(index_of_id_[id]);
+          if (m.kind < e.kind) e = m;  // underflow < overflow < escaped
+        }
+        e.id = b.members.front();
+        e.mass = b.mass;
+        removed_.push_back(e);
+      }
+    }
+    for (std::size_t b = 0; b < bodies_.size(); ++b)
+      if (clump_counted[b]) bodies_[b].members.clear();  // gone; its index stays for the others
     std::sort(removed_.begin(), removed_.end(),
               [](const RemovalEvent& a, const RemovalEvent& b) { return a.id < b.id; });
     for (const RemovalEvent& e : removed_) {
@@ -478,7 +552,81 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
     search_.rebuild(particles_, list_, particle_damping_);
   }
   if (variant_.friction) import_history(particles_, history_, list_);
+  if (!bodies_.empty()) index_members();
   ++rebuilds_;
+}
+
+void Simulation::index_members() {
+  index_of_id_.assign(next_id_, 0u);
+  for (std::size_t i = particles_.first_owned; i < particles_.size(); ++i)
+    index_of_id_[particles_.id[i]] = static_cast<std::uint32_t>(i);
+}
+
+void Simulation::place_members(const ClumpBody& b, bool predicted) {
+  auto& p = particles_;
+  const Eigen::Matrix3d r = b.rotation.orientation.toRotationMatrix();
+  const Eigen::Vector3d w = b.fixed_rotation ? Eigen::Vector3d::Zero() : b.rotation.angular_velocity_lab();
+  for (std::size_t k = 0; k < b.members.size(); ++k) {
+    const std::uint32_t i = index_of_id_[b.members[k]];
+    const Eigen::Vector3d arm = r * b.offsets[k];
+    const Eigen::Vector3d v = b.velocity + w.cross(arm);
+    if (predicted) {
+      const Eigen::Vector3d x = b.position + arm;
+      p.x[i] = x.x(), p.y[i] = x.y(), p.z[i] = x.z();
+      p.pvx[i] = v.x(), p.pvy[i] = v.y(), p.pvz[i] = v.z();
+      p.pwx[i] = w.x(), p.pwy[i] = w.y(), p.pwz[i] = w.z();
+      p.refresh_view(i);
+    } else {
+      p.vx[i] = v.x(), p.vy[i] = v.y(), p.vz[i] = v.z();
+      p.wx[i] = w.x(), p.wy[i] = w.y(), p.wz[i] = w.z();
+    }
+  }
+}
+
+void Simulation::bodies_first_half(double gx, double gy, double gz) {
+  const double dt = dt_, half = 0.5 * dt_;
+  const Eigen::Vector3d g(gx, gy, gz);
+  for (ClumpBody& b : bodies_) {
+    const Eigen::Vector3d a = b.force / b.mass + g;
+    b.velocity += half * a;
+    b.position += dt * b.velocity;
+    if (!b.fixed_rotation) {
+      b.rotation.kick(half * b.torque);
+      b.rotation.drift(dt);
+    }
+    // the velocities predicted at the end of the step (as for spheres: v + a dt / 2)
+    ClumpBody predicted = b;
+    predicted.velocity += half * a;
+    if (!b.fixed_rotation) predicted.rotation.kick(half * b.torque);
+    place_members(predicted, true);
+  }
+}
+
+void Simulation::bodies_collect_forces() {
+  const auto& p = particles_;
+  for (ClumpBody& b : bodies_) {
+    const Eigen::Matrix3d r = b.rotation.orientation.toRotationMatrix();
+    b.force = b.torque = b.edge_force = b.edge_torque = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k < b.members.size(); ++k) {  // in member id order
+      const std::uint32_t i = index_of_id_[b.members[k]];
+      const Eigen::Vector3d arm = r * b.offsets[k];
+      const Eigen::Vector3d f(p.fx[i], p.fy[i], p.fz[i]), e(p.ex[i], p.ey[i], p.ez[i]);
+      b.force += f;
+      b.torque += arm.cross(f) + Eigen::Vector3d(p.tx[i], p.ty[i], p.tz[i]);
+      b.edge_force += e;
+      b.edge_torque += arm.cross(e);
+    }
+  }
+}
+
+void Simulation::bodies_second_half(double gx, double gy, double gz) {
+  const double half = 0.5 * dt_;
+  const Eigen::Vector3d g(gx, gy, gz);
+  for (ClumpBody& b : bodies_) {
+    b.velocity += half * ((b.force + b.edge_force) / b.mass + g);
+    if (!b.fixed_rotation) b.rotation.kick(half * (b.torque + b.edge_torque));
+    place_members(b, false);
+  }
 }
 
 RemovalEvent Simulation::removal_of(std::uint32_t i) const {
@@ -646,6 +794,7 @@ void Simulation::advance_variant(std::int64_t steps) {
       const std::size_t first_owned = p.first_owned, n = p.size();
       auto start = std::chrono::steady_clock::now();
       kick_drift(p, dt, gx, gy, gz);
+      if (!bodies_.empty()) bodies_first_half(gx, gy, gz);  // members follow their bodies
       ++step_;
       if constexpr (V::screen) {
         // the sinks move with the deck: overflow past x = L, underflow below the deck
@@ -678,6 +827,13 @@ void Simulation::advance_variant(std::int64_t steps) {
         keep_.resize(n - first_owned);
         for (std::size_t i = first_owned; i < n; ++i)
           keep_[i - first_owned] = inside_box(p.x[i], p.y[i], p.z[i], lower, upper);
+        // a clump with one member out goes out whole (its event is the first member out)
+        for (const ClumpBody& b : bodies_) {
+          bool out = false;
+          for (GlobalId id : b.members) out |= !keep_[index_of_id_[id] - first_owned];
+          if (out)
+            for (GlobalId id : b.members) keep_[index_of_id_[id] - first_owned] = 0;
+        }
         rebuild_neighbours(&keep_);
       } else if (check.moved_far) {
         rebuild_neighbours();
@@ -738,10 +894,12 @@ void Simulation::advance_variant(std::int64_t steps) {
       times_.wall_contacts += seconds_since(walls_start);
     }
     times_.contacts += seconds_since(start);
+    if (!bodies_.empty()) bodies_collect_forces();
 
     if (s > 0) {
       start = std::chrono::steady_clock::now();
       kick(p, dt, gx, gy, gz);
+      if (!bodies_.empty()) bodies_second_half(gx, gy, gz);
       times_.integration += seconds_since(start);
       if constexpr (V::screen) {
         start = std::chrono::steady_clock::now();

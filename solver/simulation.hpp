@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "bodies/free_rotation.hpp"
 #include "checkpoint_state.hpp"
 #include "contact/contact_history.hpp"
 #include "analysis/fixed_point.hpp"
@@ -86,6 +87,18 @@ struct BalanceSample {
   MassBalance balance;
 };
 
+// A rigid multi-sphere particle: its members are spheres in the store (body = index + 1) whose
+// positions and velocities follow the body; their contact forces add up on it.
+struct ClumpBody {
+  Eigen::Vector3d position{0, 0, 0}, velocity{0, 0, 0};  // centre of mass
+  double mass = 0.0;
+  RigidRotation rotation;  // principal frame
+  bool fixed_rotation = false;
+  std::vector<GlobalId> members;        // ascending: the order of the sums
+  std::vector<Eigen::Vector3d> offsets;  // each member's centre in the principal frame
+  Eigen::Vector3d force{0, 0, 0}, torque{0, 0, 0}, edge_force{0, 0, 0}, edge_torque{0, 0, 0};
+};
+
 class Simulation {
  public:
   // Builds the particles, walls and time step; throws std::invalid_argument on a bad scene. With a
@@ -126,6 +139,8 @@ class Simulation {
   std::int64_t repartitions() const { return repartitions_; }
   // Rank 0's flag on every rank.
   bool broadcast_flag(bool flag) const;
+  // Whether the scene has clumps (their bodies are not in checkpoints yet).
+  bool has_clumps() const { return !bodies_.empty(); }
   // Owned particles of this rank (the store also holds ghosts).
   std::size_t owned() const { return particles_.size() - particles_.first_owned; }
   // Particles the feed owes (due but not yet let in by a crowded inlet).
@@ -148,6 +163,13 @@ class Simulation {
   std::vector<std::int64_t> halo_traffic(const std::vector<std::int64_t>& cost) const;
   // Re-partitions when the cells' cost is out of balance (at rebuilds, at most every interval).
   void rebalance();
+  // Clumps: the first half-step of the bodies (kick, drift, predicted velocities), then their
+  // members placed; the members' forces summed on the bodies; the second half-kick.
+  void bodies_first_half(double gx, double gy, double gz);
+  void bodies_collect_forces();
+  void bodies_second_half(double gx, double gy, double gz);
+  // Sets a body's members from its state (predicted: the velocities of the dashpot).
+  void place_members(const ClumpBody& body, bool predicted);
   // Raises on every rank a numerical failure that one rank found in this step.
   void raise_failures();
   // Re-sorts and rebuilds the list, carrying the springs over; with keep, first removes the
@@ -199,6 +221,10 @@ class Simulation {
   CellSplit split_;
   std::int64_t last_rebalance_ = 0, repartitions_ = 0;
   std::optional<NumericalFailure> pending_failure_;
+  // clumps
+  std::vector<ClumpBody> bodies_;
+  std::vector<std::uint32_t> index_of_id_;  // storage index of each id (bodies' members)
+  void index_members();
   std::vector<std::uint8_t> keep_;
   std::vector<WallState> wall_state_;
   PairBlockScratch pair_scratch_;

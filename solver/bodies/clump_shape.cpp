@@ -45,26 +45,33 @@ MassProperties mass_properties(const std::vector<MemberSphere>& members, int res
   const double h = (upper - lower).maxCoeff() / resolution;
   int n[3];
   for (int a = 0; a < 3; ++a) n[a] = static_cast<int>(std::ceil((upper[a] - lower[a]) / h));
-  // moments of the occupied voxels' centres: volume, first and second moments
+  // the members' exact moments (a sphere: V, V c, V (c c^T + r^2/5 1)), less what overlaps count
+  // twice: only the voxels inside two or more members are integrated (touching or separate
+  // members are exact)
   double volume = 0.0;
   Eigen::Vector3d first = Eigen::Vector3d::Zero();
   Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (const auto& m : members) {
+    const double v = 4.0 / 3.0 * std::numbers::pi * m.radius * m.radius * m.radius;
+    volume += v;
+    first += v * m.centre;
+    second += v * (m.centre * m.centre.transpose() +
+                   0.2 * m.radius * m.radius * Eigen::Matrix3d::Identity());
+  }
   const double cell = h * h * h;
-  for (int i = 0; i < n[0]; ++i)
-    for (int j = 0; j < n[1]; ++j)
-      for (int k = 0; k < n[2]; ++k) {
-        const Eigen::Vector3d p = lower + h * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
-        bool inside = false;
-        for (const auto& m : members)
-          if ((p - m.centre).squaredNorm() <= m.radius * m.radius) {
-            inside = true;
-            break;
-          }
-        if (!inside) continue;
-        volume += cell;
-        first += cell * p;
-        second += cell * p * p.transpose();
-      }
+  if (members.size() > 1)
+    for (int i = 0; i < n[0]; ++i)
+      for (int j = 0; j < n[1]; ++j)
+        for (int k = 0; k < n[2]; ++k) {
+          const Eigen::Vector3d p = lower + h * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
+          int inside = 0;
+          for (const auto& m : members) inside += (p - m.centre).squaredNorm() < m.radius * m.radius;
+          if (inside < 2) continue;
+          const double extra = (inside - 1) * cell;
+          volume -= extra;
+          first -= extra * p;
+          second -= extra * p * p.transpose();
+        }
   MassProperties r;
   r.resolution = resolution;
   r.volume = volume;

@@ -36,8 +36,9 @@ struct MassProperties {
   int resolution = 0;                        // voxels along the longest extent
 };
 
-// The union of the members, integrated on a grid of `resolution` voxels along the longest extent
-// of its bounding box (midpoint rule; 200 gives the volume and the moments to about 0.1 %).
+// The union of the members: the spheres' exact moments, less the overlaps (counted more than once),
+// which are integrated on a grid of `resolution` voxels along the longest extent of the bounding
+// box (midpoint rule). Members that only touch are exact; overlaps come to about 0.1 % at 200.
 MassProperties mass_properties(const std::vector<MemberSphere>& members, int resolution = 200);
 
 // The template moved to its centre of mass, turned to its principal axes and scaled so that its

@@ -134,6 +134,7 @@ void NeighbourSearch::build(ParticleStore& p, NeighbourList& list, double dampin
       for (std::uint32_t m = cell_start_[c]; m < cell_start_[c + 1]; ++m) {
         const std::uint32_t j = members_[m];
         if (j == i) continue;
+        if (p.body[i] != 0 && p.body[i] == p.body[j]) continue;  // no contacts inside a clump
         double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
         dx -= len[0] * std::nearbyint(dx * il[0]);
         dy -= len[1] * std::nearbyint(dy * il[1]);
@@ -148,7 +149,10 @@ void NeighbourSearch::build(ParticleStore& p, NeighbourList& list, double dampin
       list.owner.push_back(i);
       list.partner.push_back(j);
       list.partner_id.push_back(p.id[j]);
-      const double reduced_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+      // a clump's members meet others with the whole clump's mass (0: not set, a free sphere's own)
+      const double mi = p.contact_mass[i] > 0 ? p.contact_mass[i] : p.mass[i];
+      const double mj = p.contact_mass[j] > 0 ? p.contact_mass[j] : p.mass[j];
+      const double reduced_mass = mi * mj / (mi + mj);
       list.damping.push_back(damping_per_sqrt_mass * std::sqrt(reduced_mass));
     }
     list.offset[i + 1] = static_cast<std::uint32_t>(list.partner.size());

@@ -13,11 +13,12 @@ void for_each_array(Store& s, Fn&& fn) {
         &s.wy,   &s.wz,       &s.pvx,         &s.pvy,         &s.pvz,   &s.pwx,   &s.pwy,
         &s.pwz,  &s.fx,       &s.fy,          &s.fz,          &s.tx,    &s.ty,    &s.tz,
         &s.ex,   &s.ey,       &s.ez,          &s.ref_x,       &s.ref_y, &s.ref_z, &s.radius,
-        &s.mass, &s.inv_mass, &s.inv_inertia, &s.wall_damping, &s.entry_time, &s.cross_x})
+        &s.mass, &s.inv_mass, &s.inv_inertia, &s.wall_damping, &s.entry_time, &s.cross_x, &s.contact_mass})
     fn(*a);
   fn(s.id);
   fn(s.material);
   fn(s.size_class);
+  fn(s.body);
   fn(s.view);
 }
 

@@ -41,6 +41,10 @@ struct ParticleStore {
   HotVector<double> wall_damping;                         // gamma_n against walls (m* = m), N s/m
   HotVector<GlobalId> id;
   HotVector<std::uint16_t> material;
+  // clumps: 1 + the index of the body a member sphere belongs to (0: a free sphere), and the mass
+  // its contacts see (the whole clump's; 0 for a free sphere, whose own mass is used)
+  HotVector<std::int32_t> body;
+  HotVector<double> contact_mass;
   // tangential spring against each plane wall, 3 * walls values per particle, m
   HotVector<double> wall_shear;
   std::size_t walls = 0;

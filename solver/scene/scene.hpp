@@ -25,6 +25,11 @@ struct ParticleSpec {
   double radius = 0.0;
   int material = 0;
   bool fixed_rotation = false;
+  // a clump: the index into Scene::shapes (-1: a sphere of `radius`), scaled to the volume-
+  // equivalent `diameter` (0: as given), turned by `orientation` (unit quaternion w, x, y, z)
+  int shape = -1;
+  double diameter = 0.0;
+  Eigen::Vector4d orientation{1, 0, 0, 0};
 };
 
 // A jittered simple-cubic block of equal spheres with random velocities (E1, the bed benchmark).

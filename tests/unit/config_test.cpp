@@ -150,8 +150,8 @@ TEST(ConfigErrors, ScreenGeometryAndFeedAreChecked) {
                  "a screen scene derives its domain from [screen]", screen);
 }
 
-TEST(ConfigErrors, ShapesAreCheckedAndNotYetMoved) {
-  // [[shapes]] are read and their mass properties printed; using one in the time loop is refused
+TEST(ConfigErrors, ShapesAreChecked) {
+  // [[shapes]] are read and their mass properties printed; a particle must name one of them
   const std::string shapes =
       "[[shapes]]\nname = \"d\"\nbuiltin = \"dimer\"\naspect = 2.0\n"
       "[[shapes]]\nname = \"own\"\nspheres = [[0.0, 0.0, 0.0, 1.0], [1.0, 0.0, 0.0, 0.5]]\n";
@@ -175,8 +175,8 @@ TEST(ConfigErrors, ShapesAreCheckedAndNotYetMoved) {
     EXPECT_NE(r.output.find(fmt::format("{}:{}:", bad, at + 2)), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
   }
-  expect_refused("shape_in_particles", "radius = 0.0025", "shape = \"d\"",
-                 "clumps do not move in the time loop yet");
+  expect_refused("shape_unknown", "radius = 0.0025", "shape = \"d\"",
+                 "particles.shape: \"d\" is not one of the [[shapes]]");
 }
 
 }  // namespace

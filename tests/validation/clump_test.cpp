@@ -1,0 +1,65 @@
+// Clumps in the time loop (issue 6, one rank), through `screendem run`: a dimer dropped flat on a
+// plane comes to rest flat with each member carrying half its weight; a rod longer than the
+// aperture but thinner passes end-on and is retained lying flat; a cube8 larger than the aperture
+// never passes.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "screendem_process.hpp"
+
+namespace screendem::testing {
+namespace {
+
+std::filesystem::path run(const std::string& name, const std::string& config,
+                          const std::vector<std::string>& sets = {}) {
+  const auto out = fresh_output_dir(name);
+  std::vector<std::string> args{"run", config_path(config), "--out", out.string(), "--quiet"};
+  for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+  const auto r = run_screendem(args);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return out;
+}
+
+TEST(Clumps, DimerDroppedFlatRestsFlatOnHalfItsWeightEach) {
+  const auto out = run("clump_drop", "validation/clump_drop.toml");
+  const auto s = read_csv(out / "final_state.csv");
+  ASSERT_EQ(s.at("z").size(), 2u);
+  const double r = 0.0025, clump = 2 * 2500.0 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  // each member's overlap holds half the clump: k delta = M g / 2
+  for (double z : s.at("z")) EXPECT_NEAR(1e5 * (r - z), 0.5 * clump * 9.81, 1e-6 * 0.5 * clump * 9.81);
+  EXPECT_EQ(s.at("z")[0], s.at("z")[1]);  // flat to the last bit
+  EXPECT_NEAR(s.at("x")[1] - s.at("x")[0], 2 * r, 1e-12);  // still touching: rigid
+}
+
+TEST(Clumps, RodThinnerThanTheApertureButLongerPassesEndOnNotFlat) {
+  const auto end_on = run("clump_rod_end_on", "validation/clump_aperture.toml");
+  const auto events = read_csv(end_on / "results" / "events.csv");
+  ASSERT_EQ(events.at("id").size(), 1u);
+  EXPECT_EQ(read_csv_text(end_on / "results" / "events.csv", "kind")[0], "underflow");
+  // the clump leaves as one, with the mass of the union: four spheres 1 radius apart overlap in
+  // three lenses of 5 pi r^3 / 12 each, V = 49 pi r^3 / 12
+  const double mass = 2500.0 * 49.0 / 12.0 * std::numbers::pi * std::pow(0.0045, 3);
+  EXPECT_NEAR(events.at("mass_kg")[0], mass, 0.005 * mass);
+  const auto flat =
+      run("clump_rod_flat", "validation/clump_aperture.toml", {"particles.0.orientation_angle_deg=0.0"});
+  EXPECT_EQ(read_json(flat / "summary.json")["particles_underflow"], 0);
+  const auto s = read_csv(flat / "final_state.csv");
+  ASSERT_EQ(s.at("z").size(), 4u);
+  for (double z : s.at("z")) EXPECT_GT(z, 0.0);  // on the wires
+}
+
+TEST(Clumps, Cube8LargerThanTheApertureNeverPasses) {
+  for (const char* angle : {"0.0", "30.0", "45.0"}) {
+    const auto out = run(std::string("clump_cube8_") + angle, "validation/clump_aperture.toml",
+                         {"particles.0.shape=\"cube8\"", "particles.0.diameter=0.014",
+                          std::string("particles.0.orientation_angle_deg=") + angle});
+    EXPECT_EQ(read_json(out / "summary.json")["particles_underflow"], 0) << angle;
+    EXPECT_EQ(read_json(out / "summary.json")["particles_final"], 8) << angle;
+  }
+}
+
+}  // namespace
+}  // namespace screendem::testing
