@@ -4,6 +4,7 @@
 #include <hdf5.h>
 #include <mpi.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <stdexcept>
 
@@ -67,7 +68,8 @@ LabFrame LabFrame::of_inclination(double alpha) {
 SnapshotWriter::SnapshotWriter(std::filesystem::path directory, int compression, LabFrame frame)
     : directory_(std::move(directory)), compression_(compression), frame_(frame) {}
 
-void SnapshotWriter::write(double t, std::int64_t step, const ParticleStore& p) {
+void SnapshotWriter::write(double t, std::int64_t step, const ParticleStore& p,
+                           const std::vector<Eigen::Vector4d>& orientation) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const bool parallel = mpi_running();
   const std::uint64_t mine = p.size() - p.first_owned;
@@ -81,7 +83,9 @@ void SnapshotWriter::write(double t, std::int64_t step, const ParticleStore& p) 
   }
   std::vector<double> position, velocity, angular, radius;
   std::vector<std::uint64_t> id;
-  std::vector<std::int32_t> size_class, material;
+  std::vector<std::int32_t> size_class, material, body;
+  std::vector<double> quaternion;
+  const Eigen::Quaterniond frame(frame_.rotation);
   std::vector<std::int64_t> connectivity;
   for (std::size_t i = p.first_owned; i < p.size(); ++i) {
     const Eigen::Vector3d x = frame_({p.x[i], p.y[i], p.z[i]});
@@ -94,6 +98,13 @@ void SnapshotWriter::write(double t, std::int64_t step, const ParticleStore& p) 
     id.push_back(p.id[i]);
     size_class.push_back(p.size_class[i]);
     material.push_back(p.material[i]);
+    body.push_back(p.body[i]);
+    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    if (i < orientation.size())
+      q = Eigen::Quaterniond(orientation[i][0], orientation[i][1], orientation[i][2],
+                             orientation[i][3]);
+    q = frame * q;  // body -> deck -> lab
+    quaternion.insert(quaternion.end(), {q.w(), q.x(), q.y(), q.z()});
     connectivity.push_back(static_cast<std::int64_t>(offset + connectivity.size()));
   }
 
@@ -125,6 +136,9 @@ void SnapshotWriter::write(double t, std::int64_t step, const ParticleStore& p) 
                transfer);
     write_rows(group, "material", H5T_NATIVE_INT32, material, total, offset, 1, compression_,
                transfer);
+    write_rows(group, "body", H5T_NATIVE_INT32, body, total, offset, 1, compression_, transfer);
+    write_rows(group, "orientation", H5T_NATIVE_DOUBLE, quaternion, total, offset, 4,
+               compression_, transfer);
     write_rows(group, "connectivity", H5T_NATIVE_INT64, connectivity, total, offset, 1,
                compression_, transfer);
     H5Fflush(h5, H5F_SCOPE_GLOBAL);
@@ -161,7 +175,9 @@ void SnapshotWriter::write_xdmf() const {
             std::tuple{"radius", "Float", 8, 1, "Scalar"},
             std::tuple{"id", "UInt", 8, 1, "Scalar"},
             std::tuple{"size_class", "Int", 4, 1, "Scalar"},
-            std::tuple{"material", "Int", 4, 1, "Scalar"}})
+            std::tuple{"material", "Int", 4, 1, "Scalar"},
+            std::tuple{"body", "Int", 4, 1, "Scalar"},
+            std::tuple{"orientation", "Float", 8, 4, "Matrix"}})
         s << fmt::format(
             "    <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">\n     {}\n"
             "    </Attribute>\n",

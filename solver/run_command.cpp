@@ -155,7 +155,7 @@ int run_command(const RunOptions& options) {
   double snapshot_seconds = 0.0;
   auto snapshot = [&] {
     const auto begin = std::chrono::steady_clock::now();
-    snapshots->write(sim.time(), sim.step(), sim.particles());
+    snapshots->write(sim.time(), sim.step(), sim.particles(), sim.member_orientations());
     snapshot_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   };

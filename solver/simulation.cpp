@@ -556,6 +556,17 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
   ++rebuilds_;
 }
 
+std::vector<Eigen::Vector4d> Simulation::member_orientations() const {
+  if (bodies_.empty()) return {};
+  std::vector<Eigen::Vector4d> q(particles_.size(), Eigen::Vector4d(1, 0, 0, 0));
+  for (std::size_t i = particles_.first_owned; i < particles_.size(); ++i)
+    if (const std::int32_t b = particles_.body[i]; b != 0) {
+      const Eigen::Quaterniond& o = bodies_[b - 1].rotation.orientation;
+      q[i] = {o.w(), o.x(), o.y(), o.z()};
+    }
+  return q;
+}
+
 void Simulation::index_members() {
   index_of_id_.assign(next_id_, 0u);
   for (std::size_t i = particles_.first_owned; i < particles_.size(); ++i)

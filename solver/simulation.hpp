@@ -139,6 +139,8 @@ class Simulation {
   std::int64_t repartitions() const { return repartitions_; }
   // Rank 0's flag on every rank.
   bool broadcast_flag(bool flag) const;
+  // Per particle in storage order, its clump's orientation (w, x, y, z; empty without clumps).
+  std::vector<Eigen::Vector4d> member_orientations() const;
   // Whether the scene has clumps (their bodies are not in checkpoints yet).
   bool has_clumps() const { return !bodies_.empty(); }
   // Owned particles of this rank (the store also holds ghosts).
