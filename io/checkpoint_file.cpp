@@ -49,7 +49,7 @@ std::vector<T> get(hid_t file, const char* name) {
 std::vector<std::uint8_t> bytes_of(const std::string& s) { return {s.begin(), s.end()}; }
 std::vector<std::uint8_t> bytes_of(const std::vector<std::byte>& b) {
   std::vector<std::uint8_t> v(b.size());
-  std::memcpy(v.data(), b.data(), b.size());
+  if (!b.empty()) std::memcpy(v.data(), b.data(), b.size());
   return v;
 }
 
@@ -153,7 +153,7 @@ CheckpointState read_checkpoint(const std::filesystem::path& path, const std::st
     s.feeder_inserted = get<std::int64_t>(file, "feeder_inserted");
     const auto particles = get<std::uint8_t>(file, "particles");
     s.particles.resize(particles.size());
-    std::memcpy(s.particles.data(), particles.data(), particles.size());
+    if (!particles.empty()) std::memcpy(s.particles.data(), particles.data(), particles.size());
     s.history.owner = get<std::uint64_t>(file, "history_owner");
     s.history.partner = get<std::uint64_t>(file, "history_partner");
     s.history.shear_x = get<double>(file, "history_shear_x");
@@ -167,7 +167,7 @@ CheckpointState read_checkpoint(const std::filesystem::path& path, const std::st
     s.balance_samples = get<std::int64_t>(file, "balance_samples");
     const auto record = get<std::uint8_t>(file, "record");
     s.record.resize(record.size());
-    std::memcpy(s.record.data(), record.data(), record.size());
+    if (!record.empty()) std::memcpy(s.record.data(), record.data(), record.size());
     s.counters = get<std::int64_t>(file, "counters");
   } catch (const toml::parse_error& e) {
     throw std::runtime_error(where + "its configuration cannot be read: " + std::string(e.description()));

@@ -116,12 +116,17 @@ void read_feed(TomlReader& r, Scene& s) {
     last_class = node.as_table();
     TomlReader c(*node.as_table(), "feed.size_classes", r.file());
     SizeClass k;
-    k.diameter = c.number("diameter", std::nullopt, positive, "> 0 m");
+    k.diameter = c.number("diameter", std::nullopt, positive,
+                          "> 0 m (a clump's volume-equivalent diameter)");
     k.mass_fraction = c.number(
         "mass_fraction", std::nullopt, [](double v) { return v > 0.0 && v <= 1.0; }, "0 < f <= 1");
-    if (c.has("shape"))
-      c.fail("shape", "clumps do not move in the time loop yet ([[shapes]] are only checked); "
-                      "size classes are spheres");
+    if (c.has("shape")) {
+      const std::string name = c.string("shape", std::nullopt);
+      for (std::size_t n = 0; n < s.shapes.size(); ++n)
+        if (s.shapes[n].name == name) k.shape = static_cast<int>(n);
+      if (k.shape < 0)
+        c.fail("shape", fmt::format("\"{}\" is not one of the [[shapes]]", name));
+    }
     for (const auto& other : f.classes)
       if (other.diameter == k.diameter)
         c.fail("diameter", fmt::format("{:g} m is given twice", k.diameter));

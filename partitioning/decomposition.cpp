@@ -107,8 +107,10 @@ void Decomposition::refresh_ghosts(ParticleStore& p) {
   for (std::size_t k = 0; k < send_upper_.size(); ++k)
     std::memcpy(&to_upper_[k * sizeof(PartnerView)], &p.view[send_upper_[k]], sizeof(PartnerView));
   const auto [from_lower, from_upper] = comm_.swap_with_neighbours(to_lower_, to_upper_);
-  std::memcpy(&p.view[0], from_lower.data(), from_lower.size());
-  std::memcpy(&p.view[from_lower_], from_upper.data(), from_upper.size());
+  // (no copy from an empty message: its data() may be null)
+  if (!from_lower.empty()) std::memcpy(&p.view[0], from_lower.data(), from_lower.size());
+  if (!from_upper.empty())
+    std::memcpy(&p.view[from_lower_], from_upper.data(), from_upper.size());
 }
 
 }  // namespace screendem

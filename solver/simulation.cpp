@@ -49,9 +49,16 @@ std::vector<std::pair<double, double>> sphere_kinds(const Scene& scene) {
   for (const auto& l : scene.lattices)
     kinds.emplace_back(l.radius, sphere_mass(l.radius, scene.materials[l.material].density));
   if (scene.feed)
-    for (const auto& c : scene.feed->classes)
-      kinds.emplace_back(0.5 * c.diameter, sphere_mass(0.5 * c.diameter,
-                                                       scene.materials[scene.feed->material].density));
+    for (const auto& c : scene.feed->classes) {
+      const double density = scene.materials[scene.feed->material].density;
+      if (c.shape < 0) {
+        kinds.emplace_back(0.5 * c.diameter, sphere_mass(0.5 * c.diameter, density));
+        continue;
+      }
+      const ClumpTemplate t = scaled_to(scene.shapes[c.shape], c.diameter);
+      const double mass = density * mass_properties(t.members).volume;
+      for (const auto& m : t.members) kinds.emplace_back(m.radius, mass);
+    }
   std::sort(kinds.begin(), kinds.end());
   kinds.erase(std::unique(kinds.begin(), kinds.end()), kinds.end());
   return kinds;
@@ -327,16 +334,18 @@ void Simulation::set_up_screen(double skin, double max_radius) {
   record_.emplace(layout);
   if (scene_.feed)
     feeder_.emplace(*scene_.feed, s, scene_.materials[scene_.feed->material].density,
-                    scene_.seed, skin);
+                    scene_.seed, skin, scene_.shapes);
 }
 
 void Simulation::set_up_decomposition(double cutoff) {
   if (scene_.periodic[0])
     throw std::invalid_argument(
         "a periodic x cannot be cut into slabs along x yet: run this scene on one rank");
-  for (const auto& s : scene_.particles)
-    if (s.shape >= 0)
-      throw std::invalid_argument("clumps run on one rank only in this version");
+  bool clumps = false;
+  for (const auto& s : scene_.particles) clumps |= s.shape >= 0;
+  if (scene_.feed)
+    for (const auto& k : scene_.feed->classes) clumps |= k.shape >= 0;
+  if (clumps) throw std::invalid_argument("clumps run on one rank only in this version");
   if (!scene_.canonical_order)
     throw std::invalid_argument(
         "simulation.canonical_order = false gives results that depend on the rank count: it runs "
@@ -480,6 +489,10 @@ void Simulation::create_particles(const Scene& scene) {
       auto& p = particles_;
       p.body[k_before] = body_index + 1;
       p.contact_mass[k_before] = b.mass;
+      // the members share the clump's mass in whole units (every sum of masses stays exact)
+      const auto units = mass_units(b.mass), count = static_cast<std::int64_t>(t.members.size());
+      const auto n = static_cast<std::int64_t>(b.members.size());
+      p.mass[k_before] = mass_kg(units / count + (n < units % count ? 1 : 0));
       p.wall_damping[k_before] = wall_damping_per_sqrt_mass * std::sqrt(b.mass);
       b.members.push_back(p.id[k_before]);
       b.offsets.push_back(member.centre);
@@ -543,6 +556,7 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
     }
     particles_.compact(*keep);  // a removed particle's springs find no entry and are dropped
   }
+  if (!bodies_.empty()) wrap_bodies();
   if (decomposition_) {
     decomposition_->migrate(particles_, history_);
     search_.prepare(particles_);
@@ -556,6 +570,14 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
   ++rebuilds_;
 }
 
+std::int64_t Simulation::on_deck_count() const {
+  // a clump is one particle, whatever its members
+  std::int64_t count = static_cast<std::int64_t>(owned());
+  for (const ClumpBody& b : bodies_)
+    if (!b.members.empty()) count -= static_cast<std::int64_t>(b.members.size()) - 1;
+  return count;
+}
+
 std::vector<Eigen::Vector4d> Simulation::member_orientations() const {
   if (bodies_.empty()) return {};
   std::vector<Eigen::Vector4d> q(particles_.size(), Eigen::Vector4d(1, 0, 0, 0));
@@ -567,20 +589,37 @@ std::vector<Eigen::Vector4d> Simulation::member_orientations() const {
   return q;
 }
 
+void Simulation::wrap_bodies() {
+  // a clump whose centre left a periodic box moves back whole, its members by the same length
+  index_members();  // the indices of the store as it is now
+  auto& p = particles_;
+  HotVector<double>* coordinate[3] = {&p.x, &p.y, &p.z};
+  for (ClumpBody& b : bodies_)
+    for (int a = 0; a < 3; ++a) {
+      if (!scene_.periodic[a] || b.members.empty()) continue;
+      const double lower = scene_.domain_lower[a], length = scene_.domain_upper[a] - lower;
+      const double shift = -length * std::floor((b.position[a] - lower) / length);
+      if (shift == 0.0) continue;
+      b.position[a] += shift;
+      for (GlobalId id : b.members) (*coordinate[a])[index_of_id_[id]] += shift;
+    }
+}
+
 void Simulation::index_members() {
   index_of_id_.assign(next_id_, 0u);
   for (std::size_t i = particles_.first_owned; i < particles_.size(); ++i)
     index_of_id_[particles_.id[i]] = static_cast<std::uint32_t>(i);
 }
 
-void Simulation::place_members(const ClumpBody& b, bool predicted) {
+void Simulation::place_members(const ClumpBody& b, const Eigen::Vector3d& velocity,
+                               const Eigen::Vector3d& angular_velocity, bool predicted) {
   auto& p = particles_;
   const Eigen::Matrix3d r = b.rotation.orientation.toRotationMatrix();
-  const Eigen::Vector3d w = b.fixed_rotation ? Eigen::Vector3d::Zero() : b.rotation.angular_velocity_lab();
+  const Eigen::Vector3d w = b.fixed_rotation ? Eigen::Vector3d::Zero() : angular_velocity;
   for (std::size_t k = 0; k < b.members.size(); ++k) {
     const std::uint32_t i = index_of_id_[b.members[k]];
     const Eigen::Vector3d arm = r * b.offsets[k];
-    const Eigen::Vector3d v = b.velocity + w.cross(arm);
+    const Eigen::Vector3d v = velocity + w.cross(arm);
     if (predicted) {
       const Eigen::Vector3d x = b.position + arm;
       p.x[i] = x.x(), p.y[i] = x.y(), p.z[i] = x.z();
@@ -598,6 +637,7 @@ void Simulation::bodies_first_half(double gx, double gy, double gz) {
   const double dt = dt_, half = 0.5 * dt_;
   const Eigen::Vector3d g(gx, gy, gz);
   for (ClumpBody& b : bodies_) {
+    if (b.members.empty()) continue;  // gone
     const Eigen::Vector3d a = b.force / b.mass + g;
     b.velocity += half * a;
     b.position += dt * b.velocity;
@@ -606,16 +646,17 @@ void Simulation::bodies_first_half(double gx, double gy, double gz) {
       b.rotation.drift(dt);
     }
     // the velocities predicted at the end of the step (as for spheres: v + a dt / 2)
-    ClumpBody predicted = b;
-    predicted.velocity += half * a;
-    if (!b.fixed_rotation) predicted.rotation.kick(half * b.torque);
-    place_members(predicted, true);
+    const Eigen::Vector3d momentum =
+        b.rotation.momentum_body + half * (b.rotation.orientation.conjugate() * b.torque);
+    place_members(b, b.velocity + half * a,
+                  b.rotation.orientation * momentum.cwiseQuotient(b.rotation.inertia), true);
   }
 }
 
 void Simulation::bodies_collect_forces() {
   const auto& p = particles_;
   for (ClumpBody& b : bodies_) {
+    if (b.members.empty()) continue;
     const Eigen::Matrix3d r = b.rotation.orientation.toRotationMatrix();
     b.force = b.torque = b.edge_force = b.edge_torque = Eigen::Vector3d::Zero();
     for (std::size_t k = 0; k < b.members.size(); ++k) {  // in member id order
@@ -634,9 +675,10 @@ void Simulation::bodies_second_half(double gx, double gy, double gz) {
   const double half = 0.5 * dt_;
   const Eigen::Vector3d g(gx, gy, gz);
   for (ClumpBody& b : bodies_) {
+    if (b.members.empty()) continue;
     b.velocity += half * ((b.force + b.edge_force) / b.mass + g);
     if (!b.fixed_rotation) b.rotation.kick(half * (b.torque + b.edge_torque));
-    place_members(b, false);
+    place_members(b, b.velocity, b.rotation.angular_velocity_lab(), false);
   }
 }
 
@@ -678,12 +720,16 @@ void Simulation::feed_particles() {
     for (const auto& q : near_inlet_) append_bytes(mine, q);
     const std::vector<std::byte> all = decomposition_->communicator().all_gather(mine);
     near_inlet_.resize(all.size() / sizeof(near_inlet_[0]));
-    std::memcpy(near_inlet_.data(), all.data(), all.size());
+    if (!all.empty()) std::memcpy(near_inlet_.data(), all.data(), all.size());
   }
   placed_.clear();
   feeder_->place(t, shift, u, near_inlet_, placed_);
   const double wall_damping_per_sqrt_mass = damping_per_sqrt_mass(scene_.wall_law);
   for (const FeedPlacement& f : placed_) {
+    if (const ClumpTemplate* shape = feeder_->class_shape(f.size_class)) {
+      append_clump(f, *shape, t, shift.x());
+      continue;
+    }
     const GlobalId id = next_id_++;
     if (decomposition_ && decomposition_->slabs().owner_of(f.x) != decomposition_->rank()) continue;
     const std::size_t k = p.size();
@@ -709,12 +755,60 @@ void Simulation::feed_particles() {
   }
 }
 
+void Simulation::append_clump(const FeedPlacement& f, const ClumpTemplate& shape, double t,
+                              double shift_x) {
+  auto& p = particles_;
+  const double wall_damping_per_sqrt_mass = damping_per_sqrt_mass(scene_.wall_law);
+  const double density = scene_.materials[scene_.feed->material].density;
+  ClumpBody b;
+  b.position = {f.x, f.y, f.z};
+  b.velocity = {f.vx, f.vy, f.vz};
+  b.mass = f.mass;
+  b.rotation.inertia = density * feeder_->class_moments(f.size_class);
+  b.rotation.orientation = f.orientation;
+  // the members share the clump's mass in whole units, so that every sum of masses stays exact
+  const std::int64_t units = mass_units(f.mass), count = static_cast<std::int64_t>(shape.members.size());
+  const auto body_index = static_cast<std::int32_t>(bodies_.size());
+  for (std::int64_t k = 0; k < count; ++k) {
+    const MemberSphere& member = shape.members[static_cast<std::size_t>(k)];
+    const Eigen::Vector3d x = b.position + b.rotation.orientation * member.centre;
+    const std::size_t i = p.size();
+    p.resize(i + 1);
+    p.x[i] = p.ref_x[i] = x.x(), p.y[i] = p.ref_y[i] = x.y(), p.z[i] = p.ref_z[i] = x.z();
+    p.vx[i] = p.pvx[i] = f.vx, p.vy[i] = p.pvy[i] = f.vy, p.vz[i] = p.pvz[i] = f.vz;
+    p.radius[i] = member.radius;
+    p.mass[i] = mass_kg(units / count + (k < units % count ? 1 : 0));
+    p.inv_mass[i] = 0.0;     // moved by its body
+    p.inv_inertia[i] = 0.0;
+    p.contact_mass[i] = f.mass;
+    p.wall_damping[i] = wall_damping_per_sqrt_mass * std::sqrt(f.mass);
+    p.material[i] = static_cast<std::uint16_t>(scene_.feed->material);
+    p.size_class[i] = static_cast<std::uint16_t>(f.size_class);
+    p.entry_time[i] = f.x - shift_x >= 0.0 ? t : not_a_number;
+    p.cross_x[i] = not_a_number;
+    p.body[i] = body_index + 1;
+    p.id[i] = next_id_++;
+    p.refresh_view(i);
+    list_.offset.push_back(list_.offset.back());  // no partners until the next rebuild
+    b.members.push_back(p.id[i]);
+    b.offsets.push_back(member.centre);
+  }
+  for (GlobalId id = b.members.front(); id <= b.members.back(); ++id) {
+    if (index_of_id_.size() <= id) index_of_id_.resize(id + 1);
+    index_of_id_[id] = static_cast<std::uint32_t>(p.size() - (b.members.back() - id) - 1);
+  }
+  bodies_.push_back(std::move(b));
+  ++balance_.fed;
+  balance_.fed_mass += units;
+  record_->fed(t, f.size_class, f.mass);
+}
+
 void Simulation::sample_screen() {
   const auto& p = particles_;
   const double t = time();
   std::int64_t on_deck_mass = 0;
   for (std::size_t i = p.first_owned; i < p.size(); ++i) on_deck_mass += mass_units(p.mass[i]);
-  balance_samples_.push_back({t, static_cast<std::int64_t>(owned()), on_deck_mass, balance_});
+  balance_samples_.push_back({t, on_deck_count(), on_deck_mass, balance_});
   const std::size_t f = p.first_owned;
   record_->sample(t, p.x.data() + f, p.vx.data() + f, p.mass.data() + f, p.size_class.data() + f,
                   owned(), scene_.screen->displacement(t).x());

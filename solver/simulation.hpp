@@ -170,8 +170,14 @@ class Simulation {
   void bodies_first_half(double gx, double gy, double gz);
   void bodies_collect_forces();
   void bodies_second_half(double gx, double gy, double gz);
-  // Sets a body's members from its state (predicted: the velocities of the dashpot).
-  void place_members(const ClumpBody& body, bool predicted);
+  // A clump the feeder placed: its body and members (ids in member order).
+  void append_clump(const FeedPlacement& f, const ClumpTemplate& shape, double t, double shift_x);
+  // Particles on the deck, a clump counted once.
+  std::int64_t on_deck_count() const;
+  // Sets a body's members from its position and orientation and the given velocities (predicted:
+  // positions and the velocities the dashpot sees; else the velocities only).
+  void place_members(const ClumpBody& body, const Eigen::Vector3d& velocity,
+                     const Eigen::Vector3d& angular_velocity, bool predicted);
   // Raises on every rank a numerical failure that one rank found in this step.
   void raise_failures();
   // Re-sorts and rebuilds the list, carrying the springs over; with keep, first removes the
@@ -227,6 +233,8 @@ class Simulation {
   std::vector<ClumpBody> bodies_;
   std::vector<std::uint32_t> index_of_id_;  // storage index of each id (bodies' members)
   void index_members();
+  // Wraps the clumps' centres into periodic boxes, their members with them.
+  void wrap_bodies();
   std::vector<std::uint8_t> keep_;
   std::vector<WallState> wall_state_;
   PairBlockScratch pair_scratch_;

@@ -33,7 +33,10 @@ void NeighbourSearch::wrap_periodic(ParticleStore& p) const {
   for (int a = 0; a < 3; ++a) {
     if (!box_.periodic[a]) continue;
     const double lower = box_.lower[a], length = box_.length(a);
-    for (double& v : *coordinate[a]) v -= length * std::floor((v - lower) / length);
+    // a clump's members move with their body, which the simulation wraps (all members alike)
+    auto& values = *coordinate[a];
+    for (std::size_t i = 0; i < values.size(); ++i)
+      if (p.body[i] == 0) values[i] -= length * std::floor((values[i] - lower) / length);
   }
 }
 

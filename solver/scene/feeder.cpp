@@ -16,12 +16,23 @@ constexpr int attempts_per_particle = 8;
 }  // namespace
 
 Feeder::Feeder(const FeedSpec& feed, const ScreenSpec& screen, double density, std::uint64_t seed,
-               double skin)
+               double skin, const std::vector<ClumpTemplate>& shapes)
     : feed_(feed), screen_(screen), seed_(seed), skin_(skin) {
   for (const auto& c : feed.classes) {
-    const double r = 0.5 * c.diameter;
-    classes_.push_back({r, density * 4.0 / 3.0 * std::numbers::pi * r * r * r,
-                        feed.mass_flow_rate * c.mass_fraction});
+    double r = 0.5 * c.diameter;
+    double mass = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    ClumpTemplate shape;
+    Eigen::Vector3d moments = Eigen::Vector3d::Zero();
+    if (c.shape >= 0) {
+      shape = scaled_to(shapes[c.shape], c.diameter);
+      const MassProperties properties = mass_properties(shape.members);
+      mass = density * properties.volume;
+      moments = properties.principal_moments;
+      r = 0.0;  // the reach of its members about the centre
+      for (const auto& m : shape.members) r = std::max(r, m.centre.norm() + m.radius);
+    }
+    classes_.push_back(
+        {r, mass, feed.mass_flow_rate * c.mass_fraction, 0, std::move(shape), moments});
     largest_radius_ = std::max(largest_radius_, r);
   }
 }
@@ -87,11 +98,16 @@ void Feeder::place(double t, const Eigen::Vector3d& shift, const Eigen::Vector3d
       const double lx = x + shift.x(), ly = y + shift.y(), lz = z + shift.z();
       if (!clear(lx, ly, lz, r)) continue;
       const double jitter = feed_.random_velocity;
+      // a uniform random orientation (Shoemake) from three more numbers of the same counter
+      const double a = u(6), b = 2 * std::numbers::pi * u(7), g = 2 * std::numbers::pi * u(8);
+      const Eigen::Quaterniond orientation(std::sqrt(a) * std::cos(g), std::sqrt(1 - a) * std::sin(b),
+                                           std::sqrt(1 - a) * std::cos(b), std::sqrt(a) * std::sin(g));
       placed.push_back({lx, ly, lz, r, k.mass,
                         deck_velocity.x() + feed_.inlet_velocity.x() + jitter * (2 * u(2) - 1),
                         deck_velocity.y() + feed_.inlet_velocity.y() + jitter * (2 * u(3) - 1),
                         deck_velocity.z() + feed_.inlet_velocity.z() + jitter * (2 * u(4) - 1),
-                        next});
+                        next,
+                        k.shape.members.empty() ? Eigen::Quaterniond::Identity() : orientation});
       ++k.inserted;
       placed_one = true;
     }

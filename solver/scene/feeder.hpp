@@ -10,21 +10,26 @@
 #include <cstdint>
 #include <vector>
 
+#include <Eigen/Geometry>
+
+#include "bodies/clump_shape.hpp"
 #include "geometry/screen_deck.hpp"
 #include "scene/scene.hpp"
 
 namespace screendem {
 
 struct FeedPlacement {
-  double x, y, z, radius, mass;
+  double x, y, z, radius, mass;  // radius: a sphere's, or a clump's reach about its centre
   double vx, vy, vz;
   int size_class;
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // a clump's, uniform random
 };
 
 class Feeder {
  public:
+  // shapes: the scene's clump templates, for classes of clumps.
   Feeder(const FeedSpec& feed, const ScreenSpec& screen, double density, std::uint64_t seed,
-         double skin);
+         double skin, const std::vector<ClumpTemplate>& shapes);
 
   // Whether any particle is due by time t.
   bool due(double t) const;
@@ -40,6 +45,12 @@ class Feeder {
   double nearby_from_z() const;
 
   double class_mass(int c) const { return classes_[c].mass; }
+  // A class of clumps: its template scaled to the class's diameter, centred, in principal axes.
+  const ClumpTemplate* class_shape(int c) const {
+    return classes_[c].shape.members.empty() ? nullptr : &classes_[c].shape;
+  }
+  // Its principal moments per density (computed once: the voxel integration is not cheap).
+  const Eigen::Vector3d& class_moments(int c) const { return classes_[c].moments; }
   double class_radius(int c) const { return classes_[c].radius; }
   std::int64_t inserted(int c) const { return classes_[c].inserted; }
   std::uint64_t attempts() const { return attempts_; }
@@ -53,8 +64,10 @@ class Feeder {
 
  private:
   struct ClassState {
-    double radius, mass, rate;  // rate in kg/s
+    double radius, mass, rate;  // rate in kg/s; radius: a clump's reach about its centre
     std::int64_t inserted = 0;
+    ClumpTemplate shape;  // empty for spheres
+    Eigen::Vector3d moments{0, 0, 0};
   };
   std::int64_t due_count(const ClassState& c, double t) const;
 

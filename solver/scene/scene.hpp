@@ -46,8 +46,9 @@ struct LatticeSpec {
 
 // [feed]: a constant mass flow of spheres in discrete size classes (PHYSICS.md §3).
 struct SizeClass {
-  double diameter = 0.0;       // m
+  double diameter = 0.0;       // m (a clump's volume-equivalent diameter)
   double mass_fraction = 0.0;  // of the feed's mass flow
+  int shape = -1;              // index into Scene::shapes; -1: spheres
 };
 
 struct FeedSpec {

@@ -1,7 +1,7 @@
 // Clumps in the time loop (issue 6, one rank), through `screendem run`: a dimer dropped flat on a
 // plane comes to rest flat with each member carrying half its weight; a rod longer than the
 // aperture but thinner passes end-on and is retained lying flat; a cube8 larger than the aperture
-// never passes.
+// never passes; fed clumps keep the mass balance exact.
 
 #include <gtest/gtest.h>
 
@@ -59,6 +59,28 @@ TEST(Clumps, Cube8LargerThanTheApertureNeverPasses) {
     EXPECT_EQ(read_json(out / "summary.json")["particles_underflow"], 0) << angle;
     EXPECT_EQ(read_json(out / "summary.json")["particles_final"], 8) << angle;
   }
+}
+
+TEST(Clumps, FedClumpsKeepTheMassBalanceAndCube8sStayOnTheDeck) {
+  // the test section fed with spheres, dimers and cube8s in random orientations
+  const auto out = run("clump_feed", "validation/screen_clumps.toml",
+                       {"simulation.end_time=0.8", "analysis.interval=50"});
+  const auto b = read_csv(out / "results" / "mass_balance.csv");
+  for (std::size_t i = 0; i < b.at("t_s").size(); ++i) {
+    // a clump counts once, and its mass once: exact in the balance's integer units
+    ASSERT_EQ(b.at("fed")[i], b.at("on_deck")[i] + b.at("underflow")[i] + b.at("overflow")[i] +
+                                  b.at("escaped")[i]);
+    ASSERT_NEAR(b.at("fed_kg")[i],
+                b.at("on_deck_kg")[i] + b.at("underflow_kg")[i] + b.at("overflow_kg")[i] +
+                    b.at("escaped_kg")[i],
+                1e-12 * std::max(1e-3, b.at("fed_kg")[i]));
+  }
+  const auto s = read_json(out / "summary.json");
+  ASSERT_EQ(s["size_classes"].size(), 3u);
+  EXPECT_GT(s["size_classes"][0]["underflow_kg"].get<double>(), 0.0);  // 4 mm spheres pass
+  EXPECT_GT(s["size_classes"][1]["underflow_kg"].get<double>(), 0.0);  // 5.5 mm dimers pass
+  EXPECT_EQ(s["size_classes"][2]["underflow_kg"].get<double>(), 0.0);  // 7.5 mm cube8s never
+  EXPECT_EQ(s["feed_backlog"].get<int>(), 0);
 }
 
 }  // namespace
