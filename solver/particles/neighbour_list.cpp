@@ -40,7 +40,7 @@ void NeighbourSearch::wrap_periodic(ParticleStore& p) const {
   }
 }
 
-void NeighbourSearch::sort_by_cell(ParticleStore& p) {
+void NeighbourSearch::bucket_by_cell(const ParticleStore& p, std::vector<std::uint32_t>& members) {
   const std::size_t n = p.size();
   cell_of_particle_.resize(n);
   std::fill(cell_start_.begin(), cell_start_.end(), 0u);
@@ -49,12 +49,16 @@ void NeighbourSearch::sort_by_cell(ParticleStore& p) {
     ++cell_start_[cell_of_particle_[i] + 1];
   }
   for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
-  order_.resize(n);
+  members.resize(n);
   // counting sort, stable: within a cell the previous order is kept
   thread_local std::vector<std::uint32_t> fill;
   fill.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i)
-    order_[fill[cell_of_particle_[i]]++] = static_cast<std::uint32_t>(i);
+    members[fill[cell_of_particle_[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+void NeighbourSearch::sort_by_cell(ParticleStore& p) {
+  bucket_by_cell(p, order_);
   p.permute(order_);
 }
 
@@ -103,18 +107,7 @@ void NeighbourSearch::prepare(ParticleStore& p) {
 void NeighbourSearch::build(ParticleStore& p, NeighbourList& list, double damping_per_sqrt_mass) {
   const std::size_t n = p.size();
   // every particle, ghosts included, bucketed by cell (the store itself is not reordered here)
-  cell_of_particle_.resize(n);
-  std::fill(cell_start_.begin(), cell_start_.end(), 0u);
-  for (std::size_t i = 0; i < n; ++i) {
-    cell_of_particle_[i] = cell_of(p.x[i], p.y[i], p.z[i]);
-    ++cell_start_[cell_of_particle_[i] + 1];
-  }
-  for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
-  members_.resize(n);
-  thread_local std::vector<std::uint32_t> fill;
-  fill.assign(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i)
-    members_[fill[cell_of_particle_[i]]++] = static_cast<std::uint32_t>(i);
+  bucket_by_cell(p, members_);
 
   list.offset.assign(n + 1, 0u);
   list.owner.clear();

@@ -58,6 +58,9 @@ class NeighbourSearch {
  private:
   std::uint32_t cell_of(double x, double y, double z) const;
   void wrap_periodic(ParticleStore& particles) const;
+  // Cells of every particle, and their indices in cell order (stable) into members; cell_start_
+  // marks where each cell's run begins.
+  void bucket_by_cell(const ParticleStore& particles, std::vector<std::uint32_t>& members);
   void sort_by_cell(ParticleStore& particles);
   void build_stencil(int cx, int cy, int cz);
 
