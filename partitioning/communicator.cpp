@@ -140,8 +140,10 @@ std::vector<std::byte> Communicator::exchange(
   return received;
 }
 
-std::pair<std::vector<std::byte>, std::vector<std::byte>> Communicator::swap_with_neighbours(
-    const std::vector<std::byte>& to_lower, const std::vector<std::byte>& to_upper) const {
+void Communicator::swap_with_neighbours(const std::vector<std::byte>& to_lower,
+                                        const std::vector<std::byte>& to_upper,
+                                        std::vector<std::byte>& from_lower,
+                                        std::vector<std::byte>& from_upper) const {
   const int lower = rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL;
   const int upper = rank_ + 1 < size_ ? rank_ + 1 : MPI_PROC_NULL;
   // sizes first, then the data
@@ -153,17 +155,13 @@ std::pair<std::vector<std::byte>, std::vector<std::byte>> Communicator::swap_wit
   MPI_Isend(&send_sizes[0], 1, MPI_INT, lower, 0, MPI_COMM_WORLD, &requests[2]);
   MPI_Isend(&send_sizes[1], 1, MPI_INT, upper, 1, MPI_COMM_WORLD, &requests[3]);
   MPI_Waitall(4, requests, MPI_STATUSES_IGNORE);
-  std::pair<std::vector<std::byte>, std::vector<std::byte>> received;
-  received.first.resize(static_cast<std::size_t>(receive_sizes[0]));
-  received.second.resize(static_cast<std::size_t>(receive_sizes[1]));
-  MPI_Irecv(received.first.data(), receive_sizes[0], MPI_BYTE, lower, 3, MPI_COMM_WORLD,
-            &requests[0]);
-  MPI_Irecv(received.second.data(), receive_sizes[1], MPI_BYTE, upper, 2, MPI_COMM_WORLD,
-            &requests[1]);
+  from_lower.resize(static_cast<std::size_t>(receive_sizes[0]));
+  from_upper.resize(static_cast<std::size_t>(receive_sizes[1]));
+  MPI_Irecv(from_lower.data(), receive_sizes[0], MPI_BYTE, lower, 3, MPI_COMM_WORLD, &requests[0]);
+  MPI_Irecv(from_upper.data(), receive_sizes[1], MPI_BYTE, upper, 2, MPI_COMM_WORLD, &requests[1]);
   MPI_Isend(to_lower.data(), send_sizes[0], MPI_BYTE, lower, 2, MPI_COMM_WORLD, &requests[2]);
   MPI_Isend(to_upper.data(), send_sizes[1], MPI_BYTE, upper, 3, MPI_COMM_WORLD, &requests[3]);
   MPI_Waitall(4, requests, MPI_STATUSES_IGNORE);
-  return received;
 }
 
 void Communicator::broadcast(std::vector<std::byte>& bytes) const {

@@ -36,9 +36,12 @@ class Communicator {
   // outgoing[r] goes to rank r; returns what each rank sent here, concatenated in rank order.
   std::vector<std::byte> exchange(const std::vector<std::vector<std::byte>>& outgoing) const;
   // Sends to the lower and upper neighbour (rank - 1, rank + 1; none at the ends) and receives
-  // from them in the same call: returns {from lower, from upper}.
-  std::pair<std::vector<std::byte>, std::vector<std::byte>> swap_with_neighbours(
-      const std::vector<std::byte>& to_lower, const std::vector<std::byte>& to_upper) const;
+  // from them in the same call, into from_lower and from_upper (resized; their capacity is reused,
+  // so a call every step does not allocate once the messages have their size).
+  void swap_with_neighbours(const std::vector<std::byte>& to_lower,
+                            const std::vector<std::byte>& to_upper,
+                            std::vector<std::byte>& from_lower,
+                            std::vector<std::byte>& from_upper) const;
   // Rank 0's bytes on every rank.
   void broadcast(std::vector<std::byte>& bytes) const;
 

@@ -80,7 +80,9 @@ void Decomposition::gather_ghosts(ParticleStore& p) {
       append_bytes(to_upper_, g);
     }
   }
-  const auto [from_lower, from_upper] = comm_.swap_with_neighbours(to_lower_, to_upper_);
+  comm_.swap_with_neighbours(to_lower_, to_upper_, from_lower_bytes_, from_upper_bytes_);
+  const auto& from_lower = from_lower_bytes_;
+  const auto& from_upper = from_upper_bytes_;
   from_lower_ = from_lower.size() / sizeof(GhostRecord);
   from_upper_ = from_upper.size() / sizeof(GhostRecord);
   const std::size_t count = from_lower_ + from_upper_;
@@ -106,7 +108,9 @@ void Decomposition::refresh_ghosts(ParticleStore& p) {
     std::memcpy(&to_lower_[k * sizeof(PartnerView)], &p.view[send_lower_[k]], sizeof(PartnerView));
   for (std::size_t k = 0; k < send_upper_.size(); ++k)
     std::memcpy(&to_upper_[k * sizeof(PartnerView)], &p.view[send_upper_[k]], sizeof(PartnerView));
-  const auto [from_lower, from_upper] = comm_.swap_with_neighbours(to_lower_, to_upper_);
+  comm_.swap_with_neighbours(to_lower_, to_upper_, from_lower_bytes_, from_upper_bytes_);
+  const auto& from_lower = from_lower_bytes_;
+  const auto& from_upper = from_upper_bytes_;
   // (no copy from an empty message: its data() may be null)
   if (!from_lower.empty()) std::memcpy(&p.view[0], from_lower.data(), from_lower.size());
   if (!from_upper.empty())

@@ -45,7 +45,7 @@ class Decomposition {
   double cutoff_;
   std::vector<std::uint32_t> send_lower_, send_upper_;  // owned particles others hold as ghosts
   std::size_t from_lower_ = 0, from_upper_ = 0;
-  std::vector<std::byte> to_lower_, to_upper_;
+  std::vector<std::byte> to_lower_, to_upper_, from_lower_bytes_, from_upper_bytes_;
 };
 
 }  // namespace screendem
