@@ -73,6 +73,13 @@ int material_index(const Scene& scene, TomlReader& r) {
   r.fail("material", fmt::format("\"{}\" is not a material; defined: {}", name, names));
 }
 
+int shape_index(const Scene& scene, TomlReader& r) {
+  const std::string name = r.string("shape", std::nullopt);
+  for (std::size_t k = 0; k < scene.shapes.size(); ++k)
+    if (scene.shapes[k].name == name) return static_cast<int>(k);
+  r.fail("shape", fmt::format("\"{}\" is not one of the [[shapes]]", name));
+}
+
 void apply_override(toml::table& table, const std::string& assignment, const std::string& file) {
   const auto equals = assignment.find('=');
   if (equals == std::string::npos || equals == 0)
@@ -256,11 +263,7 @@ LoadedScene load_scene(const std::string& path, const std::vector<std::string>& 
       p.velocity = r.vector3("velocity", Eigen::Vector3d::Zero());
       p.angular_velocity = r.vector3("angular_velocity", Eigen::Vector3d::Zero());
       if (r.has("shape")) {
-        const std::string name = r.string("shape", std::nullopt);
-        for (std::size_t k = 0; k < s.shapes.size(); ++k)
-          if (s.shapes[k].name == name) p.shape = static_cast<int>(k);
-        if (p.shape < 0)
-          r.fail("shape", fmt::format("\"{}\" is not one of the [[shapes]]", name));
+        p.shape = shape_index(s, r);
         p.diameter = r.number("diameter", 0.0, non_negative,
                               ">= 0 m (volume-equivalent; 0: the shape as given)");
         const Eigen::Vector3d xyz = r.vector3("orientation_axis", Eigen::Vector3d(1, 0, 0));
@@ -342,11 +345,7 @@ LoadedScene load_scene(const std::string& path, const std::vector<std::string>& 
 
   {
     TomlReader r(top.table("parallel"), "parallel", path);
-    const std::string partitioner = r.string("partitioner", "metis");
-    if (partitioner != "metis" && partitioner != "prefix")
-      r.fail("partitioner",
-             fmt::format("is \"{}\"; allowed: \"metis\" or \"prefix\"", partitioner));
-    s.parallel.metis = partitioner == "metis";
+    s.parallel.metis = r.choice("partitioner", "metis", {"metis", "prefix"}) == 0;
     s.parallel.rebalance_interval = r.integer("rebalance_interval", 2000, 1);
     s.parallel.imbalance_tolerance = r.number(
         "imbalance_tolerance", 1.1, [](double v) { return v >= 1.0 && std::isfinite(v); },

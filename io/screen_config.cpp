@@ -45,22 +45,12 @@ void read_screen(TomlReader& r, Scene& s) {
   d.inclination_deg = r.number(
       "inclination_deg", 0.0, [](double a) { return a >= 0.0 && a < 60.0; },
       "0 <= degrees < 60 (sloping down toward the discharge)");
-  const std::string shape = r.string("wire_shape", "round");
-  if (shape == "round")
-    d.wire_shape = WireShape::round;
-  else if (shape == "square")
-    d.wire_shape = WireShape::square;
-  else
-    r.fail("wire_shape", fmt::format("is \"{}\"; allowed: \"round\" or \"square\"", shape));
-  const std::string mesh = r.string("mesh", "square");
-  if (mesh == "square")
-    d.mesh = MeshKind::square;
-  else if (mesh == "slots")
-    d.mesh = MeshKind::slots;
-  else
-    r.fail("mesh", fmt::format("is \"{}\"; allowed: \"square\" (wires both ways) or \"slots\" "
-                               "(wires along the deck only)",
-                               mesh));
+  d.wire_shape = r.choice("wire_shape", "round", {"round", "square"}) == 0 ? WireShape::round
+                                                                         : WireShape::square;
+  d.mesh = r.choice("mesh", "square", {"square", "slots"},
+                    "(wires both ways, or along the deck only)") == 0
+               ? MeshKind::square
+               : MeshKind::slots;
   d.periodic_width = r.boolean("periodic_width", true);
   d.feed_length = r.number("feed_length", 0.1, non_negative, ">= 0 m (solid plate before the mesh)");
   const double pitch = d.pitch();
@@ -120,13 +110,7 @@ void read_feed(TomlReader& r, Scene& s) {
                           "> 0 m (a clump's volume-equivalent diameter)");
     k.mass_fraction = c.number(
         "mass_fraction", std::nullopt, [](double v) { return v > 0.0 && v <= 1.0; }, "0 < f <= 1");
-    if (c.has("shape")) {
-      const std::string name = c.string("shape", std::nullopt);
-      for (std::size_t n = 0; n < s.shapes.size(); ++n)
-        if (s.shapes[n].name == name) k.shape = static_cast<int>(n);
-      if (k.shape < 0)
-        c.fail("shape", fmt::format("\"{}\" is not one of the [[shapes]]", name));
-    }
+    if (c.has("shape")) k.shape = shape_index(s, c);
     for (const auto& other : f.classes)
       if (other.diameter == k.diameter)
         c.fail("diameter", fmt::format("{:g} m is given twice", k.diameter));

@@ -18,5 +18,7 @@ void derive_screen_domain(Scene& scene);
 
 // The index of the material named by key "material" (default: the first material).
 int material_index(const Scene& scene, TomlReader& reader);
+// The index into scene.shapes of the shape named by key "shape" (required).
+int shape_index(const Scene& scene, TomlReader& reader);
 
 }  // namespace screendem

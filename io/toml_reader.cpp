@@ -179,6 +179,20 @@ toml::table& TomlReader::table(const std::string& key) {
   return *t;
 }
 
+std::size_t TomlReader::choice(const std::string& key, const std::string& fallback,
+                              std::initializer_list<const char*> allowed,
+                              const std::string& note) {
+  const std::string value = string(key, fallback);
+  std::string names;
+  std::size_t index = 0;
+  for (const char* a : allowed) {
+    if (value == a) return index;
+    names += fmt::format("{}\"{}\"", index == 0 ? "" : index + 1 == allowed.size() ? " or " : ", ", a);
+    ++index;
+  }
+  fail(key, fmt::format("is \"{}\"; allowed: {}{}", value, names, note.empty() ? "" : " " + note));
+}
+
 toml::array* TomlReader::table_array_of_arrays(const std::string& key) {
   toml::node* node = find(key);
   if (!node || !node->is_array()) fail(key, "must be an array of [x, y, z, radius]");
