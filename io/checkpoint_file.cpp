@@ -13,7 +13,7 @@
 namespace screendem {
 namespace {
 
-constexpr std::int64_t format_version = 1;
+constexpr std::int64_t format_version = 2;  // 2: clumps' bodies
 
 template <class T>
 hid_t type_of() {
@@ -107,6 +107,7 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointState& 
     put(file, "balance", s.balance);
     put(file, "balance_samples", s.balance_samples);
     put(file, "record", bytes_of(s.record));
+    put(file, "bodies", bytes_of(s.bodies));
     put(file, "counters", s.counters);
     if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error("HDF5: cannot flush");
   }
@@ -168,6 +169,9 @@ CheckpointState read_checkpoint(const std::filesystem::path& path, const std::st
     const auto record = get<std::uint8_t>(file, "record");
     s.record.resize(record.size());
     if (!record.empty()) std::memcpy(s.record.data(), record.data(), record.size());
+    const auto bodies = get<std::uint8_t>(file, "bodies");
+    s.bodies.resize(bodies.size());
+    if (!bodies.empty()) std::memcpy(s.bodies.data(), bodies.data(), bodies.size());
     s.counters = get<std::int64_t>(file, "counters");
   } catch (const toml::parse_error& e) {
     throw std::runtime_error(where + "its configuration cannot be read: " + std::string(e.description()));

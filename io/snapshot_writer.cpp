@@ -69,7 +69,8 @@ SnapshotWriter::SnapshotWriter(std::filesystem::path directory, int compression,
     : directory_(std::move(directory)), compression_(compression), frame_(frame) {}
 
 void SnapshotWriter::write(double t, std::int64_t step, const ParticleStore& p,
-                           const std::vector<Eigen::Vector4d>& orientation) {
+                           const std::vector<Eigen::Vector4d>& orientation,
+                           const std::vector<std::uint64_t>& clump) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const bool parallel = mpi_running();
   const std::uint64_t mine = p.size() - p.first_owned;
@@ -83,7 +84,8 @@ void SnapshotWriter::write(double t, std::int64_t step, const ParticleStore& p,
   }
   std::vector<double> position, velocity, angular, radius;
   std::vector<std::uint64_t> id;
-  std::vector<std::int32_t> size_class, material, body;
+  std::vector<std::int32_t> size_class, material;
+  std::vector<std::uint64_t> body;
   std::vector<double> quaternion;
   const Eigen::Quaterniond frame(frame_.rotation);
   std::vector<std::int64_t> connectivity;
@@ -98,7 +100,7 @@ void SnapshotWriter::write(double t, std::int64_t step, const ParticleStore& p,
     id.push_back(p.id[i]);
     size_class.push_back(p.size_class[i]);
     material.push_back(p.material[i]);
-    body.push_back(p.body[i]);
+    body.push_back(i < clump.size() ? clump[i] : 0);
     Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
     if (i < orientation.size())
       q = Eigen::Quaterniond(orientation[i][0], orientation[i][1], orientation[i][2],
@@ -136,7 +138,7 @@ void SnapshotWriter::write(double t, std::int64_t step, const ParticleStore& p,
                transfer);
     write_rows(group, "material", H5T_NATIVE_INT32, material, total, offset, 1, compression_,
                transfer);
-    write_rows(group, "body", H5T_NATIVE_INT32, body, total, offset, 1, compression_, transfer);
+    write_rows(group, "body", H5T_NATIVE_UINT64, body, total, offset, 1, compression_, transfer);
     write_rows(group, "orientation", H5T_NATIVE_DOUBLE, quaternion, total, offset, 4,
                compression_, transfer);
     write_rows(group, "connectivity", H5T_NATIVE_INT64, connectivity, total, offset, 1,
@@ -176,7 +178,7 @@ void SnapshotWriter::write_xdmf() const {
             std::tuple{"id", "UInt", 8, 1, "Scalar"},
             std::tuple{"size_class", "Int", 4, 1, "Scalar"},
             std::tuple{"material", "Int", 4, 1, "Scalar"},
-            std::tuple{"body", "Int", 4, 1, "Scalar"},
+            std::tuple{"body", "UInt", 8, 1, "Scalar"},
             std::tuple{"orientation", "Float", 8, 4, "Matrix"}})
         s << fmt::format(
             "    <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">\n     {}\n"

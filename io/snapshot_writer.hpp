@@ -26,11 +26,13 @@ class SnapshotWriter {
   // compression: deflate level 0 (none) .. 9.
   SnapshotWriter(std::filesystem::path directory, int compression, LabFrame frame);
 
-  // Collective over all ranks: writes the owned particles of p at time t. orientation: per particle
-  // in storage order the unit quaternion (w, x, y, z) of its clump, deck frame (identity for free
-  // spheres; empty: all identity), written in the lab frame with the clump index (`body`, 0: none).
+  // Collective over all ranks: writes the owned particles of p at time t. Per particle in storage
+  // order: orientation, the unit quaternion (w, x, y, z) of its clump, deck frame (identity for
+  // free spheres; empty: all identity), written in the lab frame; clump, its clump's number, the
+  // same on any rank count (`body`; 0: a free sphere; empty: all 0).
   void write(double t, std::int64_t step, const ParticleStore& p,
-             const std::vector<Eigen::Vector4d>& orientation = {});
+             const std::vector<Eigen::Vector4d>& orientation = {},
+             const std::vector<std::uint64_t>& clump = {});
   std::size_t snapshots() const { return steps_.size(); }
 
  private:

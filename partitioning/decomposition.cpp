@@ -7,24 +7,27 @@
 namespace screendem {
 namespace {
 
-// What a ghost carries: enough to find it as a partner and to compute a pair with it.
+// What a ghost carries: enough to find it as a partner and to compute a pair with it (the mass
+// its contacts see: a clump member's is the whole clump's).
 struct GhostRecord {
   GlobalId id;
-  double mass;
+  double contact_mass;
   PartnerView view;
 };
 
 }  // namespace
 
-Decomposition::Decomposition(Slabs slabs, double cutoff) : slabs_(std::move(slabs)), cutoff_(cutoff) {}
+Decomposition::Decomposition(Slabs slabs, double ghost_width)
+    : slabs_(std::move(slabs)), ghost_width_(ghost_width) {}
 
-void Decomposition::migrate(ParticleStore& p, ContactHistory& history) {
+void Decomposition::migrate(ParticleStore& p, ContactHistory& history,
+                            const std::vector<double>& owner_x) {
   const int me = rank();
   std::vector<std::vector<std::byte>> outgoing(static_cast<std::size_t>(ranks()));
   std::vector<std::uint8_t> keep(p.size(), 1);
   bool any = false;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const int owner = slabs_.owner_of(p.x[i]);
+    const int owner = slabs_.owner_of(owner_x[i]);
     if (owner == me) continue;
     keep[i] = 0;
     any = true;
@@ -70,12 +73,13 @@ void Decomposition::gather_ghosts(ParticleStore& p) {
   to_lower_.clear();
   to_upper_.clear();
   for (std::size_t i = p.first_owned; i < p.size(); ++i) {
-    const GhostRecord g{p.id[i], p.mass[i], p.view[i]};
-    if (rank() > 0 && p.x[i] < lower + cutoff_) {
+    const GhostRecord g{p.id[i], p.contact_mass[i] > 0.0 ? p.contact_mass[i] : p.mass[i],
+                        p.view[i]};
+    if (rank() > 0 && p.x[i] < lower + ghost_width_) {
       send_lower_.push_back(static_cast<std::uint32_t>(i));
       append_bytes(to_lower_, g);
     }
-    if (rank() + 1 < ranks() && p.x[i] >= upper - cutoff_) {
+    if (rank() + 1 < ranks() && p.x[i] >= upper - ghost_width_) {
       send_upper_.push_back(static_cast<std::uint32_t>(i));
       append_bytes(to_upper_, g);
     }
@@ -94,7 +98,7 @@ void Decomposition::gather_ghosts(ParticleStore& p) {
     for (const std::byte* in = bytes->data(); in < bytes->data() + bytes->size(); ++k) {
       const auto g = read_bytes<GhostRecord>(in);
       p.id[k] = g.id;
-      p.mass[k] = g.mass;
+      p.mass[k] = g.contact_mass;
       p.view[k] = g.view;
       p.x[k] = g.view.x, p.y[k] = g.view.y, p.z[k] = g.view.z;
       p.radius[k] = g.view.radius;

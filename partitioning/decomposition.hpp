@@ -18,8 +18,10 @@ namespace screendem {
 
 class Decomposition {
  public:
-  // cutoff: the largest interaction range (largest diameter + skin).
-  Decomposition(Slabs slabs, double cutoff);
+  // ghost_width: how far beyond a face a neighbour's particle can still meet one of ours (the
+  // largest interaction range, largest diameter + skin, plus the reach of the largest clump,
+  // whose members may lie that far outside their owner's slab).
+  Decomposition(Slabs slabs, double ghost_width);
 
   const Communicator& communicator() const { return comm_; }
   int rank() const { return comm_.rank(); }
@@ -29,9 +31,11 @@ class Decomposition {
   double slab_lower() const { return slabs_.lower_x[rank()]; }
   double slab_upper() const { return slabs_.lower_x[rank() + 1]; }
 
-  // Sends every owned particle outside this slab to its owner, with the history rows it owns
-  // (owner id = its id); appends what arrives. Ghosts must have been dropped.
-  void migrate(ParticleStore& particles, ContactHistory& history);
+  // Sends every owned particle whose owner_x (its x, or its clump's centre of mass) lies outside
+  // this slab to its owner, with the history rows it owns (owner id = its id); appends what
+  // arrives. Ghosts must have been dropped.
+  void migrate(ParticleStore& particles, ContactHistory& history,
+               const std::vector<double>& owner_x);
   // Puts the neighbours' particles within one cutoff of this slab in front as ghosts.
   void gather_ghosts(ParticleStore& particles);
   // Copies the current views of the owners into the ghosts.
@@ -42,7 +46,7 @@ class Decomposition {
  private:
   Communicator comm_;
   Slabs slabs_;
-  double cutoff_;
+  double ghost_width_;
   std::vector<std::uint32_t> send_lower_, send_upper_;  // owned particles others hold as ghosts
   std::size_t from_lower_ = 0, from_upper_ = 0;
   std::vector<std::byte> to_lower_, to_upper_, from_lower_bytes_, from_upper_bytes_;

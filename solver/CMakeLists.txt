@@ -11,7 +11,7 @@ target_include_directories(screendem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${P
 target_link_libraries(screendem_core PUBLIC Eigen3::Eigen fmt::fmt)
 
 # the time loop, over the core, the decomposition and the screening analysis
-add_library(screendem_solver simulation.cpp)
+add_library(screendem_solver simulation.cpp simulation_bodies.cpp)
 target_link_libraries(screendem_solver PUBLIC screendem_core screendem_analysis
                       screendem_partitioning)
 

@@ -27,7 +27,11 @@ int check_command(const CheckOptions& options) {
     if (scene.feed) {
       const double density = scene.materials[scene.feed->material].density;
       for (const auto& k : scene.feed->classes) {
-        const double mass = density * std::numbers::pi / 6.0 * std::pow(k.diameter, 3);
+        // a clump's mass is that of its members' union, as the feeder counts it
+        const double volume =
+            k.shape < 0 ? std::numbers::pi / 6.0 * std::pow(k.diameter, 3)
+                        : mass_properties(scaled_to(scene.shapes[k.shape], k.diameter).members).volume;
+        const double mass = density * volume;
         feed_per_second += scene.feed->mass_flow_rate * k.mass_fraction / mass;
       }
       // everything on the deck for the time the throw theory needs to carry it over the deck

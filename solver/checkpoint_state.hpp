@@ -26,6 +26,7 @@ struct CheckpointState {
   std::vector<std::int64_t> balance;          // MassBalance, 8 values
   std::vector<std::int64_t> balance_samples;  // per sample: t bits, then 10 values
   std::vector<std::byte> record;              // ScreeningRecord::to_bytes of the whole run
+  std::vector<std::byte> bodies;              // every clump's body (simulation_bodies.cpp)
   std::vector<std::int64_t> counters;         // rebuilds, repartitions, particle steps
 };
 

@@ -79,6 +79,7 @@ nlohmann::json summary_of(const Simulation& sim, const ParticleStore& all, doubl
   j["halo_fraction"] = loop_seconds > 0 ? t.halo / loop_seconds : 0.0;
   j["load_balance"] = {{"min", loop[0]}, {"mean", loop[1]}, {"max", loop[2]}};
   j["repartitions"] = sim.repartitions();
+  j["clump_migrations"] = sim.global_clump_migrations();
   j["state_digest"] = state_digest(all);
   j["kernel_variant"] = sim.variant().name();
   return j;
@@ -155,7 +156,8 @@ int run_command(const RunOptions& options) {
   double snapshot_seconds = 0.0;
   auto snapshot = [&] {
     const auto begin = std::chrono::steady_clock::now();
-    snapshots->write(sim.time(), sim.step(), sim.particles(), sim.member_orientations());
+    snapshots->write(sim.time(), sim.step(), sim.particles(), sim.member_orientations(),
+                     sim.member_clumps());
     snapshot_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   };
@@ -171,11 +173,7 @@ int run_command(const RunOptions& options) {
           ? std::max<std::int64_t>(1, std::llround(scene.checkpoint_interval / sim.time_step()))
           : 0;
   double checkpoint_seconds = 0.0;
-  if (sim.has_clumps() && writer)
-    std::fprintf(stderr, "screendem: note: checkpoints of scenes with clumps are not available yet; "
-                         "none is written\n");
   auto checkpoint = [&] {
-    if (sim.has_clumps()) return;
     const auto begin = std::chrono::steady_clock::now();
     CheckpointState state = sim.checkpoint();  // collective
     if (writer) {

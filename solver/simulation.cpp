@@ -64,6 +64,29 @@ std::vector<std::pair<double, double>> sphere_kinds(const Scene& scene) {
   return kinds;
 }
 
+// The largest distance of a member's centre from its clump's centre of mass over the clumps the
+// scene can hold (0 without clumps): how far outside its owner's slab a member can lie.
+double clump_reach(const Scene& scene) {
+  double reach = 0.0;
+  auto add = [&](int shape, double diameter) {
+    if (shape < 0) return;
+    for (const auto& m : scaled_to(scene.shapes[shape], diameter).members)
+      reach = std::max(reach, m.centre.norm());
+  };
+  for (const auto& s : scene.particles) add(s.shape, 2.0 * s.radius);
+  if (scene.feed)
+    for (const auto& c : scene.feed->classes) add(c.shape, c.diameter);
+  return reach;
+}
+
+bool scene_has_clumps(const Scene& scene) {
+  bool clumps = false;
+  for (const auto& s : scene.particles) clumps |= s.shape >= 0;
+  if (scene.feed)
+    for (const auto& c : scene.feed->classes) clumps |= c.shape >= 0;
+  return clumps;
+}
+
 }  // namespace
 
 TimeStepReport plan_time_step(const Scene& scene) {
@@ -165,6 +188,8 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart)
           "(2 x (largest diameter + skin) = {:g} m)",
           "xyz"[a], box.length(a), 2.0 * (2.0 * max_radius + skin)));
   search_ = NeighbourSearch(box, skin, max_radius);
+  clumps_ = scene_has_clumps(scene);
+  clump_reach_ = clump_reach(scene);
   if (Communicator::world_size() > 1) {
     set_up_decomposition(2.0 * max_radius + skin);
     variant_.several_ranks = true;
@@ -181,9 +206,6 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart)
 }
 
 void Simulation::restore(const CheckpointState& s) {
-  for (const auto& spec : scene_.particles)
-    if (spec.shape >= 0)
-      throw std::invalid_argument("a scene with clumps cannot restart from a checkpoint yet");
   if (s.time_step != dt_)
     throw std::invalid_argument(fmt::format(
         "the checkpoint's time step {:g} s differs from this scene's {:g} s", s.time_step, dt_));
@@ -201,6 +223,25 @@ void Simulation::restore(const CheckpointState& s) {
         s.particles.size(), s.particle_count, all.packed_size()));
   const std::byte* in = s.particles.data();
   for (std::uint64_t k = 0; k < s.particle_count; ++k) in = all.unpack(in);
+  std::vector<ClumpBody> bodies = unpack_bodies(s.bodies);
+  // the x that decides each particle's rank: its own, or its clump's centre of mass
+  std::vector<double> owner_x(all.x.begin(), all.x.end());
+  {
+    std::vector<double> body_x(next_id_, not_a_number);
+    for (const ClumpBody& b : bodies)
+      for (GlobalId id : b.members) {
+        if (id >= next_id_) throw std::invalid_argument("a clump in the checkpoint has an unknown member");
+        body_x[id] = b.position.x();
+      }
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (all.id[i] >= next_id_)
+        throw std::invalid_argument(fmt::format("the checkpoint's particle id {} is beyond its next id {}", all.id[i], next_id_));
+      if ((all.body[i] != 0) != !std::isnan(body_x[all.id[i]]))
+        throw std::invalid_argument(fmt::format(
+            "the checkpoint's particle {} and its clumps do not agree", all.id[i]));
+      if (all.body[i] != 0) owner_x[i] = body_x[all.id[i]];
+    }
+  }
   if (decomposition_) {
     std::vector<std::int64_t> cost(static_cast<std::size_t>(split_.back()), 1);
     for (std::size_t i = 0; i < all.size(); ++i)
@@ -212,10 +253,14 @@ void Simulation::restore(const CheckpointState& s) {
     decomposition_->set_slabs(slabs_of(split_, first_cell_x_, cell_width_));
     std::vector<std::uint8_t> mine(all.size());
     for (std::size_t i = 0; i < all.size(); ++i)
-      mine[i] = decomposition_->slabs().owner_of(all.x[i]) == decomposition_->rank();
+      mine[i] = decomposition_->slabs().owner_of(owner_x[i]) == decomposition_->rank();
     all.compact(mine);
+    std::erase_if(bodies, [&](const ClumpBody& b) {
+      return decomposition_->slabs().owner_of(b.position.x()) != decomposition_->rank();
+    });
   }
   particles_ = std::move(all);
+  bodies_ = std::move(bodies);
   history_ = s.history;
   // the totals live on rank 0 (the sums over ranks at the end add the others' increments)
   const bool first = rank() == 0;
@@ -242,6 +287,7 @@ void Simulation::restore(const CheckpointState& s) {
   // of the skin test: the run goes on exactly as it would have
   search_.sort(particles_);
   if (decomposition_) decomposition_->gather_ghosts(particles_);
+  if (clumps_) attach_members();
   search_.build(particles_, list_, particle_damping_);
   if (variant_.friction) import_history(particles_, history_, list_);
 }
@@ -257,9 +303,11 @@ CheckpointState Simulation::checkpoint() const {
       s.feeder_inserted.push_back(feeder_->inserted(static_cast<int>(c)));
   }
   // particles and springs of every rank, on rank 0
-  std::vector<std::byte> particles, springs;
+  std::vector<std::byte> particles, springs, bodies;
   for (std::size_t i = particles_.first_owned; i < particles_.size(); ++i)
     particles_.pack(i, particles);
+  for (const ClumpBody& b : bodies_)
+    if (!b.members.empty()) pack_body(b, bodies);
   ContactHistory local;
   if (variant_.friction) export_history(particles_, list_, local);
   for (std::size_t k = 0; k < local.size(); ++k) {
@@ -274,11 +322,13 @@ CheckpointState Simulation::checkpoint() const {
     const auto& comm = decomposition_->communicator();
     particles = comm.gather(particles);
     springs = comm.gather(springs);
+    bodies = comm.gather(bodies);
     s.particle_count = static_cast<std::uint64_t>(comm.sum(static_cast<std::int64_t>(owned_here)));
   } else {
     s.particle_count = owned_here;
   }
   s.particles = std::move(particles);
+  s.bodies = std::move(bodies);
   for (const std::byte* in = springs.data(); in < springs.data() + springs.size();) {
     s.history.owner.push_back(read_bytes<GlobalId>(in));
     s.history.partner.push_back(read_bytes<GlobalId>(in));
@@ -341,18 +391,16 @@ void Simulation::set_up_decomposition(double cutoff) {
   if (scene_.periodic[0])
     throw std::invalid_argument(
         "a periodic x cannot be cut into slabs along x yet: run this scene on one rank");
-  bool clumps = false;
-  for (const auto& s : scene_.particles) clumps |= s.shape >= 0;
-  if (scene_.feed)
-    for (const auto& k : scene_.feed->classes) clumps |= k.shape >= 0;
-  if (clumps) throw std::invalid_argument("clumps run on one rank only in this version");
   if (!scene_.canonical_order)
     throw std::invalid_argument(
         "simulation.canonical_order = false gives results that depend on the rank count: it runs "
         "on one rank only");
-  // cells a quarter cutoff wide: a slab is at least four of them
+  // A clump belongs to the rank of its centre of mass, so its members reach up to clump_reach_
+  // beyond the slab: ghosts are sent from that much further in, and a slab is wide enough (a
+  // cutoff and two reaches) that only the neighbours' particles can meet ours. Cells a quarter
+  // of that wide: a slab is at least four of them.
   min_cells_ = 4;
-  cell_width_ = cutoff / min_cells_;
+  cell_width_ = (cutoff + 2.0 * clump_reach_) / min_cells_;
   first_cell_x_ = scene_.domain_lower.x();
   const auto cells = static_cast<std::size_t>(
       std::max(1.0, std::ceil((scene_.domain_upper.x() - first_cell_x_) / cell_width_)));
@@ -373,7 +421,7 @@ void Simulation::set_up_decomposition(double cutoff) {
   const int ranks = Communicator::world_size();
   split_ = scene_.parallel.metis ? metis_partition(cost, halo_traffic(cost), ranks, min_cells_)
                                  : prefix_partition(cost, ranks, min_cells_);
-  decomposition_.emplace(slabs_of(split_, first_cell_x_, cell_width_), cutoff);
+  decomposition_.emplace(slabs_of(split_, first_cell_x_, cell_width_), cutoff + clump_reach_);
 }
 
 std::vector<std::int64_t> Simulation::cell_costs() const {
@@ -434,10 +482,11 @@ void Simulation::create_particles(const Scene& scene) {
   const double wall_damping_per_sqrt_mass = damping_per_sqrt_mass(scene.wall_law);
   std::size_t k = 0;
   auto set = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& v, const Eigen::Vector3d& w,
-                 double radius, int material, bool fixed_rotation) {
+                 double radius, int material, bool fixed_rotation, double owner_x) {
     auto& p = particles_;
     const GlobalId id = next_id_++;  // ids count every particle, wherever it lives
-    if (decomposition_ && decomposition_->slabs().owner_of(x.x()) != decomposition_->rank()) return;
+    if (decomposition_ && decomposition_->slabs().owner_of(owner_x) != decomposition_->rank())
+      return;
     p.x[k] = x.x(), p.y[k] = x.y(), p.z[k] = x.z();
     p.vx[k] = v.x(), p.vy[k] = v.y(), p.vz[k] = v.z();
     p.wx[k] = w.x(), p.wy[k] = w.y(), p.wz[k] = w.z();
@@ -461,7 +510,8 @@ void Simulation::create_particles(const Scene& scene) {
   particles_.resize(particles_.size() + members);
   for (const auto& s : scene.particles) {
     if (s.shape < 0) {
-      set(s.position, s.velocity, s.angular_velocity, s.radius, s.material, s.fixed_rotation);
+      set(s.position, s.velocity, s.angular_velocity, s.radius, s.material, s.fixed_rotation,
+          s.position.x());
       continue;
     }
     // a clump: a body, and its members as spheres that follow it
@@ -484,8 +534,9 @@ void Simulation::create_particles(const Scene& scene) {
       // m.centre and axes are those of the already centred, principal template: identity
       const Eigen::Vector3d x = b.position + b.rotation.orientation * member.centre;
       const std::size_t k_before = k;
-      set(x, s.velocity, s.angular_velocity, member.radius, s.material, true);
-      if (k == k_before) continue;  // another rank's (clumps run on one rank)
+      // (on the rank of the clump's centre of mass)
+      set(x, s.velocity, s.angular_velocity, member.radius, s.material, true, s.position.x());
+      if (k == k_before) continue;  // another rank's
       auto& p = particles_;
       p.body[k_before] = body_index + 1;
       p.contact_mass[k_before] = b.mass;
@@ -497,7 +548,7 @@ void Simulation::create_particles(const Scene& scene) {
       b.members.push_back(p.id[k_before]);
       b.offsets.push_back(member.centre);
     }
-    bodies_.push_back(std::move(b));
+    if (!b.members.empty()) bodies_.push_back(std::move(b));
   }
   std::uint64_t lattice_index = 0;
   for (const auto& l : scene.lattices)
@@ -511,7 +562,7 @@ void Simulation::create_particles(const Scene& scene) {
                                     l.jitter * Eigen::Vector3d(uniform(0), uniform(1), uniform(2));
           const Eigen::Vector3d v =
               l.velocity + l.random_speed * Eigen::Vector3d(uniform(3), uniform(4), uniform(5));
-          set(x, v, Eigen::Vector3d::Zero(), l.radius, l.material, false);
+          set(x, v, Eigen::Vector3d::Zero(), l.radius, l.material, false, x.x());
         }
   particles_.resize(k);
 }
@@ -521,6 +572,7 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
   if (variant_.friction) export_history(particles_, list_, history_);
   if (decomposition_) rebalance();  // needs the old list (its costs)
   particles_.drop_ghosts();  // keep is indexed over the owned particles
+  if (clumps_) index_members();  // without the ghosts in front
   if (keep) {
     // in id order, so that sums over removals do not depend on the storage order
     removed_.clear();
@@ -556,130 +608,22 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
     }
     particles_.compact(*keep);  // a removed particle's springs find no entry and are dropped
   }
-  if (!bodies_.empty()) wrap_bodies();
+  if (clumps_) wrap_bodies();
   if (decomposition_) {
-    decomposition_->migrate(particles_, history_);
-    search_.prepare(particles_);
-    decomposition_->gather_ghosts(particles_);
-    search_.build(particles_, list_, particle_damping_);
-  } else {
-    search_.rebuild(particles_, list_, particle_damping_);
+    // a clump's members go where its centre of mass is
+    owner_x_.resize(particles_.size());
+    for (std::size_t i = 0; i < particles_.size(); ++i)
+      owner_x_[i] = particles_.body[i] != 0 ? bodies_[particles_.body[i] - 1].position.x()
+                                            : particles_.x[i];
+    decomposition_->migrate(particles_, history_, owner_x_);
+    if (clumps_) migrate_bodies();
   }
+  search_.prepare(particles_);
+  if (decomposition_) decomposition_->gather_ghosts(particles_);
+  if (clumps_) attach_members();  // before the list, which leaves out the pairs inside a clump
+  search_.build(particles_, list_, particle_damping_);
   if (variant_.friction) import_history(particles_, history_, list_);
-  if (!bodies_.empty()) index_members();
   ++rebuilds_;
-}
-
-std::int64_t Simulation::on_deck_count() const {
-  // a clump is one particle, whatever its members
-  std::int64_t count = static_cast<std::int64_t>(owned());
-  for (const ClumpBody& b : bodies_)
-    if (!b.members.empty()) count -= static_cast<std::int64_t>(b.members.size()) - 1;
-  return count;
-}
-
-std::vector<Eigen::Vector4d> Simulation::member_orientations() const {
-  if (bodies_.empty()) return {};
-  std::vector<Eigen::Vector4d> q(particles_.size(), Eigen::Vector4d(1, 0, 0, 0));
-  for (std::size_t i = particles_.first_owned; i < particles_.size(); ++i)
-    if (const std::int32_t b = particles_.body[i]; b != 0) {
-      const Eigen::Quaterniond& o = bodies_[b - 1].rotation.orientation;
-      q[i] = {o.w(), o.x(), o.y(), o.z()};
-    }
-  return q;
-}
-
-void Simulation::wrap_bodies() {
-  // a clump whose centre left a periodic box moves back whole, its members by the same length
-  index_members();  // the indices of the store as it is now
-  auto& p = particles_;
-  HotVector<double>* coordinate[3] = {&p.x, &p.y, &p.z};
-  for (ClumpBody& b : bodies_)
-    for (int a = 0; a < 3; ++a) {
-      if (!scene_.periodic[a] || b.members.empty()) continue;
-      const double lower = scene_.domain_lower[a], length = scene_.domain_upper[a] - lower;
-      const double shift = -length * std::floor((b.position[a] - lower) / length);
-      if (shift == 0.0) continue;
-      b.position[a] += shift;
-      for (GlobalId id : b.members) (*coordinate[a])[index_of_id_[id]] += shift;
-    }
-}
-
-void Simulation::index_members() {
-  index_of_id_.assign(next_id_, 0u);
-  for (std::size_t i = particles_.first_owned; i < particles_.size(); ++i)
-    index_of_id_[particles_.id[i]] = static_cast<std::uint32_t>(i);
-}
-
-void Simulation::place_members(const ClumpBody& b, const Eigen::Vector3d& velocity,
-                               const Eigen::Vector3d& angular_velocity, bool predicted) {
-  auto& p = particles_;
-  const Eigen::Matrix3d r = b.rotation.orientation.toRotationMatrix();
-  const Eigen::Vector3d w = b.fixed_rotation ? Eigen::Vector3d::Zero() : angular_velocity;
-  for (std::size_t k = 0; k < b.members.size(); ++k) {
-    const std::uint32_t i = index_of_id_[b.members[k]];
-    const Eigen::Vector3d arm = r * b.offsets[k];
-    const Eigen::Vector3d v = velocity + w.cross(arm);
-    if (predicted) {
-      const Eigen::Vector3d x = b.position + arm;
-      p.x[i] = x.x(), p.y[i] = x.y(), p.z[i] = x.z();
-      p.pvx[i] = v.x(), p.pvy[i] = v.y(), p.pvz[i] = v.z();
-      p.pwx[i] = w.x(), p.pwy[i] = w.y(), p.pwz[i] = w.z();
-      p.refresh_view(i);
-    } else {
-      p.vx[i] = v.x(), p.vy[i] = v.y(), p.vz[i] = v.z();
-      p.wx[i] = w.x(), p.wy[i] = w.y(), p.wz[i] = w.z();
-    }
-  }
-}
-
-void Simulation::bodies_first_half(double gx, double gy, double gz) {
-  const double dt = dt_, half = 0.5 * dt_;
-  const Eigen::Vector3d g(gx, gy, gz);
-  for (ClumpBody& b : bodies_) {
-    if (b.members.empty()) continue;  // gone
-    const Eigen::Vector3d a = b.force / b.mass + g;
-    b.velocity += half * a;
-    b.position += dt * b.velocity;
-    if (!b.fixed_rotation) {
-      b.rotation.kick(half * b.torque);
-      b.rotation.drift(dt);
-    }
-    // the velocities predicted at the end of the step (as for spheres: v + a dt / 2)
-    const Eigen::Vector3d momentum =
-        b.rotation.momentum_body + half * (b.rotation.orientation.conjugate() * b.torque);
-    place_members(b, b.velocity + half * a,
-                  b.rotation.orientation * momentum.cwiseQuotient(b.rotation.inertia), true);
-  }
-}
-
-void Simulation::bodies_collect_forces() {
-  const auto& p = particles_;
-  for (ClumpBody& b : bodies_) {
-    if (b.members.empty()) continue;
-    const Eigen::Matrix3d r = b.rotation.orientation.toRotationMatrix();
-    b.force = b.torque = b.edge_force = b.edge_torque = Eigen::Vector3d::Zero();
-    for (std::size_t k = 0; k < b.members.size(); ++k) {  // in member id order
-      const std::uint32_t i = index_of_id_[b.members[k]];
-      const Eigen::Vector3d arm = r * b.offsets[k];
-      const Eigen::Vector3d f(p.fx[i], p.fy[i], p.fz[i]), e(p.ex[i], p.ey[i], p.ez[i]);
-      b.force += f;
-      b.torque += arm.cross(f) + Eigen::Vector3d(p.tx[i], p.ty[i], p.tz[i]);
-      b.edge_force += e;
-      b.edge_torque += arm.cross(e);
-    }
-  }
-}
-
-void Simulation::bodies_second_half(double gx, double gy, double gz) {
-  const double half = 0.5 * dt_;
-  const Eigen::Vector3d g(gx, gy, gz);
-  for (ClumpBody& b : bodies_) {
-    if (b.members.empty()) continue;
-    b.velocity += half * ((b.force + b.edge_force) / b.mass + g);
-    if (!b.fixed_rotation) b.rotation.kick(half * (b.torque + b.edge_torque));
-    place_members(b, b.velocity, b.rotation.angular_velocity_lab(), false);
-  }
 }
 
 RemovalEvent Simulation::removal_of(std::uint32_t i) const {
@@ -753,54 +697,6 @@ void Simulation::feed_particles() {
     balance_.fed_mass += mass_units(f.mass);
     record_->fed(t, f.size_class, f.mass);
   }
-}
-
-void Simulation::append_clump(const FeedPlacement& f, const ClumpTemplate& shape, double t,
-                              double shift_x) {
-  auto& p = particles_;
-  const double wall_damping_per_sqrt_mass = damping_per_sqrt_mass(scene_.wall_law);
-  const double density = scene_.materials[scene_.feed->material].density;
-  ClumpBody b;
-  b.position = {f.x, f.y, f.z};
-  b.velocity = {f.vx, f.vy, f.vz};
-  b.mass = f.mass;
-  b.rotation.inertia = density * feeder_->class_moments(f.size_class);
-  b.rotation.orientation = f.orientation;
-  // the members share the clump's mass in whole units, so that every sum of masses stays exact
-  const std::int64_t units = mass_units(f.mass), count = static_cast<std::int64_t>(shape.members.size());
-  const auto body_index = static_cast<std::int32_t>(bodies_.size());
-  for (std::int64_t k = 0; k < count; ++k) {
-    const MemberSphere& member = shape.members[static_cast<std::size_t>(k)];
-    const Eigen::Vector3d x = b.position + b.rotation.orientation * member.centre;
-    const std::size_t i = p.size();
-    p.resize(i + 1);
-    p.x[i] = p.ref_x[i] = x.x(), p.y[i] = p.ref_y[i] = x.y(), p.z[i] = p.ref_z[i] = x.z();
-    p.vx[i] = p.pvx[i] = f.vx, p.vy[i] = p.pvy[i] = f.vy, p.vz[i] = p.pvz[i] = f.vz;
-    p.radius[i] = member.radius;
-    p.mass[i] = mass_kg(units / count + (k < units % count ? 1 : 0));
-    p.inv_mass[i] = 0.0;     // moved by its body
-    p.inv_inertia[i] = 0.0;
-    p.contact_mass[i] = f.mass;
-    p.wall_damping[i] = wall_damping_per_sqrt_mass * std::sqrt(f.mass);
-    p.material[i] = static_cast<std::uint16_t>(scene_.feed->material);
-    p.size_class[i] = static_cast<std::uint16_t>(f.size_class);
-    p.entry_time[i] = f.x - shift_x >= 0.0 ? t : not_a_number;
-    p.cross_x[i] = not_a_number;
-    p.body[i] = body_index + 1;
-    p.id[i] = next_id_++;
-    p.refresh_view(i);
-    list_.offset.push_back(list_.offset.back());  // no partners until the next rebuild
-    b.members.push_back(p.id[i]);
-    b.offsets.push_back(member.centre);
-  }
-  for (GlobalId id = b.members.front(); id <= b.members.back(); ++id) {
-    if (index_of_id_.size() <= id) index_of_id_.resize(id + 1);
-    index_of_id_[id] = static_cast<std::uint32_t>(p.size() - (b.members.back() - id) - 1);
-  }
-  bodies_.push_back(std::move(b));
-  ++balance_.fed;
-  balance_.fed_mass += units;
-  record_->fed(t, f.size_class, f.mass);
 }
 
 void Simulation::sample_screen() {

@@ -137,12 +137,17 @@ class Simulation {
   // min, mean and max over the ranks of the time-loop seconds outside the exchanges
   std::array<double, 3> loop_seconds_per_rank() const;
   std::int64_t repartitions() const { return repartitions_; }
+  // Clumps sent to another rank (their centre crossed a slab face) in this run, over all ranks.
+  std::int64_t global_clump_migrations() const;
   // Rank 0's flag on every rank.
   bool broadcast_flag(bool flag) const;
   // Per particle in storage order, its clump's orientation (w, x, y, z; empty without clumps).
   std::vector<Eigen::Vector4d> member_orientations() const;
-  // Whether the scene has clumps (their bodies are not in checkpoints yet).
-  bool has_clumps() const { return !bodies_.empty(); }
+  // Per particle in storage order, its clump's number: 1 + the id of its first member (0: a free
+  // sphere; empty without clumps).
+  std::vector<std::uint64_t> member_clumps() const;
+  // Whether the scene has clumps (on every rank, whether or not this one holds any).
+  bool has_clumps() const { return clumps_; }
   // Owned particles of this rank (the store also holds ghosts).
   std::size_t owned() const { return particles_.size() - particles_.first_owned; }
   // Particles the feed owes (due but not yet let in by a crowded inlet).
@@ -231,8 +236,21 @@ class Simulation {
   std::optional<NumericalFailure> pending_failure_;
   // clumps
   std::vector<ClumpBody> bodies_;
+  bool clumps_ = false;      // the scene has clumps (explicit or fed)
+  double clump_reach_ = 0.0;  // the largest distance of a member's centre from its clump's
+  std::int64_t clump_migrations_ = 0;
   std::vector<std::uint32_t> index_of_id_;  // storage index of each id (bodies' members)
+  std::vector<double> owner_x_;             // per particle: the x that decides its rank
   void index_members();
+  // After the store was sorted or changed: gone clumps dropped, the others in the order of their
+  // first member id, each member's body index set.
+  void attach_members();
+  // Several ranks: each clump goes to the rank that holds its centre of mass (collective).
+  void migrate_bodies();
+  // The bodies as bytes (checkpoints and migration) and back; unpack throws
+  // std::invalid_argument on damaged bytes.
+  static void pack_body(const ClumpBody& b, std::vector<std::byte>& bytes);
+  static std::vector<ClumpBody> unpack_bodies(const std::vector<std::byte>& bytes);
   // Wraps the clumps' centres into periodic boxes, their members with them.
   void wrap_bodies();
   std::vector<std::uint8_t> keep_;

@@ -1,7 +1,8 @@
 // The same bits at any rank count (DESIGN.md §3): `mpiexec -n P screendem run` for P = 1..4 gives
 // the same state_digest, events and results/*.csv as one rank, with round and square wires,
-// periodic width and side walls, with re-partitioning during the run; migration keeps every
-// particle once and carries its springs across slab faces.
+// periodic width and side walls, with re-partitioning during the run, and with clumps; migration
+// keeps every particle once and carries its springs across slab faces; restarts continue bit for
+// bit on another rank count.
 
 #include <gtest/gtest.h>
 
@@ -30,18 +31,22 @@ std::string digest(const std::filesystem::path& out) {
   return read_json(out / "summary.json")["state_digest"].get<std::string>();
 }
 
-// P = 1 against each of `ranks`: digest and every results file byte for byte
-void expect_same_at(const std::vector<int>& ranks, const std::string& name,
-                    const std::string& config, const std::vector<std::string>& sets,
-                    const std::vector<std::string>& files) {
+// P = 1 against each of `ranks`: digest and every results file byte for byte; returns the
+// output of the last
+std::filesystem::path expect_same_at(const std::vector<int>& ranks, const std::string& name,
+                                     const std::string& config,
+                                     const std::vector<std::string>& sets,
+                                     const std::vector<std::string>& files) {
   const auto one = run_on(1, name, config, sets);
+  std::filesystem::path many;
   for (int p : ranks) {
-    const auto many = run_on(p, name, config, sets);
+    many = run_on(p, name, config, sets);
     SCOPED_TRACE(name + " at P = " + std::to_string(p));
     EXPECT_EQ(digest(many), digest(one));
     EXPECT_EQ(read_json(many / "summary.json")["ranks"].get<int>(), p);
     for (const auto& f : files) EXPECT_EQ(file_text(many / f), file_text(one / f)) << f;
   }
+  return many;
 }
 
 const std::string section = "validation/screen_section.toml";
@@ -114,6 +119,34 @@ TEST(Ranks, RestartContinuesBitForBitOnTheSameAndOnAnotherRankCount) {
     const auto out = fresh_output_dir(name);
     const auto r = run_screendem_ranks(
         after, {"run", config_path(section), "--out", out.string(), "--quiet", "--set",
+                "simulation.end_time=0.6", "--restart", (first / "checkpoint.h5").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    SCOPED_TRACE(name);
+    EXPECT_EQ(digest(out), digest(whole));
+    for (const auto& f : result_files) EXPECT_EQ(file_text(out / f), file_text(whole / f)) << f;
+  }
+}
+
+const std::string clumps = "validation/screen_clumps.toml";
+
+TEST(Ranks, ClumpsCrossingSlabFacesGiveTheSameBitsOnOneTwoAndThreeRanks) {
+  // rods, dimers and cube8s fed onto the section: each clump belongs to the rank of its centre of
+  // mass, its members reach across the faces as ghosts
+  const auto three =
+      expect_same_at({2, 3}, "clumps", clumps, {"simulation.end_time=0.6"}, result_files);
+  // they did cross: hundreds of clumps changed rank on the way
+  EXPECT_GT(read_json(three / "summary.json")["clump_migrations"].get<int>(), 100);
+}
+
+TEST(Ranks, RestartWithClumpsContinuesBitForBitOnOneAndOnAnotherRankCount) {
+  const auto whole = run_on(1, "clump_restart_whole", clumps, {"simulation.end_time=0.6"});
+  for (const auto& [before, after] : {std::pair{1, 1}, std::pair{2, 3}}) {
+    const std::string name =
+        "clump_restart_" + std::to_string(before) + "_" + std::to_string(after);
+    const auto first = run_on(before, name + "_first", clumps, {"simulation.end_time=0.3"});
+    const auto out = fresh_output_dir(name);
+    const auto r = run_screendem_ranks(
+        after, {"run", config_path(clumps), "--out", out.string(), "--quiet", "--set",
                 "simulation.end_time=0.6", "--restart", (first / "checkpoint.h5").string()});
     ASSERT_EQ(r.exit_code, 0) << r.output;
     SCOPED_TRACE(name);

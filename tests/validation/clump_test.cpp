@@ -62,7 +62,7 @@ TEST(Clumps, Cube8LargerThanTheApertureNeverPasses) {
 }
 
 TEST(Clumps, FedClumpsKeepTheMassBalanceAndCube8sStayOnTheDeck) {
-  // the test section fed with spheres, dimers and cube8s in random orientations
+  // the test section fed with spheres, rods, dimers and cube8s in random orientations
   const auto out = run("clump_feed", "validation/screen_clumps.toml",
                        {"simulation.end_time=0.8", "analysis.interval=50"});
   const auto b = read_csv(out / "results" / "mass_balance.csv");
@@ -76,10 +76,11 @@ TEST(Clumps, FedClumpsKeepTheMassBalanceAndCube8sStayOnTheDeck) {
                 1e-12 * std::max(1e-3, b.at("fed_kg")[i]));
   }
   const auto s = read_json(out / "summary.json");
-  ASSERT_EQ(s["size_classes"].size(), 3u);
+  ASSERT_EQ(s["size_classes"].size(), 4u);
   EXPECT_GT(s["size_classes"][0]["underflow_kg"].get<double>(), 0.0);  // 4 mm spheres pass
-  EXPECT_GT(s["size_classes"][1]["underflow_kg"].get<double>(), 0.0);  // 5.5 mm dimers pass
-  EXPECT_EQ(s["size_classes"][2]["underflow_kg"].get<double>(), 0.0);  // 7.5 mm cube8s never
+  EXPECT_GT(s["size_classes"][1]["underflow_kg"].get<double>(), 0.0);  // 5 mm rods, end-on
+  EXPECT_GT(s["size_classes"][2]["underflow_kg"].get<double>(), 0.0);  // 5.5 mm dimers pass
+  EXPECT_EQ(s["size_classes"][3]["underflow_kg"].get<double>(), 0.0);  // 7.5 mm cube8s never
   EXPECT_EQ(s["feed_backlog"].get<int>(), 0);
 }
 
