@@ -170,6 +170,7 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart)
 
   variant_ = choose_variant(scene);
   particle_damping_ = damping_per_sqrt_mass(scene.particle_law);
+  wall_damping_per_sqrt_mass_ = damping_per_sqrt_mass(scene.wall_law);
 
   gravity_ = scene.screen ? scene.screen->deck_gravity(scene.gravity) : scene.gravity;
   double max_radius = 0.0, min_radius = std::numeric_limits<double>::infinity();
@@ -476,42 +477,70 @@ void Simulation::raise_failures() {
                          static_cast<GlobalId>(id), step_);
 }
 
+std::size_t Simulation::append_particle(const NewParticle& n) {
+  auto& p = particles_;
+  const std::size_t i = p.size();
+  p.resize(i + 1);  // zero forces, free springs
+  p.x[i] = p.ref_x[i] = n.position.x(), p.y[i] = p.ref_y[i] = n.position.y(),
+  p.z[i] = p.ref_z[i] = n.position.z();
+  p.vx[i] = p.pvx[i] = n.velocity.x(), p.vy[i] = p.pvy[i] = n.velocity.y(),
+  p.vz[i] = p.pvz[i] = n.velocity.z();
+  p.wx[i] = p.pwx[i] = n.angular_velocity.x(), p.wy[i] = p.pwy[i] = n.angular_velocity.y(),
+  p.wz[i] = p.pwz[i] = n.angular_velocity.z();
+  p.radius[i] = n.radius;
+  p.mass[i] = n.mass;
+  p.contact_mass[i] = n.contact_mass;
+  p.inv_mass[i] = n.inv_mass;
+  p.inv_inertia[i] = n.inv_inertia;
+  p.wall_damping[i] =
+      wall_damping_per_sqrt_mass_ * std::sqrt(n.contact_mass > 0.0 ? n.contact_mass : n.mass);
+  p.material[i] = static_cast<std::uint16_t>(n.material);
+  p.size_class[i] = static_cast<std::uint16_t>(n.size_class);
+  p.entry_time[i] = n.entry_time;
+  p.cross_x[i] = not_a_number;
+  p.body[i] = n.body;
+  p.id[i] = n.id;
+  p.refresh_view(i);
+  return i;
+}
+
+NewParticle Simulation::free_sphere(GlobalId id, const Eigen::Vector3d& x,
+                                    const Eigen::Vector3d& v, double radius, double mass) const {
+  NewParticle n;
+  n.id = id;
+  n.position = x;
+  n.velocity = v;
+  n.radius = radius;
+  n.mass = mass;
+  n.inv_mass = 1.0 / mass;
+  n.inv_inertia = 1.0 / (0.4 * mass * radius * radius);
+  return n;
+}
+
+bool Simulation::owns(double x) const {
+  return !decomposition_ || decomposition_->slabs().owner_of(x) == decomposition_->rank();
+}
+
 void Simulation::create_particles(const Scene& scene) {
   particles_.walls = walls_.size();
-  particles_.resize(particle_count(scene));
-  const double wall_damping_per_sqrt_mass = damping_per_sqrt_mass(scene.wall_law);
-  std::size_t k = 0;
-  auto set = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& v, const Eigen::Vector3d& w,
-                 double radius, int material, bool fixed_rotation, double owner_x) {
-    auto& p = particles_;
+  // explicit particles have no size class of the feed: they get the class count
+  const int no_class = scene.feed ? static_cast<int>(scene.feed->classes.size()) : 0;
+  auto add_sphere = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& v, const Eigen::Vector3d& w,
+                        double radius, int material, bool fixed_rotation) {
     const GlobalId id = next_id_++;  // ids count every particle, wherever it lives
-    if (decomposition_ && decomposition_->slabs().owner_of(owner_x) != decomposition_->rank())
-      return;
-    p.x[k] = x.x(), p.y[k] = x.y(), p.z[k] = x.z();
-    p.vx[k] = v.x(), p.vy[k] = v.y(), p.vz[k] = v.z();
-    p.wx[k] = w.x(), p.wy[k] = w.y(), p.wz[k] = w.z();
-    p.radius[k] = radius;
-    p.mass[k] = sphere_mass(radius, scene.materials[material].density);
-    p.inv_mass[k] = 1.0 / p.mass[k];
-    p.inv_inertia[k] = fixed_rotation ? 0.0 : 1.0 / (0.4 * p.mass[k] * radius * radius);
-    p.wall_damping[k] = wall_damping_per_sqrt_mass * std::sqrt(p.mass[k]);
-    p.pvx[k] = p.vx[k], p.pvy[k] = p.vy[k], p.pvz[k] = p.vz[k];
-    p.pwx[k] = p.wx[k], p.pwy[k] = p.wy[k], p.pwz[k] = p.wz[k];
-    p.material[k] = static_cast<std::uint16_t>(material);
-    p.size_class[k] = static_cast<std::uint16_t>(scene.feed ? scene.feed->classes.size() : 0);
-    p.entry_time[k] = p.cross_x[k] = not_a_number;
-    p.id[k] = id;
-    p.refresh_view(k);
-    ++k;
+    if (!owns(x.x())) return;
+    NewParticle n =
+        free_sphere(id, x, v, radius, sphere_mass(radius, scene.materials[material].density));
+    n.angular_velocity = w;
+    if (fixed_rotation) n.inv_inertia = 0.0;
+    n.material = material;
+    n.size_class = no_class;
+    append_particle(n);
   };
-  std::size_t members = 0;
-  for (const auto& s : scene.particles)
-    if (s.shape >= 0) members += scene.shapes[s.shape].members.size() - 1;
-  particles_.resize(particles_.size() + members);
   for (const auto& s : scene.particles) {
     if (s.shape < 0) {
-      set(s.position, s.velocity, s.angular_velocity, s.radius, s.material, s.fixed_rotation,
-          s.position.x());
+      add_sphere(s.position, s.velocity, s.angular_velocity, s.radius, s.material,
+                 s.fixed_rotation);
       continue;
     }
     // a clump: a body, and its members as spheres that follow it
@@ -529,26 +558,7 @@ void Simulation::create_particles(const Scene& scene) {
             .normalized();
     b.rotation.momentum_body = b.rotation.inertia.cwiseProduct(
         b.rotation.orientation.conjugate() * s.angular_velocity);
-    const auto body_index = static_cast<std::int32_t>(bodies_.size());
-    for (const auto& member : t.members) {
-      // m.centre and axes are those of the already centred, principal template: identity
-      const Eigen::Vector3d x = b.position + b.rotation.orientation * member.centre;
-      const std::size_t k_before = k;
-      // (on the rank of the clump's centre of mass)
-      set(x, s.velocity, s.angular_velocity, member.radius, s.material, true, s.position.x());
-      if (k == k_before) continue;  // another rank's
-      auto& p = particles_;
-      p.body[k_before] = body_index + 1;
-      p.contact_mass[k_before] = b.mass;
-      // the members share the clump's mass in whole units (every sum of masses stays exact)
-      const auto units = mass_units(b.mass), count = static_cast<std::int64_t>(t.members.size());
-      const auto n = static_cast<std::int64_t>(b.members.size());
-      p.mass[k_before] = mass_kg(units / count + (n < units % count ? 1 : 0));
-      p.wall_damping[k_before] = wall_damping_per_sqrt_mass * std::sqrt(b.mass);
-      b.members.push_back(p.id[k_before]);
-      b.offsets.push_back(member.centre);
-    }
-    if (!b.members.empty()) bodies_.push_back(std::move(b));
+    add_clump(std::move(b), t, s.material, no_class, not_a_number);
   }
   std::uint64_t lattice_index = 0;
   for (const auto& l : scene.lattices)
@@ -562,9 +572,8 @@ void Simulation::create_particles(const Scene& scene) {
                                     l.jitter * Eigen::Vector3d(uniform(0), uniform(1), uniform(2));
           const Eigen::Vector3d v =
               l.velocity + l.random_speed * Eigen::Vector3d(uniform(3), uniform(4), uniform(5));
-          set(x, v, Eigen::Vector3d::Zero(), l.radius, l.material, false, x.x());
+          add_sphere(x, v, Eigen::Vector3d::Zero(), l.radius, l.material, false);
         }
-  particles_.resize(k);
 }
 
 void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
@@ -668,29 +677,18 @@ void Simulation::feed_particles() {
   }
   placed_.clear();
   feeder_->place(t, shift, u, near_inlet_, placed_);
-  const double wall_damping_per_sqrt_mass = damping_per_sqrt_mass(scene_.wall_law);
   for (const FeedPlacement& f : placed_) {
     if (const ClumpTemplate* shape = feeder_->class_shape(f.size_class)) {
       append_clump(f, *shape, t, shift.x());
       continue;
     }
     const GlobalId id = next_id_++;
-    if (decomposition_ && decomposition_->slabs().owner_of(f.x) != decomposition_->rank()) continue;
-    const std::size_t k = p.size();
-    p.resize(k + 1);  // zero forces, free springs
-    p.x[k] = p.ref_x[k] = f.x, p.y[k] = p.ref_y[k] = f.y, p.z[k] = p.ref_z[k] = f.z;
-    p.vx[k] = p.pvx[k] = f.vx, p.vy[k] = p.pvy[k] = f.vy, p.vz[k] = p.pvz[k] = f.vz;
-    p.radius[k] = f.radius;
-    p.mass[k] = f.mass;
-    p.inv_mass[k] = 1.0 / f.mass;
-    p.inv_inertia[k] = 1.0 / (0.4 * f.mass * f.radius * f.radius);
-    p.wall_damping[k] = wall_damping_per_sqrt_mass * std::sqrt(f.mass);
-    p.material[k] = static_cast<std::uint16_t>(scene_.feed->material);
-    p.size_class[k] = static_cast<std::uint16_t>(f.size_class);
-    p.entry_time[k] = f.x - shift.x() >= 0.0 ? t : not_a_number;
-    p.cross_x[k] = not_a_number;
-    p.id[k] = id;
-    p.refresh_view(k);
+    if (!owns(f.x)) continue;
+    NewParticle n = free_sphere(id, {f.x, f.y, f.z}, {f.vx, f.vy, f.vz}, f.radius, f.mass);
+    n.material = scene_.feed->material;
+    n.size_class = f.size_class;
+    n.entry_time = f.x - shift.x() >= 0.0 ? t : not_a_number;
+    append_particle(n);
     // no partners until the next rebuild: the feeder left more than a skin around it
     list_.offset.push_back(list_.offset.back());
     ++balance_.fed;

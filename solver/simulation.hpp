@@ -5,6 +5,7 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <optional>
@@ -99,6 +100,17 @@ struct ClumpBody {
   Eigen::Vector3d force{0, 0, 0}, torque{0, 0, 0}, edge_force{0, 0, 0}, edge_torque{0, 0, 0};
 };
 
+// What a particle starts with: a free sphere, or a clump's member (body != 0, contact_mass the
+// whole clump's, inv_mass = inv_inertia = 0 as its body moves it).
+struct NewParticle {
+  GlobalId id = 0;
+  Eigen::Vector3d position{0, 0, 0}, velocity{0, 0, 0}, angular_velocity{0, 0, 0};
+  double radius = 0.0, mass = 0.0, contact_mass = 0.0, inv_mass = 0.0, inv_inertia = 0.0;
+  int material = 0, size_class = 0;
+  double entry_time = std::numeric_limits<double>::quiet_NaN();  // NaN: not yet on the deck
+  std::int32_t body = 0;
+};
+
 class Simulation {
  public:
   // Builds the particles, walls and time step; throws std::invalid_argument on a bad scene. With a
@@ -158,6 +170,16 @@ class Simulation {
 
  private:
   void create_particles(const Scene& scene);
+  // Appends a particle to the store; returns its index.
+  std::size_t append_particle(const NewParticle& n);
+  NewParticle free_sphere(GlobalId id, const Eigen::Vector3d& x, const Eigen::Vector3d& v,
+                          double radius, double mass) const;
+  // Whether this rank owns what is at this x (always with one rank).
+  bool owns(double x) const;
+  // A clump with its body set (not its members): takes the ids of its members and, if this rank
+  // owns its centre, appends them and the body (returns whether it did).
+  bool add_clump(ClumpBody b, const ClumpTemplate& shape, int material, int size_class,
+                 double entry_time);
   // The particles, springs, counters and statistics of a checkpoint (this rank's slab).
   void restore(const CheckpointState& state);
   // The screen's deck constants, its vibrating walls (back wall, side walls) and its feed.
@@ -213,6 +235,7 @@ class Simulation {
   NeighbourSearch search_;
   std::vector<PlaneWall> walls_;
   double particle_damping_ = 0.0;  // gamma_n per sqrt(m*) between particles
+  double wall_damping_per_sqrt_mass_ = 0.0;  // gamma_n per sqrt(m) against walls
   PhaseTimes times_;
   std::int64_t rebuilds_ = 0, particle_steps_ = 0;
   MassBalance balance_;

@@ -234,58 +234,61 @@ void Simulation::bodies_second_half(double gx, double gy, double gz) {
 }
 
 
+bool Simulation::add_clump(ClumpBody b, const ClumpTemplate& shape, int material, int size_class,
+                           double entry_time) {
+  const auto count = static_cast<std::int64_t>(shape.members.size());
+  if (!owns(b.position.x())) {
+    next_id_ += static_cast<GlobalId>(count);  // another rank's: the ids are taken all the same
+    return false;
+  }
+  // the members share the clump's mass in whole units, so that every sum of masses stays exact
+  const std::int64_t units = mass_units(b.mass);
+  const Eigen::Vector3d w =
+      b.fixed_rotation ? Eigen::Vector3d::Zero() : b.rotation.angular_velocity_lab();
+  for (std::int64_t k = 0; k < count; ++k) {
+    // the template is centred and in its principal frame: its centres are the offsets
+    const MemberSphere& member = shape.members[static_cast<std::size_t>(k)];
+    const Eigen::Vector3d arm = b.rotation.orientation * member.centre;
+    NewParticle n;
+    n.id = next_id_++;
+    n.position = b.position + arm;
+    n.velocity = b.velocity + w.cross(arm);
+    n.angular_velocity = w;
+    n.radius = member.radius;
+    n.mass = mass_kg(units / count + (k < units % count ? 1 : 0));
+    n.contact_mass = b.mass;  // inv_mass = inv_inertia = 0: moved by its body
+    n.material = material;
+    n.size_class = size_class;
+    n.entry_time = entry_time;
+    n.body = static_cast<std::int32_t>(bodies_.size() + 1);
+    const std::size_t i = append_particle(n);
+    if (index_of_id_.size() <= n.id) index_of_id_.resize(n.id + 1);
+    index_of_id_[n.id] = static_cast<std::uint32_t>(i);
+    b.members.push_back(n.id);
+    b.offsets.push_back(member.centre);
+  }
+  bodies_.push_back(std::move(b));
+  return true;
+}
+
 void Simulation::append_clump(const FeedPlacement& f, const ClumpTemplate& shape, double t,
                               double shift_x) {
-  auto& p = particles_;
-  const double wall_damping_per_sqrt_mass = damping_per_sqrt_mass(scene_.wall_law);
-  const double density = scene_.materials[scene_.feed->material].density;
-  const auto count = static_cast<std::int64_t>(shape.members.size());
-  if (decomposition_ && decomposition_->slabs().owner_of(f.x) != decomposition_->rank()) {
-    next_id_ += static_cast<GlobalId>(count);  // another rank's: the ids are taken all the same
-    return;
-  }
   ClumpBody b;
   b.position = {f.x, f.y, f.z};
   b.velocity = {f.vx, f.vy, f.vz};
   b.mass = f.mass;
-  b.rotation.inertia = density * feeder_->class_moments(f.size_class);
+  b.rotation.inertia =
+      scene_.materials[scene_.feed->material].density * feeder_->class_moments(f.size_class);
   b.rotation.orientation = f.orientation;
-  // the members share the clump's mass in whole units, so that every sum of masses stays exact
-  const std::int64_t units = mass_units(f.mass);
-  const auto body_index = static_cast<std::int32_t>(bodies_.size());
-  for (std::int64_t k = 0; k < count; ++k) {
-    const MemberSphere& member = shape.members[static_cast<std::size_t>(k)];
-    const Eigen::Vector3d x = b.position + b.rotation.orientation * member.centre;
-    const std::size_t i = p.size();
-    p.resize(i + 1);
-    p.x[i] = p.ref_x[i] = x.x(), p.y[i] = p.ref_y[i] = x.y(), p.z[i] = p.ref_z[i] = x.z();
-    p.vx[i] = p.pvx[i] = f.vx, p.vy[i] = p.pvy[i] = f.vy, p.vz[i] = p.pvz[i] = f.vz;
-    p.radius[i] = member.radius;
-    p.mass[i] = mass_kg(units / count + (k < units % count ? 1 : 0));
-    p.inv_mass[i] = 0.0;     // moved by its body
-    p.inv_inertia[i] = 0.0;
-    p.contact_mass[i] = f.mass;
-    p.wall_damping[i] = wall_damping_per_sqrt_mass * std::sqrt(f.mass);
-    p.material[i] = static_cast<std::uint16_t>(scene_.feed->material);
-    p.size_class[i] = static_cast<std::uint16_t>(f.size_class);
-    p.entry_time[i] = f.x - shift_x >= 0.0 ? t : not_a_number;
-    p.cross_x[i] = not_a_number;
-    p.body[i] = body_index + 1;
-    p.id[i] = next_id_++;
-    p.refresh_view(i);
+  const auto members = shape.members.size();
+  if (!add_clump(std::move(b), shape, scene_.feed->material, f.size_class,
+                 f.x - shift_x >= 0.0 ? t : not_a_number))
+    return;
+  for (std::size_t k = 0; k < members; ++k)
     list_.offset.push_back(list_.offset.back());  // no partners until the next rebuild
-    b.members.push_back(p.id[i]);
-    b.offsets.push_back(member.centre);
-  }
-  for (GlobalId id = b.members.front(); id <= b.members.back(); ++id) {
-    if (index_of_id_.size() <= id) index_of_id_.resize(id + 1);
-    index_of_id_[id] = static_cast<std::uint32_t>(p.size() - (b.members.back() - id) - 1);
-  }
-  bodies_.push_back(std::move(b));
   ++balance_.fed;
-  balance_.fed_mass += units;
+  balance_.fed_mass += mass_units(f.mass);
   record_->fed(t, f.size_class, f.mass);
 }
-
 
 }  // namespace screendem
