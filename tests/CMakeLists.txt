@@ -17,7 +17,8 @@ add_executable(unit_tests
   unit/neighbour_search_test.cpp
   unit/config_test.cpp
   unit/partition_test.cpp
-  unit/clump_test.cpp)
+  unit/clump_test.cpp
+  unit/process_model_test.cpp)
 target_link_libraries(unit_tests PRIVATE screendem_io screendem_test_support GTest::gtest_main)
 gtest_discover_tests(unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
