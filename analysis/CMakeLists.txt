@@ -1,5 +1,5 @@
 add_library(screendem_analysis screening_record.cpp screening_results.cpp spatial_models.cpp
-            separation_models.cpp model_fit.cpp)
+            separation_models.cpp model_fit.cpp screening_fit.cpp)
 target_include_directories(screendem_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(screendem_analysis PUBLIC Eigen3::Eigen)
 # GCC 12 reports a false "may be used uninitialized" inside its own AVX-512 intrinsics when it

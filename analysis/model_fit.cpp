@@ -1,5 +1,6 @@
 #include "analysis/model_fit.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -94,6 +95,50 @@ const char* status_text(Eigen::LevenbergMarquardtSpace::Status s) {
   }
 }
 
+// Cov_p = s^2 (J_p^T J_p)^-1, s^2 = SSE / dof, with J_p = J_u D^-1 (D = dp/du) and its columns
+// scaled to unit length, so that parameters of different units, or a rate pressed against its
+// bound, do not make the matrix look singular. Parameters the data do not determine (a column of
+// zeros, or a part of a direction the data cannot see, e.g. the exponent of a class that never
+// passes) get NaN; the others their errors from the rest of the matrix.
+void standard_errors(const NumericalResiduals& f, const ProcessModel& model, const Eigen::VectorXd& u,
+                     const Eigen::VectorXd& p, ModelFit& fit) {
+  const auto count = static_cast<int>(u.size());
+  Eigen::MatrixXd jacobian(f.values(), count);
+  f.df(u, jacobian);
+  Eigen::VectorXd scale(count);
+  std::vector<int> kept;
+  for (int j = 0; j < count; ++j) {
+    jacobian.col(j) /= slope(model.parameters[static_cast<std::size_t>(j)], p[j]);
+    scale[j] = jacobian.col(j).norm();
+    if (scale[j] > 0.0 && std::isfinite(scale[j])) {
+      jacobian.col(j) /= scale[j];
+      kept.push_back(j);
+    }
+  }
+  for (int pass = 0; pass < count && !kept.empty(); ++pass) {
+    Eigen::MatrixXd columns(jacobian.rows(), static_cast<Eigen::Index>(kept.size()));
+    for (std::size_t k = 0; k < kept.size(); ++k) columns.col(static_cast<Eigen::Index>(k)) = jacobian.col(kept[k]);
+    const Eigen::MatrixXd normal = columns.transpose() * columns;
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(normal);
+    const Eigen::VectorXd& values = eigen.eigenvalues();  // ascending
+    if (values[0] > 1e-12 * values[values.size() - 1]) {
+      const Eigen::MatrixXd covariance = normal.inverse() * (fit.sse / fit.degrees_of_freedom);
+      for (std::size_t k = 0; k < kept.size(); ++k) {
+        const double variance = covariance(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
+        fit.parameters[static_cast<std::size_t>(kept[k])].standard_error =
+            variance >= 0.0 ? std::sqrt(variance) / scale[kept[k]] : std::nan("");
+      }
+      return;
+    }
+    // leave out the parameters of the direction the data cannot see
+    std::vector<int> rest;
+    for (std::size_t k = 0; k < kept.size(); ++k)
+      if (std::abs(eigen.eigenvectors()(static_cast<Eigen::Index>(k), 0)) < 1e-3) rest.push_back(kept[k]);
+    if (rest.size() == kept.size()) return;
+    kept = std::move(rest);
+  }
+}
+
 }  // namespace
 
 ModelFit score_model(const ProcessModel& model, const Eigen::VectorXd& parameters,
@@ -177,20 +222,7 @@ ModelFit fit_model(const ProcessModel& model, const ModelData& data) {
   fit.note = status_text(status);
   if (!fit.fitted) return refuse("not fitted: the error is not finite at the solution");
 
-  // standard errors: Cov_p = D Cov_u D with D = dp/du, Cov_u = s^2 (J_u^T J_u)^-1
-  Eigen::MatrixXd jacobian(static_cast<Eigen::Index>(data.size()), count);
-  f.df(best, jacobian);
-  const Eigen::MatrixXd normal = jacobian.transpose() * jacobian;
-  const Eigen::FullPivLU<Eigen::MatrixXd> lu(normal);
-  if (fit.degrees_of_freedom > 0 && lu.isInvertible()) {
-    const Eigen::MatrixXd covariance = lu.inverse() * (fit.sse / fit.degrees_of_freedom);
-    for (int j = 0; j < count; ++j) {
-      const double d = slope(model.parameters[static_cast<std::size_t>(j)], p[j]);
-      const double variance = covariance(j, j) * d * d;
-      fit.parameters[static_cast<std::size_t>(j)].standard_error =
-          variance >= 0.0 ? std::sqrt(variance) : std::nan("");
-    }
-  }
+  if (fit.degrees_of_freedom > 0) standard_errors(f, model, best, p, fit);
   return fit;
 }
 

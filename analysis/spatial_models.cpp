@@ -101,9 +101,7 @@ std::function<double(const Eigen::VectorXd&, const ModelPoint&)> ferrara_value(
     std::vector<double> k, k_separated;
     double x_star = 0.0;
     rates(p, k, k_separated, x_star);
-    const auto c = static_cast<std::size_t>(at.size_class);
-    if (f[c] <= 0.0) return 1.0;
-    return ferrara_flows(f, k, k_separated, x_star, at.x)[c] / f[c];
+    return ferrara_retained(f, k, k_separated, x_star, at.x)[static_cast<std::size_t>(at.size_class)];
   };
 }
 
@@ -142,7 +140,7 @@ ProcessModel linear_then_exponential(const ScreenClasses& s, const DataHints& h)
 }
 
 ProcessModel first_order_shared(const ScreenClasses& s, const DataHints& h) {
-  ProcessModel m{"K1s", "first order, shared law k_i = k0 (1 - d_i/w)^a", ModelFamily::spatial,
+  ProcessModel m{"K1s", "first order, shared law k0 (1 - d/w)^a", ModelFamily::spatial,
                  {}, {}, {}};
   const double k0 = *std::max_element(h.first_order_rate.begin(), h.first_order_rate.end());
   m.parameters = {{"k0", 0.0, unbounded, 2.0 * k0}, {"a", 0.05, 20.0, 1.0}};
@@ -153,7 +151,7 @@ ProcessModel first_order_shared(const ScreenClasses& s, const DataHints& h) {
 }
 
 ProcessModel stretched_exponential_shared(const ScreenClasses& s, const DataHints& h) {
-  ProcessModel m{"K2s", "stretched exponential, shared law k_i = k0 (1 - d_i/w)^a, one n",
+  ProcessModel m{"K2s", "stretched exponential, shared law k0 (1 - d/w)^a, one n",
                  ModelFamily::spatial, {}, {}, {}};
   const double k0 = *std::max_element(h.first_order_rate.begin(), h.first_order_rate.end());
   m.parameters = {{"k0", 0.0, unbounded, 2.0 * k0}, {"a", 0.05, 20.0, 1.0}, {"n", 0.05, 20.0, 1.0}};
@@ -164,7 +162,7 @@ ProcessModel stretched_exponential_shared(const ScreenClasses& s, const DataHint
 }
 
 ProcessModel crowded_separated_shared(const ScreenClasses& s, const DataHints& h) {
-  ProcessModel m{"K4s", "crowded then separated, shared law k_i = k (1 - d_i/w)^nu",
+  ProcessModel m{"K4s", "crowded then separated, shared law (1 - d/w)^nu",
                  ModelFamily::spatial, {}, {}, {}};
   const double k0 = *std::max_element(h.first_order_rate.begin(), h.first_order_rate.end());
   m.parameters = {{"k", 0.0, unbounded, k0},
@@ -185,44 +183,49 @@ ProcessModel crowded_separated_shared(const ScreenClasses& s, const DataHints& h
 
 }  // namespace
 
-std::vector<double> ferrara_flows(const std::vector<double>& f, const std::vector<double>& k,
-                                  const std::vector<double>& k_separated, double x_star,
-                                  double x) {
+std::vector<double> ferrara_retained(const std::vector<double>& f, const std::vector<double>& k,
+                                     const std::vector<double>& k_separated, double x_star,
+                                     double x) {
   const std::size_t n = f.size();
-  // crowded: x(s) = sum_j f_j s (1 - e^(-k_j s)) / (k_j s), increasing and concave, x(s) <= s;
-  // Newton from s = x (left of the root) climbs to it monotonically
+  // crowded: R_i = e^(-k_i s) with x(s) = sum_j f_j s (1 - e^(-k_j s)) / (k_j s), increasing
+  // and concave, x(s) <= s; Newton from s = x (left of the root) climbs to it monotonically
   const double crowded_x = std::min(x, x_star);
-  auto distance = [&](double s) {
-    double sum = 0.0;
-    for (std::size_t j = 0; j < n; ++j) sum += f[j] * s * relative_expm1(k[j] * s);
-    return sum;
-  };
   double reach = 0.0;  // x(infinity): where all that can pass has passed
   bool unbounded_reach = false;
   for (std::size_t j = 0; j < n; ++j) {
-    if (f[j] <= 0.0) continue;
+    if (f[j] <= 0.0) continue;  // a tracer: carried along, no part of the bed
     if (k[j] > 0.0)
       reach += f[j] / k[j];
     else
       unbounded_reach = true;
   }
-  std::vector<double> m(n, 0.0);
+  std::vector<double> r(n, 0.0);
   if (!unbounded_reach && crowded_x >= reach) {
     // the passing classes are gone before x* (and stay gone); the others keep their flow
-    for (std::size_t j = 0; j < n; ++j) m[j] = k[j] > 0.0 ? 0.0 : f[j];
-    return m;
+    for (std::size_t j = 0; j < n; ++j) r[j] = k[j] > 0.0 ? 0.0 : 1.0;
+    return r;
   }
   double s = crowded_x;
   for (int iteration = 0; iteration < 200; ++iteration) {
-    double slope = 0.0;  // dx/ds = sum_j f_j e^(-k_j s), the total flow
-    for (std::size_t j = 0; j < n; ++j) slope += f[j] * std::exp(-k[j] * s);
-    const double step = (crowded_x - distance(s)) / slope;
+    double distance = 0.0, slope = 0.0;  // x(s), and dx/ds = sum_j f_j e^(-k_j s)
+    for (std::size_t j = 0; j < n; ++j) {
+      distance += f[j] * s * relative_expm1(k[j] * s);
+      slope += f[j] * std::exp(-k[j] * s);
+    }
+    const double step = (crowded_x - distance) / slope;
     s += step;
     if (!(std::abs(step) > 1e-15 * s)) break;
   }
-  for (std::size_t j = 0; j < n; ++j) m[j] = f[j] * std::exp(-k[j] * s);
-  if (x > x_star)
-    for (std::size_t j = 0; j < n; ++j) m[j] *= std::exp(-k_separated[j] * (x - x_star));
+  for (std::size_t j = 0; j < n; ++j)
+    r[j] = std::exp(-k[j] * s - (x > x_star ? k_separated[j] * (x - x_star) : 0.0));
+  return r;
+}
+
+std::vector<double> ferrara_flows(const std::vector<double>& f, const std::vector<double>& k,
+                                  const std::vector<double>& k_separated, double x_star,
+                                  double x) {
+  std::vector<double> m = ferrara_retained(f, k, k_separated, x_star, x);
+  for (std::size_t j = 0; j < m.size(); ++j) m[j] *= f[j];
   return m;
 }
 

@@ -26,14 +26,21 @@ namespace screendem {
 // Every spatial model, with starting values taken from the data (its points: size class, x).
 std::vector<ProcessModel> spatial_models(const ScreenClasses& screen, const ModelData& retained);
 
+// Whether the model of this key is a shared law (K1s, K2s, K4s): it predicts any diameter.
+inline bool is_shared_law(const std::string& key) { return !key.empty() && key.back() == 's'; }
+
 // One of them by key (for tests and synthetic data); throws std::invalid_argument if unknown.
 ProcessModel spatial_model(const std::string& key, const ScreenClasses& screen,
                            const ModelData& retained);
 
-// K4's flows per unit total feed at x (m_i for every class), from the feed fractions f, the
-// crowded rates k, the separated rates k_separated and x*. Exact: the crowded regime has the
-// closed form m_i = f_i exp(-k_i s), x = sum_j f_j (1 - exp(-k_j s)) / k_j, solved for s by
-// Newton's method.
+// K4's fractions retained at x (R_i for every class), from the feed fractions f, the crowded
+// rates k, the separated rates k_separated and x*. Exact: the crowded regime has the closed form
+// R_i = exp(-k_i s), x = sum_j f_j (1 - exp(-k_j s)) / k_j, solved for s by Newton's method. A
+// class fed with f_i = 0 is a tracer: what a particle of that size would do in this bed.
+std::vector<double> ferrara_retained(const std::vector<double>& f, const std::vector<double>& k,
+                                     const std::vector<double>& k_separated, double x_star,
+                                     double x);
+// The flows per unit total feed, m_i = f_i R_i.
 std::vector<double> ferrara_flows(const std::vector<double>& f, const std::vector<double>& k,
                                   const std::vector<double>& k_separated, double x_star, double x);
 

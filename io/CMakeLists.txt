@@ -8,7 +8,10 @@ add_library(screendem_io
   results_h5.cpp
   snapshot_writer.cpp
   screen_mesh_writer.cpp
-  checkpoint_file.cpp)
+  checkpoint_file.cpp
+  csv_table.cpp
+  fit_input.cpp
+  fit_report.cpp)
 target_include_directories(screendem_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(screendem_io PUBLIC screendem_solver screendem_analysis tomlplusplus::tomlplusplus fmt::fmt
                       nlohmann_json::nlohmann_json)

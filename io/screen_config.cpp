@@ -149,6 +149,7 @@ void read_analysis(TomlReader& r, Scene& s) {
   a.interval = static_cast<int>(r.integer("interval", 100, 1));
   a.steady_from = r.number_or_auto("steady_state", non_negative, "a start time >= 0 s");
   a.block_duration = r.number("block_duration", 1.0, positive, "> 0 s");
+  a.fit = r.boolean("fit", false);
   r.finish();
   s.analysis = a;
 }

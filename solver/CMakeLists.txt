@@ -15,6 +15,7 @@ add_library(screendem_solver simulation.cpp simulation_bodies.cpp)
 target_link_libraries(screendem_solver PUBLIC screendem_core screendem_analysis
                       screendem_partitioning)
 
-add_executable(screendem main.cpp scene_setup.cpp run_command.cpp check_command.cpp)
+add_executable(screendem main.cpp scene_setup.cpp run_command.cpp check_command.cpp
+               fit_command.cpp)
 target_link_libraries(screendem PRIVATE screendem_solver screendem_io CLI11::CLI11 MPI::MPI_CXX)
 target_compile_definitions(screendem PRIVATE SCREENDEM_VERSION="${PROJECT_VERSION}")

@@ -22,7 +22,19 @@ struct CheckOptions {
   bool json = false;
 };
 
+struct FitOptions {
+  std::string results_dir;
+  bool json = false;
+  std::optional<double> deck_length;  // predict for a deck of this length, m
+  std::optional<double> fit_length;   // fit the spatial models on x <= this only, m
+};
+
 int run_command(const RunOptions& options);
+// Exit code 0, or 2 on bad input (a message on stderr).
+int fit_command(const FitOptions& options);
+// analysis.fit = true: fits the finished run in `out` (fit.json, fit/*.csv) and says in one line
+// which models came first, or why there was nothing to fit (the run itself has succeeded).
+void fit_after_run(const std::string& out);
 int check_command(const CheckOptions& options);
 
 }  // namespace screendem

@@ -36,6 +36,17 @@ int main(int argc, char** argv) {
   check_cmd->add_option("--set", check.overrides, "override a config key: KEY=VALUE (repeatable)");
   check_cmd->add_flag("--json", check.json, "print JSON");
 
+  FitOptions fit;
+  auto* fit_cmd = app.add_subcommand(
+      "fit", "fit the process models to a finished run's results; print the table, write fit.json "
+             "and fit/*.csv");
+  fit_cmd->add_option("results_dir", fit.results_dir, "the run's output directory")->required();
+  fit_cmd->add_flag("--json", fit.json, "print fit.json instead of the table");
+  fit_cmd->add_option("--deck-length", fit.deck_length,
+                      "predict R_i and the partition numbers for a deck of this length, m");
+  fit_cmd->add_option("--fit-length", fit.fit_length,
+                      "fit the spatial models on x <= this only, m (default: the whole deck)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -45,6 +56,7 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return run_command(run);
     if (*check_cmd) return check_command(check);
+    if (*fit_cmd) return fit_command(fit);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "screendem: internal error: %s\n", e.what());
     return 1;

@@ -67,6 +67,7 @@ struct AnalysisSpec {
   int interval = 100;                   // steps between samples of hold-up and velocities
   std::optional<double> steady_from;    // empty: "auto"
   double block_duration = 1.0;          // s, for steady-state detection and the spread
+  bool fit = false;                     // fit the process models at the end (screendem fit)
 };
 
 // [parallel]: the slabs along x and their balance (DESIGN.md §3).
