@@ -82,6 +82,7 @@ ScreeningFit fit_screening(const ScreeningData& data, std::optional<double> fit_
     ModelFit fit;
     if (result.spatial[k].fitted) {
       fit = score_model(s10, result.spatial[k].values, data.partition, 0);
+      fit.aicc = std::nan("");  // not fitted to T: an AICc with p = 0 would flatter it
       fit.note = "parameters of K4, not fitted to T";
     } else {
       fit.key = s10.key;

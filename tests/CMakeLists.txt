@@ -67,11 +67,14 @@ add_executable(mpi_tests mpi/ranks_test.cpp)
 target_link_libraries(mpi_tests PRIVATE screendem_test_support GTest::gtest_main)
 gtest_discover_tests(mpi_tests TEST_PREFIX "mpi." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mpi)
 
-# the quickstart's snapshots in ParaView and h5py (issue 5): one short run, then the checks
+# the quickstart's snapshots in ParaView and h5py (issue 5) and its process-model fit (issue 7):
+# one short run, then the checks
 set(QUICKSTART_OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/output/quickstart_snapshots")
 add_test(NAME validation.quickstart_snapshots_run
          COMMAND screendem run ${PROJECT_SOURCE_DIR}/configs/quickstart.toml --out ${QUICKSTART_OUTPUT}
-                 --quiet --end-time 1.0 --set output.snapshot_interval=0.25)
+                 --quiet --end-time 2.5 --set output.snapshot_interval=0.25
+                 --set analysis.steady_state=1.5 --set analysis.block_duration=0.5
+                 --set analysis.fit=true)
 set_tests_properties(validation.quickstart_snapshots_run PROPERTIES FIXTURES_SETUP quickstart_snapshots
                      LABELS validation)
 add_test(NAME validation.paraview_opens_the_snapshots
@@ -89,3 +92,10 @@ set_tests_properties(validation.particles_h5_ids_and_radii PROPERTIES
                      PASS_REGULAR_EXPRESSION "particles.h5 checked")
 set_tests_properties(validation.render_png PROPERTIES FIXTURES_REQUIRED quickstart_snapshots
                      LABELS validation RESOURCE_LOCK xvfb PASS_REGULAR_EXPRESSION "render.png")
+
+# screendem fit: synthetic results, bad inputs, and the quickstart run (which fitted itself)
+add_executable(fit_tests validation/fit_command_test.cpp)
+target_link_libraries(fit_tests PRIVATE screendem_io screendem_test_support GTest::gtest_main)
+target_compile_definitions(fit_tests PRIVATE SCREENDEM_QUICKSTART_OUTPUT="${QUICKSTART_OUTPUT}")
+gtest_discover_tests(fit_tests TEST_PREFIX "validation." DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS validation FIXTURES_REQUIRED quickstart_snapshots)
