@@ -51,7 +51,8 @@ struct Residuals : Eigen::DenseFunctor<double> {
   Residuals(const ProcessModel& m, const ModelData& d)
       : Eigen::DenseFunctor<double>(static_cast<int>(m.parameters.size()),
                                     static_cast<int>(d.size())),
-        model(&m), data(&d) {}
+        model(&m),
+        data(&d) {}
   int operator()(const Eigen::VectorXd& u, Eigen::VectorXd& r) const {
     const Eigen::VectorXd p = parameters_of(*model, u);
     for (std::size_t k = 0; k < data->size(); ++k) {
@@ -83,15 +84,22 @@ Eigen::LevenbergMarquardtSpace::Status minimise(NumericalResiduals& f, Eigen::Ve
 const char* status_text(Eigen::LevenbergMarquardtSpace::Status s) {
   using namespace Eigen::LevenbergMarquardtSpace;
   switch (s) {
-    case RelativeReductionTooSmall: return "converged (relative reduction)";
-    case RelativeErrorTooSmall: return "converged (relative step)";
-    case RelativeErrorAndReductionTooSmall: return "converged";
-    case CosinusTooSmall: return "converged (gradient)";
-    case TooManyFunctionEvaluation: return "stopped at the evaluation limit";
+    case RelativeReductionTooSmall:
+      return "converged (relative reduction)";
+    case RelativeErrorTooSmall:
+      return "converged (relative step)";
+    case RelativeErrorAndReductionTooSmall:
+      return "converged";
+    case CosinusTooSmall:
+      return "converged (gradient)";
+    case TooManyFunctionEvaluation:
+      return "stopped at the evaluation limit";
     case FtolTooSmall:
     case XtolTooSmall:
-    case GtolTooSmall: return "converged (at round-off)";
-    default: return "did not converge";
+    case GtolTooSmall:
+      return "converged (at round-off)";
+    default:
+      return "did not converge";
   }
 }
 
@@ -100,8 +108,8 @@ const char* status_text(Eigen::LevenbergMarquardtSpace::Status s) {
 // bound, do not make the matrix look singular. Parameters the data do not determine (a column of
 // zeros, or a part of a direction the data cannot see, e.g. the exponent of a class that never
 // passes) get NaN; the others their errors from the rest of the matrix.
-void standard_errors(const NumericalResiduals& f, const ProcessModel& model, const Eigen::VectorXd& u,
-                     const Eigen::VectorXd& p, ModelFit& fit) {
+void standard_errors(const NumericalResiduals& f, const ProcessModel& model,
+                     const Eigen::VectorXd& u, const Eigen::VectorXd& p, ModelFit& fit) {
   const auto count = static_cast<int>(u.size());
   Eigen::MatrixXd jacobian(f.values(), count);
   f.df(u, jacobian);
@@ -117,14 +125,16 @@ void standard_errors(const NumericalResiduals& f, const ProcessModel& model, con
   }
   for (int pass = 0; pass < count && !kept.empty(); ++pass) {
     Eigen::MatrixXd columns(jacobian.rows(), static_cast<Eigen::Index>(kept.size()));
-    for (std::size_t k = 0; k < kept.size(); ++k) columns.col(static_cast<Eigen::Index>(k)) = jacobian.col(kept[k]);
+    for (std::size_t k = 0; k < kept.size(); ++k)
+      columns.col(static_cast<Eigen::Index>(k)) = jacobian.col(kept[k]);
     const Eigen::MatrixXd normal = columns.transpose() * columns;
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(normal);
     const Eigen::VectorXd& values = eigen.eigenvalues();  // ascending
     if (values[0] > 1e-12 * values[values.size() - 1]) {
       const Eigen::MatrixXd covariance = normal.inverse() * (fit.sse / fit.degrees_of_freedom);
       for (std::size_t k = 0; k < kept.size(); ++k) {
-        const double variance = covariance(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
+        const double variance =
+            covariance(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
         fit.parameters[static_cast<std::size_t>(kept[k])].standard_error =
             variance >= 0.0 ? std::sqrt(variance) / scale[kept[k]] : std::nan("");
       }
@@ -133,7 +143,8 @@ void standard_errors(const NumericalResiduals& f, const ProcessModel& model, con
     // leave out the parameters of the direction the data cannot see
     std::vector<int> rest;
     for (std::size_t k = 0; k < kept.size(); ++k)
-      if (std::abs(eigen.eigenvectors()(static_cast<Eigen::Index>(k), 0)) < 1e-3) rest.push_back(kept[k]);
+      if (std::abs(eigen.eigenvectors()(static_cast<Eigen::Index>(k), 0)) < 1e-3)
+        rest.push_back(kept[k]);
     if (rest.size() == kept.size()) return;
     kept = std::move(rest);
   }
@@ -168,8 +179,8 @@ ModelFit score_model(const ProcessModel& model, const Eigen::VectorXd& parameter
                                      2.0 * p * (p + 1.0) / (n - p - 1.0)
                                : std::nan("");
   for (std::size_t j = 0; j < model.parameters.size(); ++j)
-    fit.parameters.push_back({model.parameters[j].name, parameters[static_cast<Eigen::Index>(j)],
-                              std::nan("")});
+    fit.parameters.push_back(
+        {model.parameters[j].name, parameters[static_cast<Eigen::Index>(j)], std::nan("")});
   fit.fitted = std::isfinite(fit.sse);
   return fit;
 }
@@ -185,7 +196,8 @@ ModelFit fit_model(const ProcessModel& model, const ModelData& data) {
     fit.parameter_count = count;
     fit.degrees_of_freedom = static_cast<int>(data.size()) - count;
     fit.note = std::move(why);
-    for (const auto& b : model.parameters) fit.parameters.push_back({b.name, std::nan(""), std::nan("")});
+    for (const auto& b : model.parameters)
+      fit.parameters.push_back({b.name, std::nan(""), std::nan("")});
     return fit;
   };
   if (data.size() <= static_cast<std::size_t>(count))
@@ -216,7 +228,8 @@ ModelFit fit_model(const ProcessModel& model, const ModelData& data) {
   Eigen::VectorXd p = parameters_of(model, best);
   if (model.canonical) {
     model.canonical(p);
-    for (int j = 0; j < count; ++j) best[j] = free_of(model.parameters[static_cast<std::size_t>(j)], p[j]);
+    for (int j = 0; j < count; ++j)
+      best[j] = free_of(model.parameters[static_cast<std::size_t>(j)], p[j]);
   }
   ModelFit fit = score_model(model, p, data, count);
   fit.note = status_text(status);
@@ -233,9 +246,8 @@ std::vector<std::size_t> ranking(const std::vector<ModelFit>& fits, bool by_aicc
   };
   std::vector<std::size_t> order(fits.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return metric(fits[a]) < metric(fits[b]);
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return metric(fits[a]) < metric(fits[b]); });
   return order;
 }
 

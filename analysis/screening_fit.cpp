@@ -18,8 +18,12 @@ std::size_t fewest_parameters(const std::vector<ProcessModel>& models) {
 
 // S10: the partition numbers T_i = R_i(L) of a fitted K4, not fitted to T itself
 ProcessModel from_spatial(const ProcessModel& k4, double deck_length) {
-  ProcessModel m{"S10", "T_i = R_i(L) of the fitted K4 (not fitted to T)",
-                 ModelFamily::separation, k4.parameters, {}, {}};
+  ProcessModel m{"S10",
+                 "T_i = R_i(L) of the fitted K4 (not fitted to T)",
+                 ModelFamily::separation,
+                 k4.parameters,
+                 {},
+                 {}};
   m.value = [k4, deck_length](const Eigen::VectorXd& p, const ModelPoint& at) {
     return k4.value(p, {at.size_class, deck_length});
   };
@@ -59,12 +63,13 @@ ScreeningFit fit_screening(const ScreeningData& data, std::optional<double> fit_
   result.separation_models = separation_models(data.screen, data.partition);
   const std::size_t spatial_needs = fewest_parameters(result.spatial_models) + 1;
   if (retained.size() < spatial_needs)
-    throw std::invalid_argument(
-        "only " + std::to_string(retained.size()) +
-        " measured points of the retained fractions R_i(x) at x > 0" +
-        (fit_length ? " within the fit length" : "") + ": the spatial models need at least " +
-        std::to_string(spatial_needs) + " (more points than parameters); was the run long "
-        "enough to reach its steady state?");
+    throw std::invalid_argument("only " + std::to_string(retained.size()) +
+                                " measured points of the retained fractions R_i(x) at x > 0" +
+                                (fit_length ? " within the fit length" : "") +
+                                ": the spatial models need at least " +
+                                std::to_string(spatial_needs) +
+                                " (more points than parameters); was the run long "
+                                "enough to reach its steady state?");
   const std::size_t separation_needs = fewest_parameters(result.separation_models) + 1;
   if (data.partition.size() < separation_needs)
     throw std::invalid_argument(
@@ -110,7 +115,8 @@ ScreeningFit fit_screening(const ScreeningData& data, std::optional<double> fit_
       m.key = result.spatial[k].key;
       m.shared_law = is_shared_law(m.key);
       for (int c = 0; c < classes; ++c)
-        m.retained.push_back(result.spatial_models[k].value(result.spatial[k].values, {c, *deck_length}));
+        m.retained.push_back(
+            result.spatial_models[k].value(result.spatial[k].values, {c, *deck_length}));
       p.models.push_back(std::move(m));
     }
     result.prediction = std::move(p);

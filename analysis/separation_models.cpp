@@ -41,44 +41,44 @@ ProcessModel of_reduced_size(std::string key, std::string name, double d50,
 std::vector<ProcessModel> separation_models(const ScreenClasses& s, const ModelData& partition) {
   const double d50 = d50_hint(s, partition);
   std::vector<ProcessModel> models;
-  models.push_back(of_reduced_size(
-      "S1", "Whiten", d50, {{"alpha", 1e-3, 100.0, 3.0}}, [](double x, const Eigen::VectorXd& p) {
-        const double a = p[1];
-        // (e^(ax) - 1) / (e^(ax) + e^a - 2), both parts as expm1 for small a
-        return std::expm1(a * x) / (std::expm1(a * x) + std::expm1(a));
-      }));
-  models.push_back(of_reduced_size("S2", "Plitt (Rosin-Rammler form)", d50,
-                                   {{"m", 0.05, 50.0, 3.0}},
+  models.push_back(of_reduced_size("S1", "Whiten", d50, {{"alpha", 1e-3, 100.0, 3.0}},
                                    [](double x, const Eigen::VectorXd& p) {
-                                     return -std::expm1(-0.693 * std::pow(x, p[1]));
+                                     const double a = p[1];
+                                     // (e^(ax) - 1) / (e^(ax) + e^a - 2), both parts as expm1 for
+                                     // small a
+                                     return std::expm1(a * x) / (std::expm1(a * x) + std::expm1(a));
                                    }));
   models.push_back(of_reduced_size(
-      "S3", "Molerus-Hoffmann", d50, {{"kappa", 1e-3, 100.0, 1.0}},
-      [](double x, const Eigen::VectorXd& p) {
-        return 1.0 / (1.0 + std::exp(p[1] * (1.0 - x * x)) / (x * x));
-      }));
-  models.push_back(of_reduced_size("S4", "Karra form", d50, {},
-                                   [](double x, const Eigen::VectorXd&) {
-                                     return -std::expm1(-0.693 * std::pow(x, 5.9));
+      "S2", "Plitt (Rosin-Rammler form)", d50, {{"m", 0.05, 50.0, 3.0}},
+      [](double x, const Eigen::VectorXd& p) { return -std::expm1(-0.693 * std::pow(x, p[1])); }));
+  models.push_back(of_reduced_size("S3", "Molerus-Hoffmann", d50, {{"kappa", 1e-3, 100.0, 1.0}},
+                                   [](double x, const Eigen::VectorXd& p) {
+                                     return 1.0 / (1.0 + std::exp(p[1] * (1.0 - x * x)) / (x * x));
                                    }));
-  ProcessModel gaudin{"S6", "Gaudin (probability of passage per trial)", ModelFamily::separation,
-                      {{"n", 0.0, unbounded, 10.0}}, {}, {}};
+  models.push_back(of_reduced_size(
+      "S4", "Karra form", d50, {},
+      [](double x, const Eigen::VectorXd&) { return -std::expm1(-0.693 * std::pow(x, 5.9)); }));
+  ProcessModel gaudin{"S6",
+                      "Gaudin (probability of passage per trial)",
+                      ModelFamily::separation,
+                      {{"n", 0.0, unbounded, 10.0}},
+                      {},
+                      {}};
   gaudin.value = [w = s.aperture, dw = s.wire_diameter](const Eigen::VectorXd& p,
-                                                         const ModelPoint& at) {
+                                                        const ModelPoint& at) {
     if (at.x >= w) return 1.0;
     const double pass = std::pow((w - at.x) / (w + dw), 2.0);
     return std::pow(1.0 - pass, p[0]);
   };
   models.push_back(std::move(gaudin));
-  models.push_back(of_reduced_size("S8", "log-normal (Trawinski)", d50,
-                                   {{"sigma", 1e-3, 10.0, 0.3}},
-                                   [](double x, const Eigen::VectorXd& p) {
-                                     return 0.5 * std::erfc(-std::log(x) / (p[1] * std::numbers::sqrt2));
-                                   }));
-  models.push_back(of_reduced_size("S9", "logistic", d50, {{"lambda", 0.05, 100.0, 5.0}},
-                                   [](double x, const Eigen::VectorXd& p) {
-                                     return 1.0 / (1.0 + std::pow(x, -p[1]));
-                                   }));
+  models.push_back(
+      of_reduced_size("S8", "log-normal (Trawinski)", d50, {{"sigma", 1e-3, 10.0, 0.3}},
+                      [](double x, const Eigen::VectorXd& p) {
+                        return 0.5 * std::erfc(-std::log(x) / (p[1] * std::numbers::sqrt2));
+                      }));
+  models.push_back(of_reduced_size(
+      "S9", "logistic", d50, {{"lambda", 0.05, 100.0, 5.0}},
+      [](double x, const Eigen::VectorXd& p) { return 1.0 / (1.0 + std::pow(x, -p[1])); }));
   return models;
 }
 

@@ -8,7 +8,9 @@ namespace screendem {
 namespace {
 
 // (1 - exp(-z)) / z, exact near 0
-double relative_expm1(double z) { return z == 0.0 ? 1.0 : -std::expm1(-z) / z; }
+double relative_expm1(double z) {
+  return z == 0.0 ? 1.0 : -std::expm1(-z) / z;
+}
 
 // What the data say of each class, for the starting values: the rate of a first-order decay
 // through its last point, and the largest x.
@@ -43,7 +45,9 @@ std::string indexed(const std::string& name, std::size_t c) {
 }
 
 // (1 - d/w)^a, 0 for d >= w (the shared laws)
-double open_fraction(double d, double w, double a) { return d >= w ? 0.0 : std::pow(1.0 - d / w, a); }
+double open_fraction(double d, double w, double a) {
+  return d >= w ? 0.0 : std::pow(1.0 - d / w, a);
+}
 
 // The conjugate two-step model in a form without cancellation when ks and kp are close:
 // R = e^(-ks x) + ks x e^(-ks x) (1 - e^(-(kp - ks) x)) / ((kp - ks) x)
@@ -77,7 +81,8 @@ ProcessModel stretched_exponential(const ScreenClasses& s, const DataHints& h) {
 }
 
 ProcessModel conjugate_two_step(const ScreenClasses& s, const DataHints& h) {
-  ProcessModel m{"K3", "conjugate two-step (stratification, passage)", ModelFamily::spatial, {}, {}, {}};
+  ProcessModel m{"K3", "conjugate two-step (stratification, passage)", ModelFamily::spatial, {}, {},
+                 {}};
   const auto n = static_cast<int>(s.classes());
   for (std::size_t c = 0; c < s.classes(); ++c)
     m.parameters.push_back({indexed("ks", c), 0.0, unbounded, 1.5 * h.first_order_rate[c]});
@@ -101,7 +106,8 @@ std::function<double(const Eigen::VectorXd&, const ModelPoint&)> ferrara_value(
     std::vector<double> k, k_separated;
     double x_star = 0.0;
     rates(p, k, k_separated, x_star);
-    return ferrara_retained(f, k, k_separated, x_star, at.x)[static_cast<std::size_t>(at.size_class)];
+    return ferrara_retained(f, k, k_separated, x_star,
+                            at.x)[static_cast<std::size_t>(at.size_class)];
   };
 }
 
@@ -128,8 +134,9 @@ ProcessModel linear_then_exponential(const ScreenClasses& s, const DataHints& h)
   for (std::size_t c = 0; c < s.classes(); ++c)
     m.parameters.push_back({indexed("x_star", c), 0.0, 2.0 * h.x_max, 0.3 * h.x_max});
   for (std::size_t c = 0; c < s.classes(); ++c)
-    m.parameters.push_back({indexed("R_star", c), 0.0, 1.0,
-                            std::clamp(std::exp(-0.3 * h.x_max * h.first_order_rate[c]), 0.05, 0.95)});
+    m.parameters.push_back(
+        {indexed("R_star", c), 0.0, 1.0,
+         std::clamp(std::exp(-0.3 * h.x_max * h.first_order_rate[c]), 0.05, 0.95)});
   m.value = [n](const Eigen::VectorXd& p, const ModelPoint& at) {
     const double x_star = p[at.size_class], r_star = p[n + at.size_class];
     const double c = (1.0 - r_star) / x_star;
@@ -140,8 +147,7 @@ ProcessModel linear_then_exponential(const ScreenClasses& s, const DataHints& h)
 }
 
 ProcessModel first_order_shared(const ScreenClasses& s, const DataHints& h) {
-  ProcessModel m{"K1s", "first order, shared law k0 (1 - d/w)^a", ModelFamily::spatial,
-                 {}, {}, {}};
+  ProcessModel m{"K1s", "first order, shared law k0 (1 - d/w)^a", ModelFamily::spatial, {}, {}, {}};
   const double k0 = *std::max_element(h.first_order_rate.begin(), h.first_order_rate.end());
   m.parameters = {{"k0", 0.0, unbounded, 2.0 * k0}, {"a", 0.05, 20.0, 1.0}};
   m.value = [d = s.diameters, w = s.aperture](const Eigen::VectorXd& p, const ModelPoint& at) {
@@ -151,8 +157,12 @@ ProcessModel first_order_shared(const ScreenClasses& s, const DataHints& h) {
 }
 
 ProcessModel stretched_exponential_shared(const ScreenClasses& s, const DataHints& h) {
-  ProcessModel m{"K2s", "stretched exponential, shared law k0 (1 - d/w)^a, one n",
-                 ModelFamily::spatial, {}, {}, {}};
+  ProcessModel m{"K2s",
+                 "stretched exponential, shared law k0 (1 - d/w)^a, one n",
+                 ModelFamily::spatial,
+                 {},
+                 {},
+                 {}};
   const double k0 = *std::max_element(h.first_order_rate.begin(), h.first_order_rate.end());
   m.parameters = {{"k0", 0.0, unbounded, 2.0 * k0}, {"a", 0.05, 20.0, 1.0}, {"n", 0.05, 20.0, 1.0}};
   m.value = [d = s.diameters, w = s.aperture](const Eigen::VectorXd& p, const ModelPoint& at) {
@@ -162,22 +172,22 @@ ProcessModel stretched_exponential_shared(const ScreenClasses& s, const DataHint
 }
 
 ProcessModel crowded_separated_shared(const ScreenClasses& s, const DataHints& h) {
-  ProcessModel m{"K4s", "crowded then separated, shared law (1 - d/w)^nu",
-                 ModelFamily::spatial, {}, {}, {}};
+  ProcessModel m{
+      "K4s", "crowded then separated, shared law (1 - d/w)^nu", ModelFamily::spatial, {}, {}, {}};
   const double k0 = *std::max_element(h.first_order_rate.begin(), h.first_order_rate.end());
   m.parameters = {{"k", 0.0, unbounded, k0},
                   {"k_sep", 0.0, unbounded, 2.0 * k0},
                   {"nu", 0.05, 20.0, 1.0},
                   {"x_star", 0.0, 2.0 * h.x_max, 0.3 * h.x_max}};
-  m.value = ferrara_value(s, [d = s.diameters, w = s.aperture](
-                                 const Eigen::VectorXd& p, std::vector<double>& k,
-                                 std::vector<double>& k_sep, double& x_star) {
-    for (double di : d) {
-      k.push_back(p[0] * open_fraction(di, w, p[2]));
-      k_sep.push_back(p[1] * open_fraction(di, w, p[2]));
-    }
-    x_star = p[3];
-  });
+  m.value = ferrara_value(
+      s, [d = s.diameters, w = s.aperture](const Eigen::VectorXd& p, std::vector<double>& k,
+                                           std::vector<double>& k_sep, double& x_star) {
+        for (double di : d) {
+          k.push_back(p[0] * open_fraction(di, w, p[2]));
+          k_sep.push_back(p[1] * open_fraction(di, w, p[2]));
+        }
+        x_star = p[3];
+      });
   return m;
 }
 
@@ -222,8 +232,7 @@ std::vector<double> ferrara_retained(const std::vector<double>& f, const std::ve
 }
 
 std::vector<double> ferrara_flows(const std::vector<double>& f, const std::vector<double>& k,
-                                  const std::vector<double>& k_separated, double x_star,
-                                  double x) {
+                                  const std::vector<double>& k_separated, double x_star, double x) {
   std::vector<double> m = ferrara_retained(f, k, k_separated, x_star, x);
   for (std::size_t j = 0; j < m.size(); ++j) m[j] *= f[j];
   return m;
@@ -231,10 +240,14 @@ std::vector<double> ferrara_flows(const std::vector<double>& f, const std::vecto
 
 std::vector<ProcessModel> spatial_models(const ScreenClasses& screen, const ModelData& retained) {
   const DataHints h = hints_of(screen, retained);
-  return {first_order(screen, h),        stretched_exponential(screen, h),
-          conjugate_two_step(screen, h), crowded_separated(screen, h),
-          linear_then_exponential(screen, h), first_order_shared(screen, h),
-          stretched_exponential_shared(screen, h), crowded_separated_shared(screen, h)};
+  return {first_order(screen, h),
+          stretched_exponential(screen, h),
+          conjugate_two_step(screen, h),
+          crowded_separated(screen, h),
+          linear_then_exponential(screen, h),
+          first_order_shared(screen, h),
+          stretched_exponential_shared(screen, h),
+          crowded_separated_shared(screen, h)};
 }
 
 ProcessModel spatial_model(const std::string& key, const ScreenClasses& screen,

@@ -42,31 +42,33 @@ const std::vector<double>& CsvTable::column(const std::string& name) const {
 CsvTable read_csv_table(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in)
-    throw ConfigError(fmt::format("{}: cannot be read (no such file?); `screendem fit` needs the "
-                                  "results directory of a screen run",
-                                  path.string()));
+    throw ConfigError(
+        fmt::format("{}: cannot be read (no such file?); `screendem fit` needs the "
+                    "results directory of a screen run",
+                    path.string()));
   CsvTable table;
   table.path = path;
   std::string line;
   if (!std::getline(in, line) || line.empty())
-    throw ConfigError(fmt::format("{}:1:1: empty file: a header line of column names is needed",
-                                  path.string()));
+    throw ConfigError(
+        fmt::format("{}:1:1: empty file: a header line of column names is needed", path.string()));
   for (auto& [name, column] : fields_of(line)) table.header.push_back(name);
   table.columns.resize(table.header.size());
   for (std::size_t number = 2; std::getline(in, line); ++number) {
     if (line.empty()) continue;
     const auto fields = fields_of(line);
     if (fields.size() != table.header.size())
-      throw ConfigError(fmt::format("{}:{}:1: {} fields, the header has {}", path.string(),
-                                    number, fields.size(), table.header.size()));
+      throw ConfigError(fmt::format("{}:{}:1: {} fields, the header has {}", path.string(), number,
+                                    fields.size(), table.header.size()));
     for (std::size_t c = 0; c < fields.size(); ++c) {
       const auto& [text, column] = fields[c];
       double value = 0.0;
       const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
       if (text.empty() || error != std::errc() || end != text.data() + text.size())
-        throw ConfigError(fmt::format("{}:{}:{}: '{}' in column '{}' is not a number (nan "
-                                      "marks a value not measured)",
-                                      path.string(), number, column, text, table.header[c]));
+        throw ConfigError(
+            fmt::format("{}:{}:{}: '{}' in column '{}' is not a number (nan "
+                        "marks a value not measured)",
+                        path.string(), number, column, text, table.header[c]));
       table.columns[c].push_back(value);
     }
   }

@@ -1,9 +1,9 @@
 #include "io/fit_input.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <cmath>
-#include <toml++/toml.h>
 
 #include "io/config_error.hpp"
 #include "io/csv_table.hpp"
@@ -17,16 +17,18 @@ namespace fs = std::filesystem;
 double number_at(const toml::table& config, const fs::path& file, const char* key) {
   const auto node = config.at_path(key);
   if (const auto value = node.value<double>()) return *value;
-  throw ConfigError(fmt::format("{}: no number '{}': `screendem fit` needs the config.toml of a "
-                                "screen run",
-                                file.string(), key));
+  throw ConfigError(
+      fmt::format("{}: no number '{}': `screendem fit` needs the config.toml of a "
+                  "screen run",
+                  file.string(), key));
 }
 
 void read_config(const fs::path& file, ScreenClasses& screen) {
   if (!fs::is_regular_file(file))
-    throw ConfigError(fmt::format("{}: no such file: `screendem fit` needs the config.toml the run "
-                                  "wrote beside its results",
-                                  file.string()));
+    throw ConfigError(
+        fmt::format("{}: no such file: `screendem fit` needs the config.toml the run "
+                    "wrote beside its results",
+                    file.string()));
   toml::table config;
   try {
     config = toml::parse_file(file.string());
@@ -35,7 +37,8 @@ void read_config(const fs::path& file, ScreenClasses& screen) {
                                   e.source().begin.column, e.description()));
   }
   if (!config["screen"].is_table())
-    throw ConfigError(fmt::format("{}: no [screen]: `screendem fit` needs a screen run", file.string()));
+    throw ConfigError(
+        fmt::format("{}: no [screen]: `screendem fit` needs a screen run", file.string()));
   screen.wire_diameter = number_at(config, file, "screen.wire_diameter");
   screen.aperture = config.at_path("screen.aperture").is_number()
                         ? number_at(config, file, "screen.aperture")
@@ -43,15 +46,16 @@ void read_config(const fs::path& file, ScreenClasses& screen) {
   screen.deck_length = number_at(config, file, "screen.length");
   const toml::array* classes = config.at_path("feed.size_classes").as_array();
   if (!classes)
-    throw ConfigError(fmt::format("{}: no [[feed.size_classes]]: `screendem fit` needs a fed "
-                                  "screen run",
-                                  file.string()));
+    throw ConfigError(
+        fmt::format("{}: no [[feed.size_classes]]: `screendem fit` needs a fed "
+                    "screen run",
+                    file.string()));
   for (const auto& c : *classes) {
     const auto* table = c.as_table();
     const auto fraction = table ? (*table)["mass_fraction"].value<double>() : std::nullopt;
     if (!fraction)
-      throw ConfigError(fmt::format("{}: a [[feed.size_classes]] without a mass_fraction",
-                                    file.string()));
+      throw ConfigError(
+          fmt::format("{}: a [[feed.size_classes]] without a mass_fraction", file.string()));
     screen.feed_fractions.push_back(*fraction);
   }
 }

@@ -14,9 +14,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
-std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : "nan"; }
+std::string csv_number(double v) {
+  return std::isfinite(v) ? fmt::format("{:.17g}", v) : "nan";
+}
 
 nlohmann::json fit_entry(const ModelFit& f) {
   nlohmann::json parameters = nlohmann::json::array();
@@ -138,14 +142,14 @@ nlohmann::json fit_json(const ScreeningData& data, const ScreeningFit& fit) {
     }
     nlohmann::json simulated = nlohmann::json::array();
     for (double v : p.simulated) simulated.push_back(number_or_null(v));
-    j["prediction"] = {{"deck_length_m", p.deck_length},
-                       {"simulated_retained", simulated},
-                       {"models", models}};
+    j["prediction"] = {
+        {"deck_length_m", p.deck_length}, {"simulated_retained", simulated}, {"models", models}};
   }
   return j;
 }
 
-void write_fit_files(const fs::path& directory, const ScreeningData& data, const ScreeningFit& fit) {
+void write_fit_files(const fs::path& directory, const ScreeningData& data,
+                     const ScreeningFit& fit) {
   const fs::path dir = directory / "fit";
   fs::create_directories(dir);
   std::vector<std::string> retained_names;
@@ -156,8 +160,9 @@ void write_fit_files(const fs::path& directory, const ScreeningData& data, const
     if (!fit.spatial[k].fitted) continue;
     const ProcessModel& m = fit.spatial_models[k];
     const Eigen::VectorXd& p = fit.spatial[k].values;
-    write_curve(dir / (m.key + ".csv"), "x_m", retained_names, x,
-                [&](std::size_t c, double at) { return m.value(p, {static_cast<int>(c), at}); });
+    write_curve(dir / (m.key + ".csv"), "x_m", retained_names, x, [&](std::size_t c, double at) {
+      return m.value(p, {static_cast<int>(c), at});
+    });
   }
   const std::vector<double> d = diameter_grid(data);
   for (std::size_t k = 0; k < fit.separation.size(); ++k) {
@@ -174,7 +179,9 @@ void write_fit_files(const fs::path& directory, const ScreeningData& data, const
       continue;
     }
     write_curve(dir / (m.key + ".csv"), "diameter_m", {"partition_number"}, d,
-                [&](std::size_t, double at) { return m.value(p, {0, at}); });
+                [&](std::size_t, double at) {
+                  return m.value(p, {0, at});
+                });
   }
   if (fit.prediction) {
     const Prediction& p = *fit.prediction;
@@ -210,18 +217,20 @@ void write_fit_files(const fs::path& directory, const ScreeningData& data, const
                    [&](std::ostream& s) { s << fit_json(data, fit).dump(2) << "\n"; });
 }
 
-std::string fit_table(const fs::path& directory, const ScreeningData& data, const ScreeningFit& fit) {
+std::string fit_table(const fs::path& directory, const ScreeningData& data,
+                      const ScreeningFit& fit) {
   std::string out;
   auto line = [&](const std::string& s) { out += s + "\n"; };
   std::vector<std::string> labels;
   for (std::size_t c = 0; c < data.screen.classes(); ++c) labels.push_back(label(data, c));
-  line(fmt::format("screendem fit {}: {} size classes ({}), aperture {:g} mm, wire {:g} mm, deck "
-                   "{:g} m",
-                   directory.string(), data.screen.classes(), fmt::join(labels, ", "),
-                   data.screen.aperture * 1e3, data.screen.wire_diameter * 1e3,
-                   data.screen.deck_length));
+  line(fmt::format(
+      "screendem fit {}: {} size classes ({}), aperture {:g} mm, wire {:g} mm, deck "
+      "{:g} m",
+      directory.string(), data.screen.classes(), fmt::join(labels, ", "),
+      data.screen.aperture * 1e3, data.screen.wire_diameter * 1e3, data.screen.deck_length));
   auto family = [&](const std::string& title, const std::vector<ModelFit>& fits,
-                    const std::vector<std::size_t>& by_rmse, const std::vector<std::size_t>& by_aicc) {
+                    const std::vector<std::size_t>& by_rmse,
+                    const std::vector<std::size_t>& by_aicc) {
     line("");
     line(title);
     line(fmt::format("  {:<4} {:<58} {:>3} {:>4} {:>10} {:>10} {:>9} {:>10} {:>10}", "key", "model",
@@ -231,9 +240,10 @@ std::string fit_table(const fs::path& directory, const ScreeningData& data, cons
         line(fmt::format("  {:<4} {:<58} {}", f.key, f.name, f.note));
         continue;
       }
-      line(fmt::format("  {:<4} {:<58} {:>3} {:>4} {:>10.3e} {:>10.3e} {:>9.5f} {:>10.2f} {:>10.3e}",
-                       f.key, f.name, f.parameter_count, f.degrees_of_freedom, f.sse, f.rmse,
-                       f.r_squared, f.aicc, f.max_abs_error));
+      line(
+          fmt::format("  {:<4} {:<58} {:>3} {:>4} {:>10.3e} {:>10.3e} {:>9.5f} {:>10.2f} {:>10.3e}",
+                      f.key, f.name, f.parameter_count, f.degrees_of_freedom, f.sse, f.rmse,
+                      f.r_squared, f.aicc, f.max_abs_error));
     }
     std::vector<std::string> a, b;
     for (std::size_t k : by_rmse)
@@ -249,9 +259,10 @@ std::string fit_table(const fs::path& directory, const ScreeningData& data, cons
   family(fmt::format("separation curves, fitted to T(d_i): {} points", data.partition.size()),
          fit.separation, fit.separation_by_rmse, fit.separation_by_aicc);
   if (data.partition.size() <= 10)
-    line(fmt::format("  note: {} points; a curve of p parameters keeps {} - p degrees of freedom, "
-                     "and with one or two of them a close fit says little",
-                     data.partition.size(), data.partition.size()));
+    line(
+        fmt::format("  note: {} points; a curve of p parameters keeps {} - p degrees of freedom, "
+                    "and with one or two of them a close fit says little",
+                    data.partition.size(), data.partition.size()));
   line("");
   line("parameters (value +- standard error)");
   for (const auto* fits : {&fit.spatial, &fit.separation})
@@ -259,23 +270,26 @@ std::string fit_table(const fs::path& directory, const ScreeningData& data, cons
       if (!f.fitted || f.parameter_count == 0) continue;  // S10: K4's
       std::vector<std::string> values;
       for (const auto& p : f.parameters)
-        values.push_back(std::isfinite(p.standard_error)
-                             ? fmt::format("{} = {:.6g} +- {:.2g}", p.name, p.value, p.standard_error)
-                             : fmt::format("{} = {:.6g}", p.name, p.value));
+        values.push_back(
+            std::isfinite(p.standard_error)
+                ? fmt::format("{} = {:.6g} +- {:.2g}", p.name, p.value, p.standard_error)
+                : fmt::format("{} = {:.6g}", p.name, p.value));
       line(fmt::format("  {}: {}", f.key, fmt::join(values, ", ")));
     }
   if (fit.prediction) {
     const Prediction& p = *fit.prediction;
     line("");
-    line(fmt::format("prediction for a deck of {:g} m: partition numbers T_i = R_i(L) of the spatial "
-                     "models fitted on x <= {:g} m",
-                     p.deck_length, fit.fit_length));
+    line(fmt::format(
+        "prediction for a deck of {:g} m: partition numbers T_i = R_i(L) of the spatial "
+        "models fitted on x <= {:g} m",
+        p.deck_length, fit.fit_length));
     std::string header = fmt::format("  {:<8} {:>10}", "class", "simulated");
     for (const auto& m : p.models) header += fmt::format(" {:>9}", m.key);
     line(header);
     for (std::size_t c = 0; c < data.screen.classes(); ++c) {
-      std::string row = fmt::format("  {:<8} {:>10}", labels[c],
-                                    std::isfinite(p.simulated[c]) ? fmt::format("{:.4f}", p.simulated[c]) : "-");
+      std::string row =
+          fmt::format("  {:<8} {:>10}", labels[c],
+                      std::isfinite(p.simulated[c]) ? fmt::format("{:.4f}", p.simulated[c]) : "-");
       for (const auto& m : p.models) row += fmt::format(" {:>9.4f}", m.retained[c]);
       line(row);
     }
@@ -286,7 +300,8 @@ std::string fit_table(const fs::path& directory, const ScreeningData& data, cons
       for (const auto& m : p.models) {
         double worst = 0.0;
         for (std::size_t c = 0; c < m.retained.size(); ++c)
-          if (std::isfinite(p.simulated[c])) worst = std::max(worst, std::abs(m.retained[c] - p.simulated[c]));
+          if (std::isfinite(p.simulated[c]))
+            worst = std::max(worst, std::abs(m.retained[c] - p.simulated[c]));
         row += fmt::format(" {:>9.4f}", worst);
       }
       line(row);

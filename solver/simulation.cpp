@@ -87,6 +87,30 @@ bool scene_has_clumps(const Scene& scene) {
   return clumps;
 }
 
+// The x that decides each particle's rank: its own, or its clump's centre of mass; throws
+// std::invalid_argument when the checkpoint's particles and clumps do not agree.
+std::vector<double> owner_positions(const ParticleStore& p, const std::vector<ClumpBody>& bodies,
+                                    GlobalId next_id) {
+  std::vector<double> body_x(next_id, not_a_number);
+  for (const ClumpBody& b : bodies)
+    for (GlobalId id : b.members) {
+      if (id >= next_id)
+        throw std::invalid_argument("a clump in the checkpoint has an unknown member");
+      body_x[id] = b.position.x();
+    }
+  std::vector<double> owner_x(p.x.begin(), p.x.end());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.id[i] >= next_id)
+      throw std::invalid_argument(fmt::format(
+          "the checkpoint's particle id {} is beyond its next id {}", p.id[i], next_id));
+    if ((p.body[i] != 0) != !std::isnan(body_x[p.id[i]]))
+      throw std::invalid_argument(
+          fmt::format("the checkpoint's particle {} and its clumps do not agree", p.id[i]));
+    if (p.body[i] != 0) owner_x[i] = body_x[p.id[i]];
+  }
+  return owner_x;
+}
+
 }  // namespace
 
 TimeStepReport plan_time_step(const Scene& scene) {
@@ -225,24 +249,7 @@ void Simulation::restore(const CheckpointState& s) {
   const std::byte* in = s.particles.data();
   for (std::uint64_t k = 0; k < s.particle_count; ++k) in = all.unpack(in);
   std::vector<ClumpBody> bodies = unpack_bodies(s.bodies);
-  // the x that decides each particle's rank: its own, or its clump's centre of mass
-  std::vector<double> owner_x(all.x.begin(), all.x.end());
-  {
-    std::vector<double> body_x(next_id_, not_a_number);
-    for (const ClumpBody& b : bodies)
-      for (GlobalId id : b.members) {
-        if (id >= next_id_) throw std::invalid_argument("a clump in the checkpoint has an unknown member");
-        body_x[id] = b.position.x();
-      }
-    for (std::size_t i = 0; i < all.size(); ++i) {
-      if (all.id[i] >= next_id_)
-        throw std::invalid_argument(fmt::format("the checkpoint's particle id {} is beyond its next id {}", all.id[i], next_id_));
-      if ((all.body[i] != 0) != !std::isnan(body_x[all.id[i]]))
-        throw std::invalid_argument(fmt::format(
-            "the checkpoint's particle {} and its clumps do not agree", all.id[i]));
-      if (all.body[i] != 0) owner_x[i] = body_x[all.id[i]];
-    }
-  }
+  const std::vector<double> owner_x = owner_positions(all, bodies, next_id_);
   if (decomposition_) {
     std::vector<std::int64_t> cost(static_cast<std::size_t>(split_.back()), 1);
     for (std::size_t i = 0; i < all.size(); ++i)

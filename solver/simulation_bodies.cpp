@@ -52,15 +52,17 @@ std::vector<ClumpBody> Simulation::unpack_bodies(const std::vector<std::byte>& b
   std::vector<ClumpBody> bodies;
   const std::byte* in = bytes.data();
   const std::byte* end = in + bytes.size();
-  auto damaged = [] { return std::invalid_argument("the clumps' bodies in the checkpoint are damaged"); };
+  auto damaged = [] {
+    return std::invalid_argument("the clumps' bodies in the checkpoint are damaged");
+  };
   while (in != end) {
     if (static_cast<std::size_t>(end - in) < fixed_bytes) throw damaged();
     ClumpBody b;
     b.position = read_vector(in);
     b.velocity = read_vector(in);
     b.mass = read_bytes<double>(in);
-    const double w = read_bytes<double>(in), x = read_bytes<double>(in),
-                 y = read_bytes<double>(in), z = read_bytes<double>(in);
+    const double w = read_bytes<double>(in), x = read_bytes<double>(in), y = read_bytes<double>(in),
+                 z = read_bytes<double>(in);
     b.rotation.orientation = Eigen::Quaterniond(w, x, y, z);
     b.rotation.momentum_body = read_vector(in);
     b.rotation.inertia = read_vector(in);
@@ -232,7 +234,6 @@ void Simulation::bodies_second_half(double gx, double gy, double gz) {
     place_members(b, b.velocity, b.rotation.angular_velocity_lab(), false);
   }
 }
-
 
 bool Simulation::add_clump(ClumpBody b, const ClumpTemplate& shape, int material, int size_class,
                            double entry_time) {

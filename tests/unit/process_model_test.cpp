@@ -106,8 +106,8 @@ TEST_P(Recovery, OnePercentNoiseStaysWithinThreeStandardErrors) {
     const ParameterEstimate& e = fit.parameters[j];
     ASSERT_TRUE(std::isfinite(e.standard_error)) << c.key << " " << e.name;
     EXPECT_LE(std::abs(e.value - c.truth[j]), 3.0 * e.standard_error)
-        << c.key << " " << e.name << " = " << e.value << " +- " << e.standard_error
-        << ", true " << c.truth[j];
+        << c.key << " " << e.name << " = " << e.value << " +- " << e.standard_error << ", true "
+        << c.truth[j];
   }
 }
 
@@ -124,8 +124,8 @@ std::vector<ModelFit> fit_all(const std::vector<ProcessModel>& models, const Mod
 
 TEST(Ranking, DataFromK2PutK2FirstByAICc) {
   const ScreenClasses s = test_screen();
-  const ModelData data =
-      generated(spatial_model("K2", s, spatial_points(s)), spatial_points(s), spatial_cases[1].truth, 0.01);
+  const ModelData data = generated(spatial_model("K2", s, spatial_points(s)), spatial_points(s),
+                                   spatial_cases[1].truth, 0.01);
   const auto fits = fit_all(spatial_models(s, data), data);
   const auto order = ranking(fits, true);
   EXPECT_EQ(fits[order[0]].key, "K2");
@@ -159,15 +159,18 @@ TEST(Ferrara, CrowdedFlowsSolveTheirEquation) {
       for (std::size_t j = 0; j < y.size(); ++j) y[j] += a * d[j];
       return y;
     };
-    const auto k1 = rate(m), k2 = rate(add(k1, h / 2)), k3 = rate(add(k2, h / 2)), k4 = rate(add(k3, h));
-    for (std::size_t j = 0; j < m.size(); ++j) m[j] += h / 6 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
+    const auto k1 = rate(m), k2 = rate(add(k1, h / 2)), k3 = rate(add(k2, h / 2)),
+               k4 = rate(add(k3, h));
+    for (std::size_t j = 0; j < m.size(); ++j)
+      m[j] += h / 6 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
   }
   const auto exact = ferrara_flows(f, k, k_sep, 1.0, x);
   for (std::size_t j = 0; j < f.size(); ++j) EXPECT_NEAR(exact[j], m[j], 1e-12) << j;
   // separated beyond x*: plain exponential decay from m(x*)
   const auto at_star = ferrara_flows(f, k, k_sep, 0.1, 0.1);
   const auto beyond = ferrara_flows(f, k, k_sep, 0.1, 0.3);
-  for (std::size_t j = 0; j < f.size(); ++j) EXPECT_NEAR(beyond[j], at_star[j] * std::exp(-0.2), 1e-15);
+  for (std::size_t j = 0; j < f.size(); ++j)
+    EXPECT_NEAR(beyond[j], at_star[j] * std::exp(-0.2), 1e-15);
 }
 
 }  // namespace

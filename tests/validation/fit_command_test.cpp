@@ -73,8 +73,8 @@ const std::vector<double> k2s_truth{40, 1.5, 0.8};  // k0, a, n
 
 TEST(FitCommand, PredictsTheFullDeckExactlyFromItsFirstHalfOnSyntheticData) {
   const fs::path dir = write_run("fit_synthetic", five_classes(), "K2s", k2s_truth);
-  const auto r = run_screendem({"fit", dir.string(), "--json", "--fit-length", "0.15",
-                                "--deck-length", "0.3"});
+  const auto r = run_screendem(
+      {"fit", dir.string(), "--json", "--fit-length", "0.15", "--deck-length", "0.3"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = read_json(dir / "fit.json");
   EXPECT_EQ(j["fit_length_m"].get<double>(), 0.15);
@@ -86,11 +86,13 @@ TEST(FitCommand, PredictsTheFullDeckExactlyFromItsFirstHalfOnSyntheticData) {
   for (const auto& m : prediction["models"]) {
     // the generating law and the per-class model that contains it predict the unseen half exactly
     if (m["key"] != "K2s" && m["key"] != "K2") continue;
-    for (const auto& d : m["difference_from_simulated"]) EXPECT_LT(std::abs(d.get<double>()), 1e-6) << m["key"];
+    for (const auto& d : m["difference_from_simulated"])
+      EXPECT_LT(std::abs(d.get<double>()), 1e-6) << m["key"];
     ++checked;
   }
   EXPECT_EQ(checked, 2);
-  for (const char* file : {"K2s.csv", "S1.csv", "S10.csv", "prediction.csv", "prediction_partition.csv"})
+  for (const char* file :
+       {"K2s.csv", "S1.csv", "S10.csv", "prediction.csv", "prediction_partition.csv"})
     EXPECT_TRUE(fs::exists(dir / "fit" / file)) << file;
   // the shared law's partition curve at L passes through the classes' partition numbers
   const auto curve = read_csv(dir / "fit" / "prediction_partition.csv");
@@ -102,8 +104,8 @@ TEST(FitCommand, PrintsTheTableRankedByRmseAndAicc) {
   const fs::path dir = write_run("fit_table", five_classes(), "K2s", k2s_truth);
   const auto r = run_screendem({"fit", dir.string()});
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* text : {"spatial models", "separation curves", "ranked by RMSE: ", "ranked by AICc: ",
-                           "K4 ", "S10 ", "degrees of freedom"})
+  for (const char* text : {"spatial models", "separation curves", "ranked by RMSE: ",
+                           "ranked by AICc: ", "K4 ", "S10 ", "degrees of freedom"})
     EXPECT_NE(r.output.find(text), std::string::npos) << text << "\n" << r.output;
 }
 
@@ -113,7 +115,8 @@ void expect_refused(const fs::path& dir, const std::vector<std::string>& texts,
   args.insert(args.end(), extra.begin(), extra.end());
   const auto r = run_screendem(args);
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  for (const auto& text : texts) EXPECT_NE(r.output.find(text), std::string::npos) << text << "\n" << r.output;
+  for (const auto& text : texts)
+    EXPECT_NE(r.output.find(text), std::string::npos) << text << "\n" << r.output;
 }
 
 TEST(FitCommand, BadInputsGiveTheFileWhatIsWrongAndExit2) {
@@ -160,7 +163,8 @@ TEST(FitCommand, TheQuickstartRunFittedItselfAndFitsTheSameAgain) {
   const std::string from_run = file_text(dir / "fit.json");
   const auto j = read_json(dir / "fit.json");
   ASSERT_EQ(j["spatial"].size(), 8u);
-  for (const auto& m : j["spatial"]) EXPECT_TRUE(m["fitted"].get<bool>()) << m["key"] << ": " << m["note"];
+  for (const auto& m : j["spatial"])
+    EXPECT_TRUE(m["fitted"].get<bool>()) << m["key"] << ": " << m["note"];
   EXPECT_FALSE(j["ranking"]["spatial"]["by_aicc"].empty());
   EXPECT_FALSE(j["ranking"]["separation"]["by_rmse"].empty());
   // and `screendem fit` on its output, end to end, writes the same fit.json
