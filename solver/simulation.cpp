@@ -741,6 +741,64 @@ void Simulation::advance(std::int64_t steps) {
 }
 
 template <class V>
+void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
+                              const std::vector<WallState>& wall_state, const DeckState& deck,
+                              const WallConstants& wall, ContactSum* sums) {
+  auto& p = particles_;
+  const std::uint32_t n = last - first;
+  // each wall: the overlaps of the whole block in one loop that vectorises, then the few that
+  // touch one by one (in wall order per particle, as finish_particle adds them)
+  double* __restrict overlap = wall_overlap_.data();
+  const double* __restrict x = p.x.data() + first;
+  const double* __restrict y = p.y.data() + first;
+  const double* __restrict z = p.z.data() + first;
+  const double* __restrict radius = p.radius.data() + first;
+  for (std::size_t w = 0; w < wall_state.size(); ++w) {
+    const WallState& s = wall_state[w];
+#pragma omp simd
+    for (std::uint32_t k = 0; k < n; ++k)
+      overlap[k] = radius[k] - ((x[k] - s.px) * s.nx + (y[k] - s.py) * s.ny + (z[k] - s.pz) * s.nz);
+    for (std::uint32_t k = 0; k < n; ++k) {
+      double* shear = V::friction ? &p.wall_shear[3 * ((first + k) * p.walls + w)] : nullptr;
+      if (overlap[k] > 0.0) {
+        surface_contact<V::friction, V::rolling>(first + k, s.nx, s.ny, s.nz, overlap[k], s.ux,
+                                                 s.uy, s.uz, shear, p, wall, sums[k]);
+      } else if constexpr (V::friction) {
+        shear[0] = shear[1] = shear[2] = 0.0;
+      }
+    }
+  }
+  if constexpr (V::screen)
+    for (std::uint32_t k = 0; k < n; ++k)
+      deck_contacts<V::friction, V::rolling>(first + k, deck_, deck, p, wall, sums[k]);
+  double *__restrict fx = p.fx.data() + first, *__restrict fy = p.fy.data() + first,
+         *__restrict fz = p.fz.data() + first, *__restrict tx = p.tx.data() + first,
+         *__restrict ty = p.ty.data() + first, *__restrict tz = p.tz.data() + first,
+         *__restrict ex = p.ex.data() + first, *__restrict ey = p.ey.data() + first,
+         *__restrict ez = p.ez.data() + first;
+  bool bad = false;
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const ContactSum& sum = sums[k];
+    fx[k] = sum.fx, fy[k] = sum.fy, fz[k] = sum.fz;
+    tx[k] = sum.tx, ty[k] = sum.ty, tz[k] = sum.tz;
+    ex[k] = sum.ex, ey[k] = sum.ey, ez[k] = sum.ez;
+    bad |= sum.runaway || !std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz);
+  }
+  if (bad) [[unlikely]]
+    for (std::uint32_t k = 0; k < n; ++k) raise_if_bad(first + k, sums[k]);
+}
+
+void Simulation::raise_if_bad(std::uint32_t i, const ContactSum& sum) const {
+  const bool finite = std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz);
+  if (sum.runaway || !finite)
+    throw NumericalFailure(
+        finite ? fmt::format("overlap of particle {} is above half the smaller radius",
+                             particles_.id[i])
+               : fmt::format("force on particle {} is not finite", particles_.id[i]),
+        particles_.id[i], step_);
+}
+
+template <class V>
 void Simulation::finish_particle(std::uint32_t i, const std::vector<WallState>& wall_state,
                                  const DeckState& deck, const WallConstants& wall,
                                  ContactSum& sum) {
@@ -867,8 +925,7 @@ void Simulation::advance_variant(std::int64_t steps) {
         pair_contacts_block<V::friction, V::rolling>(first, last, p, list_, pair, pair_scratch_,
                                                      block_sums_.data());
         const auto walls_start = std::chrono::steady_clock::now();
-        for (std::uint32_t i = first; i < last; ++i)
-          finish_particle<V>(i, wall_state, deck, wall, block_sums_[i - first]);
+        finish_block<V>(first, last, wall_state, deck, wall, block_sums_.data());
         walls += std::chrono::steady_clock::now() - walls_start;
       }
       } catch (const NumericalFailure& failure) {

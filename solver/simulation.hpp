@@ -222,6 +222,13 @@ class Simulation {
   template <class V>
   void finish_particle(std::uint32_t i, const std::vector<WallState>& wall_state,
                        const DeckState& deck, const WallConstants& wall, ContactSum& sum);
+  // The same for the particles first .. last-1 and their sums, a block at a time.
+  template <class V>
+  void finish_block(std::uint32_t first, std::uint32_t last,
+                    const std::vector<WallState>& wall_state, const DeckState& deck,
+                    const WallConstants& wall, ContactSum* sums);
+  // Throws the numerical failure of particle i if its sums have one.
+  void raise_if_bad(std::uint32_t i, const ContactSum& sum) const;
   // Whether one of particle i's pair overlaps is above half the smaller radius.
   bool pair_overlap_runs_away(std::uint32_t i, const PairConstants& pair) const;
 
@@ -282,6 +289,7 @@ class Simulation {
   // particles whose touching pairs are computed in one loop (256 measured a little faster than 64)
   static constexpr std::uint32_t pair_block = 256;
   std::vector<ContactSum> block_sums_ = std::vector<ContactSum>(pair_block);
+  std::vector<double> wall_overlap_ = std::vector<double>(pair_block);
 };
 
 }  // namespace screendem
