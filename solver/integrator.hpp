@@ -1,6 +1,8 @@
 #pragma once
 // Velocity Verlet for spheres (PHYSICS.md §1), as simple loops over the arrays that vectorise. They
-// run over the particles this rank owns, [first_owned, size()).
+// run over the particles this rank owns, [first_owned, size()). `omp simd` because GCC does not take
+// the __restrict of local pointers at its word: with more arrays than its alias-check limit it
+// left these loops scalar. Element-wise, without contraction: the same bits as the scalar loop.
 
 #include <cmath>
 #include <cstddef>
@@ -20,6 +22,7 @@ inline void kick_drift(ParticleStore& p, double dt, double gx, double gy, double
     double* __restrict pvx = p.pvx.data(), * __restrict pvy = p.pvy.data(), * __restrict pvz = p.pvz.data();
     const double* __restrict fx = p.fx.data(), * __restrict fy = p.fy.data(), * __restrict fz = p.fz.data();
     const double* __restrict inv_mass = p.inv_mass.data();
+#pragma omp simd
     for (std::size_t i = first; i < n; ++i) {
       const double ax = fx[i] * inv_mass[i] + gx, ay = fy[i] * inv_mass[i] + gy,
                    az = fz[i] * inv_mass[i] + gz;
@@ -32,6 +35,7 @@ inline void kick_drift(ParticleStore& p, double dt, double gx, double gy, double
   double* __restrict pwx = p.pwx.data(), * __restrict pwy = p.pwy.data(), * __restrict pwz = p.pwz.data();
   const double* __restrict tx = p.tx.data(), * __restrict ty = p.ty.data(), * __restrict tz = p.tz.data();
   const double* __restrict inv_inertia = p.inv_inertia.data();
+#pragma omp simd
   for (std::size_t i = first; i < n; ++i) {
     const double bx = tx[i] * inv_inertia[i], by = ty[i] * inv_inertia[i],
                  bz = tz[i] * inv_inertia[i];
@@ -53,6 +57,7 @@ inline void kick(ParticleStore& p, double dt, double gx, double gy, double gz) {
   const double* __restrict tx = p.tx.data(), * __restrict ty = p.ty.data(), * __restrict tz = p.tz.data();
   const double* __restrict inv_mass = p.inv_mass.data(), * __restrict inv_inertia =
                                                              p.inv_inertia.data();
+#pragma omp simd
   for (std::size_t i = first; i < n; ++i) {
     vx[i] += half * ((fx[i] + ex[i]) * inv_mass[i] + gx);
     vy[i] += half * ((fy[i] + ey[i]) * inv_mass[i] + gy);
@@ -98,6 +103,7 @@ inline void track_deck_crossings(ParticleStore& p, double t, double shift_x, dou
   const std::size_t first = p.first_owned, n = p.size();
   const double* __restrict x = p.x.data(), * __restrict z = p.z.data();
   double* __restrict entry = p.entry_time.data(), * __restrict cross = p.cross_x.data();
+#pragma omp simd
   for (std::size_t i = first; i < n; ++i) {
     const double xd = x[i] - shift_x;
     entry[i] = entry[i] != entry[i] && xd >= 0.0 ? t : entry[i];  // x != x: NaN, not entered
