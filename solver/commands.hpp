@@ -33,8 +33,9 @@ int run_command(const RunOptions& options);
 // Exit code 0, or 2 on bad input (a message on stderr).
 int fit_command(const FitOptions& options);
 // analysis.fit = true: fits the finished run in `out` (fit.json, fit/*.csv) and says in one line
-// which models came first, or why there was nothing to fit (the run itself has succeeded).
-void fit_after_run(const std::string& out);
+// which models came first (unless quiet), or why there was nothing to fit (the run itself has
+// succeeded).
+void fit_after_run(const std::string& out, bool quiet);
 int check_command(const CheckOptions& options);
 
 }  // namespace screendem

@@ -35,7 +35,7 @@ int fit_command(const FitOptions& options) {
   return 2;
 }
 
-void fit_after_run(const std::string& out) {
+void fit_after_run(const std::string& out, bool quiet) {
   try {
     const ScreeningData data = read_fit_input(out);
     const ScreeningFit fit = fit_screening(data, std::nullopt, std::nullopt);
@@ -44,11 +44,12 @@ void fit_after_run(const std::string& out) {
       return order.empty() || !fits[order.front()].fitted ? std::string("none")
                                                           : fits[order.front()].key;
     };
-    std::fprintf(stderr,
-                 "screendem: process models fitted (%s/fit.json): best by AICc %s (spatial), %s "
-                 "(separation); `screendem fit %s` prints the table\n",
-                 out.c_str(), first(fit.spatial, fit.spatial_by_aicc).c_str(),
-                 first(fit.separation, fit.separation_by_aicc).c_str(), out.c_str());
+    if (!quiet)
+      std::fprintf(stderr,
+                   "screendem: process models fitted (%s/fit.json): best by AICc %s (spatial), %s "
+                   "(separation); `screendem fit %s` prints the table\n",
+                   out.c_str(), first(fit.spatial, fit.spatial_by_aicc).c_str(),
+                   first(fit.separation, fit.separation_by_aicc).c_str(), out.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "screendem: analysis.fit: nothing fitted: %s\n", e.what());
   }

@@ -271,7 +271,7 @@ int run_command(const RunOptions& options) {
       add_results(summary, results);
     }
     write_atomically(out / "summary.json", [&](std::ostream& s) { s << summary.dump(2) << "\n"; });
-    if (record && scene.analysis.fit && exit_code == 0) fit_after_run(out);
+    if (record && scene.analysis.fit && exit_code == 0) fit_after_run(out, options.quiet);
     if (!options.quiet)
       std::fprintf(stderr, "screendem: %lld steps in %.2f s (%.3g PSPS); results in %s\n",
                    static_cast<long long>(sim.step()), wall,
