@@ -41,10 +41,9 @@ struct ScreeningFit {
   std::optional<Prediction> prediction;
 };
 
-// The models' family needs more points than the parameters of its smallest model: throws
-// std::invalid_argument saying how many there are when a family has too few.
-// fit_length: fit the spatial models on x <= fit_length only (default: all); deck_length: also
-// predict for a deck of that length.
+// Fits every model. fit_length: the spatial models see x <= fit_length only (default: all);
+// deck_length: also predict for a deck of that length. Throws std::invalid_argument, saying how
+// many points there are, when a family has no more points than its smallest model's parameters.
 ScreeningFit fit_screening(const ScreeningData& data, std::optional<double> fit_length,
                            std::optional<double> deck_length);
 
