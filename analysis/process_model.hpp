@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -53,5 +54,12 @@ struct ScreenClasses {
 };
 
 constexpr double unbounded = std::numeric_limits<double>::infinity();
+
+// The model of this key among these; throws std::invalid_argument if there is none.
+inline ProcessModel model_of_key(std::vector<ProcessModel> models, const std::string& key) {
+  for (ProcessModel& m : models)
+    if (m.key == key) return std::move(m);
+  throw std::invalid_argument("no process model '" + key + "'");
+}
 
 }  // namespace screendem

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <stdexcept>
 
 namespace screendem {
 namespace {
@@ -84,9 +83,7 @@ std::vector<ProcessModel> separation_models(const ScreenClasses& s, const ModelD
 
 ProcessModel separation_model(const std::string& key, const ScreenClasses& screen,
                               const ModelData& partition) {
-  for (ProcessModel& m : separation_models(screen, partition))
-    if (m.key == key) return m;
-  throw std::invalid_argument("no separation model '" + key + "'");
+  return model_of_key(separation_models(screen, partition), key);
 }
 
 }  // namespace screendem

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 namespace screendem {
 namespace {
@@ -252,9 +251,7 @@ std::vector<ProcessModel> spatial_models(const ScreenClasses& screen, const Mode
 
 ProcessModel spatial_model(const std::string& key, const ScreenClasses& screen,
                            const ModelData& retained) {
-  for (ProcessModel& m : spatial_models(screen, retained))
-    if (m.key == key) return m;
-  throw std::invalid_argument("no spatial model '" + key + "'");
+  return model_of_key(spatial_models(screen, retained), key);
 }
 
 }  // namespace screendem

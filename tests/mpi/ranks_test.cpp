@@ -111,20 +111,27 @@ TEST(Ranks, TooManyRanksForTheDeckIsRefused) {
   EXPECT_NE(r.output.find("use at most 2 ranks"), std::string::npos) << r.output;
 }
 
-TEST(Ranks, RestartContinuesBitForBitOnTheSameAndOnAnotherRankCount) {
-  const auto whole = run_on(1, "restart_whole", section, {"simulation.end_time=0.6"});
-  for (const auto& [before, after] : {std::pair{2, 2}, std::pair{2, 3}, std::pair{1, 3}}) {
-    const std::string name = "restart_" + std::to_string(before) + "_" + std::to_string(after);
-    const auto first = run_on(before, name + "_first", section, {"simulation.end_time=0.3"});
-    const auto out = fresh_output_dir(name);
+// Runs config to 0.3 s on `before` ranks, continues from its checkpoint to 0.6 s on `after`
+// ranks, for each pair: the same digest and results files as one rank run through to 0.6 s.
+void expect_restarts_equal(const std::string& name, const std::string& config,
+                           const std::vector<std::pair<int, int>>& rank_pairs) {
+  const auto whole = run_on(1, name + "_whole", config, {"simulation.end_time=0.6"});
+  for (const auto& [before, after] : rank_pairs) {
+    const std::string run = name + "_" + std::to_string(before) + "_" + std::to_string(after);
+    const auto first = run_on(before, run + "_first", config, {"simulation.end_time=0.3"});
+    const auto out = fresh_output_dir(run);
     const auto r = run_screendem_ranks(
-        after, {"run", config_path(section), "--out", out.string(), "--quiet", "--set",
+        after, {"run", config_path(config), "--out", out.string(), "--quiet", "--set",
                 "simulation.end_time=0.6", "--restart", (first / "checkpoint.h5").string()});
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    SCOPED_TRACE(name);
+    SCOPED_TRACE(run);
     EXPECT_EQ(digest(out), digest(whole));
     for (const auto& f : result_files) EXPECT_EQ(file_text(out / f), file_text(whole / f)) << f;
   }
+}
+
+TEST(Ranks, RestartContinuesBitForBitOnTheSameAndOnAnotherRankCount) {
+  expect_restarts_equal("restart", section, {{2, 2}, {2, 3}, {1, 3}});
 }
 
 const std::string clumps = "validation/screen_clumps.toml";
@@ -139,20 +146,7 @@ TEST(Ranks, ClumpsCrossingSlabFacesGiveTheSameBitsOnOneTwoAndThreeRanks) {
 }
 
 TEST(Ranks, RestartWithClumpsContinuesBitForBitOnOneAndOnAnotherRankCount) {
-  const auto whole = run_on(1, "clump_restart_whole", clumps, {"simulation.end_time=0.6"});
-  for (const auto& [before, after] : {std::pair{1, 1}, std::pair{2, 3}}) {
-    const std::string name =
-        "clump_restart_" + std::to_string(before) + "_" + std::to_string(after);
-    const auto first = run_on(before, name + "_first", clumps, {"simulation.end_time=0.3"});
-    const auto out = fresh_output_dir(name);
-    const auto r = run_screendem_ranks(
-        after, {"run", config_path(clumps), "--out", out.string(), "--quiet", "--set",
-                "simulation.end_time=0.6", "--restart", (first / "checkpoint.h5").string()});
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    SCOPED_TRACE(name);
-    EXPECT_EQ(digest(out), digest(whole));
-    for (const auto& f : result_files) EXPECT_EQ(file_text(out / f), file_text(whole / f)) << f;
-  }
+  expect_restarts_equal("clump_restart", clumps, {{1, 1}, {2, 3}});
 }
 
 TEST(Ranks, ANumericalFailureOnOneRankStopsEveryRankWithExit3) {
