@@ -17,6 +17,9 @@
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include "contact/contact_edges.hpp"
 #include "contact/contact_law.hpp"
@@ -51,8 +54,8 @@ struct PairBlockScratch {
   std::vector<double> excess;  // overlap minus half the smaller radius (> 0: runaway)
   std::vector<double> partner_tx, partner_ty, partner_tz;  // torque on the partner (scatter mode)
   void reserve(std::size_t n) {
-    if (entry.size() >= n) return;
-    entry.resize(n);
+    if (entry.size() >= n + 16) return;
+    entry.resize(n + 16);  // room for a whole vector of entries past the last (the compaction)
     touches.resize(n);
     for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &ex, &ey, &ez, &excess, &partner_tx, &partner_ty,
                     &partner_tz})
@@ -110,9 +113,22 @@ inline std::uint32_t compute_touching_entries(std::uint32_t first, std::uint32_t
   }
   std::uint32_t touching_count = 0;
   std::uint32_t* __restrict touching_entry = o.entry.data();
-  for (std::uint32_t e = entries_begin; e < entries_end; ++e) {
-    touching_entry[touching_count] = e;
-    touching_count += touches[e - entries_begin];
+  std::uint32_t k0 = 0;
+#if defined(__AVX512F__)
+  // sixteen entries at a time: compress the touching ones in a register, store all sixteen lanes
+  // (the scratch has room for them), keep as many as touched
+  const __m512i lanes = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  for (; k0 + 16 <= block_entries; k0 += 16) {
+    const __m512i t = _mm512_loadu_si512(touches + k0);
+    const __mmask16 touching = _mm512_test_epi32_mask(t, t);
+    const __m512i e = _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(entries_begin + k0)), lanes);
+    _mm512_storeu_si512(touching_entry + touching_count, _mm512_maskz_compress_epi32(touching, e));
+    touching_count += static_cast<std::uint32_t>(std::popcount(static_cast<unsigned>(touching)));
+  }
+#endif
+  for (std::uint32_t k = k0; k < block_entries; ++k) {
+    touching_entry[touching_count] = entries_begin + k;
+    touching_count += touches[k];
   }
 
   // pass 2
