@@ -588,7 +588,7 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
   if (variant_.friction) export_history(particles_, list_, history_);
   if (decomposition_) rebalance();  // needs the old list (its costs)
   particles_.drop_ghosts();  // keep is indexed over the owned particles
-  if (clumps_) index_members();  // without the ghosts in front
+  if (keep && clumps_) index_members();  // the removals below look members up, without ghosts
   if (keep) {
     // in id order, so that sums over removals do not depend on the storage order
     removed_.clear();
@@ -747,7 +747,7 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
   auto& p = particles_;
   const std::uint32_t n = last - first;
   // each wall: the overlaps of the whole block in one loop that vectorises, then the few that
-  // touch one by one (in wall order per particle, as finish_particle adds them)
+  // touch one by one (per particle in wall order, then the deck)
   double* __restrict overlap = wall_overlap_.data();
   const double* __restrict x = p.x.data() + first;
   const double* __restrict y = p.y.data() + first;
@@ -796,25 +796,6 @@ void Simulation::raise_if_bad(std::uint32_t i, const ContactSum& sum) const {
                              particles_.id[i])
                : fmt::format("force on particle {} is not finite", particles_.id[i]),
         particles_.id[i], step_);
-}
-
-template <class V>
-void Simulation::finish_particle(std::uint32_t i, const std::vector<WallState>& wall_state,
-                                 const DeckState& deck, const WallConstants& wall,
-                                 ContactSum& sum) {
-  auto& p = particles_;
-  for (std::size_t w = 0; w < wall_state.size(); ++w)
-    wall_contact<V::friction, V::rolling>(i, w, wall_state[w], p, wall, sum);
-  if constexpr (V::screen) deck_contacts<V::friction, V::rolling>(i, deck_, deck, p, wall, sum);
-  p.fx[i] = sum.fx, p.fy[i] = sum.fy, p.fz[i] = sum.fz;
-  p.tx[i] = sum.tx, p.ty[i] = sum.ty, p.tz[i] = sum.tz;
-  p.ex[i] = sum.ex, p.ey[i] = sum.ey, p.ez[i] = sum.ez;
-  const bool finite = std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz);
-  if (sum.runaway || !finite)
-    throw NumericalFailure(
-        finite ? fmt::format("overlap of particle {} is above half the smaller radius", p.id[i])
-               : fmt::format("force on particle {} is not finite", p.id[i]),
-        p.id[i], step_);
 }
 
 bool Simulation::pair_overlap_runs_away(std::uint32_t i, const PairConstants& pair) const {
@@ -948,11 +929,13 @@ void Simulation::advance_variant(std::int64_t steps) {
         runaway |= pair_contacts_scatter<V::friction, V::rolling>(first, std::min(n, first + block),
                                                                   p, list_, pair, pair_scratch_, f);
       const auto walls_start = std::chrono::steady_clock::now();
-      for (std::uint32_t i = 0; i < n; ++i) {
-        ContactSum sum{
-            p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i],
-            p.tz[i], p.ex[i], p.ey[i], p.ez[i], runaway && pair_overlap_runs_away(i, pair)};
-        finish_particle<V>(i, wall_state, deck, wall, sum);
+      for (std::uint32_t first = 0; first < n; first += block) {
+        const std::uint32_t last = std::min(n, first + block);
+        for (std::uint32_t i = first; i < last; ++i)
+          block_sums_[i - first] = {p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i], p.tz[i],
+                                    p.ex[i], p.ey[i], p.ez[i],
+                                    runaway && pair_overlap_runs_away(i, pair)};
+        finish_block<V>(first, last, wall_state, deck, wall, block_sums_.data());
       }
       times_.wall_contacts += seconds_since(walls_start);
     }

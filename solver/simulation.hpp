@@ -158,8 +158,6 @@ class Simulation {
   // Per particle in storage order, its clump's number: 1 + the id of its first member (0: a free
   // sphere; empty without clumps).
   std::vector<std::uint64_t> member_clumps() const;
-  // Whether the scene has clumps (on every rank, whether or not this one holds any).
-  bool has_clumps() const { return clumps_; }
   // Owned particles of this rank (the store also holds ghosts).
   std::size_t owned() const { return particles_.size() - particles_.first_owned; }
   // Particles the feed owes (due but not yet let in by a crowded inlet).
@@ -218,11 +216,8 @@ class Simulation {
   void sample_screen();
   template <class V>
   void advance_variant(std::int64_t steps);
-  // Adds the wall contacts to a particle's pair sums, stores them and checks them.
-  template <class V>
-  void finish_particle(std::uint32_t i, const std::vector<WallState>& wall_state,
-                       const DeckState& deck, const WallConstants& wall, ContactSum& sum);
-  // The same for the particles first .. last-1 and their sums, a block at a time.
+  // Adds the wall and deck contacts to the pair sums of particles first .. last-1, stores them
+  // and checks them.
   template <class V>
   void finish_block(std::uint32_t first, std::uint32_t last,
                     const std::vector<WallState>& wall_state, const DeckState& deck,
