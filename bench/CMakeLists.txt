@@ -1,5 +1,5 @@
 add_executable(bench_bed bed.cpp)
-target_link_libraries(bench_bed PRIVATE screendem_solver)
+target_link_libraries(bench_bed PRIVATE screendem_solver screendem_io)
 
 add_executable(bench_contact_kernel contact_kernel.cpp)
 target_link_libraries(bench_contact_kernel PRIVATE screendem_solver benchmark::benchmark)

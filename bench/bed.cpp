@@ -4,14 +4,21 @@
 // simulation.canonical_order = false (each pair once, scattered) and times the two alternately, in
 // chunks, so that their ratio is measured in one run: "canonical order costs <ratio>".
 // Usage: bench_bed [settle_seconds] [timed_steps] [layers] [compare]
+// With BENCH_BED_SETTLED=FILE the settled bed is kept in FILE (a checkpoint) and read from there by
+// the next run with the same arguments, so that two builds can be timed alternately on the same
+// bed without settling it each time (a restart continues bit for bit).
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
 
 #include "bed_scene.hpp"
+#include "io/checkpoint_file.hpp"
 #include "simulation.hpp"
 
 namespace {
@@ -35,6 +42,30 @@ double touching_per_particle(const Simulation& sim) {
   return static_cast<double>(touching) / static_cast<double>(p.size());
 }
 
+// The bed settled for `settle` seconds: from the cache file when it has this bed, else settled here
+// (and cached when a file is named).
+Simulation settled_bed(const Scene& scene, double settle, int layers) {
+  const char* cache = std::getenv("BENCH_BED_SETTLED");
+  const std::string key = "bench_bed layers " + std::to_string(layers) + " settle " +
+                          std::to_string(settle) + (scene.canonical_order ? "" : " scatter");
+  if (cache && std::filesystem::exists(cache)) {
+    try {
+      const CheckpointState state = read_checkpoint(cache, key);
+      return Simulation(scene, &state);
+    } catch (const std::runtime_error&) {
+      // another bed: settle this one and replace it
+    }
+  }
+  Simulation sim(scene);
+  sim.advance(static_cast<std::int64_t>(settle / sim.time_step() + 0.5));
+  if (cache) {
+    CheckpointState state = sim.checkpoint();
+    state.config = key;
+    write_checkpoint(cache, state);
+  }
+  return sim;
+}
+
 double timed(Simulation& sim, long steps) {
   const auto start = std::chrono::steady_clock::now();
   sim.advance(steps);
@@ -49,8 +80,7 @@ int main(int argc, char** argv) {
   const int layers = argc > 3 ? std::atoi(argv[3]) : 10;
   const bool compare = argc > 4 && std::strcmp(argv[4], "compare") == 0;
 
-  Simulation sim(bench::bed_scene(layers));
-  sim.advance(static_cast<std::int64_t>(settle / sim.time_step() + 0.5));
+  Simulation sim = settled_bed(bench::bed_scene(layers), settle, layers);
   const PhaseTimes before = sim.phase_times();
   const auto rebuilds = sim.rebuilds();
   double wall = 0.0;

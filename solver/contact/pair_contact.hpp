@@ -223,18 +223,19 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
   const double* __restrict oov = o.excess.data();
 
   // pass 3
+  // (the sums in locals: GCC cannot tell that sums does not alias the results and would keep
+  // them in memory, one store-to-load round trip per addition)
   std::uint32_t k = 0;
   for (std::uint32_t i = first; i < last; ++i) {
-    ContactSum& s = sums[i - first];
-    s = ContactSum{};
+    double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0, ex = 0.0, ey = 0.0, ez = 0.0;
     double worst = -1.0;
     for (; k < touching_count && owner[touching_entry[k]] == i; ++k) {
-      s.fx += ofx[k], s.fy += ofy[k], s.fz += ofz[k];
-      if constexpr (Friction || Rolling) s.tx += otx[k], s.ty += oty[k], s.tz += otz[k];
-      s.ex += oex[k], s.ey += oey[k], s.ez += oez[k];
+      fx += ofx[k], fy += ofy[k], fz += ofz[k];
+      if constexpr (Friction || Rolling) tx += otx[k], ty += oty[k], tz += otz[k];
+      ex += oex[k], ey += oey[k], ez += oez[k];
       worst = std::max(worst, oov[k]);
     }
-    s.runaway = worst > 0.0;
+    sums[i - first] = {fx, fy, fz, tx, ty, tz, ex, ey, ez, worst > 0.0};
   }
 }
 
