@@ -1,5 +1,5 @@
 // Google Benchmark of the particle-particle contact kernel alone, as the time loop calls it (blocks
-// of 64 particles), on a settled 4-layer bed, with and without friction; "items_per_second" is
+// of 1024 particles), on a settled 4-layer bed, with and without friction; "items_per_second" is
 // particles per second of the kernel.
 
 #include <benchmark/benchmark.h>
@@ -21,7 +21,7 @@ const Simulation& settled_bed() {
   return sim;
 }
 
-template <bool Friction>
+template <bool Friction, bool Once = true>
 void contact_kernel(benchmark::State& state) {
   ParticleStore particles = settled_bed().particles();
   NeighbourList list = settled_bed().neighbours();
@@ -29,12 +29,14 @@ void contact_kernel(benchmark::State& state) {
   const PairConstants c{
       scene.particle_law, 1e-5, {0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}};
   PairBlockScratch scratch;
-  std::vector<ContactSum> sums(64);
+  constexpr std::uint32_t block = 1024;
+  std::vector<ContactSum> sums(block);
   const auto n = static_cast<std::uint32_t>(particles.size());
   for (auto _ : state) {
-    for (std::uint32_t first = 0; first < n; first += 64) {
-      const std::uint32_t last = std::min(n, first + 64);
-      pair_contacts_block<Friction, false>(first, last, particles, list, c, scratch, sums.data());
+    for (std::uint32_t first = 0; first < n; first += block) {
+      const std::uint32_t last = std::min(n, first + block);
+      pair_contacts_block<Friction, false, Once>(first, last, particles, list, c, scratch,
+                                                 sums.data());
       for (std::uint32_t i = first; i < last; ++i) particles.fx[i] = sums[i - first].fx;
     }
     benchmark::ClobberMemory();
@@ -44,6 +46,9 @@ void contact_kernel(benchmark::State& state) {
 
 BENCHMARK(contact_kernel<true>)->Name("pair_contacts/friction")->Unit(benchmark::kMicrosecond);
 BENCHMARK(contact_kernel<false>)->Name("pair_contacts/frictionless")->Unit(benchmark::kMicrosecond);
+BENCHMARK(contact_kernel<true, false>)
+    ->Name("pair_contacts/friction/every_pair_twice")
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

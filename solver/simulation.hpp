@@ -282,7 +282,7 @@ class Simulation {
   std::vector<WallState> wall_state_;
   PairBlockScratch pair_scratch_;
   // particles whose touching pairs are computed in one loop (256 measured a little faster than 64)
-  static constexpr std::uint32_t pair_block = 256;
+  static constexpr std::uint32_t pair_block = 1024;
   std::vector<ContactSum> block_sums_ = std::vector<ContactSum>(pair_block);
   std::vector<double> wall_overlap_ = std::vector<double>(pair_block);
 };

@@ -6,9 +6,8 @@
 // Every expression is written so that swapping i and j negates it exactly in floating point
 // (a - b = -(b - a), products of negated factors, commutative sums). Both sides of a pair therefore
 // compute bit-identical, opposite forces without talking to each other, which is what makes the
-// result independent of which rank owns which particle. (Computing each pair once and letting the
-// partner read it was tried: the scattered reads made the bed benchmark 0.7x as fast.) The loops
-// have no data-dependent branch.
+// result independent of which rank owns which particle, and lets one side of a pair compute it for
+// both. The loops have no data-dependent branch.
 
 #include <algorithm>
 #include <array>
@@ -45,35 +44,78 @@ inline void minimum_image(double& dx, double& dy, double& dz, const PairConstant
   dz -= c.length[2] * std::nearbyint(dz * c.inv_length[2]);
 }
 
-// Work space of pair_contacts_block: the touching entries of a block of particles, compacted,
+// Which touching entries of a block the kernel computes.
+enum class PairSelection {
+  every,         // all of them (single calls)
+  once_in_block, // a pair of two particles of the block once (the earlier's entry), the others all
+  later_partner  // only those whose partner comes later in storage (each pair once; scatter mode)
+};
+
+// Work space of the pair kernels: the entries of a block of particles that are computed, compacted,
 // and their results. Sized once for the largest block; reused every step.
 struct PairBlockScratch {
-  std::vector<std::uint32_t> entry;    // touching list entries, in list order
-  std::vector<std::uint32_t> touches;  // per entry of the block: 1 if it touches
+  std::vector<std::uint32_t> entry;         // entries computed: see compute_touching_entries
+  std::vector<std::uint32_t> all_touching;  // every touching entry, in list order (canonical)
+  std::vector<std::uint32_t> touches;       // per entry of the block: 1 if it touches
+  std::vector<std::uint32_t> in_block, crossing;  // ... a pair inside the block / leaving it
+  std::vector<std::uint32_t> slot;          // per entry of the block: where its result is
   std::vector<double> fx, fy, fz, tx, ty, tz, ex, ey, ez;
   std::vector<double> excess;  // overlap minus half the smaller radius (> 0: runaway)
-  std::vector<double> partner_tx, partner_ty, partner_tz;  // torque on the partner (scatter mode)
+  std::vector<double> partner_tx, partner_ty, partner_tz;  // torque on the partner
   void reserve(std::size_t n) {
     if (entry.size() >= n + 16) return;
-    entry.resize(n + 16);  // room for a whole vector of entries past the last (the compaction)
-    touches.resize(n);
+    // room for a whole vector of entries past the last (the compaction)
+    entry.resize(n + 16);
+    all_touching.resize(n + 16);
+    for (auto* v : {&touches, &in_block, &crossing, &slot}) v->resize(n);
     for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &ex, &ey, &ez, &excess, &partner_tx, &partner_ty,
                     &partner_tz})
       v->resize(n);
   }
 };
 
+// Writes the indices first_index + k of the flags[k] != 0, k < count, to out; returns how many.
+// out has room for 16 more than it keeps.
+inline std::uint32_t compact_flagged(const std::uint32_t* __restrict flags, std::uint32_t count,
+                                     std::uint32_t first_index, std::uint32_t* __restrict out) {
+  std::uint32_t kept = 0, k0 = 0;
+#if defined(__AVX512F__)
+  // sixteen at a time: compress the flagged ones in a register, store all sixteen lanes, keep as
+  // many as were flagged
+  const __m512i lanes = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  for (; k0 + 16 <= count; k0 += 16) {
+    const __m512i t = _mm512_loadu_si512(flags + k0);
+    const __mmask16 flagged = _mm512_test_epi32_mask(t, t);
+    const __m512i e = _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(first_index + k0)), lanes);
+    _mm512_storeu_si512(out + kept, _mm512_maskz_compress_epi32(flagged, e));
+    kept += static_cast<std::uint32_t>(std::popcount(static_cast<unsigned>(flagged)));
+  }
+#endif
+  for (std::uint32_t k = k0; k < count; ++k) {
+    out[kept] = first_index + k;
+    kept += flags[k];
+  }
+  return kept;
+}
+
+// How many entries compute_touching_entries computed: o.entry[0, in_block) are pairs inside the
+// block (with once_in_block: their partners' entries are not computed), o.entry[in_block, total)
+// the others; touching counts every touching entry (in o.all_touching, once_in_block only).
+struct ComputedEntries {
+  std::uint32_t in_block = 0, total = 0, touching = 0;
+};
+
 // Passes 1 and 2 for the entries of particles first .. last-1:
 // 1. find the entries that touch (cheap: positions and radii) and release the springs of the
-// others;
-// 2. compute the touching entries of the whole block in one loop that vectorises (no branch, no
-//    reduction, gathers from the packed PartnerView).
-// Scatter = true takes only the entries whose partner comes later in storage (each pair once) and
-// also records the partner's torque. Returns the number of touching entries in o.
-template <bool Friction, bool Rolling, bool Scatter>
-inline std::uint32_t compute_touching_entries(std::uint32_t first, std::uint32_t last,
-                                              const ParticleStore& p, NeighbourList& list,
-                                              const PairConstants& c, PairBlockScratch& o) {
+//    others;
+// 2. compute the selected touching entries of the whole block in one loop that vectorises (no
+//    branch, no reduction, gathers from the packed PartnerView); unless the selection is every,
+//    the partner's torque too.
+template <bool Friction, bool Rolling, PairSelection Select>
+inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32_t last,
+                                                const ParticleStore& p, NeighbourList& list,
+                                                const PairConstants& c, PairBlockScratch& o) {
+  constexpr bool with_partner = Select != PairSelection::every;
   const double kn = c.law.normal_stiffness, kt = c.law.tangential_stiffness, mu = c.law.friction;
   const double mu_roll = c.law.rolling_friction, dt = c.dt;
   const PartnerView* __restrict view = p.view.data();
@@ -84,6 +126,8 @@ inline std::uint32_t compute_touching_entries(std::uint32_t first, std::uint32_t
   const std::uint32_t* __restrict owner = list.owner.data();
   const std::uint32_t entries_begin = list.offset[first], entries_end = list.offset[last];
   std::uint32_t* __restrict touches = o.touches.data();
+  std::uint32_t* __restrict in_block = o.in_block.data();
+  std::uint32_t* __restrict crossing = o.crossing.data();
   const std::uint32_t* __restrict block_owner = owner + entries_begin;
   const std::uint32_t* __restrict block_partner = partner + entries_begin;
   const std::uint32_t block_entries = entries_end - entries_begin;
@@ -95,7 +139,14 @@ inline std::uint32_t compute_touching_entries(std::uint32_t first, std::uint32_t
     minimum_image(dx, dy, dz, c);
     const double reach = pi.radius + pj.radius;
     touches[k] = dx * dx + dy * dy + dz * dz < reach * reach;
-    if constexpr (Scatter) touches[k] &= block_partner[k] > block_owner[k];
+    if constexpr (Select == PairSelection::once_in_block) {
+      const std::uint32_t j = block_partner[k];
+      const std::uint32_t inside = (j >= first) & (j < last);
+      in_block[k] = touches[k] & inside & (j > block_owner[k]);
+      crossing[k] = touches[k] & (inside ^ 1u);
+    } else if constexpr (Select == PairSelection::later_partner) {
+      in_block[k] = touches[k] & (block_partner[k] > block_owner[k]);
+    }
   }
   if constexpr (Friction) {
     // a spring whose contact ended is released; as a mask, not a branch: about a third of the
@@ -111,25 +162,22 @@ inline std::uint32_t compute_touching_entries(std::uint32_t first, std::uint32_t
       bz[k] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(bz[k]) & mask);
     }
   }
-  std::uint32_t touching_count = 0;
-  std::uint32_t* __restrict touching_entry = o.entry.data();
-  std::uint32_t k0 = 0;
-#if defined(__AVX512F__)
-  // sixteen entries at a time: compress the touching ones in a register, store all sixteen lanes
-  // (the scratch has room for them), keep as many as touched
-  const __m512i lanes = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  for (; k0 + 16 <= block_entries; k0 += 16) {
-    const __m512i t = _mm512_loadu_si512(touches + k0);
-    const __mmask16 touching = _mm512_test_epi32_mask(t, t);
-    const __m512i e = _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(entries_begin + k0)), lanes);
-    _mm512_storeu_si512(touching_entry + touching_count, _mm512_maskz_compress_epi32(touching, e));
-    touching_count += static_cast<std::uint32_t>(std::popcount(static_cast<unsigned>(touching)));
+  ComputedEntries computed;
+  std::uint32_t* __restrict selected = o.entry.data();
+  if constexpr (Select == PairSelection::every) {
+    computed.total = computed.touching =
+        compact_flagged(touches, block_entries, entries_begin, selected);
+  } else if constexpr (Select == PairSelection::later_partner) {
+    computed.total = compact_flagged(in_block, block_entries, entries_begin, selected);
+  } else {
+    computed.in_block = compact_flagged(in_block, block_entries, entries_begin, selected);
+    computed.total = computed.in_block + compact_flagged(crossing, block_entries, entries_begin,
+                                                         selected + computed.in_block);
+    computed.touching =
+        compact_flagged(touches, block_entries, entries_begin, o.all_touching.data());
   }
-#endif
-  for (std::uint32_t k = k0; k < block_entries; ++k) {
-    touching_entry[touching_count] = entries_begin + k;
-    touching_count += touches[k];
-  }
+  const std::uint32_t touching_count = computed.total;
+  const std::uint32_t* __restrict touching_entry = selected;
 
   // pass 2
   const double* __restrict damping = list.damping.data();
@@ -199,41 +247,76 @@ inline std::uint32_t compute_touching_entries(std::uint32_t first, std::uint32_t
     oez[k] = touching ? edge * nz : 0.0;
     // overlap beyond half the smaller radius (positive: runaway)
     oov[k] = touching ? overlap - 0.5 * std::min(ri, rj) : -1.0;
-    if constexpr (Scatter) {
+    if constexpr (with_partner) {
       optx[k] = touching ? pmx : 0.0, opty[k] = touching ? pmy : 0.0,
       optz[k] = touching ? pmz : 0.0;
     }
   }
-  return touching_count;
+  return computed;
 }
 
-// Contact sums of particles first .. last-1 against all their partners: passes 1 and 2, then
-// 3. add each particle's results one by one in list order, i.e. the partners' global-id order.
-template <bool Friction, bool Rolling>
+// Contact sums of particles first .. last-1 against all their partners, in list order, i.e. the
+// partners' global-id order. Once = true (the time loop) computes a pair of two particles of the
+// block once and gives the partner's entry the negated result with the partner's torque (and the
+// spring, negated): bit for bit what the partner would compute, as the pair computation is
+// odd-symmetric (see above), so the sums do not depend on which side computed a pair. Pairs that
+// leave the block are computed by both sides. Once = false computes every entry (single calls).
+// Then
+// 3. add each particle's results one by one in list order.
+template <bool Friction, bool Rolling, bool Once = true>
 inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const ParticleStore& p,
                                 NeighbourList& list, const PairConstants& c, PairBlockScratch& o,
                                 ContactSum* sums) {
-  const std::uint32_t touching_count =
-      compute_touching_entries<Friction, Rolling, false>(first, last, p, list, c, o);
-  const std::uint32_t* __restrict touching_entry = o.entry.data();
-  const std::uint32_t* __restrict owner = list.owner.data();
-  const double* __restrict ofx = o.fx.data(), * __restrict ofy = o.fy.data(), * __restrict ofz = o.fz.data();
-  const double* __restrict otx = o.tx.data(), * __restrict oty = o.ty.data(), * __restrict otz = o.tz.data();
-  const double* __restrict oex = o.ex.data(), * __restrict oey = o.ey.data(), * __restrict oez = o.ez.data();
-  const double* __restrict oov = o.excess.data();
+  constexpr PairSelection select = Once ? PairSelection::once_in_block : PairSelection::every;
+  const ComputedEntries computed =
+      compute_touching_entries<Friction, Rolling, select>(first, last, p, list, c, o);
+  const std::uint32_t entries_begin = list.offset[first];
+  const std::uint32_t* __restrict entry = o.entry.data();
+  double* __restrict ofx = o.fx.data(), * __restrict ofy = o.fy.data(), * __restrict ofz = o.fz.data();
+  double* __restrict otx = o.tx.data(), * __restrict oty = o.ty.data(), * __restrict otz = o.tz.data();
+  double* __restrict oex = o.ex.data(), * __restrict oey = o.ey.data(), * __restrict oez = o.ez.data();
+  double* __restrict oov = o.excess.data();
+  std::uint32_t* __restrict slot = o.slot.data();
+  const std::uint32_t* __restrict touching_entry = Once ? o.all_touching.data() : entry;
+  if constexpr (Once) {
+    // the partners' results after the computed ones
+    const std::uint32_t n = computed.in_block, at = computed.total;
+    const double *__restrict optx = o.partner_tx.data(), *__restrict opty = o.partner_ty.data(),
+                 *__restrict optz = o.partner_tz.data();
+#pragma omp simd
+    for (std::uint32_t k = 0; k < n; ++k) {
+      ofx[at + k] = -ofx[k], ofy[at + k] = -ofy[k], ofz[at + k] = -ofz[k];
+      otx[at + k] = optx[k], oty[at + k] = opty[k], otz[at + k] = optz[k];
+      oex[at + k] = -oex[k], oey[at + k] = -oey[k], oez[at + k] = -oez[k];
+      oov[at + k] = oov[k];
+    }
+    const std::uint32_t* __restrict mirror = list.mirror.data();
+    double *__restrict shear_x = list.shear_x.data(), *__restrict shear_y = list.shear_y.data(),
+           *__restrict shear_z = list.shear_z.data();
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const std::uint32_t e = entry[k], m = mirror[e];
+      slot[m - entries_begin] = at + k;
+      if constexpr (Friction) {
+        // 0 - s, not -s: a released spring stays +0 on both sides
+        shear_x[m] = 0.0 - shear_x[e], shear_y[m] = 0.0 - shear_y[e], shear_z[m] = 0.0 - shear_z[e];
+      }
+    }
+  }
+  for (std::uint32_t k = 0; k < computed.total; ++k) slot[entry[k] - entries_begin] = k;
 
-  // pass 3
-  // (the sums in locals: GCC cannot tell that sums does not alias the results and would keep
-  // them in memory, one store-to-load round trip per addition)
+  // pass 3 (the sums in locals: GCC cannot tell that sums does not alias the results and would
+  // keep them in memory, one store-to-load round trip per addition)
+  const std::uint32_t* __restrict owner = list.owner.data();
   std::uint32_t k = 0;
   for (std::uint32_t i = first; i < last; ++i) {
     double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0, ex = 0.0, ey = 0.0, ez = 0.0;
     double worst = -1.0;
-    for (; k < touching_count && owner[touching_entry[k]] == i; ++k) {
-      fx += ofx[k], fy += ofy[k], fz += ofz[k];
-      if constexpr (Friction || Rolling) tx += otx[k], ty += oty[k], tz += otz[k];
-      ex += oex[k], ey += oey[k], ez += oez[k];
-      worst = std::max(worst, oov[k]);
+    for (; k < computed.touching && owner[touching_entry[k]] == i; ++k) {
+      const std::uint32_t r = slot[touching_entry[k] - entries_begin];
+      fx += ofx[r], fy += ofy[r], fz += ofz[r];
+      if constexpr (Friction || Rolling) tx += otx[r], ty += oty[r], tz += otz[r];
+      ex += oex[r], ey += oey[r], ez += oez[r];
+      worst = std::max(worst, oov[r]);
     }
     sums[i - first] = {fx, fy, fz, tx, ty, tz, ex, ey, ez, worst > 0.0};
   }
@@ -253,7 +336,9 @@ inline bool pair_contacts_scatter(std::uint32_t first, std::uint32_t last, const
                                   NeighbourList& list, const PairConstants& c, PairBlockScratch& o,
                                   const ForceArrays& f) {
   const std::uint32_t touching_count =
-      compute_touching_entries<Friction, Rolling, true>(first, last, p, list, c, o);
+      compute_touching_entries<Friction, Rolling, PairSelection::later_partner>(first, last, p,
+                                                                                list, c, o)
+          .total;
   bool runaway = false;
   for (std::uint32_t k = 0; k < touching_count; ++k) {
     const std::uint32_t e = o.entry[k];
@@ -277,7 +362,7 @@ inline void pair_contacts(std::uint32_t i, const ParticleStore& p, NeighbourList
                           const PairConstants& c, ContactSum& sum) {
   thread_local PairBlockScratch scratch;
   ContactSum one;
-  pair_contacts_block<Friction, Rolling>(i, i + 1, p, list, c, scratch, &one);
+  pair_contacts_block<Friction, Rolling, false>(i, i + 1, p, list, c, scratch, &one);
   sum.fx += one.fx, sum.fy += one.fy, sum.fz += one.fz;
   sum.tx += one.tx, sum.ty += one.ty, sum.tz += one.tz;
   sum.ex += one.ex, sum.ey += one.ey, sum.ez += one.ez;

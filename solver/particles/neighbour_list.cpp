@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace screendem {
 
@@ -25,7 +26,7 @@ std::uint32_t NeighbourSearch::cell_of(double x, double y, double z) const {
     const int k = static_cast<int>(std::floor((p[a] - box_.lower[a]) * inv_cell_size_[a]));
     c[a] = std::clamp(k, 0, cells_[a] - 1);
   }
-  return static_cast<std::uint32_t>((c[2] * cells_[1] + c[1]) * cells_[0] + c[0]);
+  return cell_index(c[0], c[1], c[2]);
 }
 
 void NeighbourSearch::wrap_periodic(ParticleStore& p) const {
@@ -79,8 +80,7 @@ void NeighbourSearch::build_stencil(int cx, int cy, int cz) {
           }
         }
         if (!inside) continue;
-        stencil_.push_back(
-            static_cast<std::uint32_t>((k[2] * cells_[1] + k[1]) * cells_[0] + k[0]));
+        stencil_.push_back(cell_index(k[0], k[1], k[2]));
       }
   // fewer than three cells along a periodic axis: the same cell appears twice
   std::sort(stencil_.begin(), stencil_.end());
@@ -120,8 +120,8 @@ void NeighbourSearch::build(ParticleStore& p, NeighbourList& list, double dampin
   for (auto i = static_cast<std::uint32_t>(p.first_owned); i < n; ++i) {
     const int cell = static_cast<int>(cell_of_particle_[i]);
     if (cell != last_cell) {
-      const int cx = cell % cells_[0], cy = (cell / cells_[0]) % cells_[1],
-                cz = cell / (cells_[0] * cells_[1]);
+      const int cz = cell % cells_[2], cy = (cell / cells_[2]) % cells_[1],
+                cx = cell / (cells_[2] * cells_[1]);
       build_stencil(cx, cy, cz);
       last_cell = cell;
     }
@@ -153,6 +153,22 @@ void NeighbourSearch::build(ParticleStore& p, NeighbourList& list, double dampin
     }
     list.offset[i + 1] = static_cast<std::uint32_t>(list.partner.size());
   }
+  // the mirrors: the partner's list runs in ascending id too, so a binary search finds i in it
+  list.mirror.resize(list.entries());
+  for (auto i = static_cast<std::uint32_t>(p.first_owned); i < n; ++i)
+    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
+      const std::uint32_t j = list.partner[e];
+      if (j < p.first_owned) {
+        list.mirror[e] = NeighbourList::no_mirror;
+        continue;
+      }
+      const auto begin = list.partner_id.begin() + list.offset[j],
+                 end = list.partner_id.begin() + list.offset[j + 1];
+      const auto found = std::lower_bound(begin, end, p.id[i]);
+      if (found == end || *found != p.id[i])
+        throw std::logic_error("neighbour list: a pair is listed on one side only");
+      list.mirror[e] = static_cast<std::uint32_t>(found - list.partner_id.begin());
+    }
   list.shear_x.resize(list.entries());
   list.shear_y.resize(list.entries());
   list.shear_z.resize(list.entries());

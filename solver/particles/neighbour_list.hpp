@@ -26,6 +26,9 @@ struct NeighbourList {
   HotVector<std::uint32_t> owner;    // storage index of the particle the entry belongs to
   HotVector<std::uint32_t> partner;  // storage index of the partner
   HotVector<GlobalId> partner_id;    // its global id (the sort key, and the history key)
+  // the partner's entry for the same pair, or no_mirror when the partner is a ghost (no list)
+  HotVector<std::uint32_t> mirror;
+  static constexpr std::uint32_t no_mirror = 0xffffffffu;
   HotVector<double> damping;         // gamma_n of the pair, N s/m
   HotVector<double> shear_x, shear_y, shear_z;  // tangential spring displacement, m (history)
 
@@ -57,6 +60,12 @@ class NeighbourSearch {
 
  private:
   std::uint32_t cell_of(double x, double y, double z) const;
+  // z runs fastest: decks and beds are wide and shallow, so that particles that meet lie close in
+  // storage (a pair computed once leaves its partner's result where the partner's block soon reads
+  // it)
+  std::uint32_t cell_index(int cx, int cy, int cz) const {
+    return static_cast<std::uint32_t>((cx * cells_[1] + cy) * cells_[2] + cz);
+  }
   void wrap_periodic(ParticleStore& particles) const;
   // Cells of every particle, and their indices in cell order (stable) into members; cell_start_
   // marks where each cell's run begins.
