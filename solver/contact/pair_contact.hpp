@@ -279,16 +279,21 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
   std::uint32_t* __restrict slot = o.slot.data();
   const std::uint32_t* __restrict touching_entry = Once ? o.all_touching.data() : entry;
   if constexpr (Once) {
-    // the partners' results after the computed ones
+    // the partners' results after the computed ones (through pointers of their own: indexed as
+    // at + k in unsigned arithmetic, which may wrap, GCC cannot tell the stores are contiguous)
     const std::uint32_t n = computed.in_block, at = computed.total;
     const double *__restrict optx = o.partner_tx.data(), *__restrict opty = o.partner_ty.data(),
                  *__restrict optz = o.partner_tz.data();
+    double *__restrict mfx = ofx + at, *__restrict mfy = ofy + at, *__restrict mfz = ofz + at;
+    double *__restrict mtx = otx + at, *__restrict mty = oty + at, *__restrict mtz = otz + at;
+    double *__restrict mex = oex + at, *__restrict mey = oey + at, *__restrict mez = oez + at;
+    double* __restrict mov = oov + at;
 #pragma omp simd
     for (std::uint32_t k = 0; k < n; ++k) {
-      ofx[at + k] = -ofx[k], ofy[at + k] = -ofy[k], ofz[at + k] = -ofz[k];
-      otx[at + k] = optx[k], oty[at + k] = opty[k], otz[at + k] = optz[k];
-      oex[at + k] = -oex[k], oey[at + k] = -oey[k], oez[at + k] = -oez[k];
-      oov[at + k] = oov[k];
+      mfx[k] = -ofx[k], mfy[k] = -ofy[k], mfz[k] = -ofz[k];
+      mtx[k] = optx[k], mty[k] = opty[k], mtz[k] = optz[k];
+      mex[k] = -oex[k], mey[k] = -oey[k], mez[k] = -oez[k];
+      mov[k] = oov[k];
     }
     const std::uint32_t* __restrict mirror = list.mirror.data();
     double *__restrict shear_x = list.shear_x.data(), *__restrict shear_y = list.shear_y.data(),
