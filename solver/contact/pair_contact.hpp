@@ -61,6 +61,7 @@ struct PairBlockScratch {
   std::vector<std::uint32_t> slot;          // per entry of the block: where its result is
   std::vector<double> fx, fy, fz, tx, ty, tz, ex, ey, ez;
   std::vector<double> excess;  // overlap minus half the smaller radius (> 0: runaway)
+  std::vector<double> sx, sy, sz;  // the springs after the step
   std::vector<double> partner_tx, partner_ty, partner_tz;  // torque on the partner
   void reserve(std::size_t n) {
     if (entry.size() >= n + 16) return;
@@ -68,8 +69,8 @@ struct PairBlockScratch {
     entry.resize(n + 16);
     all_touching.resize(n + 16);
     for (auto* v : {&touches, &in_block, &crossing, &slot}) v->resize(n);
-    for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &ex, &ey, &ez, &excess, &partner_tx, &partner_ty,
-                    &partner_tz})
+    for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &ex, &ey, &ez, &excess, &sx, &sy, &sz,
+                    &partner_tx, &partner_ty, &partner_tz})
       v->resize(n);
   }
 };
@@ -187,6 +188,7 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
   double* __restrict otx = o.tx.data(), * __restrict oty = o.ty.data(), * __restrict otz = o.tz.data();
   double* __restrict oex = o.ex.data(), * __restrict oey = o.ey.data(), * __restrict oez = o.ez.data();
   double* __restrict oov = o.excess.data();
+  double *__restrict osx = o.sx.data(), *__restrict osy = o.sy.data(), *__restrict osz = o.sz.data();
   double *__restrict optx = o.partner_tx.data(), *__restrict opty = o.partner_ty.data(),
          *__restrict optz = o.partner_tz.data();
 #pragma omp simd
@@ -220,9 +222,7 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
       double sx = shear_x[e], sy = shear_y[e], sz = shear_z[e], ftx, fty, ftz;
       tangential_spring(sx, sy, sz, nx, ny, nz, rx - vn * nx, ry - vn * ny, rz - vn * nz, kt,
                         mu * std::fabs(fn), dt, ftx, fty, ftz);
-      shear_x[e] = touching ? sx : 0.0;
-      shear_y[e] = touching ? sy : 0.0;
-      shear_z[e] = touching ? sz : 0.0;
+      osx[k] = touching ? sx : 0.0, osy[k] = touching ? sy : 0.0, osz[k] = touching ? sz : 0.0;
       cx += ftx, cy += fty, cz += ftz;
       // M_i = (-a_i n) x F_t
       mx = -(ai * (ny * ftz - nz * fty));
@@ -250,6 +250,13 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
     if constexpr (with_partner) {
       optx[k] = touching ? pmx : 0.0, opty[k] = touching ? pmy : 0.0,
       optz[k] = touching ? pmz : 0.0;
+    }
+  }
+  if constexpr (Friction) {
+    // the springs back into the list: plain stores (a vector scatter costs more on some machines)
+    for (std::uint32_t k = 0; k < touching_count; ++k) {
+      const std::uint32_t e = touching_entry[k];
+      shear_x[e] = osx[k], shear_y[e] = osy[k], shear_z[e] = osz[k];
     }
   }
   return computed;
@@ -303,7 +310,7 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
       slot[m - entries_begin] = at + k;
       if constexpr (Friction) {
         // 0 - s, not -s: a released spring stays +0 on both sides
-        shear_x[m] = 0.0 - shear_x[e], shear_y[m] = 0.0 - shear_y[e], shear_z[m] = 0.0 - shear_z[e];
+        shear_x[m] = 0.0 - o.sx[k], shear_y[m] = 0.0 - o.sy[k], shear_z[m] = 0.0 - o.sz[k];
       }
     }
   }

@@ -59,6 +59,31 @@ TEST(PairContact, NormalSpringAndDashpotByHand) {
   EXPECT_FALSE(s.runaway);  // 5 % of the radius
 }
 
+TEST(PairContact, ANewContactGetsItsEdgeCorrectionByHand) {
+  Pair pair(1e5, 0.0, 0.0, 2.0);
+  pair.place(0, 0.0, 0.0, 0.0, 0.002);
+  pair.place(1, 0.004 - 1e-7, 0.0, 0.0, 0.002);  // overlap 1e-7 m, less than |v_n| dt = 5e-7 m
+  pair.p.pvx[0] = 0.5;
+  const ContactSum s = pair.on(0, false);
+  // covered fraction f = 0.2: correction (f - 1) k delta + (2 f - 1)(-gamma v_n) = -0.608 N along n
+  const double f = 1e-7 / 5e-7, k_delta = 1e5 * 1e-7, dashpot = 2.0 * 0.5;
+  EXPECT_NEAR(s.fx, -(k_delta + dashpot), 1e-9);
+  EXPECT_NEAR(s.ex, -((f - 1.0) * k_delta + (2.0 * f - 1.0) * dashpot), 1e-9);
+  EXPECT_NEAR(s.ex, 0.608, 1e-9);
+  EXPECT_EQ(s.ey, 0.0);
+  EXPECT_FALSE(s.runaway);
+}
+
+TEST(PairContact, AnOverlapAboveHalfTheSmallerRadiusRunsAway) {
+  Pair pair(1e5, 0.0, 0.0, 2.0);
+  pair.place(0, 0.0, 0.0, 0.0, 0.002);
+  pair.place(1, 0.004 - 0.0011, 0.0, 0.0, 0.002);  // 55 % of the radius
+  EXPECT_TRUE(pair.on(0, false).runaway);
+  EXPECT_TRUE(pair.on(1, false).runaway);
+  pair.place(1, 0.004 - 0.0009, 0.0, 0.0, 0.002);  // 45 %
+  EXPECT_FALSE(pair.on(0, false).runaway);
+}
+
 TEST(PairContact, SeparatedPairContributesExactlyNothing) {
   Pair pair(1e5, 0.3e5, 0.5, 2.0);
   pair.place(0, 0.0, 0.0, 0.0, 0.002);
