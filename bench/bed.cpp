@@ -4,9 +4,10 @@
 // simulation.canonical_order = false (each pair once, scattered) and times the two alternately, in
 // chunks, so that their ratio is measured in one run: "canonical order costs <ratio>".
 // Usage: bench_bed [settle_seconds] [timed_steps] [layers] [compare]
-// With BENCH_BED_SETTLED=FILE the settled bed is kept in FILE (a checkpoint) and read from there by
-// the next run with the same arguments, so that two builds can be timed alternately on the same
-// bed without settling it each time (a restart continues bit for bit).
+// With BENCH_BED_SETTLED=FILE the settled bed is kept in FILE (a checkpoint; FILE.scatter for the
+// second bed of compare) and read from there by the next run with the same arguments, so that two
+// builds can be timed alternately on the same bed without settling it each time (a restart
+// continues bit for bit).
 
 #include <chrono>
 #include <cmath>
@@ -45,7 +46,11 @@ double touching_per_particle(const Simulation& sim) {
 // The bed settled for `settle` seconds: from the cache file when it has this bed, else settled here
 // (and cached when a file is named).
 Simulation settled_bed(const Scene& scene, double settle, int layers) {
-  const char* cache = std::getenv("BENCH_BED_SETTLED");
+  const char* cache_variable = std::getenv("BENCH_BED_SETTLED");
+  const std::string cache_name = cache_variable == nullptr ? std::string()
+                                 : std::string(cache_variable) +
+                                       (scene.canonical_order ? "" : ".scatter");
+  const char* cache = cache_variable == nullptr ? nullptr : cache_name.c_str();
   const std::string key = "bench_bed layers " + std::to_string(layers) + " settle " +
                           std::to_string(settle) + (scene.canonical_order ? "" : " scatter");
   if (cache && std::filesystem::exists(cache)) {
@@ -89,8 +94,7 @@ int main(int argc, char** argv) {
   } else {
     Scene scatter_scene = bench::bed_scene(layers);
     scatter_scene.canonical_order = false;
-    Simulation scatter(scatter_scene);
-    scatter.advance(static_cast<std::int64_t>(settle / scatter.time_step() + 0.5));
+    Simulation scatter = settled_bed(scatter_scene, settle, layers);
     double scatter_wall = 0.0;
     for (long done = 0; done < timed_steps; done += 250) {
       wall += timed(sim, 250);

@@ -1,5 +1,5 @@
 // Google Benchmark of the particle-particle contact kernel alone, as the time loop calls it (blocks
-// of 1024 particles), on a settled 4-layer bed, with and without friction; "items_per_second" is
+// of particles), on a settled 4-layer bed, with and without friction; "items_per_second" is
 // particles per second of the kernel.
 
 #include <benchmark/benchmark.h>
@@ -29,7 +29,7 @@ void contact_kernel(benchmark::State& state) {
   const PairConstants c{
       scene.particle_law, 1e-5, {0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}};
   PairBlockScratch scratch;
-  constexpr std::uint32_t block = 1024;
+  const auto block = static_cast<std::uint32_t>(state.range(0));
   std::vector<ContactSum> sums(block);
   const auto n = static_cast<std::uint32_t>(particles.size());
   for (auto _ : state) {
@@ -44,10 +44,17 @@ void contact_kernel(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * particles.size()));
 }
 
-BENCHMARK(contact_kernel<true>)->Name("pair_contacts/friction")->Unit(benchmark::kMicrosecond);
-BENCHMARK(contact_kernel<false>)->Name("pair_contacts/frictionless")->Unit(benchmark::kMicrosecond);
+// the argument: particles per block (the time loop's is Simulation::pair_block, 1024)
+BENCHMARK(contact_kernel<true>)
+    ->Name("pair_contacts/friction")
+    ->Arg(256)
+    ->Arg(1024)
+    ->Arg(4096)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(contact_kernel<false>)->Name("pair_contacts/frictionless")->Arg(1024)->Unit(benchmark::kMicrosecond);
 BENCHMARK(contact_kernel<true, false>)
     ->Name("pair_contacts/friction/every_pair_twice")
+    ->Arg(1024)
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -281,7 +281,9 @@ class Simulation {
   std::vector<std::uint8_t> keep_;
   std::vector<WallState> wall_state_;
   PairBlockScratch pair_scratch_;
-  // particles whose touching pairs are computed in one loop (256 measured a little faster than 64)
+  // particles whose touching pairs are computed in one loop; a pair inside a block is computed once
+  // (bench_contact_kernel: 1024 faster than 256 and 4096; with cells in z-fastest order about 80 %
+  // of the bed's touching entries pair inside a block of 1024)
   static constexpr std::uint32_t pair_block = 1024;
   std::vector<ContactSum> block_sums_ = std::vector<ContactSum>(pair_block);
   std::vector<double> wall_overlap_ = std::vector<double>(pair_block);

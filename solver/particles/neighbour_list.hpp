@@ -1,8 +1,10 @@
 #pragma once
 // Linked-cell neighbour search with a Verlet skin, building a full list: every particle lists all
-// partners within r_i + r_j + skin, sorted by the partner's global id. Each side of a pair computes
-// the pair itself, so per-particle sums run in the canonical partner-id order on any rank count,
-// and no force is ever scattered to a partner (DESIGN.md §3).
+// partners within r_i + r_j + skin, sorted by the partner's global id, so that per-particle sums
+// run in the canonical partner-id order on any rank count (DESIGN.md §3). Each entry knows its
+// mirror (the partner's entry for the pair): the force pass computes a pair inside a block of
+// particles once and hands the partner's entry its result, bit for bit what the partner would
+// compute; no force is ever added into another particle's sum out of order.
 
 #include <array>
 #include <cstdint>
