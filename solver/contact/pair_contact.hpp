@@ -47,7 +47,8 @@ inline void minimum_image(double& dx, double& dy, double& dz, const PairConstant
 // Which touching entries of a block the kernel computes.
 enum class PairSelection {
   every,         // all of them (single calls)
-  once_in_block, // a pair of two particles of the block once (the earlier's entry), the others all
+  once_in_block, // a pair of two particles of the block once (from the earlier's entry); a pair
+                 // whose partner is outside the block (or a ghost) from this side too
   later_partner  // only those whose partner comes later in storage (each pair once; scatter mode)
 };
 
@@ -57,7 +58,9 @@ struct PairBlockScratch {
   std::vector<std::uint32_t> entry;         // entries computed: see compute_touching_entries
   std::vector<std::uint32_t> all_touching;  // every touching entry, in list order (canonical)
   std::vector<std::uint32_t> touches;       // per entry of the block: 1 if it touches
-  std::vector<std::uint32_t> in_block, crossing;  // ... a pair inside the block / leaving it
+  // ... and is computed first: a pair inside the block (later_partner: any later partner) / the
+  // others this side computes (once_in_block)
+  std::vector<std::uint32_t> in_block, crossing;
   std::vector<std::uint32_t> slot;          // per entry of the block: where its result is
   std::vector<double> fx, fy, fz, tx, ty, tz, ex, ey, ez;
   std::vector<double> excess;  // overlap minus half the smaller radius (> 0: runaway)
@@ -111,7 +114,7 @@ struct ComputedEntries {
 //    others;
 // 2. compute the selected touching entries of the whole block in one loop that vectorises (no
 //    branch, no reduction, gathers from the packed PartnerView); unless the selection is every,
-//    the partner's torque too.
+//    the partner's torque too. The results are in o, in the order of o.entry (ComputedEntries).
 template <bool Friction, bool Rolling, PairSelection Select>
 inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32_t last,
                                                 const ParticleStore& p, NeighbourList& list,
@@ -268,8 +271,7 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
 // spring, negated): bit for bit what the partner would compute, as the pair computation is
 // odd-symmetric (see above), so the sums do not depend on which side computed a pair. Pairs that
 // leave the block are computed by both sides. Once = false computes every entry (single calls).
-// Then
-// 3. add each particle's results one by one in list order.
+// Then 3. add each particle's results one by one in list order.
 template <bool Friction, bool Rolling, bool Once = true>
 inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const ParticleStore& p,
                                 NeighbourList& list, const PairConstants& c, PairBlockScratch& o,
@@ -303,6 +305,8 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
       mov[k] = oov[k];
     }
     const std::uint32_t* __restrict mirror = list.mirror.data();
+    const double *__restrict osx = o.sx.data(), *__restrict osy = o.sy.data(),
+                 *__restrict osz = o.sz.data();
     double *__restrict shear_x = list.shear_x.data(), *__restrict shear_y = list.shear_y.data(),
            *__restrict shear_z = list.shear_z.data();
     for (std::uint32_t k = 0; k < n; ++k) {
@@ -310,7 +314,7 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
       slot[m - entries_begin] = at + k;
       if constexpr (Friction) {
         // 0 - s, not -s: a released spring stays +0 on both sides
-        shear_x[m] = 0.0 - o.sx[k], shear_y[m] = 0.0 - o.sy[k], shear_z[m] = 0.0 - o.sz[k];
+        shear_x[m] = 0.0 - osx[k], shear_y[m] = 0.0 - osy[k], shear_z[m] = 0.0 - osz[k];
       }
     }
   }
