@@ -27,7 +27,7 @@ void contact_kernel(benchmark::State& state) {
   NeighbourList list = settled_bed().neighbours();
   const Scene scene = bench::bed_scene(4);
   const PairConstants c{
-      scene.particle_law, 1e-5, {0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}};
+      scene.particle_law, 1e-5, {{0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}}};
   PairBlockScratch scratch;
   const auto block = static_cast<std::uint32_t>(state.range(0));
   std::vector<ContactSum> sums(block);
@@ -43,6 +43,34 @@ void contact_kernel(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * particles.size()));
 }
+
+// The touch test alone (pass 1 of the kernel) over the whole bed's list, portable or AVX2.
+template <bool Avx2>
+void touch_test_bed(benchmark::State& state) {
+  const ParticleStore& particles = settled_bed().particles();
+  NeighbourList list = settled_bed().neighbours();
+  const auto count = static_cast<std::uint32_t>(list.entries());
+  std::vector<std::uint32_t> touches(count);
+  const PeriodicBox box{{0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}};
+  for (auto _ : state) {
+#if defined(__AVX2__)
+    if constexpr (Avx2)
+      touch_test_avx2<true>(particles.view.data(), list.owner.data(), list.partner.data(), count,
+                            box, touches.data(), list.shear_x.data(), list.shear_y.data(),
+                            list.shear_z.data());
+    else
+#endif
+      touch_test_portable<true>(particles.view.data(), list.owner.data(), list.partner.data(),
+                                count, box, touches.data(), list.shear_x.data(),
+                                list.shear_y.data(), list.shear_z.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * particles.size()));
+}
+BENCHMARK(touch_test_bed<false>)->Name("touch_test/portable")->Unit(benchmark::kMicrosecond);
+#if defined(__AVX2__)
+BENCHMARK(touch_test_bed<true>)->Name("touch_test/avx2")->Unit(benchmark::kMicrosecond);
+#endif
 
 // the argument: particles per block (the time loop's is Simulation::pair_block, 1024)
 BENCHMARK(contact_kernel<true>)

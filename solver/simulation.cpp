@@ -803,7 +803,7 @@ bool Simulation::pair_overlap_runs_away(std::uint32_t i, const PairConstants& pa
   for (std::uint32_t e = list_.offset[i]; e < list_.offset[i + 1]; ++e) {
     const std::uint32_t j = list_.partner[e];
     double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
-    minimum_image(dx, dy, dz, pair);
+    minimum_image(dx, dy, dz, pair.box);
     const double overlap = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
     if (overlap > 0.5 * std::min(p.radius[i], p.radius[j])) return true;
   }
@@ -824,7 +824,9 @@ void Simulation::advance_variant(std::int64_t steps) {
   }
   const double rebuild_distance2 = 0.25 * search_.skin() * search_.skin();
   const PairConstants pair{
-      scene_.particle_law, dt, {box.length(0), box.length(1), box.length(2)}, search_.inv_length()};
+      scene_.particle_law,
+      dt,
+      {{box.length(0), box.length(1), box.length(2)}, search_.inv_length()}};
   const WallConstants wall{scene_.wall_law, dt};
   const std::size_t wall_count = walls_.size();
   std::vector<WallState>& wall_state = wall_state_;

@@ -24,6 +24,7 @@
 #include "contact/contact_law.hpp"
 #include "contact/contact_sum.hpp"
 #include "contact/force_parts.hpp"
+#include "contact/touch_test.hpp"
 #include "particles/neighbour_list.hpp"
 #include "particles/particle_store.hpp"
 
@@ -32,17 +33,8 @@ namespace screendem {
 struct PairConstants {
   ContactLaw law;
   double dt;
-  std::array<double, 3> length;      // box lengths
-  std::array<double, 3> inv_length;  // 1/L on periodic axes, else 0
+  PeriodicBox box;  // the minimum image
 };
-
-// d -= L nearbyint(d / L) on the periodic axes (inv_length is 0 on the others). Round half to even
-// is odd-symmetric, like everything in the pair computation.
-inline void minimum_image(double& dx, double& dy, double& dz, const PairConstants& c) {
-  dx -= c.length[0] * std::nearbyint(dx * c.inv_length[0]);
-  dy -= c.length[1] * std::nearbyint(dy * c.inv_length[1]);
-  dz -= c.length[2] * std::nearbyint(dz * c.inv_length[2]);
-}
 
 // Which touching entries of a block the kernel computes.
 enum class PairSelection {
@@ -126,7 +118,8 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
   const std::uint32_t* __restrict partner = list.partner.data();
   o.reserve(list.offset[last] - list.offset[first] + 1);
 
-  // pass 1: a flat loop over the block's entries that vectorises, then a branch-free compaction
+  // pass 1: the touch test over the block's entries (releasing the springs of those that do not
+  // touch), the selection from the flags, then a branch-free compaction
   const std::uint32_t* __restrict owner = list.owner.data();
   const std::uint32_t entries_begin = list.offset[first], entries_end = list.offset[last];
   std::uint32_t* __restrict touches = o.touches.data();
@@ -135,36 +128,21 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
   const std::uint32_t* __restrict block_owner = owner + entries_begin;
   const std::uint32_t* __restrict block_partner = partner + entries_begin;
   const std::uint32_t block_entries = entries_end - entries_begin;
+  touch_test<Friction>(view, block_owner, block_partner, block_entries, c.box, touches,
+                       list.shear_x.data() + entries_begin, list.shear_y.data() + entries_begin,
+                       list.shear_z.data() + entries_begin);
+  if constexpr (Select == PairSelection::once_in_block) {
 #pragma omp simd
-  for (std::uint32_t k = 0; k < block_entries; ++k) {
-    const PartnerView& pi = view[block_owner[k]];
-    const PartnerView& pj = view[block_partner[k]];
-    double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
-    minimum_image(dx, dy, dz, c);
-    const double reach = pi.radius + pj.radius;
-    touches[k] = dx * dx + dy * dy + dz * dz < reach * reach;
-    if constexpr (Select == PairSelection::once_in_block) {
+    for (std::uint32_t k = 0; k < block_entries; ++k) {
       const std::uint32_t j = block_partner[k];
       const std::uint32_t inside = (j >= first) & (j < last);
       in_block[k] = touches[k] & inside & (j > block_owner[k]);
       crossing[k] = touches[k] & (inside ^ 1u);
-    } else if constexpr (Select == PairSelection::later_partner) {
-      in_block[k] = touches[k] & (block_partner[k] > block_owner[k]);
     }
-  }
-  if constexpr (Friction) {
-    // a spring whose contact ended is released; as a mask, not a branch: about a third of the
-    // entries of a resting bed do not touch, in no predictable pattern
-    double *__restrict bx = list.shear_x.data() + entries_begin,
-           *__restrict by = list.shear_y.data() + entries_begin,
-           *__restrict bz = list.shear_z.data() + entries_begin;
+  } else if constexpr (Select == PairSelection::later_partner) {
 #pragma omp simd
-    for (std::uint32_t k = 0; k < block_entries; ++k) {
-      const std::uint64_t mask = 0 - static_cast<std::uint64_t>(touches[k]);
-      bx[k] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(bx[k]) & mask);
-      by[k] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(by[k]) & mask);
-      bz[k] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(bz[k]) & mask);
-    }
+    for (std::uint32_t k = 0; k < block_entries; ++k)
+      in_block[k] = touches[k] & (block_partner[k] > block_owner[k]);
   }
   ComputedEntries computed;
   std::uint32_t* __restrict selected = o.entry.data();
@@ -200,7 +178,7 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
     const PartnerView& pi = view[owner[e]];
     const PartnerView& pj = view[partner[e]];
     double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
-    minimum_image(dx, dy, dz, c);
+    minimum_image(dx, dy, dz, c.box);
     const double ri = pi.radius, rj = pj.radius;
     const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
     const double overlap = (ri + rj) - dist;

@@ -29,8 +29,8 @@ struct Pair {
     list.shear_x = list.shear_y = list.shear_z = {0.0, 0.0};
     constants.law = ContactLaw{kn, 1.0, kt, mu, 0.0};
     constants.dt = 1e-6;
-    constants.length = {1, 1, 1};
-    constants.inv_length = {0, 0, 0};
+    constants.box.length = {1, 1, 1};
+    constants.box.inv_length = {0, 0, 0};
   }
   void place(int k, double x, double y, double z, double r) {
     p.x[k] = x, p.y[k] = y, p.z[k] = z, p.radius[k] = r;

@@ -4,54 +4,15 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
 #include <vector>
 
 #include "contact/pair_contact.hpp"
+#include "random_packing.hpp"
 
 namespace screendem {
 namespace {
-
-struct Packing {
-  ParticleStore p;
-  NeighbourList list;
-  PairConstants constants{};
-};
-
-// Polydisperse spheres in a periodic box, dense enough that most have several contacts, with
-// random velocities and random springs (the same spring, negated, on both sides of a pair).
-Packing random_packing(std::size_t n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  Packing k;
-  const double side = 0.012;
-  CellBox box{{0, 0, 0}, {side, side, side}, {true, true, false}};
-  k.p.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    k.p.x[i] = side * u(rng), k.p.y[i] = side * u(rng), k.p.z[i] = side * u(rng);
-    k.p.radius[i] = 0.0008 + 0.0004 * u(rng);
-    k.p.mass[i] = 1e-5 * (1.0 + u(rng));
-    k.p.inv_inertia[i] = 1e9 * (1.0 + u(rng));
-    k.p.id[i] = 5000 + 3 * (n - i);
-    for (auto* v : {&k.p.pvx, &k.p.pvy, &k.p.pvz}) (*v)[i] = u(rng) - 0.5;
-    for (auto* w : {&k.p.pwx, &k.p.pwy, &k.p.pwz}) (*w)[i] = 100.0 * (u(rng) - 0.5);
-  }
-  NeighbourSearch search(box, 0.0003, 0.0012);
-  search.rebuild(k.p, k.list, 0.3);
-  for (std::uint32_t i = 0; i < k.p.size(); ++i)
-    for (std::uint32_t e = k.list.offset[i]; e < k.list.offset[i + 1]; ++e) {
-      const std::uint32_t j = k.list.partner[e], m = k.list.mirror[e];
-      if (j < i) continue;
-      k.list.shear_x[e] = 1e-5 * (u(rng) - 0.5), k.list.shear_x[m] = -k.list.shear_x[e];
-      k.list.shear_y[e] = 1e-5 * (u(rng) - 0.5), k.list.shear_y[m] = -k.list.shear_y[e];
-      k.list.shear_z[e] = 1e-5 * (u(rng) - 0.5), k.list.shear_z[m] = -k.list.shear_z[e];
-    }
-  k.constants.law = ContactLaw{1e4, 0.5, 2.0 / 7.0 * 1e4, 0.5, 0.05};
-  k.constants.dt = 1e-6;
-  k.constants.length = {side, side, side};
-  k.constants.inv_length = search.inv_length();
-  return k;
-}
+using test_support::Packing;
+using test_support::random_packing;
 
 template <bool Friction, bool Rolling, bool Once>
 std::vector<ContactSum> sums_in_blocks(Packing& k, std::uint32_t block) {
