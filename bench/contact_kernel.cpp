@@ -72,6 +72,56 @@ BENCHMARK(touch_test_bed<false>)->Name("touch_test/portable")->Unit(benchmark::k
 BENCHMARK(touch_test_bed<true>)->Name("touch_test/avx2")->Unit(benchmark::kMicrosecond);
 #endif
 
+// Pass 2 alone (the contacts of the touching entries, each pair from both sides) over the whole
+// bed's list, portable or AVX2.
+template <int Lanes>
+void entry_forces_bed(benchmark::State& state) {
+  const ParticleStore& particles = settled_bed().particles();
+  const NeighbourList& list = settled_bed().neighbours();
+  const auto count = static_cast<std::uint32_t>(list.entries());
+  std::vector<std::uint32_t> touches(count), entry(count + 16);
+  NeighbourList springs = list;
+  const PairConstants c{
+      bench::bed_scene(4).particle_law, 1e-5, {{0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}}};
+  touch_test_portable<true>(particles.view.data(), list.owner.data(), list.partner.data(), count,
+                            c.box, touches.data(), springs.shear_x.data(), springs.shear_y.data(),
+                            springs.shear_z.data());
+  const std::uint32_t touching = compact_flagged(touches.data(), count, 0, entry.data());
+  std::vector<std::vector<double>> out(16, std::vector<double>(touching));
+  const EntryForceArrays a{list.damping.data(), springs.shear_x.data(), springs.shear_y.data(),
+                           springs.shear_z.data(), out[0].data(), out[1].data(), out[2].data(),
+                           out[3].data(), out[4].data(), out[5].data(), out[6].data(),
+                           out[7].data(), out[8].data(), out[9].data(), out[10].data(),
+                           out[11].data(), out[12].data(), out[13].data(), out[14].data(),
+                           out[15].data()};
+  for (auto _ : state) {
+#if defined(__AVX512F__)
+    if constexpr (Lanes == 8)
+      entry_forces_avx512<true, false, true>(particles.view.data(), list.owner.data(),
+                                             list.partner.data(), entry.data(), touching, c, a);
+    else
+#endif
+#if defined(__AVX2__)
+    if constexpr (Lanes == 4)
+      entry_forces_avx2<true, false, true>(particles.view.data(), list.owner.data(),
+                                           list.partner.data(), entry.data(), touching, c, a);
+    else
+#endif
+      entry_forces_portable<true, false, true>(particles.view.data(), list.owner.data(),
+                                               list.partner.data(), entry.data(), 0, touching, c,
+                                               a);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * touching));
+}
+BENCHMARK(entry_forces_bed<1>)->Name("entry_forces/portable")->Unit(benchmark::kMicrosecond);
+#if defined(__AVX2__)
+BENCHMARK(entry_forces_bed<4>)->Name("entry_forces/avx2")->Unit(benchmark::kMicrosecond);
+#endif
+#if defined(__AVX512F__)
+BENCHMARK(entry_forces_bed<8>)->Name("entry_forces/avx512")->Unit(benchmark::kMicrosecond);
+#endif
+
 // the argument: particles per block (the time loop's is Simulation::pair_block, 1024)
 BENCHMARK(contact_kernel<true>)
     ->Name("pair_contacts/friction")

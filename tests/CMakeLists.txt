@@ -16,6 +16,7 @@ add_executable(unit_tests
   unit/pair_contact_test.cpp
   unit/pair_once_test.cpp
   unit/touch_test_test.cpp
+  unit/entry_forces_test.cpp
   unit/neighbour_search_test.cpp
   unit/config_test.cpp
   unit/partition_test.cpp

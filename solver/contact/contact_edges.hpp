@@ -12,20 +12,20 @@
 // dt/2 (k overlap - gamma v_n). The difference is returned as a force applied in the second
 // half-kick only (impulse dt/2 times it), which makes the rebound error second order.
 
-#include <cmath>
+#include "contact/lanes.hpp"
 
 namespace screendem {
 
 // Normal correction force (scalar along n) for a contact with this overlap, normal speed v_n
 // (negative approaching), spring force k overlap and dashpot coefficient gamma.
-inline double contact_edge_correction(double overlap, double vn, double spring_force, double gamma,
-                                      double dt) {
-  const double swept = std::fabs(vn) * dt;
+template <class T>
+[[gnu::always_inline]] inline T contact_edge_correction(T overlap, T vn, T spring_force, T gamma, double dt) {
+  const T swept = abs_of(vn) * dt;
   // "<=" with a little slack: a contact that starts exactly at the step (a sphere placed touching)
   // is new too, and its overlap equals the swept distance only up to round-off
-  const bool edge = overlap <= swept * (1.0 + 1e-9);
-  const double f = edge ? overlap / swept : 1.0;
-  return edge ? (f - 1.0) * spring_force + (2.0 * f - 1.0) * (-gamma * vn) : 0.0;
+  const auto edge = overlap <= swept * (1.0 + 1e-9);
+  const T f = select(edge, overlap / swept, splat<T>(1.0));
+  return select(edge, (f - 1.0) * spring_force + (2.0 * f - 1.0) * (-gamma * vn), splat<T>(0.0));
 }
 
 }  // namespace screendem

@@ -1,13 +1,8 @@
 #pragma once
 // Particle-particle contacts of a block of particles against all partners in their lists
-// (PHYSICS.md §2): geometry once, then the normal spring-dashpot, the tangential spring and rolling
-// resistance read it.
-//
-// Every expression is written so that swapping i and j negates it exactly in floating point
-// (a - b = -(b - a), products of negated factors, commutative sums). Both sides of a pair therefore
-// compute bit-identical, opposite forces without talking to each other, which is what makes the
-// result independent of which rank owns which particle, and lets one side of a pair compute it for
-// both. The loops have no data-dependent branch.
+// (PHYSICS.md §2), in three passes: which entries touch (touch_test.hpp), the contacts of those
+// selected (entry_forces.hpp, pair_force.hpp), then each particle's sum in list order. The loops
+// have no data-dependent branch.
 
 #include <algorithm>
 #include <array>
@@ -20,21 +15,14 @@
 #include <immintrin.h>
 #endif
 
-#include "contact/contact_edges.hpp"
-#include "contact/contact_law.hpp"
 #include "contact/contact_sum.hpp"
-#include "contact/force_parts.hpp"
+#include "contact/entry_forces.hpp"
+#include "contact/pair_force.hpp"
 #include "contact/touch_test.hpp"
 #include "particles/neighbour_list.hpp"
 #include "particles/particle_store.hpp"
 
 namespace screendem {
-
-struct PairConstants {
-  ContactLaw law;
-  double dt;
-  PeriodicBox box;  // the minimum image
-};
 
 // Which touching entries of a block the kernel computes.
 enum class PairSelection {
@@ -104,16 +92,13 @@ struct ComputedEntries {
 // Passes 1 and 2 for the entries of particles first .. last-1:
 // 1. find the entries that touch (cheap: positions and radii) and release the springs of the
 //    others;
-// 2. compute the selected touching entries of the whole block in one loop that vectorises (no
-//    branch, no reduction, gathers from the packed PartnerView); unless the selection is every,
-//    the partner's torque too. The results are in o, in the order of o.entry (ComputedEntries).
+// 2. compute the selected touching entries of the whole block (entry_forces); unless the
+//    selection is every, the partner's torque too. The results are in o, in the order of o.entry (ComputedEntries).
 template <bool Friction, bool Rolling, PairSelection Select>
 inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32_t last,
                                                 const ParticleStore& p, NeighbourList& list,
                                                 const PairConstants& c, PairBlockScratch& o) {
   constexpr bool with_partner = Select != PairSelection::every;
-  const double kn = c.law.normal_stiffness, kt = c.law.tangential_stiffness, mu = c.law.friction;
-  const double mu_roll = c.law.rolling_friction, dt = c.dt;
   const PartnerView* __restrict view = p.view.data();
   const std::uint32_t* __restrict partner = list.partner.data();
   o.reserve(list.offset[last] - list.offset[first] + 1);
@@ -162,79 +147,21 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
   const std::uint32_t* __restrict touching_entry = selected;
 
   // pass 2
-  const double* __restrict damping = list.damping.data();
-  double *__restrict shear_x = list.shear_x.data(), *__restrict shear_y = list.shear_y.data(),
-         *__restrict shear_z = list.shear_z.data();
-  double* __restrict ofx = o.fx.data(), * __restrict ofy = o.fy.data(), * __restrict ofz = o.fz.data();
-  double* __restrict otx = o.tx.data(), * __restrict oty = o.ty.data(), * __restrict otz = o.tz.data();
-  double* __restrict oex = o.ex.data(), * __restrict oey = o.ey.data(), * __restrict oez = o.ez.data();
-  double* __restrict oov = o.excess.data();
-  double *__restrict osx = o.sx.data(), *__restrict osy = o.sy.data(), *__restrict osz = o.sz.data();
-  double *__restrict optx = o.partner_tx.data(), *__restrict opty = o.partner_ty.data(),
-         *__restrict optz = o.partner_tz.data();
-#pragma omp simd
-  for (std::uint32_t k = 0; k < touching_count; ++k) {
-    const std::uint32_t e = touching_entry[k];
-    const PartnerView& pi = view[owner[e]];
-    const PartnerView& pj = view[partner[e]];
-    double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
-    minimum_image(dx, dy, dz, c.box);
-    const double ri = pi.radius, rj = pj.radius;
-    const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double overlap = (ri + rj) - dist;
-    const bool touching = overlap > 0.0;
-    const double inv_dist = 1.0 / dist;
-    const double nx = dx * inv_dist, ny = dy * inv_dist, nz = dz * inv_dist;
-    // lever arms to the contact point, a = r - overlap/2
-    const double ai = ri - 0.5 * overlap, aj = rj - 0.5 * overlap;
-    const double wxi = pi.wx, wyi = pi.wy, wzi = pi.wz, wxj = pj.wx, wyj = pj.wy, wzj = pj.wz;
-    // relative velocity at the contact point: (v_i - v_j) - (a_i w_i x n + a_j w_j x n)
-    const double rx = (pi.vx - pj.vx) - (ai * (wyi * nz - wzi * ny) + aj * (wyj * nz - wzj * ny));
-    const double ry = (pi.vy - pj.vy) - (ai * (wzi * nx - wxi * nz) + aj * (wzj * nx - wxj * nz));
-    const double rz = (pi.vz - pj.vz) - (ai * (wxi * ny - wyi * nx) + aj * (wxj * ny - wyj * nx));
-    const double vn = rx * nx + ry * ny + rz * nz;
-    // normal: unclamped spring-dashpot
-    const double spring = kn * overlap;
-    const double fn = spring - damping[e] * vn;
-    const double edge = contact_edge_correction(overlap, vn, spring, damping[e], dt);
-    double cx = fn * nx, cy = fn * ny, cz = fn * nz;
-    double mx = 0.0, my = 0.0, mz = 0.0, pmx = 0.0, pmy = 0.0, pmz = 0.0;
-    if constexpr (Friction) {
-      double sx = shear_x[e], sy = shear_y[e], sz = shear_z[e], ftx, fty, ftz;
-      tangential_spring(sx, sy, sz, nx, ny, nz, rx - vn * nx, ry - vn * ny, rz - vn * nz, kt,
-                        mu * std::fabs(fn), dt, ftx, fty, ftz);
-      osx[k] = touching ? sx : 0.0, osy[k] = touching ? sy : 0.0, osz[k] = touching ? sz : 0.0;
-      cx += ftx, cy += fty, cz += ftz;
-      // M_i = (-a_i n) x F_t
-      mx = -(ai * (ny * ftz - nz * fty));
-      my = -(ai * (nz * ftx - nx * ftz));
-      mz = -(ai * (nx * fty - ny * ftx));
-      // and on j, (-a_j (-n)) x (-F_t) = -(a_j n x F_t)
-      pmx = -(aj * (ny * ftz - nz * fty));
-      pmy = -(aj * (nz * ftx - nx * ftz));
-      pmz = -(aj * (nx * fty - ny * ftx));
-    }
-    if constexpr (Rolling) {
-      double rmx = 0.0, rmy = 0.0, rmz = 0.0;
-      rolling_torque(wxi - wxj, wyi - wyj, wzi - wzj, nx, ny, nz,
-                     mu_roll * (ri * rj / (ri + rj)) * std::fabs(fn),
-                     pi.inv_inertia + pj.inv_inertia, dt, rmx, rmy, rmz);
-      mx += rmx, my += rmy, mz += rmz;
-      pmx -= rmx, pmy -= rmy, pmz -= rmz;  // the rolling torque is antisymmetric
-    }
-    ofx[k] = touching ? cx : 0.0, ofy[k] = touching ? cy : 0.0, ofz[k] = touching ? cz : 0.0;
-    otx[k] = touching ? mx : 0.0, oty[k] = touching ? my : 0.0, otz[k] = touching ? mz : 0.0;
-    oex[k] = touching ? edge * nx : 0.0, oey[k] = touching ? edge * ny : 0.0;
-    oez[k] = touching ? edge * nz : 0.0;
-    // overlap beyond half the smaller radius (positive: runaway)
-    oov[k] = touching ? overlap - 0.5 * std::min(ri, rj) : -1.0;
-    if constexpr (with_partner) {
-      optx[k] = touching ? pmx : 0.0, opty[k] = touching ? pmy : 0.0,
-      optz[k] = touching ? pmz : 0.0;
-    }
-  }
+  const EntryForceArrays arrays{list.damping.data(), list.shear_x.data(), list.shear_y.data(),
+                                list.shear_z.data(),  o.fx.data(),       o.fy.data(),
+                                o.fz.data(),          o.tx.data(),       o.ty.data(),
+                                o.tz.data(),          o.partner_tx.data(), o.partner_ty.data(),
+                                o.partner_tz.data(),  o.ex.data(),       o.ey.data(),
+                                o.ez.data(),          o.excess.data(),   o.sx.data(),
+                                o.sy.data(),          o.sz.data()};
+  entry_forces<Friction, Rolling, with_partner>(view, owner, partner, touching_entry,
+                                                touching_count, c, arrays);
   if constexpr (Friction) {
     // the springs back into the list: plain stores (a vector scatter costs more on some machines)
+    double *__restrict shear_x = list.shear_x.data(), *__restrict shear_y = list.shear_y.data(),
+           *__restrict shear_z = list.shear_z.data();
+    const double *__restrict osx = o.sx.data(), *__restrict osy = o.sy.data(),
+                 *__restrict osz = o.sz.data();
     for (std::uint32_t k = 0; k < touching_count; ++k) {
       const std::uint32_t e = touching_entry[k];
       shear_x[e] = osx[k], shear_y[e] = osy[k], shear_z[e] = osz[k];
@@ -247,7 +174,7 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
 // partners' global-id order. Once = true (the time loop) computes a pair of two particles of the
 // block once and gives the partner's entry the negated result with the partner's torque (and the
 // spring, negated): bit for bit what the partner would compute, as the pair computation is
-// odd-symmetric (see above), so the sums do not depend on which side computed a pair. Pairs that
+// odd-symmetric (pair_force.hpp), so the sums do not depend on which side computed a pair. Pairs that
 // leave the block are computed by both sides. Once = false computes every entry (single calls).
 // Then 3. add each particle's results one by one in list order.
 template <bool Friction, bool Rolling, bool Once = true>

@@ -16,6 +16,7 @@
 #include <immintrin.h>
 #endif
 
+#include "contact/lanes.hpp"
 #include "particles/particle_store.hpp"
 
 namespace screendem {
@@ -28,10 +29,11 @@ struct PeriodicBox {
 
 // d -= L nearbyint(d / L) on the periodic axes (inv_length is 0 on the others). Round half to even
 // is odd-symmetric, like everything in the pair computation.
-inline void minimum_image(double& dx, double& dy, double& dz, const PeriodicBox& b) {
-  dx -= b.length[0] * std::nearbyint(dx * b.inv_length[0]);
-  dy -= b.length[1] * std::nearbyint(dy * b.inv_length[1]);
-  dz -= b.length[2] * std::nearbyint(dz * b.inv_length[2]);
+template <class T>
+inline void minimum_image(T& dx, T& dy, T& dz, const PeriodicBox& b) {
+  dx -= b.length[0] * nearest_of(dx * b.inv_length[0]);
+  dy -= b.length[1] * nearest_of(dy * b.inv_length[1]);
+  dz -= b.length[2] * nearest_of(dz * b.inv_length[2]);
 }
 
 // The entries k < count of a block (owner[k], partner[k] index view): touches[k] = 1 if they touch,
@@ -89,12 +91,10 @@ inline void touch_test_avx2(const PartnerView* __restrict view,
       const __m256d c = _mm256_loadu_pd(&view[partner[k + l]].x);
       row[l] = _mm256_blend_pd(_mm256_sub_pd(a, c), _mm256_add_pd(a, c), 0b1000);
     }
-    // transpose: lanes are entries
-    const __m256d t0 = _mm256_unpacklo_pd(row[0], row[1]), t1 = _mm256_unpackhi_pd(row[0], row[1]);
-    const __m256d t2 = _mm256_unpacklo_pd(row[2], row[3]), t3 = _mm256_unpackhi_pd(row[2], row[3]);
-    __m256d dx = _mm256_permute2f128_pd(t0, t2, 0x20), dz = _mm256_permute2f128_pd(t0, t2, 0x31);
-    __m256d dy = _mm256_permute2f128_pd(t1, t3, 0x20);
-    const __m256d reach = _mm256_permute2f128_pd(t1, t3, 0x31);
+    __m256d column[4];  // lanes are entries: dx, dy, dz, reach
+    transpose4(row, column);
+    __m256d dx = column[0], dy = column[1], dz = column[2];
+    const __m256d reach = column[3];
     dx = _mm256_sub_pd(dx, _mm256_mul_pd(lx, _mm256_round_pd(_mm256_mul_pd(dx, ilx), nearest)));
     dy = _mm256_sub_pd(dy, _mm256_mul_pd(ly, _mm256_round_pd(_mm256_mul_pd(dy, ily), nearest)));
     dz = _mm256_sub_pd(dz, _mm256_mul_pd(lz, _mm256_round_pd(_mm256_mul_pd(dz, ilz), nearest)));
