@@ -45,7 +45,7 @@ void contact_kernel(benchmark::State& state) {
 }
 
 // The touch test alone (pass 1 of the kernel) over the whole bed's list, portable or AVX2.
-template <bool Avx2>
+template <int Lanes>
 void touch_test_bed(benchmark::State& state) {
   const ParticleStore& particles = settled_bed().particles();
   NeighbourList list = settled_bed().neighbours();
@@ -53,8 +53,15 @@ void touch_test_bed(benchmark::State& state) {
   std::vector<std::uint32_t> touches(count);
   const PeriodicBox box{{0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}};
   for (auto _ : state) {
+#if defined(__AVX512F__)
+    if constexpr (Lanes == 8)
+      touch_test_avx512<true>(particles.view.data(), list.owner.data(), list.partner.data(),
+                              count, box, touches.data(), list.shear_x.data(),
+                              list.shear_y.data(), list.shear_z.data());
+    else
+#endif
 #if defined(__AVX2__)
-    if constexpr (Avx2)
+    if constexpr (Lanes == 4)
       touch_test_avx2<true>(particles.view.data(), list.owner.data(), list.partner.data(), count,
                             box, touches.data(), list.shear_x.data(), list.shear_y.data(),
                             list.shear_z.data());
@@ -67,9 +74,12 @@ void touch_test_bed(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * particles.size()));
 }
-BENCHMARK(touch_test_bed<false>)->Name("touch_test/portable")->Unit(benchmark::kMicrosecond);
+BENCHMARK(touch_test_bed<1>)->Name("touch_test/portable")->Unit(benchmark::kMicrosecond);
 #if defined(__AVX2__)
-BENCHMARK(touch_test_bed<true>)->Name("touch_test/avx2")->Unit(benchmark::kMicrosecond);
+BENCHMARK(touch_test_bed<4>)->Name("touch_test/avx2")->Unit(benchmark::kMicrosecond);
+#endif
+#if defined(__AVX512F__)
+BENCHMARK(touch_test_bed<8>)->Name("touch_test/avx512")->Unit(benchmark::kMicrosecond);
 #endif
 
 // Pass 2 alone (the contacts of the touching entries, each pair from both sides) over the whole

@@ -38,6 +38,7 @@ inline Double4 nearest_of(Double4 x) {
 // Eight doubles in a 512-bit register (full width on Zen 5 and recent Intel: twice the work of
 // Double4 per instruction, including the divisions and square roots).
 typedef double Double8 __attribute__((vector_size(64)));
+typedef long long Mask8 __attribute__((vector_size(64)));  // what comparing two Double8 gives
 
 // (the masked forms, all lanes: GCC 12's unmasked ones start from an "undefined" register that
 // -Wmaybe-uninitialized reports)

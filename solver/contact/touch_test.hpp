@@ -115,11 +115,49 @@ inline void touch_test_avx2(const PartnerView* __restrict view,
 }
 #endif
 
+#if defined(__AVX512F__)
+// Eight entries at a time (GCC's vector operations on Double8, see lanes.hpp), the rest as above.
+template <bool Friction>
+inline void touch_test_avx512(const PartnerView* __restrict view,
+                              const std::uint32_t* __restrict owner,
+                              const std::uint32_t* __restrict partner, std::uint32_t count,
+                              const PeriodicBox& b, std::uint32_t* __restrict touches,
+                              double* __restrict sx, double* __restrict sy,
+                              double* __restrict sz) {
+  typedef std::uint32_t Flags8 __attribute__((vector_size(32)));
+  std::uint32_t k = 0;
+  for (; k + 8 <= count; k += 8) {
+    __m256d row[8];
+    for (int l = 0; l < 8; ++l) {
+      const __m256d a = _mm256_loadu_pd(&view[owner[k + l]].x);
+      const __m256d c = _mm256_loadu_pd(&view[partner[k + l]].x);
+      row[l] = _mm256_blend_pd(_mm256_sub_pd(a, c), _mm256_add_pd(a, c), 0b1000);
+    }
+    Double8 column[4];  // lanes are entries: dx, dy, dz, reach
+    transpose8x4(row, column);
+    Double8 dx = column[0], dy = column[1], dz = column[2];
+    minimum_image(dx, dy, dz, b);
+    const Mask8 touching = dx * dx + dy * dy + dz * dz < column[3] * column[3];
+    const Flags8 flags = __builtin_convertvector(touching & 1, Flags8);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(touches + k), reinterpret_cast<const __m256i&>(flags));
+    if constexpr (Friction)
+      for (double* s : {sx, sy, sz}) {
+        const Double8 v = _mm512_loadu_pd(s + k);
+        _mm512_storeu_pd(s + k, reinterpret_cast<Double8>(reinterpret_cast<Mask8>(v) & touching));
+      }
+  }
+  touch_test_avx2<Friction>(view, owner + k, partner + k, count - k, b, touches + k, sx + k,
+                            sy + k, sz + k);
+}
+#endif
+
 template <bool Friction>
 inline void touch_test(const PartnerView* view, const std::uint32_t* owner,
                        const std::uint32_t* partner, std::uint32_t count, const PeriodicBox& b,
                        std::uint32_t* touches, double* sx, double* sy, double* sz) {
-#if defined(__AVX2__)
+#if defined(__AVX512F__)
+  touch_test_avx512<Friction>(view, owner, partner, count, b, touches, sx, sy, sz);
+#elif defined(__AVX2__)
   touch_test_avx2<Friction>(view, owner, partner, count, b, touches, sx, sy, sz);
 #else
   touch_test_portable<Friction>(view, owner, partner, count, b, touches, sx, sy, sz);
