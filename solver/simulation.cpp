@@ -317,7 +317,7 @@ CheckpointState Simulation::checkpoint() const {
   for (const ClumpBody& b : bodies_)
     if (!b.members.empty()) pack_body(b, bodies);
   ContactHistory local;
-  if (variant_.friction) export_history(particles_, list_, local);
+  if (variant_.friction) export_history(particles_, list_, local, spring_holders());
   for (std::size_t k = 0; k < local.size(); ++k) {
     append_bytes(springs, local.owner[k]);
     append_bytes(springs, local.partner[k]);
@@ -585,7 +585,7 @@ void Simulation::create_particles(const Scene& scene) {
 
 void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
   // the springs leave the old list by pair of ids and come back into the new one
-  if (variant_.friction) export_history(particles_, list_, history_);
+  if (variant_.friction) export_history(particles_, list_, history_, spring_holders());
   if (decomposition_) rebalance();  // needs the old list (its costs)
   particles_.drop_ghosts();  // keep is indexed over the owned particles
   if (keep && clumps_) index_members();  // the removals below look members up, without ghosts

@@ -226,6 +226,10 @@ class Simulation {
   void raise_if_bad(std::uint32_t i, const ContactSum& sum) const;
   // Whether one of particle i's pair overlaps is above half the smaller radius.
   bool pair_overlap_runs_away(std::uint32_t i, const PairConstants& pair) const;
+  // which list entries hold the springs (the canonical order keeps them on both sides)
+  SpringHolders spring_holders() const {
+    return variant_.canonical ? SpringHolders::every_entry : SpringHolders::later_partner;
+  }
 
   Scene scene_;
   KernelVariant variant_;

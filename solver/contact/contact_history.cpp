@@ -42,12 +42,36 @@ void ContactHistory::sort() {
 }
 
 void export_history(const ParticleStore& particles, const NeighbourList& list,
-                    ContactHistory& history) {
+                    ContactHistory& history, SpringHolders holders) {
   history.clear();
   if (list.offset.size() != particles.size() + 1) return;  // no list yet
-  // Each spring in both orientations (the partner's is the exact negative): with
-  // simulation.canonical_order = false only the entry that computes a pair holds its spring, and
-  // which entry that is can change with the storage order at the next rebuild.
+  const auto holds_spring = [&list](std::uint32_t e) {
+    return list.shear_x[e] != 0.0 || list.shear_y[e] != 0.0 || list.shear_z[e] != 0.0;
+  };
+  const auto owners = static_cast<std::uint32_t>(list.offset.size() - 1);
+  if (holders == SpringHolders::every_entry) {
+    // a particle's entries run in partner-id order already: the particles in id order give the
+    // rows sorted (a sort of the particles, not of the rows)
+    thread_local std::vector<std::uint32_t> by_id;
+    by_id.resize(owners);
+    for (std::uint32_t i = 0; i < owners; ++i) by_id[i] = i;
+    std::sort(by_id.begin(), by_id.end(),
+              [&particles](std::uint32_t a, std::uint32_t b) {
+                return particles.id[a] < particles.id[b];
+              });
+    for (const std::uint32_t i : by_id)
+      for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
+        if (!holds_spring(e)) continue;
+        history.owner.push_back(particles.id[i]);
+        history.partner.push_back(list.partner_id[e]);
+        history.shear_x.push_back(list.shear_x[e]);
+        history.shear_y.push_back(list.shear_y[e]);
+        history.shear_z.push_back(list.shear_z[e]);
+      }
+    return;
+  }
+  // one side holds each spring: both orientations from it (the partner's is the exact negative);
+  // which entry that is can change with the storage order at the next rebuild
   struct Spring {
     GlobalId owner, partner;
     double x, y, z;
@@ -55,22 +79,20 @@ void export_history(const ParticleStore& particles, const NeighbourList& list,
   thread_local std::vector<Spring> springs;
   springs.clear();
   for (std::uint32_t e = 0; e < list.entries(); ++e) {
-    if (list.shear_x[e] == 0.0 && list.shear_y[e] == 0.0 && list.shear_z[e] == 0.0) continue;
+    if (list.partner[e] < list.owner[e] || !holds_spring(e)) continue;
     const GlobalId owner = particles.id[list.owner[e]], partner = list.partner_id[e];
     springs.push_back({owner, partner, list.shear_x[e], list.shear_y[e], list.shear_z[e]});
     springs.push_back({partner, owner, -list.shear_x[e], -list.shear_y[e], -list.shear_z[e]});
   }
-  auto key_less = [](const Spring& a, const Spring& b) {
+  std::sort(springs.begin(), springs.end(), [](const Spring& a, const Spring& b) {
     return a.owner != b.owner ? a.owner < b.owner : a.partner < b.partner;
-  };
-  std::sort(springs.begin(), springs.end(), key_less);
-  for (std::size_t k = 0; k < springs.size(); ++k) {
-    if (k > 0 && !key_less(springs[k - 1], springs[k])) continue;  // the same pair twice
-    history.owner.push_back(springs[k].owner);
-    history.partner.push_back(springs[k].partner);
-    history.shear_x.push_back(springs[k].x);
-    history.shear_y.push_back(springs[k].y);
-    history.shear_z.push_back(springs[k].z);
+  });
+  for (const Spring& s : springs) {
+    history.owner.push_back(s.owner);
+    history.partner.push_back(s.partner);
+    history.shear_x.push_back(s.x);
+    history.shear_y.push_back(s.y);
+    history.shear_z.push_back(s.z);
   }
 }
 

@@ -20,9 +20,16 @@ struct ContactHistory {
   void sort();
 };
 
+// Which list entries hold a pair's spring.
+enum class SpringHolders {
+  every_entry,   // both sides (simulation.canonical_order): each entry gives its own orientation
+  later_partner  // only the side whose partner comes later in storage (the one that computes the
+                 // pair with canonical_order = false; the other side's spring is stale)
+};
+
 // Collects the non-zero springs of the list, sorted by (owner id, partner id).
 void export_history(const ParticleStore& particles, const NeighbourList& list,
-                    ContactHistory& history);
+                    ContactHistory& history, SpringHolders holders);
 // Sets each list entry's spring from the history (zero where the pair has none).
 void import_history(const ParticleStore& particles, const ContactHistory& history,
                     NeighbourList& list);

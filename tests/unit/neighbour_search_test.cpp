@@ -104,11 +104,14 @@ void expect_history_survives_reorder(bool only_one_side) {
   search.rebuild(p, list, 1.0);
   for (std::uint32_t i = 0; i < p.size(); ++i)
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
-      // with canonical_order = false only the side that computes the pair holds its spring
-      list.shear_x[e] =
-          only_one_side && list.partner[e] < i ? 0.0 : encoded_spring(p.id[i], list.partner_id[e]);
+      // with canonical_order = false only the side that computes the pair holds its spring; the
+      // other side's is stale and must not be exported
+      list.shear_x[e] = only_one_side && list.partner[e] < i
+                            ? 12345.0
+                            : encoded_spring(p.id[i], list.partner_id[e]);
   ContactHistory history;
-  export_history(p, list, history);
+  export_history(p, list, history,
+                 only_one_side ? SpringHolders::later_partner : SpringHolders::every_entry);
   // shuffle the storage order, rebuild, import: every entry, both sides, gets its spring back
   std::vector<std::uint32_t> order(p.size());
   for (std::uint32_t k = 0; k < order.size(); ++k)
