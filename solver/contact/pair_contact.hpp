@@ -46,12 +46,22 @@ struct PairBlockScratch {
   std::vector<double> excess;  // overlap minus half the smaller radius (> 0: runaway)
   std::vector<double> sx, sy, sz;  // the springs after the step
   std::vector<double> partner_tx, partner_ty, partner_tz;  // torque on the partner
+  // the rare results, kept out of the sums' loop: computed entries with an edge correction or a
+  // runaway overlap (flags, then their positions), and the edge corrections to add
+  std::vector<std::uint32_t> rare, rare_entry;
+  struct EdgeTerm {
+    std::uint32_t entry, particle;  // list entry (its position orders the sum), storage index
+    double x, y, z;
+  };
+  std::vector<EdgeTerm> edges;
   void reserve(std::size_t n) {
     if (entry.size() >= n + 16) return;
     // room for a whole vector of entries past the last (the compaction)
     entry.resize(n + 16);
     all_touching.resize(n + 16);
-    for (auto* v : {&touches, &in_block, &crossing, &slot}) v->resize(n);
+    for (auto* v : {&touches, &in_block, &crossing, &slot, &rare}) v->resize(n);
+    rare_entry.resize(n + 16);
+    edges.resize(2 * n);  // each computed entry and its mirror at most
     for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &ex, &ey, &ez, &excess, &sx, &sy, &sz,
                     &partner_tx, &partner_ty, &partner_tz})
       v->resize(n);
@@ -188,28 +198,27 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
   const std::uint32_t* __restrict entry = o.entry.data();
   double* __restrict ofx = o.fx.data(), * __restrict ofy = o.fy.data(), * __restrict ofz = o.fz.data();
   double* __restrict otx = o.tx.data(), * __restrict oty = o.ty.data(), * __restrict otz = o.tz.data();
-  double* __restrict oex = o.ex.data(), * __restrict oey = o.ey.data(), * __restrict oez = o.ez.data();
-  double* __restrict oov = o.excess.data();
+  const double *__restrict oex = o.ex.data(), *__restrict oey = o.ey.data(),
+               *__restrict oez = o.ez.data(), *__restrict oov = o.excess.data();
   std::uint32_t* __restrict slot = o.slot.data();
   const std::uint32_t* __restrict touching_entry = Once ? o.all_touching.data() : entry;
+  const std::uint32_t* __restrict owner = list.owner.data();
+  const std::uint32_t* __restrict partner = list.partner.data();
+  const std::uint32_t* __restrict mirror = list.mirror.data();
   if constexpr (Once) {
-    // the partners' results after the computed ones (through pointers of their own: indexed as
-    // at + k in unsigned arithmetic, which may wrap, GCC cannot tell the stores are contiguous)
+    // the partners' forces and torques after the computed ones (through pointers of their own:
+    // indexed as at + k in unsigned arithmetic, which may wrap, GCC cannot tell the stores are
+    // contiguous)
     const std::uint32_t n = computed.in_block, at = computed.total;
     const double *__restrict optx = o.partner_tx.data(), *__restrict opty = o.partner_ty.data(),
                  *__restrict optz = o.partner_tz.data();
     double *__restrict mfx = ofx + at, *__restrict mfy = ofy + at, *__restrict mfz = ofz + at;
     double *__restrict mtx = otx + at, *__restrict mty = oty + at, *__restrict mtz = otz + at;
-    double *__restrict mex = oex + at, *__restrict mey = oey + at, *__restrict mez = oez + at;
-    double* __restrict mov = oov + at;
 #pragma omp simd
     for (std::uint32_t k = 0; k < n; ++k) {
       mfx[k] = -ofx[k], mfy[k] = -ofy[k], mfz[k] = -ofz[k];
       mtx[k] = optx[k], mty[k] = opty[k], mtz[k] = optz[k];
-      mex[k] = -oex[k], mey[k] = -oey[k], mez[k] = -oez[k];
-      mov[k] = oov[k];
     }
-    const std::uint32_t* __restrict mirror = list.mirror.data();
     const double *__restrict osx = o.sx.data(), *__restrict osy = o.sy.data(),
                  *__restrict osz = o.sz.data();
     double *__restrict shear_x = list.shear_x.data(), *__restrict shear_y = list.shear_y.data(),
@@ -225,21 +234,48 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
   }
   for (std::uint32_t k = 0; k < computed.total; ++k) slot[entry[k] - entries_begin] = k;
 
-  // pass 3 (the sums in locals: GCC cannot tell that sums does not alias the results and would
-  // keep them in memory, one store-to-load round trip per addition)
-  const std::uint32_t* __restrict owner = list.owner.data();
+  // pass 3: the forces and torques (the sums in locals: GCC cannot tell that sums does not alias
+  // the results and would keep them in memory, one store-to-load round trip per addition)
   std::uint32_t k = 0;
   for (std::uint32_t i = first; i < last; ++i) {
-    double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0, ex = 0.0, ey = 0.0, ez = 0.0;
-    double worst = -1.0;
+    double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
     for (; k < computed.touching && owner[touching_entry[k]] == i; ++k) {
       const std::uint32_t r = slot[touching_entry[k] - entries_begin];
       fx += ofx[r], fy += ofy[r], fz += ofz[r];
       if constexpr (Friction || Rolling) tx += otx[r], ty += oty[r], tz += otz[r];
-      ex += oex[r], ey += oey[r], ez += oez[r];
-      worst = std::max(worst, oov[r]);
     }
-    sums[i - first] = {fx, fy, fz, tx, ty, tz, ex, ey, ez, worst > 0.0};
+    sums[i - first] = {fx, fy, fz, tx, ty, tz, 0.0, 0.0, 0.0, false};
+  }
+
+  // the rare results: an edge correction (a contact that begins or ends within the step, about one
+  // entry in two thousand in a resting bed) or a runaway overlap. An edge sum over only the
+  // non-zero terms in list order has the bits of one over all of them: from +0, adding a zero
+  // changes nothing.
+  std::uint32_t* __restrict rare = o.rare.data();
+#pragma omp simd
+  for (std::uint32_t q = 0; q < computed.total; ++q)
+    rare[q] = (oex[q] != 0.0) | (oey[q] != 0.0) | (oez[q] != 0.0) | (oov[q] > 0.0);
+  const std::uint32_t rare_count = compact_flagged(rare, computed.total, 0, o.rare_entry.data());
+  if (rare_count == 0) return;
+  std::uint32_t edge_count = 0;
+  for (std::uint32_t r = 0; r < rare_count; ++r) {
+    const std::uint32_t q = o.rare_entry[r], e = entry[q];
+    const bool mirrored = Once && q < computed.in_block;  // the partner's side is in the block
+    if (oov[q] > 0.0) {
+      sums[owner[e] - first].runaway = true;
+      if (mirrored) sums[partner[e] - first].runaway = true;
+    }
+    if (oex[q] == 0.0 && oey[q] == 0.0 && oez[q] == 0.0) continue;
+    o.edges[edge_count++] = {e, owner[e], oex[q], oey[q], oez[q]};
+    if (mirrored) o.edges[edge_count++] = {mirror[e], partner[e], -oex[q], -oey[q], -oez[q]};
+  }
+  std::sort(o.edges.begin(), o.edges.begin() + edge_count,
+            [](const PairBlockScratch::EdgeTerm& a, const PairBlockScratch::EdgeTerm& b) {
+              return a.entry < b.entry;
+            });
+  for (std::uint32_t r = 0; r < edge_count; ++r) {
+    ContactSum& sum = sums[o.edges[r].particle - first];
+    sum.ex += o.edges[r].x, sum.ey += o.edges[r].y, sum.ez += o.edges[r].z;
   }
 }
 

@@ -42,6 +42,7 @@ void expect_once_equals_both_sides(std::uint32_t block) {
     ASSERT_EQ(a[i].ex, b[i].ex);
     ASSERT_EQ(a[i].ey, b[i].ey);
     ASSERT_EQ(a[i].ez, b[i].ez);
+    ASSERT_EQ(a[i].runaway, b[i].runaway) << "particle " << i;
     touching += a[i].fx != 0.0;
   }
   for (std::size_t e = 0; e < every.list.entries(); ++e) {
@@ -50,6 +51,38 @@ void expect_once_equals_both_sides(std::uint32_t block) {
     ASSERT_EQ(every.list.shear_z[e], once.list.shear_z[e]);
   }
   EXPECT_GT(touching, a.size() / 2);  // the packing is dense: the test sees contacts
+}
+
+// The kernel keeps edge corrections and runaways out of its sums' loop (they are rare) and adds
+// only the non-zero edge terms: the sums must still be those of a plain loop over every entry of
+// the particle in list order, from +0.
+TEST(PairOnce, EdgeSumsAndRunawaysAreThoseOfAPlainLoopOverEveryEntry) {
+  Packing k = random_packing(1500, 11);
+  const Packing before = k;
+  const std::vector<ContactSum> sums = sums_in_blocks<true, false, true>(k, 1024);
+  std::size_t with_edge = 0, runaways = 0;
+  for (std::uint32_t i = 0; i < before.p.size(); ++i) {
+    double ex = 0.0, ey = 0.0, ez = 0.0;
+    bool runaway = false;
+    for (std::uint32_t e = before.list.offset[i]; e < before.list.offset[i + 1]; ++e) {
+      double sx = before.list.shear_x[e], sy = before.list.shear_y[e], sz = before.list.shear_z[e];
+      const PairResult<double> r = pair_force<true, false>(
+          before.p.view[i], before.p.view[before.list.partner[e]], before.list.damping[e], sx, sy,
+          sz, before.constants);
+      ex += r.ex, ey += r.ey, ez += r.ez;
+      runaway |= r.excess > 0.0;
+    }
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(ex), std::bit_cast<std::uint64_t>(sums[i].ex)) << i;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(ey), std::bit_cast<std::uint64_t>(sums[i].ey)) << i;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(ez), std::bit_cast<std::uint64_t>(sums[i].ez)) << i;
+    ASSERT_EQ(runaway, sums[i].runaway) << "particle " << i;
+    with_edge += ex != 0.0;
+    runaways += runaway;
+  }
+  // the packing has both (random velocities: some contacts begin within the step; random
+  // positions: some overlap deeply), so the test sees them
+  EXPECT_GT(with_edge, 2u);
+  EXPECT_GT(runaways, 2u);
 }
 
 TEST(PairOnce, MirroredPairsGiveTheSameBitsAsBothSidesWithFriction) {
