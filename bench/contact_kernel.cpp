@@ -55,14 +55,14 @@ void touch_test_bed(benchmark::State& state) {
   for (auto _ : state) {
 #if defined(__AVX512F__)
     if constexpr (Lanes == 8)
-      touch_test_avx512<true>(particles.view.data(), list.owner.data(), list.partner.data(),
+      touch_test_lanes<8, true>(particles.view.data(), list.owner.data(), list.partner.data(),
                               count, box, touches.data(), list.shear_x.data(),
                               list.shear_y.data(), list.shear_z.data());
     else
 #endif
 #if defined(__AVX2__)
     if constexpr (Lanes == 4)
-      touch_test_avx2<true>(particles.view.data(), list.owner.data(), list.partner.data(), count,
+      touch_test_lanes<4, true>(particles.view.data(), list.owner.data(), list.partner.data(), count,
                             box, touches.data(), list.shear_x.data(), list.shear_y.data(),
                             list.shear_z.data());
     else
@@ -107,13 +107,13 @@ void entry_forces_bed(benchmark::State& state) {
   for (auto _ : state) {
 #if defined(__AVX512F__)
     if constexpr (Lanes == 8)
-      entry_forces_avx512<true, false, true>(particles.view.data(), list.owner.data(),
+      entry_forces_lanes<8, true, false, true>(particles.view.data(), list.owner.data(),
                                              list.partner.data(), entry.data(), touching, c, a);
     else
 #endif
 #if defined(__AVX2__)
     if constexpr (Lanes == 4)
-      entry_forces_avx2<true, false, true>(particles.view.data(), list.owner.data(),
+      entry_forces_lanes<4, true, false, true>(particles.view.data(), list.owner.data(),
                                            list.partner.data(), entry.data(), touching, c, a);
     else
 #endif

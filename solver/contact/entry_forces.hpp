@@ -58,131 +58,67 @@ inline void entry_forces_portable(const PartnerView* __restrict view,
 }
 
 #if defined(__AVX2__)
-// The views of four particles as lanes.
-[[gnu::always_inline]] inline PairSide<Double4> load_four_sides(const PartnerView* const view[4]) {
+// The views of W particles as lanes.
+template <int W>
+[[gnu::always_inline]] inline PairSide<Lanes<W>> load_sides(const PartnerView* const (&view)[W]) {
   static_assert(sizeof(PartnerView) == 96 && offsetof(PartnerView, vx) == 32 &&
                 offsetof(PartnerView, wy) == 64);
-  __m256d row[4], column[4];
-  PairSide<Double4> s;
-  for (int l = 0; l < 4; ++l) row[l] = _mm256_loadu_pd(&view[l]->x);
-  transpose4(row, column);
+  __m256d row[W];
+  Lanes<W> column[4];
+  PairSide<Lanes<W>> s;
+  for (int l = 0; l < W; ++l) row[l] = _mm256_loadu_pd(&view[l]->x);
+  transpose_rows(row, column);
   s.x = column[0], s.y = column[1], s.z = column[2], s.radius = column[3];
-  for (int l = 0; l < 4; ++l) row[l] = _mm256_loadu_pd(&view[l]->vx);
-  transpose4(row, column);
+  for (int l = 0; l < W; ++l) row[l] = _mm256_loadu_pd(&view[l]->vx);
+  transpose_rows(row, column);
   s.vx = column[0], s.vy = column[1], s.vz = column[2], s.wx = column[3];
-  for (int l = 0; l < 4; ++l) row[l] = _mm256_loadu_pd(&view[l]->wy);
-  transpose4(row, column);
+  for (int l = 0; l < W; ++l) row[l] = _mm256_loadu_pd(&view[l]->wy);
+  transpose_rows(row, column);
   s.wy = column[0], s.wz = column[1], s.inv_inertia = column[2];
   return s;
 }
 
-inline Double4 gather4(const double* v, const std::uint32_t e[4]) {
-  return _mm256_setr_pd(v[e[0]], v[e[1]], v[e[2]], v[e[3]]);
-}
-
-template <bool Friction, bool Rolling, bool WithPartner>
-inline void entry_forces_avx2(const PartnerView* __restrict view,
-                              const std::uint32_t* __restrict owner,
-                              const std::uint32_t* __restrict partner,
-                              const std::uint32_t* __restrict entry, std::uint32_t count,
-                              const PairConstants& c, const EntryForceArrays& a) {
+// W entries at a time (W = 4 with AVX2, 8 with AVX-512), the rest four at a time and one by one.
+template <int W, bool Friction, bool Rolling, bool WithPartner>
+inline void entry_forces_lanes(const PartnerView* __restrict view,
+                               const std::uint32_t* __restrict owner,
+                               const std::uint32_t* __restrict partner,
+                               const std::uint32_t* __restrict entry, std::uint32_t count,
+                               const PairConstants& c, const EntryForceArrays& a) {
+  using Lane = Lanes<W>;
   std::uint32_t k = 0;
-  for (; k + 4 <= count; k += 4) {
+  for (; k + W <= count; k += W) {
     const std::uint32_t* e = entry + k;
-    const PartnerView* const vi[4] = {&view[owner[e[0]]], &view[owner[e[1]]], &view[owner[e[2]]],
-                                      &view[owner[e[3]]]};
-    const PartnerView* const vj[4] = {&view[partner[e[0]]], &view[partner[e[1]]],
-                                      &view[partner[e[2]]], &view[partner[e[3]]]};
-    const PairSide<Double4> pi = load_four_sides(vi), pj = load_four_sides(vj);
-    Double4 sx = {}, sy = {}, sz = {};
+    const PartnerView* vi[W];
+    const PartnerView* vj[W];
+    for (int l = 0; l < W; ++l) vi[l] = &view[owner[e[l]]], vj[l] = &view[partner[e[l]]];
+    const PairSide<Lane> pi = load_sides<W>(vi), pj = load_sides<W>(vj);
+    Lane sx = {}, sy = {}, sz = {};
     if constexpr (Friction)
-      sx = gather4(a.shear_x, e), sy = gather4(a.shear_y, e), sz = gather4(a.shear_z, e);
-    const PairResult<Double4> r =
-        pair_force<Friction, Rolling>(pi, pj, gather4(a.damping, e), sx, sy, sz, c);
-    _mm256_storeu_pd(a.fx + k, r.fx), _mm256_storeu_pd(a.fy + k, r.fy);
-    _mm256_storeu_pd(a.fz + k, r.fz);
-    _mm256_storeu_pd(a.tx + k, r.tx), _mm256_storeu_pd(a.ty + k, r.ty);
-    _mm256_storeu_pd(a.tz + k, r.tz);
-    _mm256_storeu_pd(a.ex + k, r.ex), _mm256_storeu_pd(a.ey + k, r.ey);
-    _mm256_storeu_pd(a.ez + k, r.ez);
-    _mm256_storeu_pd(a.excess + k, r.excess);
-    if constexpr (WithPartner) {
-      _mm256_storeu_pd(a.ptx + k, r.ptx), _mm256_storeu_pd(a.pty + k, r.pty);
-      _mm256_storeu_pd(a.ptz + k, r.ptz);
-    }
-    if constexpr (Friction) {
-      _mm256_storeu_pd(a.sx + k, sx), _mm256_storeu_pd(a.sy + k, sy);
-      _mm256_storeu_pd(a.sz + k, sz);
-    }
-  }
-  entry_forces_portable<Friction, Rolling, WithPartner>(view, owner, partner, entry, k, count, c,
-                                                        a);
-}
-#endif
-
-#if defined(__AVX512F__)
-// The views of eight particles as lanes.
-[[gnu::always_inline]] inline PairSide<Double8> load_eight_sides(const PartnerView* const view[8]) {
-  __m256d row[8];
-  Double8 column[4];
-  PairSide<Double8> s;
-  for (int l = 0; l < 8; ++l) row[l] = _mm256_loadu_pd(&view[l]->x);
-  transpose8x4(row, column);
-  s.x = column[0], s.y = column[1], s.z = column[2], s.radius = column[3];
-  for (int l = 0; l < 8; ++l) row[l] = _mm256_loadu_pd(&view[l]->vx);
-  transpose8x4(row, column);
-  s.vx = column[0], s.vy = column[1], s.vz = column[2], s.wx = column[3];
-  for (int l = 0; l < 8; ++l) row[l] = _mm256_loadu_pd(&view[l]->wy);
-  transpose8x4(row, column);
-  s.wy = column[0], s.wz = column[1], s.inv_inertia = column[2];
-  return s;
-}
-
-inline Double8 gather8(const double* v, const std::uint32_t e[8]) {
-  return _mm512_setr_pd(v[e[0]], v[e[1]], v[e[2]], v[e[3]], v[e[4]], v[e[5]], v[e[6]], v[e[7]]);
-}
-
-// Eight entries at a time, the rest four at a time and one by one.
-template <bool Friction, bool Rolling, bool WithPartner>
-inline void entry_forces_avx512(const PartnerView* __restrict view,
-                                const std::uint32_t* __restrict owner,
-                                const std::uint32_t* __restrict partner,
-                                const std::uint32_t* __restrict entry, std::uint32_t count,
-                                const PairConstants& c, const EntryForceArrays& a) {
-  std::uint32_t k = 0;
-  for (; k + 8 <= count; k += 8) {
-    const std::uint32_t* e = entry + k;
-    const PartnerView* vi[8];
-    const PartnerView* vj[8];
-    for (int l = 0; l < 8; ++l) vi[l] = &view[owner[e[l]]], vj[l] = &view[partner[e[l]]];
-    const PairSide<Double8> pi = load_eight_sides(vi), pj = load_eight_sides(vj);
-    Double8 sx = {}, sy = {}, sz = {};
+      sx = gather_lanes<W>(a.shear_x, e), sy = gather_lanes<W>(a.shear_y, e),
+      sz = gather_lanes<W>(a.shear_z, e);
+    const PairResult<Lane> r =
+        pair_force<Friction, Rolling>(pi, pj, gather_lanes<W>(a.damping, e), sx, sy, sz, c);
+    store_lanes(a.fx + k, r.fx), store_lanes(a.fy + k, r.fy), store_lanes(a.fz + k, r.fz);
+    store_lanes(a.tx + k, r.tx), store_lanes(a.ty + k, r.ty), store_lanes(a.tz + k, r.tz);
+    store_lanes(a.ex + k, r.ex), store_lanes(a.ey + k, r.ey), store_lanes(a.ez + k, r.ez);
+    store_lanes(a.excess + k, r.excess);
+    if constexpr (WithPartner)
+      store_lanes(a.ptx + k, r.ptx), store_lanes(a.pty + k, r.pty), store_lanes(a.ptz + k, r.ptz);
     if constexpr (Friction)
-      sx = gather8(a.shear_x, e), sy = gather8(a.shear_y, e), sz = gather8(a.shear_z, e);
-    const PairResult<Double8> r =
-        pair_force<Friction, Rolling>(pi, pj, gather8(a.damping, e), sx, sy, sz, c);
-    _mm512_storeu_pd(a.fx + k, r.fx), _mm512_storeu_pd(a.fy + k, r.fy);
-    _mm512_storeu_pd(a.fz + k, r.fz);
-    _mm512_storeu_pd(a.tx + k, r.tx), _mm512_storeu_pd(a.ty + k, r.ty);
-    _mm512_storeu_pd(a.tz + k, r.tz);
-    _mm512_storeu_pd(a.ex + k, r.ex), _mm512_storeu_pd(a.ey + k, r.ey);
-    _mm512_storeu_pd(a.ez + k, r.ez);
-    _mm512_storeu_pd(a.excess + k, r.excess);
-    if constexpr (WithPartner) {
-      _mm512_storeu_pd(a.ptx + k, r.ptx), _mm512_storeu_pd(a.pty + k, r.pty);
-      _mm512_storeu_pd(a.ptz + k, r.ptz);
-    }
-    if constexpr (Friction) {
-      _mm512_storeu_pd(a.sx + k, sx), _mm512_storeu_pd(a.sy + k, sy);
-      _mm512_storeu_pd(a.sz + k, sz);
-    }
+      store_lanes(a.sx + k, sx), store_lanes(a.sy + k, sy), store_lanes(a.sz + k, sz);
   }
-  const EntryForceArrays rest{a.damping, a.shear_x, a.shear_y, a.shear_z, a.fx + k, a.fy + k,
-                              a.fz + k,  a.tx + k,  a.ty + k,  a.tz + k,  a.ptx + k, a.pty + k,
-                              a.ptz + k, a.ex + k,  a.ey + k,  a.ez + k,  a.excess + k,
-                              a.sx + k,  a.sy + k,  a.sz + k};
-  entry_forces_avx2<Friction, Rolling, WithPartner>(view, owner, partner, entry + k, count - k, c,
-                                                    rest);
+  if constexpr (W > 4) {
+    const EntryForceArrays rest{a.damping, a.shear_x, a.shear_y, a.shear_z, a.fx + k, a.fy + k,
+                                a.fz + k,  a.tx + k,  a.ty + k,  a.tz + k,  a.ptx + k, a.pty + k,
+                                a.ptz + k, a.ex + k,  a.ey + k,  a.ez + k,  a.excess + k,
+                                a.sx + k,  a.sy + k,  a.sz + k};
+    entry_forces_lanes<4, Friction, Rolling, WithPartner>(view, owner, partner, entry + k,
+                                                          count - k, c, rest);
+  } else {
+    entry_forces_portable<Friction, Rolling, WithPartner>(view, owner, partner, entry, k, count,
+                                                          c, a);
+  }
 }
 #endif
 
@@ -191,9 +127,9 @@ inline void entry_forces(const PartnerView* view, const std::uint32_t* owner,
                          const std::uint32_t* partner, const std::uint32_t* entry,
                          std::uint32_t count, const PairConstants& c, const EntryForceArrays& a) {
 #if defined(__AVX512F__)
-  entry_forces_avx512<Friction, Rolling, WithPartner>(view, owner, partner, entry, count, c, a);
+  entry_forces_lanes<8, Friction, Rolling, WithPartner>(view, owner, partner, entry, count, c, a);
 #elif defined(__AVX2__)
-  entry_forces_avx2<Friction, Rolling, WithPartner>(view, owner, partner, entry, count, c, a);
+  entry_forces_lanes<4, Friction, Rolling, WithPartner>(view, owner, partner, entry, count, c, a);
 #else
   entry_forces_portable<Friction, Rolling, WithPartner>(view, owner, partner, entry, 0, count, c,
                                                         a);

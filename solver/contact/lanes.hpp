@@ -4,6 +4,8 @@
 // IEEE operation in both, so code written once over a lane type T gives the same bits either way.
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <type_traits>
 #if defined(__AVX2__)
 #include <immintrin.h>
@@ -34,11 +36,19 @@ inline Double4 abs_of(Double4 x) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0),
 inline Double4 nearest_of(Double4 x) {
   return _mm256_round_pd(x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
 }
+
+// Rows r[0..3] of four doubles each into columns: c[m] lane l = r[l][m].
+inline void transpose_rows(const __m256d (&r)[4], Double4 (&c)[4]) {
+  const __m256d t0 = _mm256_unpacklo_pd(r[0], r[1]), t1 = _mm256_unpackhi_pd(r[0], r[1]);
+  const __m256d t2 = _mm256_unpacklo_pd(r[2], r[3]), t3 = _mm256_unpackhi_pd(r[2], r[3]);
+  c[0] = _mm256_permute2f128_pd(t0, t2, 0x20), c[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+  c[2] = _mm256_permute2f128_pd(t0, t2, 0x31), c[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
 #if defined(__AVX512F__)
 // Eight doubles in a 512-bit register (full width on Zen 5 and recent Intel: twice the work of
 // Double4 per instruction, including the divisions and square roots).
 typedef double Double8 __attribute__((vector_size(64)));
-typedef long long Mask8 __attribute__((vector_size(64)));  // what comparing two Double8 gives
 
 // (the masked forms, all lanes: GCC 12's unmasked ones start from an "undefined" register that
 // -Wmaybe-uninitialized reports)
@@ -50,7 +60,7 @@ inline Double8 nearest_of(Double8 x) {
 
 // Rows r[0..7] of four doubles each into columns: c[m] lane l = r[l][m]. In GCC's generic
 // shuffles (see above).
-inline void transpose8x4(const __m256d r[8], Double8 c[4]) {
+inline void transpose_rows(const __m256d (&r)[8], Double8 (&c)[4]) {
   // rows paired in one register each, ordered so that the unpacked pairs come out as lanes 0 .. 7
   const Double8 z0 = __builtin_shufflevector(r[0], r[2], 0, 1, 2, 3, 4, 5, 6, 7);
   const Double8 z1 = __builtin_shufflevector(r[1], r[3], 0, 1, 2, 3, 4, 5, 6, 7);
@@ -69,12 +79,41 @@ inline void transpose8x4(const __m256d r[8], Double8 c[4]) {
 }
 #endif
 
-// Rows r[0..3] of four doubles each into columns: c[m] lane l = r[l][m].
-inline void transpose4(const __m256d r[4], __m256d c[4]) {
-  const __m256d t0 = _mm256_unpacklo_pd(r[0], r[1]), t1 = _mm256_unpackhi_pd(r[0], r[1]);
-  const __m256d t2 = _mm256_unpacklo_pd(r[2], r[3]), t3 = _mm256_unpackhi_pd(r[2], r[3]);
-  c[0] = _mm256_permute2f128_pd(t0, t2, 0x20), c[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
-  c[2] = _mm256_permute2f128_pd(t0, t2, 0x31), c[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+// The lane type of W doubles (4: AVX2, 8: AVX-512), and unaligned loads and stores of it.
+template <int W>
+struct LaneOf;
+template <>
+struct LaneOf<4> {
+  using type = Double4;
+};
+#if defined(__AVX512F__)
+template <>
+struct LaneOf<8> {
+  using type = Double8;
+};
+#endif
+template <int W>
+using Lanes = typename LaneOf<W>::type;
+
+template <class Lane>
+inline Lane load_lanes(const double* p) {
+  Lane v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+template <class Lane>
+inline void store_lanes(double* p, Lane v) {
+  std::memcpy(p, &v, sizeof v);
+}
+// v[e[l]] in lane l
+template <int W>
+inline Lanes<W> gather_lanes(const double* v, const std::uint32_t* e) {
+  if constexpr (W == 4) {
+    return _mm256_setr_pd(v[e[0]], v[e[1]], v[e[2]], v[e[3]]);
+  } else {
+    return _mm512_setr_pd(v[e[0]], v[e[1]], v[e[2]], v[e[3]], v[e[4]], v[e[5]], v[e[6]],
+                          v[e[7]]);
+  }
 }
 #endif
 

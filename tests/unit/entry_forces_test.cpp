@@ -39,12 +39,12 @@ Results entry_results(const test_support::Packing& k, const std::vector<std::uin
                                                    k.constants, a);
 #if defined(__AVX2__)
   if (width == Width::four)
-    entry_forces_avx2<Friction, Rolling, true>(view, owner, partner, entry.data(), n,
+    entry_forces_lanes<4, Friction, Rolling, true>(view, owner, partner, entry.data(), n,
                                                k.constants, a);
 #endif
 #if defined(__AVX512F__)
   if (width == Width::eight)
-    entry_forces_avx512<Friction, Rolling, true>(view, owner, partner, entry.data(), n,
+    entry_forces_lanes<8, Friction, Rolling, true>(view, owner, partner, entry.data(), n,
                                                  k.constants, a);
 #endif
   return r;

@@ -26,7 +26,7 @@ std::vector<std::uint32_t> flags_of(test_support::Packing& k, TouchTest touch_te
   return flags;
 }
 
-void expect_same_flags_and_springs(test_support::Packing& a, const std::vector<std::uint32_t>& fa,
+[[maybe_unused]] void expect_same_flags_and_springs(test_support::Packing& a, const std::vector<std::uint32_t>& fa,
                                    test_support::Packing& b,
                                    const std::vector<std::uint32_t>& fb) {
   for (std::size_t e = 0; e < fa.size(); ++e) {
@@ -60,11 +60,11 @@ TEST(TouchTest, EveryWidthGivesThePortableFlagsAndSprings) {
   }
 #if defined(__AVX2__)
   test_support::Packing b = original;
-  expect_same_flags_and_springs(a, flags, b, flags_of(b, touch_test_avx2<true>));
+  expect_same_flags_and_springs(a, flags, b, flags_of(b, touch_test_lanes<4, true>));
 #endif
 #if defined(__AVX512F__)
   test_support::Packing c = original;
-  expect_same_flags_and_springs(a, flags, c, flags_of(c, touch_test_avx512<true>));
+  expect_same_flags_and_springs(a, flags, c, flags_of(c, touch_test_lanes<8, true>));
 #endif
 }
 
