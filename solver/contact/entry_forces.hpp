@@ -5,8 +5,9 @@
 // Two implementations with the same bits (pair_force is written once over the lane type): a
 // portable loop that the compiler vectorises (it emulates each gather from the packed PartnerView
 // with one scalar load per field and lane), and ones for AVX2 and AVX-512 that load each view as
-// three 32-byte rows and transpose four or eight entries into lanes. Eight lanes pay most: the
-// loop is bound by the latency of its chain of square roots and divisions, not by the loads.
+// three 32-byte rows and transpose four or eight entries into lanes. On the resting bed eight
+// lanes took 0.70 of the compiler's loop's time and four 0.94 (bench_contact_kernel
+// entry_forces/*); two interleaved groups of eight gained nothing more.
 
 #include <cstddef>
 #include <cstdint>
