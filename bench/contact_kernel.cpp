@@ -56,15 +56,15 @@ void touch_test_bed(benchmark::State& state) {
 #if defined(__AVX512F__)
     if constexpr (Lanes == 8)
       touch_test_lanes<8, true>(particles.view.data(), list.owner.data(), list.partner.data(),
-                              count, box, touches.data(), list.shear_x.data(),
-                              list.shear_y.data(), list.shear_z.data());
+                                count, box, touches.data(), list.shear_x.data(),
+                                list.shear_y.data(), list.shear_z.data());
     else
 #endif
 #if defined(__AVX2__)
     if constexpr (Lanes == 4)
-      touch_test_lanes<4, true>(particles.view.data(), list.owner.data(), list.partner.data(), count,
-                            box, touches.data(), list.shear_x.data(), list.shear_y.data(),
-                            list.shear_z.data());
+      touch_test_lanes<4, true>(particles.view.data(), list.owner.data(), list.partner.data(),
+                                count, box, touches.data(), list.shear_x.data(),
+                                list.shear_y.data(), list.shear_z.data());
     else
 #endif
       touch_test_portable<true>(particles.view.data(), list.owner.data(), list.partner.data(),
@@ -92,7 +92,9 @@ void entry_forces_bed(benchmark::State& state) {
   std::vector<std::uint32_t> touches(count), entry(count + 16);
   NeighbourList springs = list;
   const PairConstants c{
-      bench::bed_scene(4).particle_law, 1e-5, {{0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}}};
+      bench::bed_scene(4).particle_law,
+      1e-5,
+      {{0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}}};
   touch_test_portable<true>(particles.view.data(), list.owner.data(), list.partner.data(), count,
                             c.box, touches.data(), springs.shear_x.data(), springs.shear_y.data(),
                             springs.shear_z.data());
@@ -108,13 +110,13 @@ void entry_forces_bed(benchmark::State& state) {
 #if defined(__AVX512F__)
     if constexpr (Lanes == 8)
       entry_forces_lanes<8, true, false, true>(particles.view.data(), list.owner.data(),
-                                             list.partner.data(), entry.data(), touching, c, a);
+                                               list.partner.data(), entry.data(), touching, c, a);
     else
 #endif
 #if defined(__AVX2__)
     if constexpr (Lanes == 4)
       entry_forces_lanes<4, true, false, true>(particles.view.data(), list.owner.data(),
-                                           list.partner.data(), entry.data(), touching, c, a);
+                                               list.partner.data(), entry.data(), touching, c, a);
     else
 #endif
       entry_forces_portable<true, false, true>(particles.view.data(), list.owner.data(),

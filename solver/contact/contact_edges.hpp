@@ -19,7 +19,8 @@ namespace screendem {
 // Normal correction force (scalar along n) for a contact with this overlap, normal speed v_n
 // (negative approaching), spring force k overlap and dashpot coefficient gamma.
 template <class T>
-[[gnu::always_inline]] inline T contact_edge_correction(T overlap, T vn, T spring_force, T gamma, double dt) {
+[[gnu::always_inline]]
+inline T contact_edge_correction(T overlap, T vn, T spring_force, T gamma, double dt) {
   const T swept = abs_of(vn) * dt;
   // "<=" with a little slack: a contact that starts exactly at the step (a sphere placed touching)
   // is new too, and its overlap equals the swept distance only up to round-off

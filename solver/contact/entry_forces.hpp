@@ -61,7 +61,8 @@ inline void entry_forces_portable(const PartnerView* __restrict view,
 #if defined(__AVX2__)
 // The views of W particles as lanes.
 template <int W>
-[[gnu::always_inline]] inline PairSide<Lanes<W>> load_sides(const PartnerView* const (&view)[W]) {
+[[gnu::always_inline]]
+inline PairSide<Lanes<W>> load_sides(const PartnerView* const (&view)[W]) {
   static_assert(sizeof(PartnerView) == 96 && offsetof(PartnerView, vx) == 32 &&
                 offsetof(PartnerView, wy) == 64);
   __m256d row[W];

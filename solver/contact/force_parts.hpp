@@ -11,7 +11,8 @@ namespace screendem {
 // tangential velocity times dt, caps the force -k_t s at `limit` = mu |F_n| (sliding), and returns
 // the force in f. s is updated in place.
 template <class T>
-[[gnu::always_inline]] inline void tangential_spring(T& sx, T& sy, T& sz, T nx, T ny, T nz, T vtx, T vty, T vtz, double kt,
+[[gnu::always_inline]]
+inline void tangential_spring(T& sx, T& sy, T& sz, T nx, T ny, T nz, T vtx, T vty, T vtz, double kt,
                               T limit, double dt, T& fx, T& fy, T& fz) {
   const T tiny = splat<T>(1e-300);
   const T along = sx * nx + sy * ny + sz * nz;
@@ -31,7 +32,8 @@ template <class T>
 // the relative angular velocity u (its component normal to n), at most what stops it within one
 // step (inv_inertia_sum = 1/I_i + 1/I_j). Added to m.
 template <class T>
-[[gnu::always_inline]] inline void rolling_torque(T ux, T uy, T uz, T nx, T ny, T nz, T max_torque, T inv_inertia_sum,
+[[gnu::always_inline]]
+inline void rolling_torque(T ux, T uy, T uz, T nx, T ny, T nz, T max_torque, T inv_inertia_sum,
                            double dt, T& mx, T& my, T& mz) {
   const T tiny = splat<T>(1e-300);
   const T along = ux * nx + uy * ny + uz * nz;

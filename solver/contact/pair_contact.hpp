@@ -103,7 +103,8 @@ struct ComputedEntries {
 // 1. find the entries that touch (cheap: positions and radii) and release the springs of the
 //    others;
 // 2. compute the selected touching entries of the whole block (entry_forces); unless the
-//    selection is every, the partner's torque too. The results are in o, in the order of o.entry (ComputedEntries).
+//    selection is every, the partner's torque too. The results are in o, in the order of o.entry
+//    (ComputedEntries).
 template <bool Friction, bool Rolling, PairSelection Select>
 inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32_t last,
                                                 const ParticleStore& p, NeighbourList& list,
@@ -184,9 +185,9 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
 // partners' global-id order. Once = true (the time loop) computes a pair of two particles of the
 // block once and gives the partner's entry the negated result with the partner's torque (and the
 // spring, negated): bit for bit what the partner would compute, as the pair computation is
-// odd-symmetric (pair_force.hpp), so the sums do not depend on which side computed a pair. Pairs that
-// leave the block are computed by both sides. Once = false computes every entry (single calls).
-// Then 3. add each particle's results one by one in list order.
+// odd-symmetric (pair_force.hpp), so the sums do not depend on which side computed a pair. Pairs
+// that leave the block are computed by both sides. Once = false computes every entry (single
+// calls). Then 3. add each particle's results one by one in list order.
 template <bool Friction, bool Rolling, bool Once = true>
 inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const ParticleStore& p,
                                 NeighbourList& list, const PairConstants& c, PairBlockScratch& o,

@@ -43,7 +43,8 @@ struct PairResult {
 // The contact of i with j; the spring (sx, sy, sz), kept from the step before, is updated (and
 // released where they do not touch).
 template <bool Friction, bool Rolling, class T, class Side>
-[[gnu::always_inline]] inline PairResult<T> pair_force(const Side& pi, const Side& pj, T damping, T& sx, T& sy, T& sz,
+[[gnu::always_inline]]
+inline PairResult<T> pair_force(const Side& pi, const Side& pj, T damping, T& sx, T& sy, T& sz,
                                 const PairConstants& c) {
   const double kn = c.law.normal_stiffness, kt = c.law.tangential_stiffness, mu = c.law.friction;
   const double mu_roll = c.law.rolling_friction, dt = c.dt;

@@ -99,7 +99,8 @@ inline void touch_test_lanes(const PartnerView* __restrict view,
     if constexpr (Friction)
       for (double* s : {sx, sy, sz}) {
         const Lane v = load_lanes<Lane>(s + k);
-        store_lanes(s + k, reinterpret_cast<Lane>(reinterpret_cast<decltype(touching)>(v) & touching));
+        const auto released = reinterpret_cast<decltype(touching)>(v) & touching;
+        store_lanes(s + k, reinterpret_cast<Lane>(released));
       }
   }
   if constexpr (W > 4)

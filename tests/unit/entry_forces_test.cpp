@@ -82,7 +82,9 @@ void expect_widths_agree() {
   }
 }
 
-TEST(EntryForces, EveryWidthGivesThePortableBitsWithFriction) { expect_widths_agree<true, false>(); }
+TEST(EntryForces, EveryWidthGivesThePortableBitsWithFriction) {
+  expect_widths_agree<true, false>();
+}
 
 TEST(EntryForces, EveryWidthGivesThePortableBitsWithRollingResistance) {
   expect_widths_agree<true, true>();

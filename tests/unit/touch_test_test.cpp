@@ -26,9 +26,10 @@ std::vector<std::uint32_t> flags_of(test_support::Packing& k, TouchTest touch_te
   return flags;
 }
 
-[[maybe_unused]] void expect_same_flags_and_springs(test_support::Packing& a, const std::vector<std::uint32_t>& fa,
-                                   test_support::Packing& b,
-                                   const std::vector<std::uint32_t>& fb) {
+[[maybe_unused]] void expect_same_flags_and_springs(test_support::Packing& a,
+                                                    const std::vector<std::uint32_t>& fa,
+                                                    test_support::Packing& b,
+                                                    const std::vector<std::uint32_t>& fb) {
   for (std::size_t e = 0; e < fa.size(); ++e) {
     ASSERT_EQ(fa[e], fb[e]) << "entry " << e;
     ASSERT_EQ(a.list.shear_x[e], b.list.shear_x[e]) << "entry " << e;
