@@ -44,7 +44,7 @@ void contact_kernel(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * particles.size()));
 }
 
-// The touch test alone (pass 1 of the kernel) over the whole bed's list, portable or AVX2.
+// The touch test alone (pass 1 of the kernel) over the whole bed's list, in each vector width.
 template <int Lanes>
 void touch_test_bed(benchmark::State& state) {
   const ParticleStore& particles = settled_bed().particles();
@@ -83,7 +83,7 @@ BENCHMARK(touch_test_bed<8>)->Name("touch_test/avx512")->Unit(benchmark::kMicros
 #endif
 
 // Pass 2 alone (the contacts of the touching entries, each pair from both sides) over the whole
-// bed's list, portable or AVX2.
+// bed's list, in each vector width.
 template <int Lanes>
 void entry_forces_bed(benchmark::State& state) {
   const ParticleStore& particles = settled_bed().particles();
@@ -99,13 +99,9 @@ void entry_forces_bed(benchmark::State& state) {
                             c.box, touches.data(), springs.shear_x.data(), springs.shear_y.data(),
                             springs.shear_z.data());
   const std::uint32_t touching = compact_flagged(touches.data(), count, 0, entry.data());
-  std::vector<std::vector<double>> out(16, std::vector<double>(touching));
-  const EntryForceArrays a{list.damping.data(), springs.shear_x.data(), springs.shear_y.data(),
-                           springs.shear_z.data(), out[0].data(), out[1].data(), out[2].data(),
-                           out[3].data(), out[4].data(), out[5].data(), out[6].data(),
-                           out[7].data(), out[8].data(), out[9].data(), out[10].data(),
-                           out[11].data(), out[12].data(), out[13].data(), out[14].data(),
-                           out[15].data()};
+  PairBlockScratch results;
+  results.reserve(touching);
+  const EntryForceArrays a = results.arrays(springs);
   for (auto _ : state) {
 #if defined(__AVX512F__)
     if constexpr (Lanes == 8)

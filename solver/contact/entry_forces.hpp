@@ -2,10 +2,10 @@
 // Pass 2 of the pair kernel: the contacts of a compacted set of touching list entries, each
 // result at the entry's position k in the output arrays, and each entry's updated spring.
 //
-// Two implementations with the same bits (pair_force is written once over the lane type): a
-// portable loop that the compiler vectorises (it emulates each gather from the packed PartnerView
-// with one scalar load per field and lane), and ones for AVX2 and AVX-512 that load each view as
-// three 32-byte rows and transpose four or eight entries into lanes. On the resting bed eight
+// Implementations with the same bits (pair_force is written once over the lane type): a portable
+// loop that the compiler vectorises (it emulates each gather from the packed PartnerView with one
+// scalar load per field and lane), and one over four (AVX2) or eight (AVX-512) lanes that loads
+// each view as three 32-byte rows and transposes them into lanes. On the resting bed eight
 // lanes took 0.70 of the compiler's loop's time and four 0.94 (bench_contact_kernel
 // entry_forces/*); two interleaved groups of eight gained nothing more.
 
@@ -20,9 +20,15 @@ namespace screendem {
 // Where pass 2 reads and writes. The springs are read at the entries' list positions and written
 // at k (the caller puts them back); partner torques only WithPartner.
 struct EntryForceArrays {
-  const double* damping;                    // per list entry
+  const double* damping;                      // per list entry
   const double *shear_x, *shear_y, *shear_z;  // per list entry
   double *fx, *fy, *fz, *tx, *ty, *tz, *ptx, *pty, *ptz, *ex, *ey, *ez, *excess, *sx, *sy, *sz;
+  // the same, with the outputs from position k on
+  EntryForceArrays from(std::uint32_t k) const {
+    return {damping, shear_x, shear_y, shear_z, fx + k,     fy + k, fz + k,
+            tx + k,  ty + k,  tz + k,  ptx + k, pty + k,    ptz + k, ex + k,
+            ey + k,  ez + k,  excess + k, sx + k, sy + k, sz + k};
+  }
 };
 
 // Entries entry[k], begin <= k < count.
@@ -111,12 +117,8 @@ inline void entry_forces_lanes(const PartnerView* __restrict view,
       store_lanes(a.sx + k, sx), store_lanes(a.sy + k, sy), store_lanes(a.sz + k, sz);
   }
   if constexpr (W > 4) {
-    const EntryForceArrays rest{a.damping, a.shear_x, a.shear_y, a.shear_z, a.fx + k, a.fy + k,
-                                a.fz + k,  a.tx + k,  a.ty + k,  a.tz + k,  a.ptx + k, a.pty + k,
-                                a.ptz + k, a.ex + k,  a.ey + k,  a.ez + k,  a.excess + k,
-                                a.sx + k,  a.sy + k,  a.sz + k};
     entry_forces_lanes<4, Friction, Rolling, WithPartner>(view, owner, partner, entry + k,
-                                                          count - k, c, rest);
+                                                          count - k, c, a.from(k));
   } else {
     entry_forces_portable<Friction, Rolling, WithPartner>(view, owner, partner, entry, k, count,
                                                           c, a);

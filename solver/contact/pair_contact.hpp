@@ -66,6 +66,14 @@ struct PairBlockScratch {
                     &partner_tx, &partner_ty, &partner_tz})
       v->resize(n);
   }
+  // pass 2's arrays: the damping and springs of list, the results here
+  EntryForceArrays arrays(const NeighbourList& list) {
+    return {list.damping.data(), list.shear_x.data(), list.shear_y.data(), list.shear_z.data(),
+            fx.data(),           fy.data(),           fz.data(),           tx.data(),
+            ty.data(),           tz.data(),           partner_tx.data(),   partner_ty.data(),
+            partner_tz.data(),   ex.data(),           ey.data(),           ez.data(),
+            excess.data(),       sx.data(),           sy.data(),           sz.data()};
+  }
 };
 
 // Writes the indices first_index + k of the flags[k] != 0, k < count, to out; returns how many.
@@ -158,13 +166,7 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
   const std::uint32_t* __restrict touching_entry = selected;
 
   // pass 2
-  const EntryForceArrays arrays{list.damping.data(), list.shear_x.data(), list.shear_y.data(),
-                                list.shear_z.data(),  o.fx.data(),       o.fy.data(),
-                                o.fz.data(),          o.tx.data(),       o.ty.data(),
-                                o.tz.data(),          o.partner_tx.data(), o.partner_ty.data(),
-                                o.partner_tz.data(),  o.ex.data(),       o.ey.data(),
-                                o.ez.data(),          o.excess.data(),   o.sx.data(),
-                                o.sy.data(),          o.sz.data()};
+  const EntryForceArrays arrays = o.arrays(list);
   entry_forces<Friction, Rolling, with_partner>(view, owner, partner, touching_entry,
                                                 touching_count, c, arrays);
   if constexpr (Friction) {

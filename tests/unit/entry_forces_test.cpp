@@ -40,12 +40,12 @@ Results entry_results(const test_support::Packing& k, const std::vector<std::uin
 #if defined(__AVX2__)
   if (width == Width::four)
     entry_forces_lanes<4, Friction, Rolling, true>(view, owner, partner, entry.data(), n,
-                                               k.constants, a);
+                                                   k.constants, a);
 #endif
 #if defined(__AVX512F__)
   if (width == Width::eight)
     entry_forces_lanes<8, Friction, Rolling, true>(view, owner, partner, entry.data(), n,
-                                                 k.constants, a);
+                                                   k.constants, a);
 #endif
   return r;
 }
