@@ -34,6 +34,7 @@ add_subdirectory(analysis)
 add_subdirectory(solver)
 add_subdirectory(partitioning)
 add_subdirectory(io)
+add_subdirectory(study)
 
 option(SCREENDEM_TESTS "build the tests" ON)
 if(SCREENDEM_TESTS)

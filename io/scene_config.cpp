@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -80,21 +81,13 @@ int shape_index(const Scene& scene, TomlReader& r) {
   r.fail("shape", fmt::format("\"{}\" is not one of the [[shapes]]", name));
 }
 
-void apply_override(toml::table& table, const std::string& assignment, const std::string& file) {
-  const auto equals = assignment.find('=');
-  if (equals == std::string::npos || equals == 0)
-    throw ConfigError(fmt::format("{}: --set {}: expected KEY=VALUE, e.g. simulation.end_time=0.5",
-                                  file, assignment));
-  const std::string path = assignment.substr(0, equals), text = assignment.substr(equals + 1);
-  toml::table parsed;
-  try {
-    parsed = toml::parse("value = " + text);
-  } catch (const toml::parse_error&) {
-    parsed.insert("value", text);  // a bare word, e.g. auto
-  }
+void assign_value(toml::table& table, const std::string& key, toml::node&& value,
+                  const std::string& what) {
   std::vector<std::string> parts;
-  std::stringstream stream(path);
+  std::stringstream stream(key);
   for (std::string part; std::getline(stream, part, '.');) parts.push_back(part);
+  if (parts.empty() || std::any_of(parts.begin(), parts.end(), [](auto& p) { return p.empty(); }))
+    throw ConfigError(fmt::format("{}: '{}' is not a dotted key (e.g. screen.aperture)", what, key));
   toml::node* here = &table;
   for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
     if (auto t = here->as_table()) {
@@ -108,34 +101,58 @@ void apply_override(toml::table& table, const std::string& assignment, const std
         index = a->size();
       }
       if (index >= a->size())
-        throw ConfigError(fmt::format("{}: --set {}: '{}' is not an index of that array (0..{})",
-                                      file, assignment, parts[k],
-                                      a->size() == 0 ? 0 : a->size() - 1));
+        throw ConfigError(fmt::format("{}: '{}' is not an index of that array (0..{})", what,
+                                      parts[k], a->size() == 0 ? 0 : a->size() - 1));
       here = a->get(index);
     } else {
-      throw ConfigError(
-          fmt::format("{}: --set {}: '{}' is not a table", file, assignment, parts[k]));
+      throw ConfigError(fmt::format("{}: '{}' is not a table", what, parts[k]));
     }
   }
   auto t = here->as_table();
-  if (!t)
-    throw ConfigError(fmt::format("{}: --set {}: the parent is not a table", file, assignment));
-  // the value keeps its source (line 1 of "value = ...", no file), which marks it as from --set
-  parsed.get("value")->visit([&](auto& v) { t->insert_or_assign(parts.back(), std::move(v)); });
+  if (!t) throw ConfigError(fmt::format("{}: the parent of '{}' is not a table", what, parts.back()));
+  // moved, not copied: the value keeps its source (toml++ copies drop it), so that a message about
+  // it names the file and line it came from
+  value.visit([&](auto& v) { t->insert_or_assign(parts.back(), std::move(v)); });
 }
 
-LoadedScene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
-  LoadedScene loaded;
-  toml::table& root = loaded.effective;
+void apply_override(toml::table& table, const std::string& assignment, const std::string& file) {
+  const auto equals = assignment.find('=');
+  if (equals == std::string::npos || equals == 0)
+    throw ConfigError(fmt::format("{}: --set {}: expected KEY=VALUE, e.g. simulation.end_time=0.5",
+                                  file, assignment));
+  const std::string path = assignment.substr(0, equals), text = assignment.substr(equals + 1);
+  toml::table parsed;
   try {
-    root = toml::parse_file(path);
+    parsed = toml::parse("value = " + text);
+  } catch (const toml::parse_error&) {
+    parsed.insert("value", text);  // a bare word, e.g. auto
+  }
+  // the value keeps its source (line 1 of "value = ...", no file), which marks it as from --set
+  assign_value(table, path, std::move(*parsed.get("value")),
+               fmt::format("{}: --set {}", file, assignment));
+}
+
+toml::table parse_config_file(const std::string& path) {
+  try {
+    return toml::parse_file(path);
   } catch (const toml::parse_error& e) {
     if (e.source().begin.line == 0)
       throw ConfigError(fmt::format("{}: cannot read the file: {}", path, e.description()));
     throw ConfigError(fmt::format("{}:{}:{}: {}", path, e.source().begin.line,
                                   e.source().begin.column, e.description()));
   }
+}
+
+LoadedScene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  toml::table root = parse_config_file(path);
   for (const auto& o : overrides) apply_override(root, o, path);
+  return read_scene(std::move(root), path);
+}
+
+LoadedScene read_scene(toml::table table, const std::string& path) {
+  LoadedScene loaded;
+  toml::table& root = loaded.effective;
+  root = std::move(table);
 
   Scene& s = loaded.scene;
   s.name = std::filesystem::path(path).stem().string();

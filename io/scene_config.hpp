@@ -19,6 +19,15 @@ struct LoadedScene {
 
 // Throws ConfigError with "file:line:column: message" on any bad input.
 LoadedScene load_scene(const std::string& path, const std::vector<std::string>& overrides);
+// The same from a parsed table (path: for messages about keys that have no source of their own).
+LoadedScene read_scene(toml::table table, const std::string& path);
+// toml::parse_file with its errors as ConfigError "file:line:column: what".
+toml::table parse_config_file(const std::string& path);
+
+// Sets the dotted key (an array element by its index: "particles.0.radius") to value, creating
+// the tables on the way; what: said first in a message about a key that cannot be set.
+void assign_value(toml::table& table, const std::string& key, toml::node&& value,
+                  const std::string& what);
 
 // Applies one "a.b.c=VALUE" (or "particles.0.radius=VALUE") to the table; VALUE is TOML, or a bare
 // string.

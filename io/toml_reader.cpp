@@ -7,11 +7,29 @@ namespace screendem {
 TomlReader::TomlReader(toml::table& table, std::string name, std::string file)
     : table_(table), name_(std::move(name)), file_(std::move(file)) {}
 
+namespace {
+
+// The node itself, or for a table made on the way to a value given elsewhere (a --set or a study's
+// key) the first value inside it that has a source; null when none has.
+const toml::node* located(const toml::node& node) {
+  if (node.source().begin.line != 0) return &node;
+  const toml::node* found = nullptr;
+  if (auto t = node.as_table())
+    for (auto it = t->begin(); it != t->end() && !found; ++it) found = located(it->second);
+  if (auto a = node.as_array())
+    for (auto it = a->begin(); it != a->end() && !found; ++it) found = located(*it);
+  return found;
+}
+
+}  // namespace
+
 std::string TomlReader::where(const toml::node& node) const {
-  const auto& source = node.source();
-  if (source.begin.line == 0) return fmt::format("{}: ", file_);  // a filled-in table
-  if (!source.path) return fmt::format("{}: --set: ", file_);     // from the command line
-  return fmt::format("{}:{}:{}: ", file_, source.begin.line, source.begin.column);
+  const toml::node* at = located(node);
+  if (!at) return fmt::format("{}: ", file_);  // a filled-in table
+  const auto& source = at->source();
+  if (!source.path) return fmt::format("{}: --set: ", file_);  // from the command line
+  // a value moved in from another file (a study's [set] or [[vary]]) names that file
+  return fmt::format("{}:{}:{}: ", *source.path, source.begin.line, source.begin.column);
 }
 
 void TomlReader::refuse_unknown(std::initializer_list<const char*> known) const {

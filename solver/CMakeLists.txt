@@ -15,7 +15,8 @@ add_library(screendem_solver simulation.cpp simulation_bodies.cpp)
 target_link_libraries(screendem_solver PUBLIC screendem_core screendem_analysis
                       screendem_partitioning)
 
-add_executable(screendem main.cpp scene_setup.cpp run_command.cpp check_command.cpp
-               fit_command.cpp)
-target_link_libraries(screendem PRIVATE screendem_solver screendem_io CLI11::CLI11 MPI::MPI_CXX)
+add_executable(screendem main.cpp scene_setup.cpp scene_estimate.cpp run_command.cpp
+               check_command.cpp fit_command.cpp study_command.cpp)
+target_link_libraries(screendem PRIVATE screendem_solver screendem_io screendem_study CLI11::CLI11
+                      MPI::MPI_CXX HDF5::HDF5)
 target_compile_definitions(screendem PRIVATE SCREENDEM_VERSION="${PROJECT_VERSION}")

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "scene_estimate.hpp"
 #include "scene_setup.hpp"
 
 namespace screendem {
@@ -18,47 +19,23 @@ int check_command(const CheckOptions& options) {
   const Scene& scene = prepared->loaded.scene;
   const TimeStepReport& plan = prepared->time_step;
   const KernelVariant variant = choose_variant(scene);
-  std::size_t particles = particle_count(scene);
-  // a screen: the throw theory, and the feed's particle rate and expected hold-up
-  std::optional<ThrowTheory> theory;
-  double feed_per_second = 0.0, expected_holdup = 0.0;
-  if (scene.screen) {
-    theory = throw_theory(*scene.screen, scene.gravity.norm());
-    if (scene.feed) {
-      const double density = scene.materials[scene.feed->material].density;
-      for (const auto& k : scene.feed->classes) {
-        // a clump's mass is that of its members' union, as the feeder counts it
-        const double volume =
-            k.shape < 0 ? std::numbers::pi / 6.0 * std::pow(k.diameter, 3)
-                        : mass_properties(scaled_to(scene.shapes[k.shape], k.diameter).members).volume;
-        const double mass = density * volume;
-        feed_per_second += scene.feed->mass_flow_rate * k.mass_fraction / mass;
-      }
-      // everything on the deck for the time the throw theory needs to carry it over the deck
-      const double speed = std::isfinite(theory->transport_velocity) && theory->transport_velocity > 0
-                               ? theory->transport_velocity
-                               : 0.1;
-      expected_holdup = feed_per_second * (scene.screen->length + scene.screen->feed_length) / speed;
-      particles += static_cast<std::size_t>(expected_holdup);
-    }
-  }
-  // per particle: ~35 doubles of state; per list entry (about 12 partners): index, id, damping,
-  // spring (3 doubles); walls: 3 doubles each
-  const double bytes_per_particle =
-      35 * 8 + 2 + 12 * (4 + 8 + 8 + 24) + 24.0 * static_cast<double>(scene.walls.size());
-  const double memory = bytes_per_particle * static_cast<double>(particles);
-  const double steps = scene.end_time / plan.time_step;
+  const SceneEstimate estimate = estimate_scene(scene, plan);
+  const std::optional<ThrowTheory>& theory = estimate.theory;
+  const double feed_per_second = estimate.feed_per_second,
+               expected_holdup = estimate.expected_holdup;
+  const double steps = estimate.steps;
 
   if (options.json) {
     nlohmann::json j;
     j["kernel_variant"] = variant.name();
-    j["particles"] = particles;
+    j["particles"] = static_cast<std::size_t>(estimate.particles);
     j["time_step_s"] = plan.time_step;
     j["time_step_automatic"] = plan.automatic;
     j["stability_limit_s"] = plan.stability_limit;
     j["shortest_contact_duration_s"] = plan.shortest_contact_duration;
     j["steps"] = steps;
-    j["memory_bytes"] = memory;
+    j["particle_steps"] = estimate.particle_steps;
+    j["memory_bytes"] = estimate.memory_bytes;
     for (const auto& shape : scene.shapes) {
       const MassProperties m = mass_properties(shape.members);
       const double d = m.volume_equivalent_diameter;
@@ -129,7 +106,10 @@ int check_command(const CheckOptions& options) {
                   ? fmt::format("auto, T_c / {:g}", 1.0 / scene.time_step_fraction).c_str()
                   : "configured");
   std::printf("steps to end time:     %.0f\n", steps);
-  std::printf("memory estimate:       %.3g MB\n", memory / 1e6);
+  std::printf("particle-steps:        %.3g (steps x particles at the start and the expected "
+              "hold-up)\n",
+              estimate.particle_steps);
+  std::printf("memory estimate:       %.3g MB\n", estimate.memory_bytes / 1e6);
   return 0;
 }
 

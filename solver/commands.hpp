@@ -29,7 +29,20 @@ struct FitOptions {
   std::optional<double> fit_length;   // fit the spatial models on x <= this only, m
 };
 
+struct StudyOptions {
+  std::string study;
+  std::optional<int> jobs;  // runs at a time (default: cores / ranks)
+  int ranks = 1;            // per run
+  bool dry_run = false;
+  std::string slurm;  // write a Slurm job-array script here instead of running
+  bool collect = false;
+  std::optional<std::string> out;
+  std::optional<double> fit_length;
+};
+
 int run_command(const RunOptions& options);
+// 0 every run done, 2 bad input (nothing run), 4 some runs failed or not run, 130 interrupted.
+int study_command(const StudyOptions& options);
 // Exit code 0, or 2 on bad input (a message on stderr).
 int fit_command(const FitOptions& options);
 // analysis.fit = true: fits the finished run in `out` (fit.json, fit/*.csv) and says in one line

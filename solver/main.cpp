@@ -47,6 +47,23 @@ int main(int argc, char** argv) {
   fit_cmd->add_option("--fit-length", fit.fit_length,
                       "fit the spatial models on x <= this only, m (default: the whole deck)");
 
+  StudyOptions study;
+  auto* study_cmd = app.add_subcommand(
+      "study", "run a family of screens made from one base config, collect their results and "
+               "benchmark the process models across them");
+  study_cmd->add_option("study", study.study, "study file (TOML)")->required();
+  study_cmd->add_option("--jobs", study.jobs, "runs at a time (default: cores / ranks)");
+  study_cmd->add_option("--ranks", study.ranks, "MPI ranks per run (mpiexec -n P)");
+  study_cmd->add_flag("--dry-run", study.dry_run,
+                      "check every run's config, print the runs and their estimated cost");
+  study_cmd->add_option("--slurm", study.slurm,
+                        "write a Slurm job-array script (one task per run) instead of running");
+  study_cmd->add_flag("--collect", study.collect,
+                      "run nothing: collect the finished runs into the tables");
+  study_cmd->add_option("--out", study.out, "the study folder (default: the file's out)");
+  study_cmd->add_option("--fit-length", study.fit_length,
+                        "the scale-up check fits the spatial models on x <= this, m (default L/2)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -57,6 +74,7 @@ int main(int argc, char** argv) {
     if (*run_cmd) return run_command(run);
     if (*check_cmd) return check_command(check);
     if (*fit_cmd) return fit_command(fit);
+    if (*study_cmd) return study_command(study);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "screendem: internal error: %s\n", e.what());
     return 1;

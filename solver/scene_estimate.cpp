@@ -1,0 +1,43 @@
+#include "scene_estimate.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace screendem {
+
+SceneEstimate estimate_scene(const Scene& scene, const TimeStepReport& plan) {
+  SceneEstimate e;
+  e.particles_at_start = particle_count(scene);
+  // a screen: the throw theory, and the feed's particle rate and expected hold-up
+  if (scene.screen) {
+    e.theory = throw_theory(*scene.screen, scene.gravity.norm());
+    if (scene.feed) {
+      const double density = scene.materials[scene.feed->material].density;
+      for (const auto& k : scene.feed->classes) {
+        // a clump's mass is that of its members' union, as the feeder counts it
+        const double volume =
+            k.shape < 0 ? std::numbers::pi / 6.0 * std::pow(k.diameter, 3)
+                        : mass_properties(scaled_to(scene.shapes[k.shape], k.diameter).members).volume;
+        e.feed_per_second += scene.feed->mass_flow_rate * k.mass_fraction / (density * volume);
+      }
+      // everything on the deck for the time the throw theory needs to carry it over the deck
+      const double speed =
+          std::isfinite(e.theory->transport_velocity) && e.theory->transport_velocity > 0
+              ? e.theory->transport_velocity
+              : 0.1;
+      e.expected_holdup =
+          e.feed_per_second * (scene.screen->length + scene.screen->feed_length) / speed;
+    }
+  }
+  e.particles = static_cast<double>(e.particles_at_start) + std::floor(e.expected_holdup);
+  // per particle: ~35 doubles of state; per list entry (about 12 partners): index, id, damping,
+  // spring (3 doubles); walls: 3 doubles each
+  const double bytes_per_particle =
+      35 * 8 + 2 + 12 * (4 + 8 + 8 + 24) + 24.0 * static_cast<double>(scene.walls.size());
+  e.memory_bytes = bytes_per_particle * e.particles;
+  e.steps = scene.end_time / plan.time_step;
+  e.particle_steps = e.steps * e.particles;
+  return e;
+}
+
+}  // namespace screendem

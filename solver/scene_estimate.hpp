@@ -1,0 +1,25 @@
+#pragma once
+// What a scene will cost before it runs: particles (at the start and, for a screen, the expected
+// hold-up), steps, particle-steps and memory. `check` prints it; `study --dry-run` tabulates it.
+
+#include <cstddef>
+#include <optional>
+
+#include "simulation.hpp"
+
+namespace screendem {
+
+struct SceneEstimate {
+  std::size_t particles_at_start = 0;
+  std::optional<ThrowTheory> theory;  // a screen: the point-mass throw theory of PHYSICS.md §3
+  double feed_per_second = 0.0;       // particles fed per second
+  double expected_holdup = 0.0;       // particles on the deck at steady state
+  double particles = 0.0;             // at the start plus the expected hold-up
+  double steps = 0.0;                 // to the end time
+  double particle_steps = 0.0;        // steps × particles: an upper bound while the deck fills
+  double memory_bytes = 0.0;
+};
+
+SceneEstimate estimate_scene(const Scene& scene, const TimeStepReport& plan);
+
+}  // namespace screendem
