@@ -313,7 +313,9 @@ int study_command(const StudyOptions& options) {
   for (std::size_t j = 0; j < outcomes.size(); ++j)
     if (outcomes[j].exit_code != 0 && records[job_run[j]].status != "done") {
       records[job_run[j]].status = interrupted ? "interrupted" : "failed";
-      if (!interrupted) records[job_run[j]].message = outcomes[j].message;
+      // the run's own word (summary.json) where it wrote one, else its log's last message
+      if (!interrupted && records[job_run[j]].message.empty())
+        records[job_run[j]].message = outcomes[j].message;
     }
   const auto collect_start = std::chrono::steady_clock::now();
   try {
