@@ -127,7 +127,8 @@ void print_plan(const StudyPlan& plan, const std::vector<StudyRun>& runs,
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const PreparedRun& p = prepared[r];
     std::string line = fmt::format("{:<40} {:>6}", plan.cases[runs[r].case_index].name, p.seed);
-    for (const auto& v : p.values) line += fmt::format(" {:>14}", v);
+    for (const auto& v : p.values)
+      line += fmt::format(" {:>14}", v.size() > 14 ? v.substr(0, 11) + "..." : v);
     line += fmt::format(" {:>11.4g} {:>10.0f} {:>10.0f} {:>15.3g} {:>10}", p.time_step,
                         p.estimate.steps, p.estimate.particles, p.estimate.particle_steps,
                         state_text(p.state));

@@ -25,7 +25,9 @@ ThrowTheory throw_theory(const ScreenSpec& s, double g) {
   auto h = [&](double x) {
     return std::sin(phi) + x * std::cos(phi) - std::sin(phi + x) - x * x / (2.0 * kv);
   };
-  double lower = 1e-6, upper = lower;
+  // h ~ Phi^3 cos(phi) / 6 near 0 (the Phi^2 terms cancel): start where that is far above the
+  // round-off of the sum, or a rounding below zero ends the search at once
+  double lower = 1e-2, upper = lower;
   while (h(upper) > 0.0 && upper < 4.0 * std::numbers::pi) upper += 0.01;
   for (int k = 0; k < 200; ++k) {
     const double mid = 0.5 * (lower + upper);

@@ -184,5 +184,23 @@ TEST(Inclination, SphereSlidesDownTheInclinedFeedPlateAtGSinAlphaMinusMuGCosAlph
               1e-3);
 }
 
+// check's throw theory at every throw number of 1 < K_v < 3.297: the flight phase is the root of
+// PHYSICS.md §3's equation (at K_v = 1.64 the search once stopped at its start: Phi = 0, v = 0)
+TEST(ThrowTheory, FlightPhaseSolvesItsEquationAtEveryThrowNumber) {
+  for (const char* hz : {"10.0", "12.0", "13.0", "15.0"}) {
+    const auto c = run_screendem({"check", config_path("validation/V_deck.toml"), "--json", "--set",
+                                  std::string("screen.vibration.frequency=") + hz});
+    ASSERT_EQ(c.exit_code, 0) << c.output;
+    const auto j = nlohmann::json::parse(c.output);
+    const double kv = j["throw_number"].get<double>(), phi = std::asin(1.0 / kv);
+    const double flight = j["flight_phase_deg"].get<double>() * std::numbers::pi / 180.0;
+    EXPECT_GT(flight, 1.0) << hz;
+    EXPECT_NEAR(std::sin(phi) + flight * std::cos(phi) - std::sin(phi + flight),
+                flight * flight / (2.0 * kv), 1e-9)
+        << hz;
+    EXPECT_GT(j["theoretical_transport_velocity_m_s"].get<double>(), 0.01) << hz;
+  }
+}
+
 }  // namespace
 }  // namespace screendem::testing
