@@ -21,8 +21,10 @@ add_executable(unit_tests
   unit/config_test.cpp
   unit/partition_test.cpp
   unit/clump_test.cpp
-  unit/process_model_test.cpp)
-target_link_libraries(unit_tests PRIVATE screendem_io screendem_test_support GTest::gtest_main)
+  unit/process_model_test.cpp
+  unit/study_plan_test.cpp)
+target_link_libraries(unit_tests PRIVATE screendem_io screendem_study screendem_test_support
+                      GTest::gtest_main)
 gtest_discover_tests(unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
 # validation: VALIDATION.md cases through the real `screendem run`
@@ -115,3 +117,12 @@ target_link_libraries(study_tests PRIVATE screendem_test_support GTest::gtest_ma
 target_compile_definitions(study_tests PRIVATE SCREENDEM_STUDY_TINY_OUTPUT="${STUDY_TINY_OUTPUT}")
 gtest_discover_tests(study_tests TEST_PREFIX "validation." DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS validation FIXTURES_REQUIRED study_tiny)
+# study.h5 holds the study's CSV tables (h5py); scripts/plot_study draws its pictures
+add_test(NAME validation.study_h5
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/scripts/check_study_h5 ${STUDY_TINY_OUTPUT})
+set_tests_properties(validation.study_h5 PROPERTIES FIXTURES_REQUIRED study_tiny LABELS validation
+                     PASS_REGULAR_EXPRESSION "study.h5 matches")
+add_test(NAME validation.plot_study
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/plot_study ${STUDY_TINY_OUTPUT})
+set_tests_properties(validation.plot_study PROPERTIES FIXTURES_REQUIRED study_tiny LABELS validation
+                     PASS_REGULAR_EXPRESSION "results_vs_parameters.png.*model_rmse.png.*retained_all_cases.png")

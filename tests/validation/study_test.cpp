@@ -304,6 +304,28 @@ TEST(Study, ReplicateMeansAFailingCaseAndOneAtATime) {
   for (const auto& b : read_rows(out / "benchmark.csv")) EXPECT_NE(b.at("case"), "shot_into_the_plate");
 }
 
+TEST(Study, ARunNotAtSteadyStateIsFlaggedInEveryTableAndLeftOutOfTheMeans) {
+  const fs::path out = fresh_output_dir("study_unsteady");
+  const ProcessResult r = run_screendem({"study", study_file("unsteady.toml"), "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("filling: did not reach steady state"), std::string::npos) << r.output;
+  const auto runs = read_rows(out / "study.csv");
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].at("status"), "done");
+  EXPECT_EQ(number(runs[0].at("steady_state_reached")), 0.0);
+  EXPECT_FALSE(std::isnan(number(runs[0].at("partition_number_4mm"))));  // measured, but flagged
+  const auto cases = read_rows(out / "study_cases.csv");
+  EXPECT_EQ(number(cases[0].at("runs_done")), 1.0);
+  EXPECT_EQ(number(cases[0].at("runs_steady")), 0.0);
+  EXPECT_TRUE(std::isnan(number(cases[0].at("partition_number_4mm_mean"))));
+  for (const auto& b : read_rows(out / "benchmark.csv")) EXPECT_EQ(number(b.at("steady")), 0.0);
+  for (const auto& s : read_rows(out / "benchmark_summary.csv")) {
+    EXPECT_EQ(number(s.at("runs")), 0.0) << s.at("model");
+    EXPECT_TRUE(std::isnan(number(s.at("median_rmse")))) << s.at("model");
+  }
+  EXPECT_FALSE(read_json(out / "study.json")["runs"][0]["steady"].get<bool>());
+}
+
 TEST(Study, DryRunPrintsEveryRunAndItsCostAndWritesNothing) {
   const fs::path out = fs::path(SCREENDEM_TEST_OUTPUT_DIR) / "study_dry_run";
   fs::remove_all(out);
