@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <set>
@@ -19,8 +20,10 @@ namespace fs = std::filesystem;
 
 constexpr std::size_t most_runs = 10000;  // a typo in a grid should not start a million runs
 
-const toml::node* node_of(const toml::table& root, const StudyNodePath& path) {
-  const toml::node* here = &root;
+// The node at a path of the study file (const or not), or null.
+template <class Table>
+auto node_of(Table& root, const StudyNodePath& path) -> decltype(root.get("")) {
+  decltype(root.get("")) here = &root;
   for (const auto& step : path) {
     if (!here) return nullptr;
     if (const auto* key = std::get_if<std::string>(&step))
@@ -293,7 +296,7 @@ toml::table case_config(const StudyPlan& plan, const StudyRun& run) {
   // parsed again for every case: a value is moved into the config with its source (line and file)
   toml::table study = parse_config_file(plan.file.string());
   auto apply = [&](const StudyAssignment& a) {
-    toml::node* value = const_cast<toml::node*>(node_of(study, a.value));
+    toml::node* value = node_of(study, a.value);
     const auto& at = value->source();
     assign_value(config, a.key, std::move(*value),
                  fmt::format("{}:{}:{}: {}", plan.file.string(), at.begin.line, at.begin.column,
