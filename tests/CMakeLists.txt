@@ -36,7 +36,8 @@ add_executable(validation_tests
   validation/vibration_test.cpp
   validation/screen_deck_test.cpp
   validation/restart_test.cpp
-  validation/clump_test.cpp)
+  validation/clump_test.cpp
+  validation/tangential_test.cpp)
 target_link_libraries(validation_tests PRIVATE screendem_test_support GTest::gtest_main)
 gtest_discover_tests(validation_tests TEST_PREFIX "validation." DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS validation)

@@ -10,23 +10,38 @@
 // f = overlap / (|v_n| dt). With the spring rising linearly from zero and the dashpot constant over
 // that fraction, the exact impulse is f dt (k overlap / 2 - gamma v_n) where the trapezoid gave
 // dt/2 (k overlap - gamma v_n). The difference is returned as a force applied in the second
-// half-kick only (impulse dt/2 times it), which makes the rebound error second order.
+// half-kick only (impulse dt/2 times it), which makes the rebound error second order. The
+// tangential force is corrected at the same edges (force_parts.hpp, tangential_spring).
 
 #include "contact/lanes.hpp"
 
 namespace screendem {
 
-// Normal correction force (scalar along n) for a contact with this overlap, normal speed v_n
-// (negative approaching), spring force k overlap and dashpot coefficient gamma.
+// Whether a contact begins or ends within this step (edge), and the fraction of the step it
+// covers there (1 elsewhere).
+template <class T>
+struct ContactEdge {
+  decltype(T{} <= T{}) edge;
+  T fraction;
+};
+
 template <class T>
 [[gnu::always_inline]]
-inline T contact_edge_correction(T overlap, T vn, T spring_force, T gamma, double dt) {
+inline ContactEdge<T> contact_edge(T overlap, T vn, double dt) {
   const T swept = abs_of(vn) * dt;
   // "<=" with a little slack: a contact that starts exactly at the step (a sphere placed touching)
   // is new too, and its overlap equals the swept distance only up to round-off
   const auto edge = overlap <= swept * (1.0 + 1e-9);
-  const T f = select(edge, overlap / swept, splat<T>(1.0));
-  return select(edge, (f - 1.0) * spring_force + (2.0 * f - 1.0) * (-gamma * vn), splat<T>(0.0));
+  return {edge, select(edge, overlap / swept, splat<T>(1.0))};
+}
+
+// Normal correction force (scalar along n) for a contact with this edge, normal speed v_n
+// (negative approaching), spring force k overlap and dashpot coefficient gamma.
+template <class T>
+[[gnu::always_inline]]
+inline T contact_edge_correction(const ContactEdge<T>& e, T vn, T spring_force, T gamma) {
+  const T f = e.fraction;
+  return select(e.edge, (f - 1.0) * spring_force + (2.0 * f - 1.0) * (-gamma * vn), splat<T>(0.0));
 }
 
 }  // namespace screendem

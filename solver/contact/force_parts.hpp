@@ -3,29 +3,60 @@
 // particle-wall contacts. Plain inline arithmetic over a lane type T (double, or four lanes: see
 // lanes.hpp), so they vectorise inside the callers' loops.
 
+#include "contact/contact_edges.hpp"
 #include "contact/lanes.hpp"
 
 namespace screendem {
 
-// Tangential spring: turns the spring s into the tangent plane of n keeping its length, adds the
-// tangential velocity times dt, caps the force -k_t s at `limit` = mu |F_n| (sliding), and returns
-// the force in f. s is updated in place.
+// Tangential spring, staggered by half a step so that it is second order in dt. The history s is
+// the spring half a step ahead, s(t + dt/2): turned into the tangent plane of n keeping its length,
+// the spring at t is s + v_t dt/2, i.e. the spring of the step before plus the mean of the two
+// steps' v_t times dt (the trapezoid rule, as velocity Verlet integrates positions; s += v_t dt with
+// the spring at the end of the step was first order: 5 % in e_t at dt = T_c/50). Its force -k_t
+// times it is capped at mu |F_n| (sliding), and the capped spring advanced by v_t dt/2 into s.
+// At a contact's edges (contact_edges.hpp) the force stands for the part of the step in contact,
+// as the normal force's correction does: a new spring starts from v_t times that part of the step
+// and rises linearly, a held spring stays until the contact ends, and a capped force follows
+// mu |F_n|, whose spring part falls to zero. Without that, the cap mu |F_n| of the unclamped normal
+// force (mu gamma v_n at separation) was charged for a whole step whatever the phase: a first-order
+// error. fn: the normal force; spring: its spring part k overlap (kn: k).
 template <class T>
 [[gnu::always_inline]]
 inline void tangential_spring(T& sx, T& sy, T& sz, T nx, T ny, T nz, T vtx, T vty, T vtz, double kt,
-                              T limit, double dt, T& fx, T& fy, T& fz) {
-  const T tiny = splat<T>(1e-300);
+                              double mu, double kn, T fn, T spring, const ContactEdge<T>& e, T vn,
+                              double dt, T& fx, T& fy, T& fz) {
+  const T tiny = splat<T>(1e-300), one = splat<T>(1.0);
+  const double half = 0.5 * dt;
   const T along = sx * nx + sy * ny + sz * nz;
   const T length2 = sx * sx + sy * sy + sz * sz;
   sx -= along * nx, sy -= along * ny, sz -= along * nz;
   const T keep = sqrt_of(length2 / max_of(sx * sx + sy * sy + sz * sz, tiny));
   sx *= keep, sy *= keep, sz *= keep;
-  sx += vtx * dt, sy += vty * dt, sz += vtz * dt;
-  fx = -kt * sx, fy = -kt * sy, fz = -kt * sz;
-  const T f2 = fx * fx + fy * fy + fz * fz;
-  const T scale = select(f2 > limit * limit, limit / sqrt_of(f2), splat<T>(1.0));
-  sx *= scale, sy *= scale, sz *= scale;
-  fx *= scale, fy *= scale, fz *= scale;
+  // the spring now: a new contact's over the part of the step it covers; where the normal force
+  // went through zero since the last step (the unclamped force turning attractive before the
+  // spheres part), the cap mu |F_n| held the spring at zero there, and it starts again from that
+  // instant (found from the spring part a step ago, k (overlap + v_n dt); near the zero the
+  // dashpot's change is small); else half a step on
+  const auto starting = e.edge & (vn < 0.0) & (length2 == 0.0);
+  const T before = fn + kn * vn * dt;
+  const auto crossed = (fn * before < 0.0) & !e.edge;
+  const T start = select(starting, e.fraction, abs_of(fn) / abs_of(fn - before)) * dt;
+  const auto restart = starting | crossed;
+  const T ux = select(restart, vtx * start, sx + vtx * half);
+  const T uy = select(restart, vty * start, sy + vty * half);
+  const T uz = select(restart, vtz * start, sz + vtz * half);
+  const T limit = mu * abs_of(fn);
+  const T f2 = kt * kt * (ux * ux + uy * uy + uz * uz);
+  const auto capped = f2 > limit * limit;
+  const T inverse = 1.0 / sqrt_of(f2);  // 1 / |k_t u|
+  const T scale = select(capped, limit * inverse, one);
+  sx = ux * scale + vtx * half, sy = uy * scale + vty * half, sz = uz * scale + vtz * half;
+  // the force, at an edge for its part of the step
+  const T f = e.fraction;
+  const T held = select(vn < 0.0, 0.5 + 0.5 * f, 0.5 + f);
+  const T following = (mu * inverse) * (0.5 * abs_of(fn) + f * abs_of(fn - 0.5 * spring));
+  const T factor = -kt * select(e.edge, select(capped, following, held), scale);
+  fx = factor * ux, fy = factor * uy, fz = factor * uz;
 }
 
 // Rolling resistance: a constant torque max_torque = mu_r r_eff |F_n| against the rolling part of

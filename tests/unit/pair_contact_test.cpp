@@ -104,17 +104,23 @@ TEST(PairContact, TangentialSpringStuckAndSliding) {
   pair.place(1, 0.0039, 0.0, 0.0, 0.002);
   pair.p.pvy[0] = 0.1;  // sliding along +y, no spin
   ContactSum s = pair.on(0, true);
-  // stuck: xi = v_t dt, F_t = -k_t xi; torque on i = (-a_i n) x F_t, a_i = r - delta/2
+  // stuck (the staggered spring, force_parts.hpp): from a history of 0 the spring now is
+  // xi = v_t dt/2, F_t = -k_t xi, and the history half a step ahead xi + v_t dt/2 = v_t dt;
+  // torque on i = (-a_i n) x F_t, a_i = r - delta/2
   EXPECT_NEAR(pair.list.shear_y[0], 0.1 * dt, 1e-18);
-  EXPECT_NEAR(s.fy, -kt * 0.1 * dt, 1e-15);
+  EXPECT_NEAR(s.fy, -kt * 0.05 * dt, 1e-15);
   const double a = 0.002 - 0.5e-4;
   // n = -x, F_t = f y: (-a n) x F_t = (a x) x (f y) = a f z
-  EXPECT_NEAR(s.tz, a * (-kt * 0.1 * dt), 1e-18);
-  // sliding: a spring beyond mu |F_n| is cut back to it
+  EXPECT_NEAR(s.tz, a * (-kt * 0.05 * dt), 1e-18);
+  // the next step: the spring of the step before plus the mean v_t dt
+  s = pair.on(0, true);
+  EXPECT_NEAR(s.fy, -kt * 0.15 * dt, 1e-15);
+  EXPECT_NEAR(pair.list.shear_y[0], 0.2 * dt, 1e-18);
+  // sliding: a spring beyond mu |F_n| is cut back to it, the history half a step on from there
   pair.list.shear_y[0] = 1.0;
   s = pair.on(0, true);
   EXPECT_NEAR(std::fabs(s.fy), 0.5 * kn * 1e-4, 1e-12);
-  EXPECT_NEAR(pair.list.shear_y[0], 0.5 * kn * 1e-4 / kt, 1e-12);
+  EXPECT_NEAR(pair.list.shear_y[0], 0.5 * kn * 1e-4 / kt + 0.05 * dt, 1e-12);
 }
 
 TEST(PairContact, BothSidesComputeExactlyOppositeForces) {
