@@ -17,31 +17,31 @@
 
 namespace screendem {
 
-// Whether a contact begins or ends within this step (edge), and the fraction of the step it
-// covers there (1 elsewhere).
-template <class T>
-struct ContactEdge {
-  decltype(T{} <= T{}) edge;
-  T fraction;
-};
-
+// Whether a contact begins or ends within this step (a mask per lane).
 template <class T>
 [[gnu::always_inline]]
-inline ContactEdge<T> contact_edge(T overlap, T vn, double dt) {
-  const T swept = abs_of(vn) * dt;
+inline auto contact_edge(T overlap, T vn, double dt) {
   // "<=" with a little slack: a contact that starts exactly at the step (a sphere placed touching)
   // is new too, and its overlap equals the swept distance only up to round-off
-  const auto edge = overlap <= swept * (1.0 + 1e-9);
-  return {edge, select(edge, overlap / swept, splat<T>(1.0))};
+  return overlap <= (abs_of(vn) * dt) * (1.0 + 1e-9);
 }
 
-// Normal correction force (scalar along n) for a contact with this edge, normal speed v_n
-// (negative approaching), spring force k overlap and dashpot coefficient gamma.
-template <class T>
+// At an edge, the fraction of the step the contact covers, overlap / (|v_n| dt); elsewhere the
+// part of the step since the normal force fn went through zero, if it did (|fn| / (k |v_n| dt):
+// the friction spring restarts there, force_parts.hpp). One division for both.
+template <class T, class Mask>
 [[gnu::always_inline]]
-inline T contact_edge_correction(const ContactEdge<T>& e, T vn, T spring_force, T gamma) {
-  const T f = e.fraction;
-  return select(e.edge, (f - 1.0) * spring_force + (2.0 * f - 1.0) * (-gamma * vn), splat<T>(0.0));
+inline T contact_edge_share(Mask edge, T overlap, T vn, T fn, double inverse_kn, double dt) {
+  return select(edge, overlap, abs_of(fn) * inverse_kn) / (abs_of(vn) * dt);
+}
+
+// Normal correction force (scalar along n) for a contact at an edge covering the fraction f of
+// the step, normal speed v_n (negative approaching), spring force k overlap and dashpot
+// coefficient gamma.
+template <class T, class Mask>
+[[gnu::always_inline]]
+inline T contact_edge_correction(Mask edge, T f, T vn, T spring_force, T gamma) {
+  return select(edge, (f - 1.0) * spring_force + (2.0 * f - 1.0) * (-gamma * vn), splat<T>(0.0));
 }
 
 }  // namespace screendem

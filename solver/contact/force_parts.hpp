@@ -19,11 +19,12 @@ namespace screendem {
 // and rises linearly, a held spring stays until the contact ends, and a capped force follows
 // mu |F_n|, whose spring part falls to zero. Without that, the cap mu |F_n| of the unclamped normal
 // force (mu gamma v_n at separation) was charged for a whole step whatever the phase: a first-order
-// error. fn: the normal force; spring: its spring part k overlap (kn: k).
-template <class T>
+// error. fn: the normal force; spring: its spring part k overlap (kn: k); share: see
+// contact_edge_share.
+template <class T, class Mask>
 [[gnu::always_inline]]
 inline void tangential_spring(T& sx, T& sy, T& sz, T nx, T ny, T nz, T vtx, T vty, T vtz, double kt,
-                              double mu, double kn, T fn, T spring, const ContactEdge<T>& e, T vn,
+                              double mu, double kn, T fn, T spring, Mask edge, T share, T vn,
                               double dt, T& fx, T& fy, T& fz) {
   const T tiny = splat<T>(1e-300), one = splat<T>(1.0);
   const double half = 0.5 * dt;
@@ -37,11 +38,11 @@ inline void tangential_spring(T& sx, T& sy, T& sz, T nx, T ny, T nz, T vtx, T vt
   // spheres part), the cap mu |F_n| held the spring at zero there, and it starts again from that
   // instant (found from the spring part a step ago, k (overlap + v_n dt); near the zero the
   // dashpot's change is small); else half a step on
-  const auto starting = e.edge & (vn < 0.0) & (length2 == 0.0);
   const T before = fn + kn * vn * dt;
-  const auto crossed = (fn * before < 0.0) & !e.edge;
-  const T start = select(starting, e.fraction, abs_of(fn) / abs_of(fn - before)) * dt;
-  const auto restart = starting | crossed;
+  // (as numbers: GCC branched on a mask of masks, and then left the portable loop scalar)
+  const T zero = splat<T>(0.0);
+  const auto restart = select(edge, select(length2 == 0.0, -vn, zero), -(fn * before)) > 0.0;
+  const T start = share * dt;
   const T ux = select(restart, vtx * start, sx + vtx * half);
   const T uy = select(restart, vty * start, sy + vty * half);
   const T uz = select(restart, vtz * start, sz + vtz * half);
@@ -52,10 +53,10 @@ inline void tangential_spring(T& sx, T& sy, T& sz, T nx, T ny, T nz, T vtx, T vt
   const T scale = select(capped, limit * inverse, one);
   sx = ux * scale + vtx * half, sy = uy * scale + vty * half, sz = uz * scale + vtz * half;
   // the force, at an edge for its part of the step
-  const T f = e.fraction;
+  const T f = select(edge, share, one);
   const T held = select(vn < 0.0, 0.5 + 0.5 * f, 0.5 + f);
   const T following = (mu * inverse) * (0.5 * abs_of(fn) + f * abs_of(fn - 0.5 * spring));
-  const T factor = -kt * select(e.edge, select(capped, following, held), scale);
+  const T factor = -kt * select(edge, select(capped, following, held), scale);
   fx = factor * ux, fy = factor * uy, fz = factor * uz;
 }
 

@@ -68,14 +68,16 @@ inline PairResult<T> pair_force(const Side& pi, const Side& pj, T damping, T& sx
   // normal: unclamped spring-dashpot
   const T spring = kn * overlap;
   const T fn = spring - damping * vn;
-  const ContactEdge<T> edges = contact_edge(overlap, vn, dt);
-  const T edge = contact_edge_correction(edges, vn, spring, damping);
+  const auto at_edge = contact_edge(overlap, vn, dt);
+  const T share = contact_edge_share(at_edge, overlap, vn, fn, 1.0 / kn, dt);
+  const T edge = contact_edge_correction(at_edge, select(at_edge, share, splat<T>(1.0)), vn, spring,
+                                         damping);
   T cx = fn * nx, cy = fn * ny, cz = fn * nz;
   T mx = zero, my = zero, mz = zero, pmx = zero, pmy = zero, pmz = zero;
   if constexpr (Friction) {
     T ftx, fty, ftz;
     tangential_spring(sx, sy, sz, nx, ny, nz, rx - vn * nx, ry - vn * ny, rz - vn * nz, kt, mu, kn,
-                      fn, spring, edges, vn, dt, ftx, fty, ftz);
+                      fn, spring, at_edge, share, vn, dt, ftx, fty, ftz);
     sx = select(touching, sx, zero), sy = select(touching, sy, zero);
     sz = select(touching, sz, zero);
     cx += ftx, cy += fty, cz += ftz;

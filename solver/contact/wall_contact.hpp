@@ -51,15 +51,19 @@ inline void surface_contact(std::uint32_t i, double nx, double ny, double nz, do
   const double spring = c.law.normal_stiffness * overlap;
   const double fn = spring - p.wall_damping[i] * vn;
   sum.fx += fn * nx, sum.fy += fn * ny, sum.fz += fn * nz;
-  const ContactEdge<double> edges = contact_edge(overlap, vn, c.dt);
-  const double edge = contact_edge_correction(edges, vn, spring, p.wall_damping[i]);
+  const bool at_edge = contact_edge(overlap, vn, c.dt);
+  const double share =
+      contact_edge_share(at_edge, overlap, vn, fn, 1.0 / c.law.normal_stiffness, c.dt);
+  const double edge =
+      contact_edge_correction(at_edge, at_edge ? share : 1.0, vn, spring, p.wall_damping[i]);
   sum.ex += edge * nx, sum.ey += edge * ny, sum.ez += edge * nz;
   sum.runaway |= overlap > 0.5 * ri;
   if constexpr (Friction) {
     double ftx, fty, ftz;
     tangential_spring(shear[0], shear[1], shear[2], nx, ny, nz, rx - vn * nx, ry - vn * ny,
                       rz - vn * nz, c.law.tangential_stiffness, c.law.friction,
-                      c.law.normal_stiffness, fn, spring, edges, vn, c.dt, ftx, fty, ftz);
+                      c.law.normal_stiffness, fn, spring, at_edge,
+                      share, vn, c.dt, ftx, fty, ftz);
     sum.fx += ftx, sum.fy += fty, sum.fz += ftz;
     sum.tx += -(a * (ny * ftz - nz * fty));
     sum.ty += -(a * (nz * ftx - nx * ftz));
