@@ -108,11 +108,15 @@ gtest_discover_tests(fit_tests TEST_PREFIX "validation." DISCOVERY_TIMEOUT 60
 
 # screendem study (issue 14): the tiny 2 x 2 study run by a fixture, read by the study tests
 set(STUDY_TINY_OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/output/study_tiny")
+# from an empty folder: a study reuses the finished runs it finds, also those of an older build
+add_test(NAME validation.study_tiny_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${STUDY_TINY_OUTPUT})
+set_tests_properties(validation.study_tiny_clean PROPERTIES FIXTURES_SETUP study_tiny_clean
+                     LABELS validation)
 add_test(NAME validation.study_tiny_run
          COMMAND screendem study ${PROJECT_SOURCE_DIR}/tests/studies/tiny.toml
                  --out ${STUDY_TINY_OUTPUT} --jobs 2)
 set_tests_properties(validation.study_tiny_run PROPERTIES FIXTURES_SETUP study_tiny
-                     LABELS validation)
+                     FIXTURES_REQUIRED study_tiny_clean LABELS validation)
 add_executable(study_tests validation/study_test.cpp)
 target_link_libraries(study_tests PRIVATE screendem_test_support GTest::gtest_main)
 target_compile_definitions(study_tests PRIVATE SCREENDEM_STUDY_TINY_OUTPUT="${STUDY_TINY_OUTPUT}")
