@@ -131,3 +131,8 @@ add_test(NAME validation.plot_study
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/plot_study ${STUDY_TINY_OUTPUT})
 set_tests_properties(validation.plot_study PROPERTIES FIXTURES_REQUIRED study_tiny LABELS validation
                      PASS_REGULAR_EXPRESSION "results_vs_parameters.png.*model_rmse.png.*retained_all_cases.png")
+
+# the stability stress suite (issue 15): extreme scenes, each with its expected behaviour
+add_executable(stress_tests validation/stress_test.cpp)
+target_link_libraries(stress_tests PRIVATE screendem_test_support GTest::gtest_main)
+gtest_discover_tests(stress_tests TEST_PREFIX "stress." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stress)
