@@ -1,0 +1,111 @@
+// bench_variants: what each piece of physics costs, and that a scene pays only for what it uses
+// (issue 15 §4). The resting bed of bed_scene.hpp (4 layers, 8,100 spheres), settled, in variants
+// that each add or drop one thing - friction, rolling resistance, a vibrating floor, the clump path
+// (every sphere a clump of one), the canonical order - timed alternately in chunks in one run, so
+// that the ratios to the base (spheres, friction, static floor, one rank) are measured on the same
+// machine minute. The kernel a variant gets is chosen by one dispatch at start-up (KernelVariant):
+// what a scene does not have is not compiled into its loop.
+// Usage: bench_variants [timed_steps=1000] [rounds=4] [settle_seconds=0.05]
+// Prints one line per variant: name, kernel variant, PSPS (median of the rounds), ratio to the base.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "bed_scene.hpp"
+#include "bodies/clump_shape.hpp"
+#include "simulation.hpp"
+
+namespace {
+
+using namespace screendem;
+
+// The bed with every sphere a clump of one member: the same contacts through the clump path.
+Scene as_clumps(Scene s) {
+  ClumpTemplate sphere = builtin_template("sphere");
+  sphere.name = "sphere";
+  s.shapes = {sphere};
+  const LatticeSpec l = s.lattices.front();
+  s.lattices.clear();
+  // the lattice's own positions, unjittered (the jitter's generator belongs to the lattice)
+  for (int i = 0; i < l.counts[0]; ++i)
+    for (int j = 0; j < l.counts[1]; ++j)
+      for (int k = 0; k < l.counts[2]; ++k) {
+        ParticleSpec p;
+        p.position = l.origin + l.spacing * Eigen::Vector3d(i, j, k);
+        p.shape = 0;
+        p.diameter = 2.0 * l.radius;
+        p.radius = l.radius;
+        s.particles.push_back(p);
+      }
+  return s;
+}
+
+struct Variant {
+  std::string name;
+  Scene scene;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const long steps = argc > 1 ? std::atol(argv[1]) : 1000;
+  const int rounds = argc > 2 ? std::atoi(argv[2]) : 4;
+  const double settle = argc > 3 ? std::atof(argv[3]) : 0.05;
+
+  std::vector<Variant> variants;
+  const Scene base = bench::bed_scene(4);
+  variants.push_back({"base: spheres, friction, static floor", base});
+  {
+    Scene s = base;
+    s.particle_law.friction = s.wall_law.friction = 0.0;
+    variants.push_back({"friction off", s});
+  }
+  {
+    Scene s = base;
+    s.particle_law.rolling_friction = s.wall_law.rolling_friction = 0.02;
+    variants.push_back({"rolling resistance on", s});
+  }
+  {
+    Scene s = base;
+    // a floor vibrating by a nanometre: the moving-wall kernel on the same bed
+    s.walls.front().amplitude = 1e-9;
+    s.walls.front().frequency = 15.0;
+    variants.push_back({"vibrating floor", s});
+  }
+  variants.push_back({"clumps of one sphere", as_clumps(base)});
+  {
+    Scene s = base;
+    s.canonical_order = false;
+    variants.push_back({"each pair once (not canonical)", s});
+  }
+
+  std::vector<Simulation> sims;
+  for (const auto& v : variants) {
+    sims.emplace_back(v.scene);
+    sims.back().advance(static_cast<std::int64_t>(settle / sims.back().time_step() + 0.5));
+  }
+  std::vector<std::vector<double>> psps(variants.size());
+  for (int r = 0; r < rounds; ++r)
+    for (std::size_t k = 0; k < sims.size(); ++k) {
+      const auto start = std::chrono::steady_clock::now();
+      sims[k].advance(steps);
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      psps[k].push_back(static_cast<double>(sims[k].particles().size()) *
+                        static_cast<double>(steps) / wall);
+    }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  const double reference = median(psps.front());
+  std::printf("%-34s %-58s %12s %8s\n", "variant", "kernel", "PSPS", "ratio");
+  for (std::size_t k = 0; k < sims.size(); ++k)
+    std::printf("%-34s %-58s %12.4g %8.3f\n", variants[k].name.c_str(),
+                sims[k].variant().name().c_str(), median(psps[k]), median(psps[k]) / reference);
+  return 0;
+}
