@@ -6,7 +6,8 @@
 // machine minute. The kernel a variant gets is chosen by one dispatch at start-up (KernelVariant):
 // what a scene does not have is not compiled into its loop.
 // Usage: bench_variants [timed_steps=1000] [rounds=4] [settle_seconds=0.05]
-// Prints one line per variant: name, kernel variant, PSPS (median of the rounds), ratio to the base.
+// Prints one line per variant: name, kernel variant, PSPS (median of the rounds), ratio to the
+// base.
 
 #include <algorithm>
 #include <chrono>

@@ -16,8 +16,9 @@ SceneEstimate estimate_scene(const Scene& scene, const TimeStepReport& plan) {
       for (const auto& k : scene.feed->classes) {
         // a clump's mass is that of its members' union, as the feeder counts it
         const double volume =
-            k.shape < 0 ? std::numbers::pi / 6.0 * std::pow(k.diameter, 3)
-                        : mass_properties(scaled_to(scene.shapes[k.shape], k.diameter).members).volume;
+            k.shape < 0
+                ? std::numbers::pi / 6.0 * std::pow(k.diameter, 3)
+                : mass_properties(scaled_to(scene.shapes[k.shape], k.diameter).members).volume;
         e.feed_per_second += scene.feed->mass_flow_rate * k.mass_fraction / (density * volume);
       }
       // everything on the deck for the time the throw theory needs to carry it over the deck

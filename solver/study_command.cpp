@@ -60,8 +60,8 @@ enum class RunState { done, resume, fresh };
 
 // One run, checked and ready: the config it runs, what it costs, and how far it got before.
 struct PreparedRun {
-  std::string input;          // case.toml
-  std::string effective;      // the config.toml its run writes
+  std::string input;      // case.toml
+  std::string effective;  // the config.toml its run writes
   std::string seed;
   std::vector<std::string> values;  // of the varied keys
   SceneEstimate estimate;
@@ -82,8 +82,8 @@ PreparedRun prepare_run(const StudyPlan& plan, const StudyRun& run) {
     if (loaded.scene.checkpoint_interval == 0.0 && loaded.scene.end_time > 0.0) {
       // checkpoints, so that an interrupted run continues instead of starting again
       toml::table with = toml::parse(input);
-      assign_value(with, "output.checkpoint_interval", toml::value<double>(loaded.scene.end_time / 10.0),
-                   "study");
+      assign_value(with, "output.checkpoint_interval",
+                   toml::value<double>(loaded.scene.end_time / 10.0), "study");
       input = toml_text(with);
     }
   }
@@ -96,7 +96,8 @@ PreparedRun prepare_run(const StudyPlan& plan, const StudyRun& run) {
   p.effective = toml_text(loaded.effective);
   p.estimate = estimate_scene(loaded.scene, step);
   p.time_step = step.time_step;
-  if (const toml::node* seed = node_at(loaded.effective, "simulation.seed")) p.seed = value_text(*seed);
+  if (const toml::node* seed = node_at(loaded.effective, "simulation.seed"))
+    p.seed = value_text(*seed);
   for (const auto& key : plan.varied_keys) {
     const toml::node* v = node_at(loaded.effective, key);
     p.values.push_back(v ? value_text(*v) : "");
@@ -119,7 +120,8 @@ void print_plan(const StudyPlan& plan, const std::vector<StudyRun>& runs,
   std::printf("study %s: %zu cases, %zu runs, base %s, folder %s\n", plan.name.c_str(),
               plan.cases.size(), runs.size(), plan.base.c_str(), plan.out.c_str());
   std::string header = fmt::format("{:<40} {:>6}", "run", "seed");
-  for (const auto& k : plan.varied_keys) header += fmt::format(" {:>14}", k.substr(k.rfind('.') + 1));
+  for (const auto& k : plan.varied_keys)
+    header += fmt::format(" {:>14}", k.substr(k.rfind('.') + 1));
   header += fmt::format(" {:>11} {:>10} {:>10} {:>15} {:>10}", "dt (s)", "steps", "particles",
                         "particle-steps", "state");
   std::printf("%s\n", header.c_str());
@@ -168,8 +170,8 @@ void write_study_files(const StudyPlan& plan, const std::vector<StudyRun>& runs,
   {
     const fs::path staging = plan.out / "study.h5.tmp";
     {
-      Hdf5Handle file(H5Fcreate(staging.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
-                      H5Fclose, "create " + staging.string());
+      Hdf5Handle file(H5Fcreate(staging.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+                      "create " + staging.string());
       run_rows.write_h5(file, "runs");
       case_rows.write_h5(file, "cases");
       benchmark.scores.write_h5(file, "benchmark");
@@ -191,7 +193,8 @@ void write_study_files(const StudyPlan& plan, const std::vector<StudyRun>& runs,
                                 {"dir", fs::relative(runs[r].dir, plan.out).string()},
                                 {"status", records[r].status},
                                 {"steady", records[r].steady()}});
-  write_atomically(plan.out / "study.json", [&](std::ostream& s) { s << manifest.dump(2) << "\n"; });
+  write_atomically(plan.out / "study.json",
+                   [&](std::ostream& s) { s << manifest.dump(2) << "\n"; });
   std::printf("%s", benchmark.table.c_str());
 }
 
@@ -199,7 +202,8 @@ void write_study_files(const StudyPlan& plan, const std::vector<StudyRun>& runs,
 
 int study_command(const StudyOptions& options) {
   if (Communicator::world_size() > 1) {
-    std::fprintf(stderr, "screendem study: run it without mpirun; --ranks P runs each case on P ranks\n");
+    std::fprintf(stderr,
+                 "screendem study: run it without mpirun; --ranks P runs each case on P ranks\n");
     return 2;
   }
   if (options.ranks < 1 || (options.jobs && *options.jobs < 1)) {
@@ -264,15 +268,16 @@ int study_command(const StudyOptions& options) {
         job_run.push_back(r);
       }
     if (!options.slurm.empty()) {
-      SlurmJob slurm{plan.name, fs::absolute(launch.executable), fs::absolute(plan.out),
-                     options.ranks, {}};
+      SlurmJob slurm{
+          plan.name, fs::absolute(launch.executable), fs::absolute(plan.out), options.ranks, {}};
       for (const auto& run : runs) slurm.run_dirs.push_back(fs::absolute(run.dir));
       write_atomically(options.slurm, [&](std::ostream& s) { s << slurm_script(slurm); });
       fs::permissions(options.slurm, fs::perms::owner_exec | fs::perms::group_exec,
                       fs::perm_options::add);
-      std::printf("study %s: %zu array tasks in %s (sbatch %s); then screendem study %s --collect\n",
-                  plan.name.c_str(), runs.size(), options.slurm.c_str(), options.slurm.c_str(),
-                  plan.file.c_str());
+      std::printf(
+          "study %s: %zu array tasks in %s (sbatch %s); then screendem study %s --collect\n",
+          plan.name.c_str(), runs.size(), options.slurm.c_str(), options.slurm.c_str(),
+          plan.file.c_str());
       return 0;
     }
   } catch (const std::exception& e) {

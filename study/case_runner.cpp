@@ -62,13 +62,12 @@ std::vector<std::string> run_command_line(const LaunchSettings& settings, const 
   std::vector<std::string> command;
   if (settings.ranks > 1) {
     // several runs share the machine: no binding to cores, or they would all take the first ones
-    command = {"mpiexec", "-n", std::to_string(settings.ranks), "--bind-to", "none",
-               "--oversubscribe"};
+    command = {"mpiexec",   "-n",   std::to_string(settings.ranks),
+               "--bind-to", "none", "--oversubscribe"};
     if (geteuid() == 0) command.push_back("--allow-run-as-root");
   }
-  for (const std::string& a : {settings.executable.string(), std::string("run"),
-                               job.input.string(), std::string("--out"), job.dir.string(),
-                               std::string("--quiet")})
+  for (const std::string& a : {settings.executable.string(), std::string("run"), job.input.string(),
+                               std::string("--out"), job.dir.string(), std::string("--quiet")})
     command.push_back(a);
   if (job.restart) {
     command.push_back("--restart");
@@ -100,7 +99,8 @@ std::vector<CaseOutcome> run_cases(const LaunchSettings& settings, const std::ve
   auto report = [&] {
     const double elapsed = seconds_since(start);
     const double eta = work_done > 0.0 ? elapsed * (work_total - work_done) / work_done : -1.0;
-    std::fprintf(stderr, "study %s: %zu done, %zu failed, %zu running, %zu left, %s elapsed, ETA %s\n",
+    std::fprintf(stderr,
+                 "study %s: %zu done, %zu failed, %zu running, %zu left, %s elapsed, ETA %s\n",
                  settings.study.c_str(), done, failed, running.size(), jobs.size() - next,
                  duration_text(elapsed).c_str(), duration_text(eta).c_str());
     last_report = Clock::now();
@@ -112,7 +112,8 @@ std::vector<CaseOutcome> run_cases(const LaunchSettings& settings, const std::ve
       interrupted = true;
       for (const auto& r : running) kill(r.pid, SIGTERM);
     }
-    while (!interrupted && next < jobs.size() && running.size() < static_cast<std::size_t>(settings.jobs)) {
+    while (!interrupted && next < jobs.size() &&
+           running.size() < static_cast<std::size_t>(settings.jobs)) {
       const CaseJob& job = jobs[next];
       const pid_t pid = launch(run_command_line(settings, job), job.dir / "run.log");
       if (pid < 0) {

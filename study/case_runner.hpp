@@ -10,17 +10,17 @@
 namespace screendem {
 
 struct CaseJob {
-  std::string label;                 // for the progress lines
-  std::filesystem::path input;       // the run config
-  std::filesystem::path dir;         // --out
-  bool restart = false;              // continue from dir/checkpoint.h5
+  std::string label;                      // for the progress lines
+  std::filesystem::path input;            // the run config
+  std::filesystem::path dir;              // --out
+  bool restart = false;                   // continue from dir/checkpoint.h5
   double estimated_particle_steps = 0.0;  // weighs the study's ETA
 };
 
 struct CaseOutcome {
-  int exit_code = -1;     // of screendem run (128 + signal when killed)
+  int exit_code = -1;  // of screendem run (128 + signal when killed)
   double wall_seconds = 0.0;
-  std::string message;    // the run's last "screendem: ..." line when it failed
+  std::string message;  // the run's last "screendem: ..." line when it failed
 };
 
 struct LaunchSettings {

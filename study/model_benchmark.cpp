@@ -38,9 +38,11 @@ void add_family(std::size_t record, const char* family, const std::vector<ModelF
   }
   // the rankings put the models without the metric last: those get no rank
   for (std::size_t r = 0; r < by_rmse.size(); ++r)
-    if (!std::isnan(out[first + by_rmse[r]].rmse)) out[first + by_rmse[r]].rank_rmse = double(r + 1);
+    if (!std::isnan(out[first + by_rmse[r]].rmse))
+      out[first + by_rmse[r]].rank_rmse = double(r + 1);
   for (std::size_t r = 0; r < by_aicc.size(); ++r)
-    if (!std::isnan(out[first + by_aicc[r]].aicc)) out[first + by_aicc[r]].rank_aicc = double(r + 1);
+    if (!std::isnan(out[first + by_aicc[r]].aicc))
+      out[first + by_aicc[r]].rank_aicc = double(r + 1);
   for (std::size_t k = first; k < out.size(); ++k) {
     out[k].best_rmse = out[k].rank_rmse == 1.0;
     out[k].best_aicc = out[k].rank_aicc == 1.0;
@@ -221,16 +223,16 @@ ModelBenchmark benchmark_models(const StudyPlan& plan, const std::vector<RunReco
                       "scale-up med", "scale-up max");
   for (std::size_t r = 0; r < b.summary.rows(); ++r) {
     auto n = [&](const char* c) { return b.summary.number(b.summary.find(c), r); };
-    text += fmt::format("{:<11}{:<6}{:>7}{:>12}{:>12}{:>10}{:>10}{:>13}{:>13}\n",
-                        b.summary.text(b.summary.find("family"), r),
-                        b.summary.text(b.summary.find("model"), r),
-                        fmt::format("{:g}/{:g}", n("fitted"), n("runs")), cell(n("median_rmse")),
-                        cell(n("worst_rmse")), cell(n("best_by_aicc"), "{:g}"),
-                        cell(n("best_by_rmse"), "{:g}"), cell(n("median_scale_up_error")),
-                        cell(n("worst_scale_up_error")));
+    text += fmt::format(
+        "{:<11}{:<6}{:>7}{:>12}{:>12}{:>10}{:>10}{:>13}{:>13}\n",
+        b.summary.text(b.summary.find("family"), r), b.summary.text(b.summary.find("model"), r),
+        fmt::format("{:g}/{:g}", n("fitted"), n("runs")), cell(n("median_rmse")),
+        cell(n("worst_rmse")), cell(n("best_by_aicc"), "{:g}"), cell(n("best_by_rmse"), "{:g}"),
+        cell(n("median_scale_up_error")), cell(n("worst_scale_up_error")));
   }
-  text += "best AICc counts the runs where the model's AICc is the lowest of those defined (N > p "
-          "+ 1: with few size classes only the models with fewest parameters have one)\n";
+  text +=
+      "best AICc counts the runs where the model's AICc is the lowest of those defined (N > p "
+      "+ 1: with few size classes only the models with fewest parameters have one)\n";
   for (const auto& note : b.notes) text += "note: " + note + "\n";
   return b;
 }

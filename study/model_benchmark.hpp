@@ -22,7 +22,7 @@ struct ModelBenchmark {
   StudyTable summary;       // benchmark_summary.csv: one row per model
   StudyTable by_parameter;  // benchmark_by_parameter.csv: per varied key and value, per model
   std::vector<std::string> notes;  // runs left out and why
-  std::string table;        // the summary as text, for the terminal
+  std::string table;               // the summary as text, for the terminal
   nlohmann::json json() const;
 };
 

@@ -10,10 +10,10 @@
 namespace screendem {
 
 struct SlurmJob {
-  std::string name;                   // the study's
-  std::filesystem::path executable;   // screendem, absolute
-  std::filesystem::path out;          // the study folder, absolute
-  int ranks = 1;                      // per run
+  std::string name;                             // the study's
+  std::filesystem::path executable;             // screendem, absolute
+  std::filesystem::path out;                    // the study folder, absolute
+  int ranks = 1;                                // per run
   std::vector<std::filesystem::path> run_dirs;  // absolute; each holds its case.toml
 };
 

@@ -44,8 +44,8 @@ StudyNodePath child(StudyNodePath path, std::variant<std::string, std::size_t> s
 void flatten(const toml::table& table, const std::string& prefix, const StudyNodePath& at,
              std::vector<StudyAssignment>& out) {
   for (const auto& [key, node] : table) {
-    const std::string dotted = prefix.empty() ? std::string(key.str())
-                                              : prefix + "." + std::string(key.str());
+    const std::string dotted =
+        prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
     const StudyNodePath here = child(at, std::string(key.str()));
     if (const auto* sub = node.as_table())
       flatten(*sub, dotted, here, out);
@@ -57,7 +57,8 @@ void flatten(const toml::table& table, const std::string& prefix, const StudyNod
 bool valid_case_name(const std::string& name) {
   if (name.empty() || name.front() == '.' || name.size() > 200) return false;
   return std::all_of(name.begin(), name.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || std::string("._=+-").find(c) != std::string::npos;
+    return std::isalnum(static_cast<unsigned char>(c)) ||
+           std::string("._=+-").find(c) != std::string::npos;
   });
 }
 
@@ -77,7 +78,8 @@ std::vector<std::string> short_names(const std::vector<std::string>& keys) {
   for (const auto& k : keys) names.push_back(k.substr(k.rfind('.') + 1));
   for (std::size_t a = 0; a < keys.size(); ++a)
     for (std::size_t b = 0; b < keys.size(); ++b)
-      if (a != b && keys[a].substr(keys[a].rfind('.') + 1) == keys[b].substr(keys[b].rfind('.') + 1))
+      if (a != b &&
+          keys[a].substr(keys[a].rfind('.') + 1) == keys[b].substr(keys[b].rfind('.') + 1))
         names[a] = keys[a];
   return names;
 }
@@ -135,8 +137,8 @@ StudyPlan read_study(const fs::path& file, const std::optional<std::string>& out
     throw ConfigError(fmt::format("{}: is a folder, not a study file", file.string()));
   toml::table root = parse_config_file(file.string());
   TomlReader top(root, "", file.string());
-  top.refuse_unknown({"name", "base", "out", "mode", "replicates", "fit_length", "set", "vary",
-                      "cases"});
+  top.refuse_unknown(
+      {"name", "base", "out", "mode", "replicates", "fit_length", "set", "vary", "cases"});
   const fs::path here = file.parent_path();
   plan.name = top.string("name", file.stem().string());
   if (!valid_case_name(plan.name))
@@ -157,10 +159,11 @@ StudyPlan read_study(const fs::path& file, const std::optional<std::string>& out
                  "(grid: every combination of the [[vary]] values; one_at_a_time: the base, then "
                  "each value of each key with the others at the base)") == 1;
   plan.replicates = static_cast<int>(top.integer("replicates", 0, 0));
-  if (plan.replicates > 1000) top.fail("replicates", "is above 1000; allowed: 1 to 1000 (seeds 1..R)");
+  if (plan.replicates > 1000)
+    top.fail("replicates", "is above 1000; allowed: 1 to 1000 (seeds 1..R)");
   if (top.has("fit_length"))
-    plan.fit_length = top.number("fit_length", std::nullopt,
-                                 [](double v) { return v > 0.0 && std::isfinite(v); }, "> 0 m");
+    plan.fit_length = top.number(
+        "fit_length", std::nullopt, [](double v) { return v > 0.0 && std::isfinite(v); }, "> 0 m");
 
   if (top.has("set")) flatten(top.table("set"), "", {std::string("set")}, plan.common);
 
@@ -171,7 +174,8 @@ StudyPlan read_study(const fs::path& file, const std::optional<std::string>& out
       TomlReader r(entry, "vary", file.string());
       r.refuse_unknown({"key", "values"});
       const std::string key = r.string("key", std::nullopt);
-      if (key.empty() || key.front() == '.' || key.back() == '.' || key.find("..") != std::string::npos)
+      if (key.empty() || key.front() == '.' || key.back() == '.' ||
+          key.find("..") != std::string::npos)
         r.fail("key", fmt::format("\"{}\" is not a dotted key of the run config (e.g. "
                                   "\"screen.vibration.frequency\")",
                                   key));
@@ -192,7 +196,8 @@ StudyPlan read_study(const fs::path& file, const std::optional<std::string>& out
   if (plan.one_at_a_time && varied.empty())
     top.fail("mode", "\"one_at_a_time\" needs at least one [[vary]] table");
 
-  // the base with the study's [set]: for one_at_a_time, a value equal to the base's is the base case
+  // the base with the study's [set]: for one_at_a_time, a value equal to the base's is the base
+  // case
   toml::table base_table = parse_config_file(plan.base.string());
   const std::vector<std::string> shorts = short_names(plan.varied_keys);
   if (!varied.empty() && plan.one_at_a_time) {
@@ -204,8 +209,8 @@ StudyPlan read_study(const fs::path& file, const std::optional<std::string>& out
       for (std::size_t i = 0; i < varied[v].values->size(); ++i) {
         const toml::node& value = *varied[v].values->get(i);
         if (base_value && value_text(*base_value) == value_text(value)) continue;
-        plan.cases.push_back({shorts[v] + "=" + name_part(value, i),
-                              {{varied[v].key, child(varied[v].at, i)}}});
+        plan.cases.push_back(
+            {shorts[v] + "=" + name_part(value, i), {{varied[v].key, child(varied[v].at, i)}}});
       }
     }
   } else if (!varied.empty()) {
@@ -298,9 +303,9 @@ toml::table case_config(const StudyPlan& plan, const StudyRun& run) {
   auto apply = [&](const StudyAssignment& a) {
     toml::node* value = node_of(study, a.value);
     const auto& at = value->source();
-    assign_value(config, a.key, std::move(*value),
-                 fmt::format("{}:{}:{}: {}", plan.file.string(), at.begin.line, at.begin.column,
-                             a.key));
+    assign_value(
+        config, a.key, std::move(*value),
+        fmt::format("{}:{}:{}: {}", plan.file.string(), at.begin.line, at.begin.column, a.key));
   };
   for (const auto& a : plan.common) apply(a);
   for (const auto& a : plan.cases[run.case_index].assignments) apply(a);

@@ -26,20 +26,20 @@ struct StudyAssignment {
 };
 
 struct StudyCase {
-  std::string name;  // also its folder name under cases/
+  std::string name;                          // also its folder name under cases/
   std::vector<StudyAssignment> assignments;  // applied after the study's [set]
 };
 
 struct StudyPlan {
-  std::filesystem::path file;  // the study file
-  std::string name;            // `name`, default the file's stem
-  std::filesystem::path base;  // the base run config (relative to the study file)
-  std::filesystem::path out;   // the study folder
-  bool one_at_a_time = false;  // mode = "one_at_a_time" (default "grid")
+  std::filesystem::path file;            // the study file
+  std::string name;                      // `name`, default the file's stem
+  std::filesystem::path base;            // the base run config (relative to the study file)
+  std::filesystem::path out;             // the study folder
+  bool one_at_a_time = false;            // mode = "one_at_a_time" (default "grid")
   std::vector<std::string> varied_keys;  // the [[vary]] keys, then those of [[cases]]
   std::vector<StudyAssignment> common;   // [set]
   std::vector<StudyCase> cases;
-  int replicates = 0;  // 0: one run with the base's seed; R: seeds 1..R
+  int replicates = 0;                // 0: one run with the base's seed; R: seeds 1..R
   std::optional<double> fit_length;  // the scale-up check fits on x <= this (default L / 2)
 };
 

@@ -10,17 +10,37 @@ namespace screendem {
 namespace {
 
 // the numbers of summary.json taken into the table, in this order
-const char* const run_fields[] = {
-    "steady_state_from_s", "cut_size_d50_m", "imperfection", "ecart_probable_m",
-    "particles_final", "steps", "time_step_s", "sim_time_s", "wall_time_s",
-    "particle_steps_per_second", "ranks", "mass_fed_kg", "mass_underflow_kg", "mass_overflow_kg",
-    "mass_escaped_kg", "feed_backlog"};
-const char* const class_fields[] = {
-    "feed_kg", "underflow_kg", "overflow_kg", "partition_number", "partition_spread",
-    "retained_at_end", "retained_at_end_spread", "transport_velocity_m_s",
-    "transport_velocity_spread_m_s", "length_over_residence_m_s", "residence_time_s",
-    "residence_underflow_s", "residence_underflow_spread_s", "residence_overflow_s",
-    "residence_overflow_spread_s"};
+const char* const run_fields[] = {"steady_state_from_s",
+                                  "cut_size_d50_m",
+                                  "imperfection",
+                                  "ecart_probable_m",
+                                  "particles_final",
+                                  "steps",
+                                  "time_step_s",
+                                  "sim_time_s",
+                                  "wall_time_s",
+                                  "particle_steps_per_second",
+                                  "ranks",
+                                  "mass_fed_kg",
+                                  "mass_underflow_kg",
+                                  "mass_overflow_kg",
+                                  "mass_escaped_kg",
+                                  "feed_backlog"};
+const char* const class_fields[] = {"feed_kg",
+                                    "underflow_kg",
+                                    "overflow_kg",
+                                    "partition_number",
+                                    "partition_spread",
+                                    "retained_at_end",
+                                    "retained_at_end_spread",
+                                    "transport_velocity_m_s",
+                                    "transport_velocity_spread_m_s",
+                                    "length_over_residence_m_s",
+                                    "residence_time_s",
+                                    "residence_underflow_s",
+                                    "residence_underflow_spread_s",
+                                    "residence_overflow_s",
+                                    "residence_overflow_spread_s"};
 
 double number(const nlohmann::json& j, const char* key) {
   const auto it = j.find(key);
@@ -49,7 +69,8 @@ StudyTable run_table(const StudyPlan& plan, const std::vector<RunRecord>& record
     t.set("case", r.case_name);
     t.set("seed", r.seed);
     t.set("status", r.message.empty() ? r.status : r.status + ": " + r.message);
-    for (std::size_t k = 0; k < plan.varied_keys.size(); ++k) t.set(plan.varied_keys[k], r.values[k]);
+    for (std::size_t k = 0; k < plan.varied_keys.size(); ++k)
+      t.set(plan.varied_keys[k], r.values[k]);
     if (!r.summary) continue;
     const nlohmann::json& s = *r.summary;
     t.set("steady_state_reached", r.steady() ? 1.0 : 0.0);
@@ -100,7 +121,8 @@ StudyTable case_table(const StudyPlan& plan, const std::vector<RunRecord>& recor
         }
       const double mean = n ? sum / static_cast<double>(n) : std::nan("");
       for (std::size_t r : steady_rows)
-        if (const double v = runs.number(col, r); !std::isnan(v)) squares += (v - mean) * (v - mean);
+        if (const double v = runs.number(col, r); !std::isnan(v))
+          squares += (v - mean) * (v - mean);
       t.set(runs.names()[col] + "_mean", mean);
       t.set(runs.names()[col] + "_spread",
             n > 1 ? std::sqrt(squares / static_cast<double>(n - 1)) : std::nan(""));

@@ -17,14 +17,12 @@ namespace screendem {
 struct RunRecord {
   const StudyRun* run = nullptr;
   std::string case_name;
-  std::string seed;                 // the seed it ran with
-  std::vector<std::string> values;  // of the plan's varied keys, as run
-  std::string status;               // "done", "failed", "not run"
-  std::string message;              // why it failed
+  std::string seed;                       // the seed it ran with
+  std::vector<std::string> values;        // of the plan's varied keys, as run
+  std::string status;                     // "done", "failed", "not run"
+  std::string message;                    // why it failed
   std::optional<nlohmann::json> summary;  // a finished run's summary.json
-  bool steady() const {
-    return summary && summary->value("steady_state_reached", false);
-  }
+  bool steady() const { return summary && summary->value("steady_state_reached", false); }
 };
 
 // One row per run: the varied values, status, steady-state flag, cost, the curve summaries and per

@@ -91,9 +91,9 @@ void StudyTable::write_h5(hid_t file, const std::string& name) const {
       H5Tset_cset(type, H5T_CSET_UTF8);
       std::vector<const char*> cells;
       for (const auto& t : texts_[c]) cells.push_back(t.c_str());
-      Hdf5Handle set(H5Dcreate2(group, names_[c].c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT,
-                                H5P_DEFAULT),
-                     H5Dclose, "create " + names_[c]);
+      Hdf5Handle set(
+          H5Dcreate2(group, names_[c].c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+          H5Dclose, "create " + names_[c]);
       if (rows_ && H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, cells.data()) < 0)
         throw std::runtime_error("HDF5: cannot write " + names_[c]);
     } else {

@@ -9,11 +9,12 @@
 namespace screendem {
 
 // Tangential spring, staggered by half a step so that it is second order in dt. The history s is
-// the spring half a step ahead, s(t + dt/2): turned into the tangent plane of n keeping its length,
-// the spring at t is s + v_t dt/2, i.e. the spring of the step before plus the mean of the two
-// steps' v_t times dt (the trapezoid rule, as velocity Verlet integrates positions; s += v_t dt with
-// the spring at the end of the step was first order: 5 % in e_t at dt = T_c/50). Its force -k_t
-// times it is capped at mu |F_n| (sliding), and the capped spring advanced by v_t dt/2 into s.
+// the spring half a step behind the force's time, s(t - dt/2): turned into the tangent plane of n
+// keeping its length, the spring at t is s + v_t dt/2, i.e. the spring of the step before plus the
+// mean of the two steps' v_t times dt (the trapezoid rule, as velocity Verlet integrates
+// positions; s += v_t dt with the spring at the end of the step was first order: 5 % in e_t at
+// dt = T_c/50). Its force -k_t times it is capped at mu |F_n| (sliding), and the capped spring
+// advanced by v_t dt/2 into s (now half a step ahead of t, i.e. behind the next step's t).
 // At a contact's edges (contact_edges.hpp) the force stands for the part of the step in contact,
 // as the normal force's correction does: a new spring starts from v_t times that part of the step
 // and rises linearly, a held spring stays until the contact ends, and a capped force follows

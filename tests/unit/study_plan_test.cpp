@@ -44,10 +44,10 @@ key = "particles.0.radius"
 values = [0.01, 0.02, 0.03]
 )"),
                                     std::nullopt);
-  EXPECT_EQ(names(plan),
-            (std::vector<std::string>{"restitution=0.5_radius=0.01", "restitution=0.5_radius=0.02",
-                                      "restitution=0.5_radius=0.03", "restitution=0.7_radius=0.01",
-                                      "restitution=0.7_radius=0.02", "restitution=0.7_radius=0.03"}));
+  EXPECT_EQ(names(plan), (std::vector<std::string>{
+                             "restitution=0.5_radius=0.01", "restitution=0.5_radius=0.02",
+                             "restitution=0.5_radius=0.03", "restitution=0.7_radius=0.01",
+                             "restitution=0.7_radius=0.02", "restitution=0.7_radius=0.03"}));
   EXPECT_EQ(plan.out, fs::path("output") / "grid");
   const std::vector<StudyRun> runs = study_runs(plan);
   ASSERT_EQ(runs.size(), 6u);

@@ -41,9 +41,9 @@ ProcessResult run_with(const std::string& config, const fs::path& out,
 TEST(Stress, TimeStepJustBelowTheStabilityLimitRunsAndJustAboveIsRefused) {
   const double limit = check_number("validation/N3.toml", {}, "stability_limit_s");
   const auto below = fresh_output_dir("stress_dt_below");
-  const ProcessResult ok =
-      run_with("validation/N3.toml", below,
-               {fmt::format("simulation.time_step={:.17g}", 0.99 * limit), "output.trace_interval=0"});
+  const ProcessResult ok = run_with(
+      "validation/N3.toml", below,
+      {fmt::format("simulation.time_step={:.17g}", 0.99 * limit), "output.trace_interval=0"});
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
   EXPECT_NE(ok.output.find("warning: time step"), std::string::npos) << ok.output;  // above T_c/10
   expect_finite(below / "final_state.csv");
@@ -72,15 +72,15 @@ TEST(Stress, StiffnessOverEightDecadesWithTheAutomaticStep) {
   const double m = 2500.0 * 4.0 / 3.0 * std::numbers::pi * std::pow(0.005, 3);
   for (double k : {1e2, 1e4, 1e6, 1e8, 1e10}) {
     const double overlap = m * 9.81 / k;
-    const double tc = check_number("validation/P5.toml",
-                                   {fmt::format("contact.normal_stiffness={:g}", k)},
-                                   "shortest_contact_duration_s");
+    const double tc =
+        check_number("validation/P5.toml", {fmt::format("contact.normal_stiffness={:g}", k)},
+                     "shortest_contact_duration_s");
     const auto out = fresh_output_dir(fmt::format("stress_k_{:g}", k));
-    const ProcessResult r = run_with(
-        "validation/P5.toml", out,
-        {fmt::format("contact.normal_stiffness={:g}", k),
-         fmt::format("simulation.end_time={:.17g}", 300.0 * tc),
-         fmt::format("particles.0.position=[0.0, 0.0, {:.17g}]", 0.005 - overlap)});
+    const ProcessResult r =
+        run_with("validation/P5.toml", out,
+                 {fmt::format("contact.normal_stiffness={:g}", k),
+                  fmt::format("simulation.end_time={:.17g}", 300.0 * tc),
+                  fmt::format("particles.0.position=[0.0, 0.0, {:.17g}]", 0.005 - overlap)});
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const auto s = read_csv(out / "final_state.csv");
     EXPECT_NEAR(0.005 - s.at("z")[0], overlap, 1e-6 * overlap) << "k = " << k;
@@ -90,18 +90,17 @@ TEST(Stress, StiffnessOverEightDecadesWithTheAutomaticStep) {
 TEST(Stress, FrictionUpToTenNeverGainsEnergy) {
   for (double mu : {1.0, 10.0}) {
     const auto out = fresh_output_dir(fmt::format("stress_mu_{}", mu));
-    const ProcessResult r = run_with("validation/oblique_wall.toml", out,
-                                     {fmt::format("contact.friction={}", mu),
-                                      "particles.0.velocity=[1.0, 0.0, -3.9]",
-                                      "output.trace_interval=0"});
+    const ProcessResult r =
+        run_with("validation/oblique_wall.toml", out,
+                 {fmt::format("contact.friction={}", mu), "particles.0.velocity=[1.0, 0.0, -3.9]",
+                  "output.trace_interval=0"});
     ASSERT_EQ(r.exit_code, 0) << r.output;
     expect_finite(out / "final_state.csv");
     const auto s = read_csv(out / "final_state.csv");
     const double m = s.at("mass")[0], r2 = std::pow(s.at("radius")[0], 2);
     const double before = 0.5 * m * (1.0 + 3.9 * 3.9);
-    const double after =
-        0.5 * m * (std::pow(s.at("vx")[0], 2) + std::pow(s.at("vz")[0], 2)) +
-        0.5 * 0.4 * m * r2 * std::pow(s.at("wy")[0], 2);
+    const double after = 0.5 * m * (std::pow(s.at("vx")[0], 2) + std::pow(s.at("vz")[0], 2)) +
+                         0.5 * 0.4 * m * r2 * std::pow(s.at("wy")[0], 2);
     EXPECT_LT(after, before) << "mu = " << mu;
     EXPECT_GT(s.at("vz")[0], 0.0);  // it rebounds
   }
@@ -112,10 +111,12 @@ TEST(Stress, VibrationAt200HzWithThrowNumberTen) {
   const double w = 2.0 * std::numbers::pi * 200.0;
   const double amplitude = 10.0 * 9.81 / (w * w * std::sin(std::numbers::pi / 4));
   const std::vector<std::string> sets{
-      "screen.vibration.frequency=200.0", fmt::format("screen.vibration.amplitude={:.17g}", amplitude),
-      fmt::format("particles.0.velocity=[{0:.17g}, 0.0, {0:.17g}]",
-                  amplitude * w * std::sqrt(0.5)),
-      "simulation.end_time=0.2", "output.trace_interval=0", "output.final_state=true"};
+      "screen.vibration.frequency=200.0",
+      fmt::format("screen.vibration.amplitude={:.17g}", amplitude),
+      fmt::format("particles.0.velocity=[{0:.17g}, 0.0, {0:.17g}]", amplitude * w * std::sqrt(0.5)),
+      "simulation.end_time=0.2",
+      "output.trace_interval=0",
+      "output.final_state=true"};
   EXPECT_NEAR(check_number("validation/V_deck.toml", sets, "throw_number"), 10.0, 1e-9);
   const auto out = fresh_output_dir("stress_200hz");
   const ProcessResult r = run_with("validation/V_deck.toml", out, sets);
@@ -128,16 +129,16 @@ TEST(Stress, VibrationAt200HzWithThrowNumberTen) {
 
 TEST(Stress, CrowdedInletDefersTheFeedAndKeepsTheBalance) {
   const auto out = fresh_output_dir("stress_crowded");
-  const ProcessResult r =
-      run_with("validation/screen_section.toml", out,
-               {"feed.mass_flow_rate=30.0", "simulation.end_time=0.2", "analysis.steady_state=0.1"});
+  const ProcessResult r = run_with(
+      "validation/screen_section.toml", out,
+      {"feed.mass_flow_rate=30.0", "simulation.end_time=0.2", "analysis.steady_state=0.1"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto s = read_json(out / "summary.json");
   EXPECT_GT(s["feed_backlog"].get<double>(), 0.0);  // 200 times the section's usual feed
-  EXPECT_EQ(s["particles_fed"].get<std::int64_t>(),
-            s["particles_final"].get<std::int64_t>() + s["particles_underflow"].get<std::int64_t>() +
-                s["particles_overflow"].get<std::int64_t>() +
-                s["particles_escaped"].get<std::int64_t>());
+  EXPECT_EQ(
+      s["particles_fed"].get<std::int64_t>(),
+      s["particles_final"].get<std::int64_t>() + s["particles_underflow"].get<std::int64_t>() +
+          s["particles_overflow"].get<std::int64_t>() + s["particles_escaped"].get<std::int64_t>());
 }
 
 TEST(Stress, DensePileSettlesInItsBox) {
@@ -157,10 +158,10 @@ TEST(Stress, DensePileSettlesInItsBox) {
 TEST(Stress, NonFiniteValueMidRunStopsNamingParticleAndStep) {
   // gravity at the top of the doubles: the velocity overflows to infinity after 17978 steps
   const auto out = fresh_output_dir("stress_non_finite");
-  const ProcessResult r = run_with(
-      "validation/P4.toml", out,
-      {"simulation.gravity=[0.0, 0.0, -1e308]", "domain.periodic=[true, true, true]",
-       "simulation.end_time=3.0"});
+  const ProcessResult r =
+      run_with("validation/P4.toml", out,
+               {"simulation.gravity=[0.0, 0.0, -1e308]", "domain.periodic=[true, true, true]",
+                "simulation.end_time=3.0"});
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("numerical failure at step 17978"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("particle 0"), std::string::npos) << r.output;

@@ -66,9 +66,7 @@ std::vector<std::map<std::string, std::string>> read_rows(const fs::path& path) 
 
 double number(const std::string& cell) { return cell == "nan" ? std::nan("") : std::stod(cell); }
 
-double json_number(const nlohmann::json& j) {
-  return j.is_null() ? std::nan("") : j.get<double>();
-}
+double json_number(const nlohmann::json& j) { return j.is_null() ? std::nan("") : j.get<double>(); }
 
 void expect_same(double expected, double actual, const std::string& what) {
   if (std::isnan(expected))
@@ -111,7 +109,8 @@ TEST(Study, TinyTableRowsAreTheRunsOwnSummaries) {
     const std::string config = file_text(dir / "config.toml");
     EXPECT_NE(config.find("frequency = " + row.at("screen.vibration.frequency")),
               std::string::npos);
-    EXPECT_EQ(number(row.at("steady_state_reached")), s["steady_state_reached"].get<bool>() ? 1 : 0);
+    EXPECT_EQ(number(row.at("steady_state_reached")),
+              s["steady_state_reached"].get<bool>() ? 1 : 0);
     for (const char* key : {"cut_size_d50_m", "imperfection", "ecart_probable_m", "particles_final",
                             "steps", "wall_time_s", "particle_steps_per_second", "mass_fed_kg"})
       expect_same(json_number(s[key]), number(row.at(key)), key);
@@ -145,10 +144,10 @@ TEST(Study, TinyBenchmarkHoldsEveryModelForEveryRun) {
     ++per_model[r.at("family") + " " + r.at("model")];
   }
   EXPECT_EQ(cases.size(), 4u);
-  for (const char* m : {"spatial K1", "spatial K2", "spatial K3", "spatial K4", "spatial K7",
-                        "spatial K1s", "spatial K2s", "spatial K4s", "separation S1",
-                        "separation S2", "separation S3", "separation S4", "separation S6",
-                        "separation S8", "separation S9", "separation S10"}) {
+  for (const char* m :
+       {"spatial K1", "spatial K2", "spatial K3", "spatial K4", "spatial K7", "spatial K1s",
+        "spatial K2s", "spatial K4s", "separation S1", "separation S2", "separation S3",
+        "separation S4", "separation S6", "separation S8", "separation S9", "separation S10"}) {
     EXPECT_TRUE(models.count(m)) << m;
     EXPECT_EQ(per_model[m], 4) << m;
   }
@@ -182,7 +181,8 @@ TEST(Study, TinyBenchmarkHoldsEveryModelForEveryRun) {
 
 TEST(Study, SecondCallRunsNothing) {
   std::map<fs::path, std::string> before;
-  for (const auto& [key, dir] : run_dirs(tiny_output)) before[dir] = file_text(dir / "summary.json");
+  for (const auto& [key, dir] : run_dirs(tiny_output))
+    before[dir] = file_text(dir / "summary.json");
   const ProcessResult r =
       run_screendem({"study", study_file("tiny.toml"), "--out", tiny_output.string()});
   EXPECT_EQ(r.exit_code, 0) << r.output;
@@ -212,8 +212,10 @@ TEST(Study, KilledMidRunAndCalledAgainFinishesOnlyWhatIsMissing) {
     fs::path candidate;
     if (fs::exists(out / "cases"))
       for (const auto& d : fs::directory_iterator(out / "cases")) {
-        if (fs::exists(d.path() / "summary.json")) ++finished;
-        else if (fs::exists(d.path() / "checkpoint.h5")) candidate = d.path();
+        if (fs::exists(d.path() / "summary.json"))
+          ++finished;
+        else if (fs::exists(d.path() / "checkpoint.h5"))
+          candidate = d.path();
       }
     if (finished >= 1 && !candidate.empty()) killed = candidate;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -264,14 +266,16 @@ TEST(Study, ReplicateMeansAFailingCaseAndOneAtATime) {
             std::string::npos)
       << r.output;
   const auto rows = read_rows(out / "study.csv");
-  // one at a time: the base (15 Hz is the base's value, not run twice), 18 Hz, and the explicit case
+  // one at a time: the base (15 Hz is the base's value, not run twice), 18 Hz, and the explicit
+  // case
   std::map<std::string, std::vector<std::map<std::string, std::string>>> by_case;
   for (const auto& row : rows) by_case[row.at("case")].push_back(row);
   ASSERT_EQ(by_case.size(), 3u);
   ASSERT_EQ(by_case["base"].size(), 2u);
   ASSERT_EQ(by_case["frequency=18"].size(), 2u);
   for (const auto& row : by_case["shot_into_the_plate"])
-    EXPECT_EQ(row.at("status").rfind("failed: numerical failure at step", 0), 0u) << row.at("status");
+    EXPECT_EQ(row.at("status").rfind("failed: numerical failure at step", 0), 0u)
+        << row.at("status");
   EXPECT_EQ(by_case["base"][0].at("screen.vibration.frequency"), "15");
   EXPECT_EQ(by_case["frequency=18"][0].at("screen.vibration.frequency"), "18");
   // seeds 1 and 2 are different runs
@@ -301,12 +305,14 @@ TEST(Study, ReplicateMeansAFailingCaseAndOneAtATime) {
     }
   }
   // the benchmark leaves the failed runs out and says nothing of them as fitted
-  for (const auto& b : read_rows(out / "benchmark.csv")) EXPECT_NE(b.at("case"), "shot_into_the_plate");
+  for (const auto& b : read_rows(out / "benchmark.csv"))
+    EXPECT_NE(b.at("case"), "shot_into_the_plate");
 }
 
 TEST(Study, ARunNotAtSteadyStateIsFlaggedInEveryTableAndLeftOutOfTheMeans) {
   const fs::path out = fresh_output_dir("study_unsteady");
-  const ProcessResult r = run_screendem({"study", study_file("unsteady.toml"), "--out", out.string()});
+  const ProcessResult r =
+      run_screendem({"study", study_file("unsteady.toml"), "--out", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("filling: did not reach steady state"), std::string::npos) << r.output;
   const auto runs = read_rows(out / "study.csv");
@@ -337,9 +343,9 @@ TEST(Study, DryRunPrintsEveryRunAndItsCostAndWritesNothing) {
   for (const char* c : {"base", "frequency=18", "shot_into_the_plate"})
     EXPECT_NE(r.output.find(c), std::string::npos) << c;
   // the particle-steps of each run are those `check` estimates for its config
-  const ProcessResult check = run_screendem(
-      {"check", config_path("validation/screen_section.toml"), "--json", "--set",
-       "simulation.end_time=0.6", "--set", "screen.vibration.frequency=18.0"});
+  const ProcessResult check =
+      run_screendem({"check", config_path("validation/screen_section.toml"), "--json", "--set",
+                     "simulation.end_time=0.6", "--set", "screen.vibration.frequency=18.0"});
   ASSERT_EQ(check.exit_code, 0) << check.output;
   const double estimate = nlohmann::json::parse(check.output)["particle_steps"].get<double>();
   char text[32];
@@ -350,9 +356,9 @@ TEST(Study, DryRunPrintsEveryRunAndItsCostAndWritesNothing) {
 TEST(Study, SlurmScriptNamesEveryRun) {
   const fs::path out = fresh_output_dir("study_slurm");
   const fs::path script = out / "study.sbatch";
-  const ProcessResult r = run_screendem({"study", study_file("tiny.toml"), "--out",
-                                         (out / "tiny").string(), "--slurm", script.string(),
-                                         "--ranks", "2"});
+  const ProcessResult r =
+      run_screendem({"study", study_file("tiny.toml"), "--out", (out / "tiny").string(), "--slurm",
+                     script.string(), "--ranks", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string text = file_text(script);
   EXPECT_NE(text.find("#SBATCH --array=0-3"), std::string::npos) << text;
@@ -369,7 +375,8 @@ TEST(Study, SlurmScriptNamesEveryRun) {
   const ProcessResult collect = run_screendem(
       {"study", study_file("tiny.toml"), "--out", (out / "tiny").string(), "--collect"});
   EXPECT_EQ(collect.exit_code, 4) << collect.output;
-  for (const auto& row : read_rows(out / "tiny" / "study.csv")) EXPECT_EQ(row.at("status"), "not run");
+  for (const auto& row : read_rows(out / "tiny" / "study.csv"))
+    EXPECT_EQ(row.at("status"), "not run");
 }
 
 TEST(Study, TwoRanksPerRunGiveTheSameBits) {
@@ -397,11 +404,11 @@ TEST(Study, BadStudyFilesFailBeforeAnyRunWithTheirLine) {
     std::string fragment = std::regex_replace(m[2].str(), std::regex(R"(\\")"), "\"");
     const fs::path out = fs::path(SCREENDEM_TEST_OUTPUT_DIR) / "study_bad";
     fs::remove_all(out);
-    const ProcessResult r =
-        run_screendem({"study", entry.path().string(), "--out", out.string()});
+    const ProcessResult r = run_screendem({"study", entry.path().string(), "--out", out.string()});
     EXPECT_EQ(r.exit_code, std::stoi(m[1].str())) << entry.path() << "\n" << r.output;
     EXPECT_NE(r.output.find(fragment), std::string::npos)
-        << entry.path() << ": expected \"" << fragment << "\" in\n" << r.output;
+        << entry.path() << ": expected \"" << fragment << "\" in\n"
+        << r.output;
     EXPECT_FALSE(fs::exists(out)) << entry.path() << ": something was written";
     ++files;
   }

@@ -105,8 +105,8 @@ Rebound simulated(double tangential_speed, double dt, double phi, const std::str
   const auto s = read_csv(out / "final_state.csv");
   const auto trace = read_csv(out / "trace.csv");
   const auto& z = trace.at("z");
-  const double steps = static_cast<double>(
-      std::count_if(z.begin(), z.end(), [](double zi) { return zi < radius; }));
+  const double steps =
+      static_cast<double>(std::count_if(z.begin(), z.end(), [](double zi) { return zi < radius; }));
   const double vx = s.at("vx")[0], wy = s.at("wy")[0];
   return {s.at("vz")[0] / normal_speed,
           tangential_speed == 0.0 ? 0.0 : (vx - radius * wy) / tangential_speed, wy, steps * dt};
@@ -145,10 +145,11 @@ TEST_P(ObliqueImpact, ReboundIsSecondOrderInTheTimeStep) {
   const int divisions[4] = {25, 50, 100, 200};
   for (int k = 0; k < 4; ++k) {
     errors[k] = worst_errors(tangential_speed, ref, tc, divisions[k]);
-    std::printf("v_t = %.1f m/s, dt = T_c/%d: worst relative errors e_n %.2e, e_t %.2e, spin %.2e, "
-                "duration %.2e\n",
-                tangential_speed, divisions[k], errors[k].e_n, errors[k].e_t, errors[k].spin,
-                errors[k].duration);
+    std::printf(
+        "v_t = %.1f m/s, dt = T_c/%d: worst relative errors e_n %.2e, e_t %.2e, spin %.2e, "
+        "duration %.2e\n",
+        tangential_speed, divisions[k], errors[k].e_n, errors[k].e_t, errors[k].spin,
+        errors[k].duration);
   }
   // at T_c/50 (the documented bound; the goal is 0.1 %, reached at T_c/100)
   EXPECT_LT(errors[1].e_n, 2e-3);
@@ -168,9 +169,9 @@ TEST_P(ObliqueImpact, ReboundIsSecondOrderInTheTimeStep) {
 
 INSTANTIATE_TEST_SUITE_P(Wall, ObliqueImpact, ::testing::Values(0.0, 0.5, 3.0),
                          [](const auto& param_info) {
-                           return param_info.param == 0.0   ? std::string("HeadOn")
+                           return param_info.param == 0.0  ? std::string("HeadOn")
                                   : param_info.param < 1.0 ? std::string("Sticking")
-                                                      : std::string("Sliding");
+                                                           : std::string("Sliding");
                          });
 
 }  // namespace
