@@ -174,5 +174,51 @@ INSTANTIATE_TEST_SUITE_P(Wall, ObliqueImpact, ::testing::Values(0.0, 0.5, 3.0),
                                                            : std::string("Sliding");
                          });
 
+// Two spheres sliding past each other as they meet (the normal turns during the contact): the
+// sliding contact point's velocity ratio and spin of the first sphere at every onset phase but
+// the measure-zero one of spheres touching exactly at a step (see README, Numerical choices),
+// against the same scene at T_c/3200. Second order: a quarter of the step, less than a tenth of
+// the error.
+TEST(PairImpact, ObliqueReboundIsSecondOrderInTheTimeStep) {
+  const double sideways = 0.25;  // m/s each, 0.5 m/s relative
+  const double tc = [] {
+    const auto c = run_screendem({"check", config_path("validation/oblique_pair.toml"), "--json"});
+    return nlohmann::json::parse(c.output)["shortest_contact_duration_s"].get<double>();
+  }();
+  auto run = [&](int divisions, double phi) {
+    const double dt = tc / divisions, half_gap = 0.5 * phi * normal_speed * dt;
+    // aligned at the onset of contact whatever dt and phi: they slide sideways while approaching
+    const double x = sideways * phi * dt;
+    const auto out = fresh_output_dir(fmt::format("oblique_pair_{}_{}", divisions, phi));
+    const auto r = run_screendem(
+        {"run", config_path("validation/oblique_pair.toml"), "--out", out.string(), "--quiet",
+         "--set", fmt::format("simulation.time_step={:.17g}", dt), "--set",
+         fmt::format("particles.0.position=[{:.17g}, 0.0, {:.17g}]", -x, radius + half_gap),
+         "--set",
+         fmt::format("particles.1.position=[{:.17g}, 0.0, {:.17g}]", x, -radius - half_gap)});
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const auto s = read_csv(out / "final_state.csv");
+    return std::pair{s.at("vx")[0] - radius * s.at("wy")[0], s.at("wy")[0]};
+  };
+  const auto reference = run(3200, 0.5);
+  double worst_contact[3] = {0, 0, 0}, worst_spin[3] = {0, 0, 0};
+  const int divisions[3] = {25, 50, 100};
+  for (int k = 0; k < 3; ++k) {
+    for (double phi : {0.15, 0.3, 0.6, 0.9}) {
+      const auto m = run(divisions[k], phi);
+      worst_contact[k] = std::max(
+          worst_contact[k], std::fabs(m.first - reference.first) / std::fabs(reference.first));
+      worst_spin[k] = std::max(
+          worst_spin[k], std::fabs(m.second - reference.second) / std::fabs(reference.second));
+    }
+    std::printf("pair, dt = T_c/%d: worst relative errors contact-point velocity %.2e, spin %.2e\n",
+                divisions[k], worst_contact[k], worst_spin[k]);
+  }
+  EXPECT_LT(worst_contact[1], 5e-3);
+  EXPECT_LT(worst_spin[1], 5e-3);
+  EXPECT_LT(worst_contact[2], worst_contact[0] / 10.0);
+  EXPECT_LT(worst_spin[2], worst_spin[0] / 10.0);
+}
+
 }  // namespace
 }  // namespace screendem::testing
