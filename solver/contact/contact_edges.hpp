@@ -17,33 +17,22 @@
 
 namespace screendem {
 
-// The overlap a contact gains over one step: |v_n| dt, and for spheres sliding past each other
-// (whose normal turns, so that the normal speed now is below the step's mean by turn dt, turn =
-// v_t^2 / d with v_t the centres' sideways speed) half a turn dt^2 more.
-template <class T>
-[[gnu::always_inline]]
-inline T swept_overlap(T vn, T turn, double dt) {
-  return abs_of(vn) * dt + (0.5 * dt * dt) * turn;
-}
-
 // Whether a contact begins or ends within this step (a mask per lane).
 template <class T>
 [[gnu::always_inline]]
-inline auto contact_edge(T overlap, T swept) {
+inline auto contact_edge(T overlap, T vn, double dt) {
   // "<=" with a little slack: a contact that starts exactly at the step (a sphere placed touching)
-  // is new too, and its overlap equals the swept distance only up to round-off (and, sliding, up
-  // to the next order of the turn, (v_t dt / d)^2)
-  return overlap <= swept * (1.0 + 1e-6);
+  // is new too, and its overlap equals the swept distance only up to round-off
+  return overlap <= (abs_of(vn) * dt) * (1.0 + 1e-9);
 }
 
-// At an edge, the fraction of the step the contact covers, overlap / swept; elsewhere the part of
-// the step since the normal force fn went through zero, if it did (|fn| / (k |v_n| dt): the
-// friction spring restarts there, force_parts.hpp). One division for both.
+// At an edge, the fraction of the step the contact covers, overlap / (|v_n| dt); elsewhere the
+// part of the step since the normal force fn went through zero, if it did (|fn| / (k |v_n| dt):
+// the friction spring restarts there, force_parts.hpp). One division for both.
 template <class T, class Mask>
 [[gnu::always_inline]]
-inline T contact_edge_share(Mask edge, T overlap, T swept, T vn, T fn, double inverse_kn,
-                            double dt) {
-  return select(edge, overlap, abs_of(fn) * inverse_kn) / select(edge, swept, abs_of(vn) * dt);
+inline T contact_edge_share(Mask edge, T overlap, T vn, T fn, double inverse_kn, double dt) {
+  return select(edge, overlap, abs_of(fn) * inverse_kn) / (abs_of(vn) * dt);
 }
 
 // Normal correction force (scalar along n) for a contact at an edge covering the fraction f of

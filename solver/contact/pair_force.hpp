@@ -68,11 +68,8 @@ inline PairResult<T> pair_force(const Side& pi, const Side& pj, T damping, T& sx
   // normal: unclamped spring-dashpot
   const T spring = kn * overlap;
   const T fn = spring - damping * vn;
-  const T cvx = pi.vx - pj.vx, cvy = pi.vy - pj.vy, cvz = pi.vz - pj.vz;
-  const T turn = ((cvx * cvx + cvy * cvy + cvz * cvz) - vn * vn) * inv_dist;
-  const T swept = swept_overlap(vn, turn, dt);
-  const auto at_edge = contact_edge(overlap, swept);
-  const T share = contact_edge_share(at_edge, overlap, swept, vn, fn, 1.0 / kn, dt);
+  const auto at_edge = contact_edge(overlap, vn, dt);
+  const T share = contact_edge_share(at_edge, overlap, vn, fn, 1.0 / kn, dt);
   const T edge = contact_edge_correction(at_edge, select(at_edge, share, splat<T>(1.0)), vn, spring,
                                          damping);
   T cx = fn * nx, cy = fn * ny, cz = fn * nz;

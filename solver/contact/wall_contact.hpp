@@ -51,11 +51,9 @@ inline void surface_contact(std::uint32_t i, double nx, double ny, double nz, do
   const double spring = c.law.normal_stiffness * overlap;
   const double fn = spring - p.wall_damping[i] * vn;
   sum.fx += fn * nx, sum.fy += fn * ny, sum.fz += fn * nz;
-  // a plane's normal does not turn (a wire's does, slowly: its turn is left out)
-  const double swept = swept_overlap(vn, 0.0, c.dt);
-  const bool at_edge = contact_edge(overlap, swept);
+  const bool at_edge = contact_edge(overlap, vn, c.dt);
   const double share =
-      contact_edge_share(at_edge, overlap, swept, vn, fn, 1.0 / c.law.normal_stiffness, c.dt);
+      contact_edge_share(at_edge, overlap, vn, fn, 1.0 / c.law.normal_stiffness, c.dt);
   const double edge =
       contact_edge_correction(at_edge, at_edge ? share : 1.0, vn, spring, p.wall_damping[i]);
   sum.ex += edge * nx, sum.ey += edge * ny, sum.ez += edge * nz;
