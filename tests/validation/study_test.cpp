@@ -15,6 +15,7 @@
 #include <regex>
 #include <set>
 #include <thread>
+#include <tuple>
 
 #include "screendem_process.hpp"
 
@@ -389,6 +390,22 @@ TEST(Study, TwoRanksPerRunGiveTheSameBits) {
   EXPECT_EQ(two["ranks"], 2);
   EXPECT_EQ(two["state_digest"],
             read_json(tiny_output / "cases" / name / "summary.json")["state_digest"]);
+}
+
+TEST(Study, BadCommandLineValuesAreRefusedBeforeAnything) {
+  const fs::path out = fs::path(SCREENDEM_TEST_OUTPUT_DIR) / "study_bad_options";
+  fs::remove_all(out);
+  for (const auto& [option, value, message] :
+       {std::tuple{"--ranks", "0", "--ranks and --jobs must be >= 1"},
+        std::tuple{"--jobs", "0", "--ranks and --jobs must be >= 1"},
+        std::tuple{"--fit-length", "-0.1", "--fit-length must be a length in m > 0"},
+        std::tuple{"--jobs", "two", "--jobs"}}) {
+    const ProcessResult r =
+        run_screendem({"study", study_file("tiny.toml"), "--out", out.string(), option, value});
+    EXPECT_EQ(r.exit_code, 2) << option << " " << value << "\n" << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out)) << option;
+  }
 }
 
 TEST(Study, BadStudyFilesFailBeforeAnyRunWithTheirLine) {
