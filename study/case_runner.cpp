@@ -115,9 +115,10 @@ std::vector<CaseOutcome> run_cases(const LaunchSettings& settings, const std::ve
     while (!interrupted && next < jobs.size() &&
            running.size() < static_cast<std::size_t>(settings.jobs)) {
       const CaseJob& job = jobs[next];
-      const pid_t pid = launch(run_command_line(settings, job), job.dir / "run.log");
+      const std::vector<std::string> command = run_command_line(settings, job);
+      const pid_t pid = launch(command, job.dir / "run.log");
       if (pid < 0) {
-        outcomes[next] = {127, 0.0, "cannot start " + run_command_line(settings, job).front()};
+        outcomes[next] = {127, 0.0, "cannot start " + command.front()};
         ++failed;
       } else {
         running.push_back({pid, next, Clock::now()});

@@ -38,11 +38,10 @@ Rebound reference(double tangential_speed) {
   struct State {
     double z, vz, vx, w, xi;
   };
-  auto rate = [&](const State& s, double& in_contact) {
+  auto rate = [&](const State& s) {
     const double overlap = radius - s.z;
     State d{s.vz, 0.0, 0.0, 0.0, 0.0};
-    in_contact = overlap > 0.0;
-    if (!in_contact) return d;
+    if (!(overlap > 0.0)) return d;
     const double a = radius - 0.5 * overlap;
     const double fn = kn * overlap - gamma * s.vz;
     const double vt = s.vx - a * s.w;  // contact point: v + w x (-a z)
@@ -51,21 +50,19 @@ Rebound reference(double tangential_speed) {
     d.vx = ft / m;
     d.w = -a * ft / inertia;  // (-a z) x (F_t x) = -a F_t y
     d.xi = vt;
-    (void)mu;
     return d;
   };
   State s{radius, -normal_speed, tangential_speed, 0.0, 0.0};
-  double t = 0.0, touching = 0.0, contact_time = 0.0;
+  double t = 0.0, contact_time = 0.0;
   bool started = false;
   while (!(started && s.z > radius) && t < 10 * tc) {
-    double c1, c2, c3, c4;
-    const State k1 = rate(s, c1);
+    const State k1 = rate(s);
     auto add = [](const State& a, const State& b, double f) {
       return State{a.z + f * b.z, a.vz + f * b.vz, a.vx + f * b.vx, a.w + f * b.w, a.xi + f * b.xi};
     };
-    const State k2 = rate(add(s, k1, h / 2), c2);
-    const State k3 = rate(add(s, k2, h / 2), c3);
-    const State k4 = rate(add(s, k3, h), c4);
+    const State k2 = rate(add(s, k1, h / 2));
+    const State k3 = rate(add(s, k2, h / 2));
+    const State k4 = rate(add(s, k3, h));
     s.z += h / 6 * (k1.z + 2 * k2.z + 2 * k3.z + k4.z);
     s.vz += h / 6 * (k1.vz + 2 * k2.vz + 2 * k3.vz + k4.vz);
     s.vx += h / 6 * (k1.vx + 2 * k2.vx + 2 * k3.vx + k4.vx);
@@ -82,9 +79,7 @@ Rebound reference(double tangential_speed) {
     } else {
       s.xi = 0.0;
     }
-    touching = c1 + c2 + c3 + c4;
   }
-  (void)touching;
   return {s.vz / normal_speed, (s.vx - radius * s.w) / tangential_speed, s.w, contact_time};
 }
 
