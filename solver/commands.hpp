@@ -38,6 +38,29 @@ struct StudyOptions {
   bool collect = false;
   std::optional<std::string> out;
   std::optional<double> fit_length;
+  bool print_benchmark = true;  // the process models' table at the end
+};
+
+struct AccuracyOptions {
+  std::string config;
+  std::optional<double> budget;  // also say which case is the cheapest within it
+  std::optional<int> jobs;
+  int ranks = 1;
+  int replicates = 3;
+  std::optional<double> end_time;
+  std::vector<std::string> overrides;  // --set: every run of the sweep, not the tuned config
+  std::optional<std::string> out;      // default output/<config stem>_accuracy
+  bool dry_run = false;
+  std::string slurm;
+  bool collect = false;
+};
+
+struct TuneOptions {
+  std::string config;
+  double budget = 0.0;
+  std::optional<std::string> from;  // the sweep's folder (default as accuracy's)
+  std::vector<std::string> metrics;  // the results held to the budget (default all)
+  std::optional<std::string> write;  // the tuned config (default <sweep>/tuned.toml)
 };
 
 int run_command(const RunOptions& options);
@@ -50,5 +73,9 @@ int fit_command(const FitOptions& options);
 // succeeded).
 void fit_after_run(const std::string& out, bool quiet);
 int check_command(const CheckOptions& options);
+// The accuracy sweep run as a study (its exit codes), then accuracy.csv and the table.
+int accuracy_command(const AccuracyOptions& options);
+// 0 the tuned config written, 2 bad input or no sweep, 4 no case within the budget (yet).
+int tune_command(const TuneOptions& options);
 
 }  // namespace screendem

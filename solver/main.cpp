@@ -64,6 +64,46 @@ int main(int argc, char** argv) {
   study_cmd->add_option("--fit-length", study.fit_length,
                         "the scale-up check fits the spatial models on x <= this, m (default L/2)");
 
+  AccuracyOptions accuracy;
+  auto* accuracy_cmd = app.add_subcommand(
+      "accuracy", "run time against error: the config's time step, stiffness and skin varied "
+                  "around a reference run at T_c/200 (a study), each case's errors and cost in "
+                  "accuracy.csv");
+  accuracy_cmd->add_option("config", accuracy.config, "scene file (TOML) with a [screen]")
+      ->required();
+  accuracy_cmd->add_option("--budget", accuracy.budget,
+                           "also name the cheapest case whose every error is within this");
+  accuracy_cmd->add_option("--jobs", accuracy.jobs, "runs at a time (default: cores / ranks)");
+  accuracy_cmd->add_option("--ranks", accuracy.ranks, "MPI ranks per run");
+  accuracy_cmd->add_option("--replicates", accuracy.replicates,
+                           "seeds per case, to tell an error from the noise (default 3)");
+  accuracy_cmd->add_option("--end-time", accuracy.end_time,
+                           "simulated end time of every run, s (default: the config's)");
+  accuracy_cmd->add_option("--set", accuracy.overrides,
+                           "override a config key in every run of the sweep: KEY=VALUE");
+  accuracy_cmd->add_option("--out", accuracy.out,
+                           "the sweep's folder (default output/<config name>_accuracy)");
+  accuracy_cmd->add_flag("--dry-run", accuracy.dry_run,
+                         "write the sweep's study file, print its runs and their cost");
+  accuracy_cmd->add_option("--slurm", accuracy.slurm,
+                           "write a Slurm job-array script instead of running");
+  accuracy_cmd->add_flag("--collect", accuracy.collect, "run nothing: tabulate the finished runs");
+
+  TuneOptions tune;
+  auto* tune_cmd = app.add_subcommand(
+      "tune", "from an accuracy sweep (finished or running), write the cheapest config whose "
+              "every error is within the budget");
+  tune_cmd->add_option("config", tune.config, "the scene file the sweep was made for")->required();
+  tune_cmd->add_option("--budget", tune.budget, "the largest error allowed, e.g. 0.02")
+      ->required();
+  tune_cmd->add_option("--from", tune.from,
+                       "the sweep's folder (default output/<config name>_accuracy)");
+  tune_cmd->add_option("--metrics", tune.metrics,
+                       "the results held to the budget: partition, retained, d50, transport, "
+                       "residence (default all)")
+      ->delimiter(',');
+  tune_cmd->add_option("--write", tune.write, "the tuned config (default <sweep>/tuned.toml)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -75,6 +115,8 @@ int main(int argc, char** argv) {
     if (*check_cmd) return check_command(check);
     if (*fit_cmd) return fit_command(fit);
     if (*study_cmd) return study_command(study);
+    if (*accuracy_cmd) return accuracy_command(accuracy);
+    if (*tune_cmd) return tune_command(tune);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "screendem: internal error: %s\n", e.what());
     return 1;

@@ -173,6 +173,13 @@ std::size_t particle_count(const Scene& scene) {
   return n;
 }
 
+double neighbour_skin(const Scene& scene) {
+  if (scene.skin) return *scene.skin;
+  double min_radius = std::numeric_limits<double>::infinity();
+  for (const auto& kind : sphere_kinds(scene)) min_radius = std::min(min_radius, kind.first);
+  return 0.5 * (std::isfinite(min_radius) ? min_radius : 1.0);
+}
+
 void require_stable(const TimeStepReport& plan) {
   if (plan.time_step > plan.stability_limit)
     throw std::invalid_argument(fmt::format(
@@ -203,7 +210,7 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart)
     min_radius = std::min(min_radius, radius);
   }
   if (!std::isfinite(min_radius)) min_radius = max_radius = 1.0;
-  const double skin = scene.skin.value_or(0.5 * min_radius);
+  const double skin = neighbour_skin(scene);
   if (scene.screen) set_up_screen(skin, max_radius);
   const CellBox box = search_.box();
   for (int a = 0; a < 3; ++a)

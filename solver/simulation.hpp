@@ -66,6 +66,8 @@ KernelVariant choose_variant(const Scene& scene);
 std::size_t particle_count(const Scene& scene);
 // Throws std::invalid_argument naming the limit when the time step is above it.
 void require_stable(const TimeStepReport& plan);
+// The Verlet skin the scene runs with: simulation.skin, or half the smallest radius.
+double neighbour_skin(const Scene& scene);
 
 // Where the mass went; fed = on deck + underflow + overflow + escaped at every step, exactly: masses
 // are counted in the integer units of analysis/fixed_point.hpp.

@@ -46,16 +46,6 @@ std::string file_or_empty(const fs::path& path) {
   return s.str();
 }
 
-std::optional<nlohmann::json> read_summary(const fs::path& dir) {
-  std::ifstream in(dir / "summary.json");
-  if (!in) return std::nullopt;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
-
 enum class RunState { done, resume, fresh };
 
 // One run, checked and ready: the config it runs, what it costs, and how far it got before.
@@ -156,7 +146,8 @@ fs::path own_executable() {
 }
 
 void write_study_files(const StudyPlan& plan, const std::vector<StudyRun>& runs,
-                       const std::vector<RunRecord>& records, std::optional<double> fit_length) {
+                       const std::vector<RunRecord>& records, std::optional<double> fit_length,
+                       bool print_benchmark) {
   const StudyTable run_rows = run_table(plan, records);
   const StudyTable case_rows = case_table(plan, records, run_rows);
   const ModelBenchmark benchmark = benchmark_models(plan, records, fit_length);
@@ -195,7 +186,7 @@ void write_study_files(const StudyPlan& plan, const std::vector<StudyRun>& runs,
                                 {"steady", records[r].steady()}});
   write_atomically(plan.out / "study.json",
                    [&](std::ostream& s) { s << manifest.dump(2) << "\n"; });
-  std::printf("%s", benchmark.table.c_str());
+  if (print_benchmark) std::printf("%s", benchmark.table.c_str());
 }
 
 }  // namespace
@@ -326,7 +317,8 @@ int study_command(const StudyOptions& options) {
   const auto collect_start = std::chrono::steady_clock::now();
   try {
     write_study_files(plan, runs, records,
-                      options.fit_length ? options.fit_length : plan.fit_length);
+                      options.fit_length ? options.fit_length : plan.fit_length,
+                      options.print_benchmark);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "screendem study: writing the tables into %s failed: %s\n",
                  plan.out.c_str(), e.what());

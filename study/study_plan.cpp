@@ -148,12 +148,9 @@ StudyPlan read_study(const fs::path& file, const std::optional<std::string>& out
   if (!fs::is_regular_file(plan.base))
     top.fail("base", fmt::format("\"{}\" is not a file (paths are relative to the study file: {})",
                                  base, plan.base.string()));
-  if (out)
-    plan.out = *out;
-  else if (top.has("out"))
-    plan.out = here / top.string("out", std::nullopt);
-  else
-    plan.out = fs::path("output") / plan.name;
+  // the file's out is read (and checked) even where --out replaces it
+  plan.out = top.has("out") ? here / top.string("out", std::nullopt) : fs::path("output") / plan.name;
+  if (out) plan.out = *out;
   plan.one_at_a_time =
       top.choice("mode", "grid", {"grid", "one_at_a_time"},
                  "(grid: every combination of the [[vary]] values; one_at_a_time: the base, then "

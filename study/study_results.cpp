@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
 
 #include "io/results_output.hpp"
@@ -49,6 +50,16 @@ double number(const nlohmann::json& j, const char* key) {
 }
 
 }  // namespace
+
+std::optional<nlohmann::json> read_summary(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  if (!in) return std::nullopt;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
 
 StudyTable run_table(const StudyPlan& plan, const std::vector<RunRecord>& records) {
   StudyTable t;

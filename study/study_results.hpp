@@ -3,6 +3,7 @@
 // replicate), study_cases.csv (a row per case: replicate means and spreads over the runs that
 // reached steady state) and the same in study.h5.
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -24,6 +25,10 @@ struct RunRecord {
   std::optional<nlohmann::json> summary;  // a finished run's summary.json
   bool steady() const { return summary && summary->value("steady_state_reached", false); }
 };
+
+// A run's summary.json (done, or failed with exit 2 or 3); none when the run has not finished
+// or the file is not JSON.
+std::optional<nlohmann::json> read_summary(const std::filesystem::path& dir);
 
 // One row per run: the varied values, status, steady-state flag, cost, the curve summaries and per
 // size class (labelled by diameter, e.g. partition_number_6mm) the partition number, R_i(L),

@@ -136,3 +136,29 @@ set_tests_properties(validation.plot_study PROPERTIES FIXTURES_REQUIRED study_ti
 add_executable(stress_tests validation/stress_test.cpp)
 target_link_libraries(stress_tests PRIVATE screendem_test_support GTest::gtest_main)
 gtest_discover_tests(stress_tests TEST_PREFIX "stress." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stress)
+
+# screendem accuracy and tune (issue 15 §2): the sweep of the test screen section (0.8 s, two
+# seeds per case, about 35 s on 2 cores) run by a fixture, read by the accuracy tests
+set(ACCURACY_OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/output/accuracy_section")
+add_test(NAME validation.accuracy_section_clean
+         COMMAND ${CMAKE_COMMAND} -E rm -rf ${ACCURACY_OUTPUT})
+set_tests_properties(validation.accuracy_section_clean PROPERTIES
+                     FIXTURES_SETUP accuracy_section_clean LABELS validation)
+add_test(NAME validation.accuracy_section_run
+         COMMAND screendem accuracy ${PROJECT_SOURCE_DIR}/configs/validation/screen_section.toml
+                 --end-time 0.8 --set analysis.steady_state=0.4 --set analysis.block_duration=0.2
+                 --replicates 2 --jobs 2 --out ${ACCURACY_OUTPUT})
+# exit 4 is a run that failed (k_n x 0.01 can overlap too far): the sweep itself is done
+set_tests_properties(validation.accuracy_section_run PROPERTIES FIXTURES_SETUP accuracy_section
+                     FIXTURES_REQUIRED accuracy_section_clean LABELS validation
+                     PASS_REGULAR_EXPRESSION "table: .*accuracy.csv")
+add_executable(accuracy_tests validation/accuracy_test.cpp)
+target_link_libraries(accuracy_tests PRIVATE screendem_test_support GTest::gtest_main
+                      tomlplusplus::tomlplusplus)
+target_compile_definitions(accuracy_tests PRIVATE SCREENDEM_ACCURACY_OUTPUT="${ACCURACY_OUTPUT}")
+gtest_discover_tests(accuracy_tests TEST_PREFIX "validation." DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS validation FIXTURES_REQUIRED accuracy_section)
+add_test(NAME validation.plot_accuracy
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/plot_accuracy ${ACCURACY_OUTPUT} --budget 0.05)
+set_tests_properties(validation.plot_accuracy PROPERTIES FIXTURES_REQUIRED accuracy_section
+                     LABELS validation PASS_REGULAR_EXPRESSION "accuracy_pareto.png")
