@@ -25,6 +25,12 @@ std::vector<std::pair<std::string, std::size_t>> fields_of(const std::string& li
   return fields;
 }
 
+// A line without its end: "\n", or "\r\n" as a CSV saved on Windows or by a spreadsheet ends.
+std::istream& next_line(std::istream& in, std::string& line) {
+  if (std::getline(in, line) && !line.empty() && line.back() == '\r') line.pop_back();
+  return in;
+}
+
 }  // namespace
 
 bool CsvTable::has(const std::string& name) const {
@@ -49,12 +55,12 @@ CsvTable read_csv_table(const std::filesystem::path& path) {
   CsvTable table;
   table.path = path;
   std::string line;
-  if (!std::getline(in, line) || line.empty())
+  if (!next_line(in, line) || line.empty())
     throw ConfigError(
         fmt::format("{}:1:1: empty file: a header line of column names is needed", path.string()));
   for (auto& [name, column] : fields_of(line)) table.header.push_back(name);
   table.columns.resize(table.header.size());
-  for (std::size_t number = 2; std::getline(in, line); ++number) {
+  for (std::size_t number = 2; next_line(in, line); ++number) {
     if (line.empty()) continue;
     const auto fields = fields_of(line);
     if (fields.size() != table.header.size())

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <numbers>
 #include <sstream>
+#include <string_view>
 
 #include <Eigen/Geometry>
 
@@ -132,9 +134,44 @@ void apply_override(toml::table& table, const std::string& assignment, const std
                fmt::format("{}: --set {}", file, assignment));
 }
 
+namespace {
+
+constexpr std::size_t most_key_parts = 1000;
+
+// The TOML library recurses once per part of a dotted key or table header, so that a key of tens
+// of thousands of parts overflows the stack: such a line is refused before parsing. Counting the
+// dots before a line's '=' (or in a header) overestimates, which only matters past the limit.
+void refuse_deep_keys(const std::string& text, const std::string& path) {
+  std::size_t line = 1, start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    const std::string_view row(text.data() + start, end - start);
+    const std::size_t first = row.find_first_not_of(" \t");
+    const bool header = first != std::string_view::npos && row[first] == '[';
+    const std::string_view key = header ? row : row.substr(0, std::min(row.find('='), row.size()));
+    const std::size_t parts = 1 + static_cast<std::size_t>(std::count(key.begin(), key.end(), '.'));
+    if (parts > most_key_parts)
+      throw ConfigError(fmt::format("{}:{}:1: a key of {} dotted parts; allowed: at most {}", path,
+                                    line, parts, most_key_parts));
+    start = end + 1;
+    ++line;
+  }
+}
+
+}  // namespace
+
 toml::table parse_config_file(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error))
+    throw ConfigError(fmt::format("{}: is a directory; a TOML file is needed", path));
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(fmt::format("{}: cannot read the file (no such file?)", path));
+  std::ostringstream content;
+  content << in.rdbuf();
+  const std::string text = content.str();
+  refuse_deep_keys(text, path);
   try {
-    return toml::parse_file(path);
+    return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     if (e.source().begin.line == 0)
       throw ConfigError(fmt::format("{}: cannot read the file: {}", path, e.description()));

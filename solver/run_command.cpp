@@ -19,20 +19,13 @@
 #include "io/screen_mesh_writer.hpp"
 #include "io/snapshot_writer.hpp"
 #include "io/state_output.hpp"
+#include "scene_estimate.hpp"
 #include "scene_setup.hpp"
 
 namespace screendem {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::int64_t steps_for(double duration, double dt) {
-  // a duration that is a whole number of steps up to round-off gives exactly that number
-  const double steps = duration / dt;
-  const double nearest = std::round(steps);
-  return static_cast<std::int64_t>(
-      std::fabs(steps - nearest) < 1e-9 * std::max(1.0, steps) ? nearest : std::ceil(steps));
-}
 
 // Collective: every rank calls it; the summary is complete on rank 0.
 nlohmann::json summary_of(const Simulation& sim, const ParticleStore& all, double wall_seconds,

@@ -1,5 +1,6 @@
 #include "scene_estimate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -36,9 +37,17 @@ SceneEstimate estimate_scene(const Scene& scene, const TimeStepReport& plan) {
   const double bytes_per_particle =
       35 * 8 + 2 + 12 * (4 + 8 + 8 + 24) + 24.0 * static_cast<double>(scene.walls.size());
   e.memory_bytes = bytes_per_particle * e.particles;
-  e.steps = scene.end_time / plan.time_step;
+  const double steps = scene.end_time / plan.time_step;
+  e.steps = steps < 1e15 ? static_cast<double>(steps_for(scene.end_time, plan.time_step)) : steps;
   e.particle_steps = e.steps * e.particles;
   return e;
+}
+
+std::int64_t steps_for(double duration, double dt) {
+  const double steps = duration / dt;
+  const double nearest = std::round(steps);
+  return static_cast<std::int64_t>(
+      std::fabs(steps - nearest) < 1e-9 * std::max(1.0, steps) ? nearest : std::ceil(steps));
 }
 
 }  // namespace screendem

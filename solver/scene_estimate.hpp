@@ -3,6 +3,7 @@
 // hold-up), steps, particle-steps and memory. `check` prints it; `study --dry-run` tabulates it.
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 
 #include "simulation.hpp"
@@ -21,5 +22,9 @@ struct SceneEstimate {
 };
 
 SceneEstimate estimate_scene(const Scene& scene, const TimeStepReport& plan);
+
+// The steps a run of this duration takes: a duration that is a whole number of steps up to
+// round-off gives exactly that number, anything else the next whole number (`run` and `check`).
+std::int64_t steps_for(double duration, double dt);
 
 }  // namespace screendem

@@ -805,6 +805,25 @@ void Simulation::raise_if_bad(std::uint32_t i, const ContactSum& sum) const {
         particles_.id[i], step_);
 }
 
+void Simulation::stop_if_too_fast() {
+  const auto& p = particles_;
+  for (std::size_t i = p.first_owned; i < p.size(); ++i) {
+    // the drift moved it by the half-step velocity times dt (squares: an overflow is too fast)
+    const double speed2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+    if (!(speed2 * dt_ * dt_ > p.radius[i] * p.radius[i])) continue;
+    const double moved = dt_ * std::hypot(p.vx[i], p.vy[i], p.vz[i]);
+    NumericalFailure failure(
+        fmt::format("particle {} moved {:.3g} m in one step (at {:.3g} m/s), more than its radius "
+                    "{:.3g} m: it can pass through a wall, a wire or another particle unseen; "
+                    "lower its speed or the time step",
+                    p.id[i], moved, moved / dt_, p.radius[i]),
+        p.id[i], step_);
+    if (!decomposition_) throw failure;
+    if (!pending_failure_) pending_failure_ = failure;
+    return;
+  }
+}
+
 bool Simulation::pair_overlap_runs_away(std::uint32_t i, const PairConstants& pair) const {
   const auto& p = particles_;
   for (std::uint32_t e = list_.offset[i]; e < list_.offset[i + 1]; ++e) {
@@ -877,6 +896,7 @@ void Simulation::advance_variant(std::int64_t steps) {
         check.moved_far = any & 1u, check.outside = any & 2u;
         times_.halo += seconds_since(halo_start);
       }
+      if (check.outside || check.moved_far) stop_if_too_fast();
       if (check.outside) {
         keep_.resize(n - first_owned);
         for (std::size_t i = first_owned; i < n; ++i)

@@ -228,6 +228,10 @@ class Simulation {
   void raise_if_bad(std::uint32_t i, const ContactSum& sum) const;
   // Whether one of particle i's pair overlaps is above half the smaller radius.
   bool pair_overlap_runs_away(std::uint32_t i, const PairConstants& pair) const;
+  // After a drift that moved some particle far (the rebuild test): a particle that moved more
+  // than its radius in this step can have passed through a wall, a wire or another particle
+  // unseen; it stops the run (NumericalFailure, pending under MPI).
+  void stop_if_too_fast();
   // which list entries hold the springs (the canonical order keeps them on both sides)
   SpringHolders spring_holders() const {
     return variant_.canonical ? SpringHolders::every_entry : SpringHolders::later_partner;

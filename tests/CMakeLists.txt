@@ -162,3 +162,9 @@ add_test(NAME validation.plot_accuracy
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/plot_accuracy ${ACCURACY_OUTPUT} --budget 0.05)
 set_tests_properties(validation.plot_accuracy PROPERTIES FIXTURES_REQUIRED accuracy_section
                      LABELS validation PASS_REGULAR_EXPRESSION "accuracy_pareto.png")
+
+# bad input (issue 16): the corpus of bad run configs, refused by check and run with their message
+add_executable(bad_input_tests validation/bad_input_test.cpp)
+target_link_libraries(bad_input_tests PRIVATE screendem_test_support GTest::gtest_main)
+gtest_discover_tests(bad_input_tests TEST_PREFIX "validation." DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS validation)

@@ -173,6 +173,23 @@ TEST(FitCommand, TheQuickstartRunFittedItselfAndFitsTheSameAgain) {
   EXPECT_EQ(file_text(dir / "fit.json"), from_run);
   EXPECT_TRUE(fs::exists(dir / "fit" / "K4.csv"));
 }
+
+// A results CSV opened and saved in a spreadsheet (Windows line ends) reads as before (issue 16).
+TEST(FitCommand, ResultsWithWindowsLineEndsFitTheSame) {
+  const fs::path dir = SCREENDEM_QUICKSTART_OUTPUT;
+  const fs::path copy = fresh_output_dir("fit_crlf");
+  fs::create_directories(copy / "results");
+  fs::copy_file(dir / "config.toml", copy / "config.toml");
+  for (const char* name : {"residual_mass_flow.csv", "partition.csv"}) {
+    std::string text = file_text(dir / "results" / name), crlf;
+    for (char c : text) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+    std::ofstream(copy / "results" / name, std::ios::binary) << crlf;
+  }
+  const auto lf = run_screendem({"fit", dir.string(), "--json"});
+  const auto r = run_screendem({"fit", copy.string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output, lf.output);
+}
 #endif
 
 }  // namespace

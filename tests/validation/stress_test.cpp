@@ -155,16 +155,18 @@ TEST(Stress, DensePileSettlesInItsBox) {
   }
 }
 
-TEST(Stress, NonFiniteValueMidRunStopsNamingParticleAndStep) {
-  // gravity at the top of the doubles: the velocity overflows to infinity after 17978 steps
+TEST(Stress, OverflowingValueMidRunStopsNamingParticleAndStep) {
+  // gravity at the top of the doubles: the velocity would overflow to infinity after 17978 steps;
+  // the particle is stopped at the first, where it moves 1e300 m, far more than its radius
   const auto out = fresh_output_dir("stress_non_finite");
   const ProcessResult r =
       run_with("validation/P4.toml", out,
                {"simulation.gravity=[0.0, 0.0, -1e308]", "domain.periodic=[true, true, true]",
                 "simulation.end_time=3.0"});
   EXPECT_EQ(r.exit_code, 3) << r.output;
-  EXPECT_NE(r.output.find("numerical failure at step 17978"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("particle 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("numerical failure at step 1 "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("particle 0 moved 5e+299 m in one step"), std::string::npos)
+      << r.output;
   EXPECT_TRUE(fs::exists(out / "emergency_state.csv"));
   EXPECT_TRUE(fs::exists(out / "checkpoint.h5"));
   EXPECT_FALSE(fs::exists(out / "final_state.csv"));
@@ -172,6 +174,27 @@ TEST(Stress, NonFiniteValueMidRunStopsNamingParticleAndStep) {
   EXPECT_EQ(summary.find("NaN"), std::string::npos);
   EXPECT_NE(read_json(out / "summary.json")["status"].get<std::string>().find("particle 0"),
             std::string::npos);
+}
+
+// A sphere shot into a plane at 100 m/s: the overlap it needs to stop (v sqrt(m/k), 1.6 mm) is
+// above half its radius, so the run stops there, naming it; at 5 km/s it would cross the plane
+// within one step (v dt > r) and is stopped before it can pass unseen, never counted as escaped.
+TEST(Stress, SphereShotIntoAWallStopsNamingItInsteadOfPassing) {
+  for (const auto& [speed, what] : std::vector<std::pair<double, std::string>>{
+           {100.0, "overlap of particle 0 is above half the smaller radius"},
+           {5000.0, "particle 0 moved"}}) {
+    const auto out = fresh_output_dir(fmt::format("stress_shot_{}", speed));
+    const ProcessResult r =
+        run_with("validation/N3.toml", out,
+                 {"particles.0.position=[0.0, 0.0, 0.01]",
+                  fmt::format("particles.0.velocity=[0.0, 0.0, {}]", -speed),
+                  "output.trace_interval=0", "simulation.end_time=1e-3"});
+    EXPECT_EQ(r.exit_code, 3) << speed << ": " << r.output;
+    EXPECT_NE(r.output.find(what), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::exists(out / "emergency_state.csv")) << speed;
+    EXPECT_EQ(file_text(out / "summary.json").find("NaN"), std::string::npos);
+    EXPECT_EQ(read_json(out / "summary.json")["particles_escaped"].get<double>(), 0.0) << speed;
+  }
 }
 
 TEST(Stress, EnergyOfABoxOfBouncingSpheresStaysBoundedOverAMillionSteps) {
