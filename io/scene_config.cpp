@@ -117,6 +117,23 @@ void assign_value(toml::table& table, const std::string& key, toml::node&& value
   value.visit([&](auto& v) { t->insert_or_assign(parts.back(), std::move(v)); });
 }
 
+const toml::node* node_at(const toml::table& table, const std::string& key) {
+  const toml::node* here = &table;
+  std::stringstream stream(key);
+  for (std::string part; std::getline(stream, part, '.');) {
+    if (!here) return nullptr;
+    // a number is an index inside an array and a key inside a table
+    const bool index = !part.empty() && std::all_of(part.begin(), part.end(), ::isdigit);
+    if (here->is_array() && index)
+      here = here->as_array()->get(static_cast<std::size_t>(std::stoul(part)));
+    else if (here->is_table())
+      here = here->as_table()->get(part);
+    else
+      return nullptr;
+  }
+  return here;
+}
+
 void apply_override(toml::table& table, const std::string& assignment, const std::string& file) {
   const auto equals = assignment.find('=');
   if (equals == std::string::npos || equals == 0)

@@ -29,6 +29,9 @@ toml::table parse_config_file(const std::string& path);
 void assign_value(toml::table& table, const std::string& key, toml::node&& value,
                   const std::string& what);
 
+// The node at a dotted key (array elements by index: "particles.0.radius"), or null.
+const toml::node* node_at(const toml::table& table, const std::string& key);
+
 // Applies one "a.b.c=VALUE" (or "particles.0.radius=VALUE") to the table; VALUE is TOML, or a bare
 // string.
 void apply_override(toml::table& table, const std::string& assignment, const std::string& file);

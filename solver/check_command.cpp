@@ -16,6 +16,12 @@ namespace screendem {
 int check_command(const CheckOptions& options) {
   auto prepared = prepare_scene(options.config, options.overrides, std::nullopt, false);
   if (!prepared) return 2;
+  // the particles it starts with are placed as `run` places them, to refuse overlaps at the start
+  // as `run` does; past a few million that is left to `run`
+  constexpr std::size_t most_built = 4'000'000;
+  if (particle_count(prepared->loaded.scene) <= most_built &&
+      !prepare_scene(options.config, options.overrides, std::nullopt, true))
+    return 2;
   const Scene& scene = prepared->loaded.scene;
   const TimeStepReport& plan = prepared->time_step;
   const KernelVariant variant = choose_variant(scene);

@@ -9,6 +9,23 @@
 
 namespace screendem {
 
+namespace {
+
+// "file:line:column" of a dotted key of the config file, or the file alone.
+std::string where_in_config(const std::string& config, const std::string& key) {
+  try {
+    const toml::table raw = parse_config_file(config);
+    if (const toml::node* node = key.empty() ? nullptr : node_at(raw, key))
+      if (node->source().begin.line > 0)
+        return fmt::format("{}:{}:{}", config, node->source().begin.line,
+                           node->source().begin.column);
+  } catch (const std::exception&) {
+  }
+  return config;
+}
+
+}  // namespace
+
 std::optional<PreparedScene> prepare_scene(const std::string& config,
                                            const std::vector<std::string>& overrides,
                                            std::optional<double> end_time, bool build) {
@@ -29,6 +46,12 @@ std::optional<PreparedScene> prepare_scene(const std::string& config,
   } catch (const ConfigError& e) {
     // every rank reads the same file and fails alike; one says so
     if (Communicator::world_rank() == 0) std::fprintf(stderr, "screendem: %s\n", e.what());
+    return std::nullopt;
+  } catch (const InitialOverlap& e) {
+    // named by the entry's line in the config file
+    if (Communicator::world_rank() == 0)
+      std::fprintf(stderr, "screendem: %s: %s\n", where_in_config(config, e.entry).c_str(),
+                   e.what());
     return std::nullopt;
   } catch (const std::invalid_argument& e) {
     if (Communicator::world_rank() == 0)

@@ -234,7 +234,77 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart)
   rebuild_neighbours();
   // forces at t = 0, so that the first half step has them (this also advances the springs by one
   // v_t dt, so a restart must restore the forces instead of calling it again)
-  advance(0);
+  try {
+    advance(0);
+  } catch (const NumericalFailure& failure) {
+    const auto [entry, said] = entry_of_particle(scene, failure.particle_id);
+    throw InitialOverlap(
+        fmt::format("at the start, before the first step: particle {} ({}) overlaps {}; allowed: "
+                    "less than half the smaller radius (place the particles apart from each "
+                    "other, the walls and the deck)",
+                    failure.particle_id, said, deepest_overlap(scene, failure.particle_id)),
+        entry);
+  }
+}
+
+std::string Simulation::deepest_overlap(const Scene& scene, GlobalId id) const {
+  const auto& p = particles_;
+  std::size_t i = 0;
+  while (i < p.size() && p.id[i] != id) ++i;
+  if (i == p.size()) return "another particle, a wall or the deck";
+  const CellBox& box = search_.box();
+  const PeriodicBox periodic{{box.length(0), box.length(1), box.length(2)}, search_.inv_length()};
+  double deepest = -std::numeric_limits<double>::infinity(), smaller = p.radius[i];
+  std::string what = "the deck";
+  for (std::uint32_t e = list_.offset[i]; e < list_.offset[i + 1]; ++e) {
+    const std::uint32_t j = list_.partner[e];
+    double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+    minimum_image(dx, dy, dz, periodic);
+    const double overlap = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+    if (overlap > deepest) {
+      deepest = overlap;
+      smaller = std::min(p.radius[i], p.radius[j]);
+      what = fmt::format("particle {} ({})", p.id[j], entry_of_particle(scene, p.id[j]).second);
+    }
+  }
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const Eigen::Vector3d to = Eigen::Vector3d(p.x[i], p.y[i], p.z[i]) - walls_[w].point;
+    const double overlap = p.radius[i] - to.dot(walls_[w].normal);
+    if (overlap > deepest) {
+      deepest = overlap;
+      smaller = p.radius[i];
+      what = fmt::format("[[walls]] entry {}{}", w,
+                         overlap > p.radius[i] ? " (its centre is behind it)" : "");
+    }
+  }
+  if (what == "the deck" || !(deepest > 0.5 * smaller)) return "the deck's wires or feed plate";
+  return fmt::format("{} by {:.3g} m, {:.0f} % of the smaller radius", what, deepest,
+                     100.0 * deepest / smaller);
+}
+
+std::pair<std::string, std::string> entry_of_particle(const Scene& scene, GlobalId id) {
+  GlobalId first = 0;
+  for (std::size_t k = 0; k < scene.particles.size(); ++k) {
+    const auto& s = scene.particles[k];
+    const GlobalId count =
+        s.shape < 0 ? 1 : static_cast<GlobalId>(scene.shapes[s.shape].members.size());
+    if (id < first + count)
+      return {fmt::format("particles.{}", k),
+               fmt::format("[[particles]] entry {}{}", k, s.shape < 0 ? "" : " (a clump member)")};
+    first += count;
+  }
+  for (std::size_t k = 0; k < scene.lattices.size(); ++k) {
+    const auto& l = scene.lattices[k];
+    const auto count = static_cast<GlobalId>(l.counts[0]) * l.counts[1] * l.counts[2];
+    if (id < first + count) {
+      const GlobalId n = id - first;
+      return {fmt::format("lattices.{}", k),
+              fmt::format("sphere ({}, {}, {}) of [[lattices]] entry {}", n % l.counts[0],
+                          n / l.counts[0] % l.counts[1], n / (l.counts[0] * l.counts[1]), k)};
+    }
+    first += count;
+  }
+  return {"", "fed"};
 }
 
 void Simulation::restore(const CheckpointState& s) {

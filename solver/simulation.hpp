@@ -38,6 +38,19 @@ struct NumericalFailure : std::runtime_error {
   std::int64_t step;
 };
 
+// Particles that overlap at the start by more than half the smaller radius (inside or behind a
+// wall, two at one point, lattices that overlap or are cut by a wall, a sphere on a wire): bad
+// input, found by the forces at t = 0. entry: where the particle comes from in the config
+// ("particles.3", "lattices.0"), to name its line.
+struct InitialOverlap : std::invalid_argument {
+  InitialOverlap(const std::string& what, std::string config_entry)
+      : std::invalid_argument(what), entry(std::move(config_entry)) {}
+  std::string entry;
+};
+
+// The config entry ("particles.k" or "lattices.k") particle id comes from, and how to say it.
+std::pair<std::string, std::string> entry_of_particle(const Scene& scene, GlobalId id);
+
 // Wall-clock seconds spent per phase of the step.
 struct PhaseTimes {
   double neighbour = 0.0, contacts = 0.0, integration = 0.0;
@@ -232,6 +245,9 @@ class Simulation {
   // than its radius in this step can have passed through a wall, a wire or another particle
   // unseen; it stops the run (NumericalFailure, pending under MPI).
   void stop_if_too_fast();
+  // At the start: what particle id overlaps most deeply, and by how much ("particle 1 ([[particles]]
+  // entry 1) by 4 mm, 100 % of the smaller radius", a wall, or else the deck).
+  std::string deepest_overlap(const Scene& scene, GlobalId id) const;
   // which list entries hold the springs (the canonical order keeps them on both sides)
   SpringHolders spring_holders() const {
     return variant_.canonical ? SpringHolders::every_entry : SpringHolders::later_partner;

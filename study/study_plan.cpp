@@ -104,31 +104,6 @@ std::string value_text(const toml::node& node) {
   return s;
 }
 
-const toml::node* node_at(const toml::table& table, const std::string& key) {
-  StudyNodePath path;
-  std::stringstream stream(key);
-  for (std::string part; std::getline(stream, part, '.');) {
-    const bool index = !part.empty() && std::all_of(part.begin(), part.end(), ::isdigit);
-    if (index)
-      path.emplace_back(static_cast<std::size_t>(std::stoul(part)));
-    else
-      path.emplace_back(part);
-  }
-  // an index only means one inside an array: walk with both readings where needed
-  const toml::node* here = &table;
-  for (const auto& step : path) {
-    if (!here) return nullptr;
-    if (here->is_array() && std::holds_alternative<std::size_t>(step))
-      here = here->as_array()->get(std::get<std::size_t>(step));
-    else if (here->is_table())
-      here = here->as_table()->get(std::holds_alternative<std::string>(step)
-                                       ? std::get<std::string>(step)
-                                       : std::to_string(std::get<std::size_t>(step)));
-    else
-      return nullptr;
-  }
-  return here;
-}
 
 StudyPlan read_study(const fs::path& file, const std::optional<std::string>& out) {
   StudyPlan plan;

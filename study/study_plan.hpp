@@ -66,7 +66,4 @@ toml::table case_config(const StudyPlan& plan, const StudyRun& run);
 // their shortest exact form, anything else as TOML.
 std::string value_text(const toml::node& node);
 
-// The node at a dotted key (array elements by index), or null.
-const toml::node* node_at(const toml::table& table, const std::string& key);
-
 }  // namespace screendem

@@ -72,6 +72,26 @@ TEST(BadConfigs, AKeyOfFiftyThousandPartsIsRefusedNotACrash) {
   }
 }
 
+// An overlap at the start was an internal error (exit 1) after `check` called the config valid:
+// the corpus has two at one point, one behind a wall and a lattice cut by a wall; here a sphere
+// placed on a wire of the deck.
+TEST(InitialOverlap, ASphereOnAWireIsRefusedByCheckAndByRunBeforeTheFirstStep) {
+  const std::string on_wire =
+      "particles=[{position=[0.05, 0.0, 0.0], radius=0.002, material=\"glass\"}]";
+  const std::string config = config_path("validation/screen_section.toml");
+  const ProcessResult checked = run_screendem({"check", config, "--set", on_wire});
+  EXPECT_EQ(checked.exit_code, 2) << checked.output;
+  const fs::path out = fresh_output_dir("sphere_on_wire");
+  const ProcessResult ran = run_screendem({"run", config, "--out", out.string(), "--set", on_wire});
+  EXPECT_EQ(ran.exit_code, 2) << ran.output;
+  for (const ProcessResult* r : {&checked, &ran})
+    EXPECT_NE(r->output.find("at the start, before the first step: particle 0 ([[particles]] "
+                             "entry 0) overlaps the deck's wires or feed plate"),
+              std::string::npos)
+        << r->output;
+  EXPECT_TRUE(fs::is_empty(out));
+}
+
 // `check` said one step fewer than `run` takes where the end time is not a whole number of steps.
 TEST(CheckAndRun, CountTheSameSteps) {
   for (const char* end : {"3.0e-4", "3.01e-4", "1e-3"}) {
