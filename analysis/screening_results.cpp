@@ -92,6 +92,8 @@ ScreeningResults screening_results(const ScreeningRecord& record,
     first = blocks.size() / 2;  // not steady: the second half, flagged
   }
   first = std::min(first, blocks.size());
+  // a given start at or after the last whole block leaves an empty window: nothing is steady
+  if (first == blocks.size()) r.steady = false;
   r.blocks = static_cast<int>(blocks.size() - first);
   r.window_from = static_cast<double>(first) * T;
   r.window_to = static_cast<double>(blocks.size()) * T;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <sstream>
@@ -23,11 +24,19 @@ hid_t type_of() {
   return H5T_NATIVE_UINT8;  // bytes
 }
 
+// Every dataset with data carries HDF5's Fletcher32 checksum (it needs a chunked layout), so that
+// a damaged checkpoint is refused on reading instead of restarting from other numbers.
 template <class T>
 void put(hid_t file, const char* name, const std::vector<T>& values) {
   const hsize_t size = values.size();
   Hdf5Handle space(H5Screate_simple(1, &size, nullptr), H5Sclose, "make a dataspace");
-  Hdf5Handle set(H5Dcreate2(file, name, type_of<T>(), space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  Hdf5Handle layout(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "make a dataset property list");
+  if (size > 0) {
+    const hsize_t chunk = std::min<hsize_t>(size, hsize_t{1} << 16);
+    if (H5Pset_chunk(layout, 1, &chunk) < 0 || H5Pset_fletcher32(layout) < 0)
+      throw std::runtime_error(std::string("HDF5: cannot set the checksum of ") + name);
+  }
+  Hdf5Handle set(H5Dcreate2(file, name, type_of<T>(), space, H5P_DEFAULT, layout, H5P_DEFAULT),
                  H5Dclose, std::string("create ") + name);
   if (size && H5Dwrite(set, type_of<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
     throw std::runtime_error(std::string("HDF5: cannot write ") + name);
@@ -42,7 +51,8 @@ std::vector<T> get(hid_t file, const char* name) {
   const hssize_t n = H5Sget_simple_extent_npoints(space);
   std::vector<T> values(static_cast<std::size_t>(std::max<hssize_t>(0, n)));
   if (n > 0 && H5Dread(set, type_of<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
-    throw std::runtime_error(fmt::format("dataset '{}' cannot be read", name));
+    throw std::runtime_error(fmt::format(
+        "dataset '{}' cannot be read or fails its checksum: the file is damaged", name));
   return values;
 }
 

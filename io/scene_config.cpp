@@ -275,6 +275,7 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
             "aspect", 1.5, [](double a) { return a >= 1.0 && a <= 2.0; },
             "1..2 (dimer: length / width)");
         const int count = static_cast<int>(r.integer("count", 4, 2));
+        if (count > 1000) r.fail("count", fmt::format("is {}; allowed: 2 to 1000 spheres", count));
         try {
           t.members = builtin_template(builtin, aspect, count).members;
         } catch (const std::invalid_argument& e) {

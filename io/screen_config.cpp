@@ -145,9 +145,18 @@ void read_feed(TomlReader& r, Scene& s) {
 
 void read_analysis(TomlReader& r, Scene& s) {
   AnalysisSpec a;
-  a.bins = static_cast<int>(r.integer("bins", 0, 0));
+  const std::int64_t bins = r.integer("bins", 0, 0);
+  if (bins > 1'000'000)
+    r.fail("bins", fmt::format("is {}; allowed: 0 (one per pitch) to 1000000", bins));
+  a.bins = static_cast<int>(bins);
   a.interval = static_cast<int>(r.integer("interval", 100, 1));
   a.steady_from = r.number_or_auto("steady_state", non_negative, "a start time >= 0 s");
+  // a window that starts at or after the end would be empty (and was reported steady)
+  if (a.steady_from && *a.steady_from >= s.end_time && s.end_time > 0.0)
+    r.fail("steady_state",
+           fmt::format("{:g} s is not before simulation.end_time = {:g} s; allowed: a start time "
+                       "before the end, or \"auto\"",
+                       *a.steady_from, s.end_time));
   a.block_duration = r.number("block_duration", 1.0, positive, "> 0 s");
   a.fit = r.boolean("fit", false);
   r.finish();

@@ -14,6 +14,7 @@ struct RunOptions {
   std::optional<double> end_time;
   std::string restart;
   bool quiet = false;
+  bool overwrite = false;  // replace a run of another configuration in --out
 };
 
 struct CheckOptions {

@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--end-time", run.end_time, "simulated end time, s (overrides the config)");
   run_cmd->add_option("--restart", run.restart, "continue from a checkpoint file");
   run_cmd->add_flag("--quiet", run.quiet, "no progress line");
+  run_cmd->add_flag("--overwrite", run.overwrite,
+                    "replace the results of a run of another configuration in --out");
 
   CheckOptions check;
   auto* check_cmd = app.add_subcommand("check", "validate a scene and print derived quantities");

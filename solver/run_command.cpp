@@ -78,6 +78,42 @@ nlohmann::json summary_of(const Simulation& sim, const ParticleStore& all, doubl
   return j;
 }
 
+// What a run writes into its folder: all of it goes before a run starts, so that nothing of an
+// earlier run is left beside the new results (the checkpoint a restart reads stays).
+const char* const run_outputs[] = {"summary.json", "final_state.csv", "emergency_state.csv",
+                                   "trace.csv",    "particles.h5",    "particles.xdmf",
+                                   "results",      "results.h5",      "screen.h5",
+                                   "screen.xdmf",  "fit.json",        "fit",
+                                   "checkpoint.h5"};
+
+// Refuses (false, with a message) a folder holding a run of another configuration, unless
+// overwrite; then clears what an earlier run wrote.
+bool claim_output_folder(const fs::path& out, const std::string& relevant_config,
+                         const RunOptions& options) {
+  if (fs::exists(out / "config.toml") && !options.overwrite) {
+    std::string theirs;
+    try {
+      theirs = restart_relevant_config(toml::parse_file((out / "config.toml").string()));
+    } catch (const std::exception&) {
+    }
+    if (theirs != relevant_config) {
+      std::fprintf(stderr,
+                   "screendem: %s holds the results of a run of another configuration; give "
+                   "another --out, or --overwrite to replace them\n",
+                   out.c_str());
+      return false;
+    }
+  }
+  std::error_code same;
+  for (const char* name : run_outputs) {
+    const fs::path path = out / name;
+    if (!options.restart.empty() && fs::equivalent(path, options.restart, same)) continue;
+    fs::remove_all(path);
+    fs::remove_all(fs::path(path.string() + ".tmp"));
+  }
+  return true;
+}
+
 }  // namespace
 
 int run_command(const RunOptions& options) {
@@ -90,6 +126,12 @@ int run_command(const RunOptions& options) {
     try {
       const CheckpointState state = read_checkpoint(options.restart, relevant_config);
       prepared->simulation = std::make_unique<Simulation>(prepared->loaded.scene, &state);
+      // it would end at once, at the checkpoint's time, and say nothing
+      if (prepared->simulation->time() > prepared->loaded.scene.end_time)
+        throw std::invalid_argument(fmt::format(
+            "{}: the checkpoint is at t = {:g} s, after simulation.end_time = {:g} s; give a "
+            "later --end-time",
+            options.restart, prepared->simulation->time(), prepared->loaded.scene.end_time));
     } catch (const std::exception& e) {
       if (Communicator::world_rank() == 0)
         std::fprintf(stderr, "screendem: --restart %s\n", e.what());
@@ -112,9 +154,13 @@ int run_command(const RunOptions& options) {
   if (writer) {
     try {
       fs::create_directories(out);
-      write_atomically(out / "config.toml",
-                       [&](std::ostream& s) { s << prepared->loaded.effective << "\n"; });
-      if (scene.screen) write_screen_mesh(out, *scene.screen);
+      if (!claim_output_folder(out, relevant_config, options)) {
+        cannot_write = 1;  // said; every rank stops below
+      } else {
+        write_atomically(out / "config.toml",
+                         [&](std::ostream& s) { s << prepared->loaded.effective << "\n"; });
+        if (scene.screen) write_screen_mesh(out, *scene.screen);
+      }
     } catch (const std::exception& e) {
       std::fprintf(stderr, "screendem: cannot write to %s: %s\n", out.c_str(), e.what());
       cannot_write = 1;

@@ -2,10 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
+#include <unistd.h>
 
 #include "io/config_error.hpp"
 #include "partitioning/communicator.hpp"
+#include "scene_estimate.hpp"
 
 namespace screendem {
 
@@ -24,6 +27,54 @@ std::string where_in_config(const std::string& config, const std::string& key) {
   return config;
 }
 
+// A time step so small that the run would never end (or overflow the step counter), and one
+// that cannot resolve the deck's stroke, are refused; the message names the time step's source.
+void refuse_meaningless_steps(const Scene& scene, const TimeStepReport& step) {
+  const std::string source =
+      step.automatic ? fmt::format("the automatic time step {:g} s (time_step_fraction x the "
+                                   "shortest contact duration)",
+                                   step.time_step)
+                     : fmt::format("simulation.time_step = {:g} s", step.time_step);
+  constexpr double most_steps = 1e15;  // a million years at 30 M steps/s
+  if (!(scene.end_time / step.time_step <= most_steps))
+    throw std::invalid_argument(
+        fmt::format("{} would take {:.3g} steps to simulation.end_time = {:g} s; allowed: at most "
+                    "{:g} steps",
+                    source, scene.end_time / step.time_step, scene.end_time, most_steps));
+  if (scene.screen && scene.screen->frequency > 0.0) {
+    constexpr double fewest_per_period = 20.0;
+    const double per_period = 1.0 / (scene.screen->frequency * step.time_step);
+    if (per_period < fewest_per_period)
+      throw std::invalid_argument(fmt::format(
+          "{} resolves a period of the deck's vibration ({:g} Hz) by {:.3g} steps; allowed: at "
+          "least {:g} (a smaller time step, or a stiffer contact with \"auto\")",
+          source, scene.screen->frequency, per_period, fewest_per_period));
+  }
+}
+
+// A scene larger than the machine's memory is refused before anything is allocated, naming the
+// largest lattice (where most particles come from). Under MPI each rank holds its share.
+void refuse_too_large(const std::string& config, const Scene& scene, const TimeStepReport& step) {
+  const double memory = static_cast<double>(sysconf(_SC_PHYS_PAGES)) *
+                        static_cast<double>(sysconf(_SC_PAGESIZE));
+  const double needed = estimate_scene(scene, step).memory_bytes / Communicator::world_size();
+  if (!(memory > 0.0) || needed <= memory) return;
+  auto spheres = [&](std::size_t k) {
+    const auto& c = scene.lattices[k].counts;
+    return static_cast<double>(c[0]) * c[1] * c[2];
+  };
+  std::size_t largest = 0;
+  for (std::size_t k = 1; k < scene.lattices.size(); ++k)
+    if (spheres(k) > spheres(largest)) largest = k;
+  const std::string where = scene.lattices.empty()
+                                ? config
+                                : where_in_config(config, fmt::format("lattices.{}", largest));
+  throw ConfigError(fmt::format(
+      "{}: the scene needs about {:.3g} GB per rank ({} particles at the start), more than this "
+      "machine's {:.3g} GB; allowed: a scene that fits (fewer particles, or more ranks)",
+      where, needed / 1e9, particle_count(scene), memory / 1e9));
+}
+
 }  // namespace
 
 std::optional<PreparedScene> prepare_scene(const std::string& config,
@@ -33,8 +84,8 @@ std::optional<PreparedScene> prepare_scene(const std::string& config,
   try {
     prepared.loaded = load_scene(config, overrides);
     if (end_time) {
-      if (!(*end_time >= 0.0))
-        throw ConfigError(fmt::format("--end-time {}: must be >= 0 s", *end_time));
+      if (!(*end_time >= 0.0 && std::isfinite(*end_time)))
+        throw ConfigError(fmt::format("--end-time {}: must be a finite time >= 0 s", *end_time));
       prepared.loaded.scene.end_time = *end_time;
       prepared.loaded.effective.at_path("simulation")
           .as_table()
@@ -42,6 +93,8 @@ std::optional<PreparedScene> prepare_scene(const std::string& config,
     }
     prepared.time_step = plan_time_step(prepared.loaded.scene);
     require_stable(prepared.time_step);
+    refuse_meaningless_steps(prepared.loaded.scene, prepared.time_step);
+    refuse_too_large(config, prepared.loaded.scene, prepared.time_step);
     if (build) prepared.simulation = std::make_unique<Simulation>(prepared.loaded.scene);
   } catch (const ConfigError& e) {
     // every rank reads the same file and fails alike; one says so

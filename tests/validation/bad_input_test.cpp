@@ -92,6 +92,125 @@ TEST(InitialOverlap, ASphereOnAWireIsRefusedByCheckAndByRunBeforeTheFirstStep) {
   EXPECT_TRUE(fs::is_empty(out));
 }
 
+// Values that made a run meaningless ran anyway (issue 16 item 4): each is refused now.
+TEST(MeaninglessValues, AreRefusedBeforeTheFirstStep) {
+  const std::string n3 = config_path("validation/N3.toml");
+  const std::string section = config_path("validation/screen_section.toml");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
+      {{n3, "--end-time", "inf"}, "--end-time inf: must be a finite time >= 0 s"},
+      {{n3, "--set", "simulation.time_step=1e-21"},
+       "simulation.time_step = 1e-21 s would take 3e+17 steps to simulation.end_time = 0.0003 s; "
+       "allowed: at most 1e+15 steps"},
+      {{section, "--set", "contact.normal_stiffness=0.01"},
+       "resolves a period of the deck's vibration (15 Hz) by"},
+      {{section, "--set", "analysis.steady_state=5.0"},
+       "analysis.steady_state: 5 s is not before simulation.end_time = 4 s"},
+  };
+  for (const auto& [args, message] : cases) {
+    const fs::path out = fresh_output_dir("meaningless");
+    std::vector<std::string> run{"run"};
+    run.insert(run.end(), args.begin(), args.end());
+    run.insert(run.end(), {"--out", out.string()});
+    const ProcessResult r = run_screendem(run);
+    EXPECT_EQ(r.exit_code, 2) << args.back() << ": " << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::is_empty(out)) << args.back();
+  }
+}
+
+TEST(MeaninglessValues, ARestartThatWouldEndBeforeItsCheckpointIsRefused) {
+  const std::string n3 = config_path("validation/N3.toml");
+  const fs::path first = fresh_output_dir("restart_before_first");
+  ASSERT_EQ(run_screendem({"run", n3, "--out", first.string(), "--quiet"}).exit_code, 0);
+  const fs::path again = fresh_output_dir("restart_before_again");
+  const ProcessResult r = run_screendem({"run", n3, "--out", again.string(), "--end-time", "1e-4",
+                                         "--restart", (first / "checkpoint.h5").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("after simulation.end_time = 0.0001 s; give a later --end-time"),
+            std::string::npos)
+      << r.output;
+}
+
+// 8 bytes flipped inside the particle data of a checkpoint gave exit 0 and another final state
+// (issue 16 item 6): every dataset carries a checksum and a damaged one is refused, naming it.
+TEST(DamagedCheckpoint, IsRefusedNamingTheDataset) {
+  const std::string n3 = config_path("validation/N3.toml");
+  const fs::path first = fresh_output_dir("damaged_checkpoint");
+  // zero steps: the checkpoint holds the particle as placed, z = r = 0.0025 m, in binary
+  ASSERT_EQ(
+      run_screendem({"run", n3, "--out", first.string(), "--end-time", "0", "--quiet"}).exit_code,
+      0);
+  std::string bytes = file_text(first / "checkpoint.h5");
+  const double placed = 0.0025;
+  const std::string pattern(reinterpret_cast<const char*>(&placed), sizeof placed);
+  const std::size_t at = bytes.find(pattern);
+  ASSERT_NE(at, std::string::npos) << "the particle's position is not in the checkpoint";
+  for (std::size_t k = 0; k < 8; ++k) bytes[at + k] = static_cast<char>(~bytes[at + k]);
+  const fs::path damaged = first / "damaged.h5";
+  std::ofstream(damaged, std::ios::binary) << bytes;
+
+  const fs::path good_out = fresh_output_dir("damaged_checkpoint_good");
+  EXPECT_EQ(run_screendem({"run", n3, "--out", good_out.string(), "--quiet", "--restart",
+                           (first / "checkpoint.h5").string()})
+                .exit_code,
+            0);
+  const fs::path out = fresh_output_dir("damaged_checkpoint_restart");
+  const ProcessResult r =
+      run_screendem({"run", n3, "--out", out.string(), "--restart", damaged.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("damaged.h5"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("fails its checksum: the file is damaged"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out / "final_state.csv"));
+}
+
+// A second run into the same --out left the first run's files beside its own (issue 16 item 8).
+TEST(OutputFolder, ARunOwnsItsFolder) {
+  const std::string n3 = config_path("validation/N3.toml");
+  const fs::path out = fresh_output_dir("output_folder_owned");
+  ASSERT_EQ(run_screendem({"run", n3, "--out", out.string(), "--quiet"}).exit_code, 0);
+  ASSERT_TRUE(fs::exists(out / "trace.csv"));
+  // the same scene again, shorter and without a trace: nothing of the first run stays
+  ASSERT_EQ(run_screendem({"run", n3, "--out", out.string(), "--quiet", "--end-time", "1e-4",
+                           "--set", "output.trace_interval=0"})
+                .exit_code,
+            0);
+  EXPECT_FALSE(fs::exists(out / "trace.csv"));
+  EXPECT_NEAR(read_json(out / "summary.json")["sim_time_s"].get<double>(), 1e-4, 1e-5);
+  // another scene: refused, unless --overwrite
+  const std::string p4 = config_path("validation/P4.toml");
+  const ProcessResult refused = run_screendem({"run", p4, "--out", out.string(), "--quiet"});
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("holds the results of a run of another configuration"),
+            std::string::npos)
+      << refused.output;
+  EXPECT_EQ(run_screendem(
+                {"run", p4, "--out", out.string(), "--quiet", "--overwrite", "--end-time", "0.01"})
+                .exit_code,
+            0);
+}
+
+// Sizes were allocated before they were checked: std::bad_alloc after seconds (issue 16 item 3).
+TEST(TooLarge, IsRefusedBeforeAllocatingNamingTheKey) {
+  const std::string pile = config_path("validation/pile.toml");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
+      {{pile, "--set", "lattices.0.counts=[1000, 1000, 1000]", "--set",
+        "domain.upper=[5.0, 5.0, 5.0]"},
+       "pile.toml:44:1: the scene needs about"},
+      {{config_path("shapes/rod.toml"), "--set", "shapes.0.count=1000000000"},
+       "shapes.count: is 1000000000; allowed: 2 to 1000 spheres"},
+      {{config_path("validation/screen_section.toml"), "--set", "analysis.bins=1000000000"},
+       "analysis.bins: is 1000000000; allowed: 0 (one per pitch) to 1000000"},
+  };
+  for (const auto& [args, message] : cases) {
+    std::vector<std::string> check{"check"};
+    check.insert(check.end(), args.begin(), args.end());
+    const ProcessResult r = run_screendem(check);
+    EXPECT_EQ(r.exit_code, 2) << args[2] << ": " << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+  }
+}
+
 // `check` said one step fewer than `run` takes where the end time is not a whole number of steps.
 TEST(CheckAndRun, CountTheSameSteps) {
   for (const char* end : {"3.0e-4", "3.01e-4", "1e-3"}) {
