@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/atomic_file.hpp"
 #include "io/hdf5_handle.hpp"
 
 namespace screendem {
@@ -94,12 +95,18 @@ std::string restart_relevant_config(const toml::table& effective) {
   return s.str();
 }
 
+// The checkpoint is built in memory (HDF5's core driver, no backing file) and written by
+// write_atomically: HDF5 never meets a full disk (a failed flush left its file open and crashed
+// the program at exit), and a failed write says why and leaves the previous checkpoint.
 void write_checkpoint(const std::filesystem::path& path, const CheckpointState& s) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  const std::filesystem::path staging = path.string() + ".tmp";
+  std::vector<char> image;
   {
-    Hdf5Handle file(H5Fcreate(staging.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-                    "create " + staging.string());
+    Hdf5Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "make a file access list");
+    if (H5Pset_fapl_core(access, std::size_t{1} << 20, false) < 0)
+      throw std::runtime_error("HDF5: cannot use the in-memory driver");
+    Hdf5Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access), H5Fclose,
+                    "create a checkpoint in memory");
     put(file, "format", std::vector<std::int64_t>{format_version});
     put(file, "config", bytes_of(s.config));
     put(file, "scalars",
@@ -120,8 +127,16 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointState& 
     put(file, "bodies", bytes_of(s.bodies));
     put(file, "counters", s.counters);
     if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error("HDF5: cannot flush");
+    const ssize_t size = H5Fget_file_image(file, nullptr, 0);
+    if (size < 0) throw std::runtime_error("HDF5: cannot take the checkpoint's image");
+    image.resize(static_cast<std::size_t>(size));
+    if (H5Fget_file_image(file, image.data(), image.size()) != size)
+      throw std::runtime_error("HDF5: cannot take the checkpoint's image");
   }
-  std::filesystem::rename(staging, path);  // the previous checkpoint stays valid until here
+  // the previous checkpoint stays valid until the new one is complete
+  write_atomically(path, [&](std::ostream& out) {
+    out.write(image.data(), static_cast<std::streamsize>(image.size()));
+  });
 }
 
 CheckpointState read_checkpoint(const std::filesystem::path& path, const std::string& config) {

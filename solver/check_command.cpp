@@ -37,6 +37,7 @@ int check_command(const CheckOptions& options) {
     j["particles"] = static_cast<std::size_t>(estimate.particles);
     j["time_step_s"] = plan.time_step;
     j["time_step_automatic"] = plan.automatic;
+    j["time_step_capped"] = plan.capped;
     j["stability_limit_s"] = plan.stability_limit;
     j["shortest_contact_duration_s"] = plan.shortest_contact_duration;
     j["steps"] = steps;
@@ -108,7 +109,11 @@ int check_command(const CheckOptions& options) {
   std::printf("shortest contact:      %.6g s\n", plan.shortest_contact_duration);
   std::printf("critical time step:    %.6g s\n", plan.stability_limit);
   std::printf("chosen time step:      %.6g s (%s)\n", plan.time_step,
-              plan.automatic
+              plan.capped ? fmt::format("auto, capped at {:g} of the stability limit: "
+                                        "time_step_fraction = {:g} would be above it",
+                                        TimeStepReport::stable_share, scene.time_step_fraction)
+                                .c_str()
+              : plan.automatic
                   ? fmt::format("auto, T_c / {:g}", 1.0 / scene.time_step_fraction).c_str()
                   : "configured");
   std::printf("steps to end time:     %.0f\n", steps);

@@ -6,7 +6,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -78,6 +80,19 @@ nlohmann::json summary_of(const Simulation& sim, const ParticleStore& all, doubl
   return j;
 }
 
+// A write of the run's output failed (a full disk, a file size limit, a folder gone): the run
+// stops with exit 5.
+struct OutputFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Collective: throws OutputFailure on every rank when a rank's write failed (failure: its message,
+// empty where it did not).
+void stop_if_output_failed(const Simulation& sim, const std::string& failure) {
+  if (sim.any_rank(!failure.empty()))
+    throw OutputFailure(failure.empty() ? "writing the output failed on another rank" : failure);
+}
+
 // What a run writes into its folder: all of it goes before a run starts, so that nothing of an
 // earlier run is left beside the new results (the checkpoint a restart reads stays).
 const char* const run_outputs[] = {"summary.json", "final_state.csv", "emergency_state.csv",
@@ -142,6 +157,11 @@ int run_command(const RunOptions& options) {
   const bool writer = sim.rank() == 0;
   const Scene& scene = prepared->loaded.scene;
   const TimeStepReport& plan = prepared->time_step;
+  if (writer && plan.capped)
+    std::fprintf(stderr,
+                 "screendem: warning: time_step_fraction = %g would put the automatic step above "
+                 "the stability limit; it is capped at %g of it (%.4g s)\n",
+                 scene.time_step_fraction, TimeStepReport::stable_share, sim.time_step());
   if (writer && sim.time_step() > plan.shortest_contact_duration / 10.0)
     std::fprintf(stderr,
                  "screendem: warning: time step %.4g s is above a tenth of the shortest contact "
@@ -177,7 +197,14 @@ int run_command(const RunOptions& options) {
   std::optional<StagedFile> trace;
   auto trace_rows = [&] {
     const ParticleStore all = sim.gather_particles();
-    if (writer) write_trace_rows(trace->stream(), sim.time(), all);
+    std::string failure;
+    if (writer) {
+      write_trace_rows(trace->stream(), sim.time(), all);
+      if (!trace->stream()) failure = fmt::format("writing {} failed: {}",
+                                                  (out / "trace.csv").string(),
+                                                  std::strerror(errno));
+    }
+    stop_if_output_failed(sim, failure);
   };
   if (trace_every) {
     if (writer) {
@@ -195,8 +222,18 @@ int run_command(const RunOptions& options) {
   double snapshot_seconds = 0.0;
   auto snapshot = [&] {
     const auto begin = std::chrono::steady_clock::now();
-    snapshots->write(sim.time(), sim.step(), sim.particles(), sim.member_orientations(),
-                     sim.member_clumps());
+    std::string failure;
+    errno = 0;
+    try {
+      snapshots->write(sim.time(), sim.step(), sim.particles(), sim.member_orientations(),
+                       sim.member_clumps());
+    } catch (const std::exception& e) {
+      // HDF5 does not say why; the failed system call's errno may, where HDF5 leaves it
+      const int error = errno;
+      failure = fmt::format("writing {} failed: {}{}", (out / "particles.h5").string(), e.what(),
+                            error ? std::string(" (") + std::strerror(error) + ")" : "");
+    }
+    stop_if_output_failed(sim, failure);
     snapshot_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   };
@@ -215,10 +252,14 @@ int run_command(const RunOptions& options) {
   auto checkpoint = [&] {
     const auto begin = std::chrono::steady_clock::now();
     CheckpointState state = sim.checkpoint();  // collective
-    if (writer) {
-      state.config = relevant_config;
-      write_checkpoint(out / "checkpoint.h5", state);
-    }
+    std::string failure;
+    if (writer) try {
+        state.config = relevant_config;
+        write_checkpoint(out / "checkpoint.h5", state);
+      } catch (const std::exception& e) {
+        failure = e.what();
+      }
+    stop_if_output_failed(sim, failure);
     checkpoint_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   };
@@ -266,6 +307,12 @@ int run_command(const RunOptions& options) {
                        wall * (1.0 - done) / std::max(done, 1e-9));
       }
     }
+  } catch (const OutputFailure& failure) {
+    // the disk is full or the folder unwritable: stop, keep the last good checkpoint
+    if (writer) std::fprintf(stderr, "screendem: %s; the run stops at step %lld\n", failure.what(),
+                             static_cast<long long>(sim.step()));
+    status = fmt::format("output failed at step {}: {}", sim.step(), failure.what());
+    exit_code = 5;
   } catch (const NumericalFailure& failure) {
     if (writer)
       std::fprintf(stderr,
@@ -278,12 +325,17 @@ int run_command(const RunOptions& options) {
   }
 
   const double wall = elapsed();
-  // the end of every run, and the emergency checkpoint of exit 3
-  try {
-    checkpoint();
-  } catch (const std::exception& e) {
-    if (writer) std::fprintf(stderr, "screendem: writing checkpoint.h5 failed: %s\n", e.what());
-  }
+  // the end of every run, and the emergency checkpoint of exit 3 (not after a failed write: the
+  // last good checkpoint stays)
+  if (exit_code != 5) try {
+      checkpoint();
+    } catch (const OutputFailure& e) {
+      if (writer) std::fprintf(stderr, "screendem: %s\n", e.what());
+      if (exit_code == 0) {
+        status = fmt::format("output failed at the end: {}", e.what());
+        exit_code = 5;
+      }
+    }
   // collective: every rank takes part, rank 0 writes
   const ParticleStore all = sim.gather_particles();
   nlohmann::json summary = summary_of(sim, all, wall, status);
@@ -295,6 +347,12 @@ int run_command(const RunOptions& options) {
   const std::vector<BalanceSample> balance = sim.global_balance_samples();
   if (!writer) return exit_code;
   try {
+    if (exit_code == 5) {
+      // the disk is full: only the summary, which says so (tried; the trace's .tmp is removed)
+      write_atomically(out / "summary.json",
+                       [&](std::ostream& s) { s << summary.dump(2) << "\n"; });
+      return exit_code;
+    }
     if (trace) trace->commit();
     if (exit_code == 3) {
       // the emergency state: what the particles were when the failure was found
@@ -317,7 +375,7 @@ int run_command(const RunOptions& options) {
                    summary["particle_steps_per_second"].get<double>(), out.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "screendem: writing results to %s failed: %s\n", out.c_str(), e.what());
-    return 1;
+    return 5;
   }
   return exit_code;
 }

@@ -146,6 +146,10 @@ TimeStepReport plan_time_step(const Scene& scene) {
     report.time_step = *scene.time_step;
   } else if (std::isfinite(report.shortest_contact_duration)) {
     report.time_step = report.shortest_contact_duration * scene.time_step_fraction;
+    if (report.time_step > TimeStepReport::stable_share * report.stability_limit) {
+      report.time_step = TimeStepReport::stable_share * report.stability_limit;
+      report.capped = true;
+    }
   } else {
     throw std::invalid_argument(
         "simulation.time_step = \"auto\" needs a contact in the scene; give a time step in "
@@ -1120,6 +1124,10 @@ bool Simulation::broadcast_flag(bool flag) const {
   std::vector<std::byte> bytes{flag ? std::byte{1} : std::byte{0}};
   decomposition_->communicator().broadcast(bytes);
   return bytes[0] != std::byte{0};
+}
+
+bool Simulation::any_rank(bool flag) const {
+  return decomposition_ ? decomposition_->communicator().any(flag ? 1u : 0u) != 0 : flag;
 }
 
 std::int64_t Simulation::global_particle_steps() const {

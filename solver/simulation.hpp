@@ -70,6 +70,10 @@ struct TimeStepReport {
   double stability_limit = 0.0;
   double time_step = 0.0;
   bool automatic = true;
+  // "auto" with a time_step_fraction that would put the step above the stability limit: the step
+  // is capped at stable_share of the limit (`check` and `run` say so)
+  bool capped = false;
+  static constexpr double stable_share = 0.9;
 };
 
 TimeStepReport plan_time_step(const Scene& scene);
@@ -168,6 +172,8 @@ class Simulation {
   std::int64_t global_clump_migrations() const;
   // Rank 0's flag on every rank.
   bool broadcast_flag(bool flag) const;
+  // Collective: whether the flag is set on any rank.
+  bool any_rank(bool flag) const;
   // Per particle in storage order, its clump's orientation (w, x, y, z; empty without clumps).
   std::vector<Eigen::Vector4d> member_orientations() const;
   // Per particle in storage order, its clump's number: 1 + the id of its first member (0: a free

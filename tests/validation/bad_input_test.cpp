@@ -4,7 +4,9 @@
 // the same steps.
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
+#include <cstdio>
 #include <fstream>
 #include <regex>
 
@@ -209,6 +211,75 @@ TEST(TooLarge, IsRefusedBeforeAllocatingNamingTheKey) {
     EXPECT_EQ(r.exit_code, 2) << args[2] << ": " << r.output;
     EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
   }
+}
+
+// "auto" with a documented time_step_fraction (0.6, 1) or an extreme restitution picked a step
+// it then refused, blaming time_step (issue 16 item 5): "auto" is always stable now.
+TEST(AutomaticStep, AboveTheStabilityLimitIsCappedAndSaysSo) {
+  const std::string n3 = config_path("validation/N3.toml");
+  for (const char* set : {"simulation.time_step_fraction=0.6", "simulation.time_step_fraction=1",
+                          "contact.restitution=0.001"}) {
+    const std::vector<std::string> more =
+        std::string(set).find("restitution") != std::string::npos
+            ? std::vector<std::string>{"--set", "simulation.time_step_fraction=0.5"}
+            : std::vector<std::string>{};
+    std::vector<std::string> check{"check", n3, "--json", "--set", set};
+    check.insert(check.end(), more.begin(), more.end());
+    const ProcessResult checked = run_screendem(check);
+    ASSERT_EQ(checked.exit_code, 0) << set << ": " << checked.output;
+    const auto j = nlohmann::json::parse(checked.output);
+    EXPECT_TRUE(j["time_step_capped"].get<bool>()) << set;
+    EXPECT_EQ(j["time_step_s"].get<double>(), 0.9 * j["stability_limit_s"].get<double>()) << set;
+    const fs::path out = fresh_output_dir("auto_capped");
+    std::vector<std::string> run{"run", n3, "--out", out.string(), "--quiet", "--set", set};
+    run.insert(run.end(), more.begin(), more.end());
+    const ProcessResult ran = run_screendem(run);
+    EXPECT_EQ(ran.exit_code, 0) << set << ": " << ran.output;
+    EXPECT_NE(ran.output.find("it is capped at 0.9 of it"), std::string::npos) << ran.output;
+  }
+}
+
+// A full disk crashed the program (SIGSEGV closing the HDF5 file after a failed flush), left
+// .tmp files and said "failed" without the reason (issue 16 item 1). Injected here with a file
+// size limit (ulimit -f, SIGXFSZ ignored: a write past it fails with EFBIG).
+ProcessResult run_with_file_size_limit(int kilobytes, const std::vector<std::string>& arguments) {
+  std::string command = "bash -c 'trap \"\" XFSZ; ulimit -f " + std::to_string(kilobytes) +
+                        "; exec \"$0\" \"$@\"' '" + std::string(SCREENDEM_EXECUTABLE) + "'";
+  for (const auto& a : arguments) command += " '" + a + "'";
+  command += " 2>&1";
+  ProcessResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return result;
+  char buffer[4096];
+  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) result.output.append(buffer, n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return result;
+}
+
+// The section's checkpoints grow with the bed: 84 kB at 0.05 s, 137 kB at 0.1 s, 215 kB at
+// 0.15 s, so that under a 200 kB limit the third fails and the second is kept.
+TEST(FullDisk, AFailedWriteStopsTheRunWithItsReasonKeepingTheLastCheckpoint) {
+  const fs::path out = fresh_output_dir("full_disk");
+  const std::string section = config_path("validation/screen_section.toml");
+  const ProcessResult r =
+      run_with_file_size_limit(200, {"run", section, "--out", out.string(), "--quiet", "--end-time",
+                                     "0.6", "--set", "output.checkpoint_interval=0.05"});
+  EXPECT_EQ(r.exit_code, 5) << r.output;
+  EXPECT_NE(r.output.find("checkpoint.h5 failed: File too large; the run stops at step"),
+            std::string::npos)
+      << r.output;
+  for (const auto& entry : fs::directory_iterator(out))
+    EXPECT_NE(entry.path().extension(), ".tmp") << entry.path() << " was left behind";
+  // the last checkpoint that fitted is whole: the run continues from it
+  ASSERT_TRUE(fs::exists(out / "checkpoint.h5"));
+  const fs::path again = fresh_output_dir("full_disk_continued");
+  const ProcessResult continued =
+      run_screendem({"run", section, "--out", again.string(), "--quiet", "--end-time", "0.6",
+                     "--restart", (out / "checkpoint.h5").string()});
+  EXPECT_EQ(continued.exit_code, 0) << continued.output;
+  EXPECT_NE(read_json(out / "summary.json")["status"].get<std::string>().find("output failed"),
+            std::string::npos);
 }
 
 // `check` said one step fewer than `run` takes where the end time is not a whole number of steps.
