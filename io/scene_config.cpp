@@ -252,6 +252,9 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
       t.name = r.string("name", std::nullopt);
       for (const auto& other : s.shapes)
         if (other.name == t.name) r.fail("name", fmt::format("\"{}\" is defined twice", t.name));
+      if (r.has("spheres") && r.has("builtin"))
+        r.fail("builtin", "and spheres both given; allowed: one of them (a built-in shape, or "
+                          "the member spheres)");
       if (r.has("spheres")) {
         toml::array* spheres = r.table_array_of_arrays("spheres");
         for (auto& row : *spheres) {
@@ -334,6 +337,9 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
       check_inside(s, r, "position", p.position);
       p.velocity = r.vector3("velocity", Eigen::Vector3d::Zero());
       p.angular_velocity = r.vector3("angular_velocity", Eigen::Vector3d::Zero());
+      if (r.has("shape") && r.has("radius"))
+        r.fail("radius", "and shape both given; allowed: one of them (a sphere's radius, or a "
+                         "clump's shape with its diameter)");
       if (r.has("shape")) {
         p.shape = shape_index(s, r);
         p.diameter = r.number("diameter", 0.0, non_negative,

@@ -68,6 +68,11 @@ void read_screen(TomlReader& r, Scene& s) {
                          d.width, pitches, pitch, std::max(1.0, std::floor(pitches)) * pitch,
                          std::ceil(pitches) * pitch));
   }
+  // with side walls at y = 0 and W, an opening wider than the deck has no wire along x inside it
+  if (!d.periodic_width && d.width < pitch)
+    r.fail("width", fmt::format("is {:g} m, narrower than one pitch (aperture + wire_diameter = "
+                                "{:g} m) between the side walls; allowed: at least one pitch",
+                                d.width, pitch));
   d.height = r.number("height", 0.25, positive, "> 0 m (top of the domain above the deck)");
   {
     TomlReader v(r.table("vibration"), "screen.vibration", r.file());

@@ -325,6 +325,12 @@ int run_command(const RunOptions& options) {
   }
 
   const double wall = elapsed();
+  if (writer && sim.feed_backlog() > 0)
+    std::fprintf(stderr,
+                 "screendem: warning: the feed is %lld particles behind at the end: the inlet "
+                 "(feed.inlet_length x the width) cannot place feed.mass_flow_rate; "
+                 "feed_backlog in summary.json\n",
+                 static_cast<long long>(sim.feed_backlog()));
   // the end of every run, and the emergency checkpoint of exit 3 (not after a failed write: the
   // last good checkpoint stays)
   if (exit_code != 5) try {

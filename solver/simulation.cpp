@@ -150,6 +150,14 @@ TimeStepReport plan_time_step(const Scene& scene) {
       report.time_step = TimeStepReport::stable_share * report.stability_limit;
       report.capped = true;
     }
+  } else if (!report.durations.empty()) {
+    // masses, radii or stiffnesses so extreme that T_c is not a finite number
+    const auto& d = report.durations.front();
+    throw std::invalid_argument(fmt::format(
+        "simulation.time_step = \"auto\": the contact duration of {} (m* = {:g} kg, k_n = {:g} "
+        "N/m) is not a finite number; allowed: densities, radii and stiffnesses whose contacts "
+        "last a finite time",
+        d.pair, d.reduced_mass, scene.particle_law.normal_stiffness));
   } else {
     throw std::invalid_argument(
         "simulation.time_step = \"auto\" needs a contact in the scene; give a time step in "

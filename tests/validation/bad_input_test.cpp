@@ -30,7 +30,7 @@ TEST(BadConfigs, EveryFileOfTheCorpusIsRefusedByCheckAndByRunWithItsMessage) {
     std::smatch m;
     ASSERT_TRUE(std::regex_match(first, m, expect)) << entry.path() << ": " << first;
     const int code = std::stoi(m[1].str());
-    const std::string fragment = m[2].str();
+    const std::string fragment = std::regex_replace(m[2].str(), std::regex(R"(\\")"), "\"");
     const ProcessResult checked = run_screendem({"check", entry.path().string()});
     EXPECT_EQ(checked.exit_code, code) << entry.path() << "\n" << checked.output;
     EXPECT_NE(checked.output.find(fragment), std::string::npos)
@@ -107,6 +107,8 @@ TEST(MeaninglessValues, AreRefusedBeforeTheFirstStep) {
        "resolves a period of the deck's vibration (15 Hz) by"},
       {{section, "--set", "analysis.steady_state=5.0"},
        "analysis.steady_state: 5 s is not before simulation.end_time = 4 s"},
+      {{section, "--set", "screen.periodic_width=false", "--set", "screen.width=0.006"},
+       "screen.width: is 0.006 m, narrower than one pitch"},
   };
   for (const auto& [args, message] : cases) {
     const fs::path out = fresh_output_dir("meaningless");

@@ -135,6 +135,7 @@ TEST(Stress, CrowdedInletDefersTheFeedAndKeepsTheBalance) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto s = read_json(out / "summary.json");
   EXPECT_GT(s["feed_backlog"].get<double>(), 0.0);  // 200 times the section's usual feed
+  EXPECT_NE(r.output.find("warning: the feed is"), std::string::npos) << r.output;
   EXPECT_EQ(
       s["particles_fed"].get<std::int64_t>(),
       s["particles_final"].get<std::int64_t>() + s["particles_underflow"].get<std::int64_t>() +
