@@ -166,8 +166,7 @@ TEST(Stress, OverflowingValueMidRunStopsNamingParticleAndStep) {
                 "simulation.end_time=3.0"});
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("numerical failure at step 1 "), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("particle 0 moved 5e+299 m in one step"), std::string::npos)
-      << r.output;
+  EXPECT_NE(r.output.find("particle 0 moved 5e+299 m in one step"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(out / "emergency_state.csv"));
   EXPECT_TRUE(fs::exists(out / "checkpoint.h5"));
   EXPECT_FALSE(fs::exists(out / "final_state.csv"));
@@ -185,16 +184,37 @@ TEST(Stress, SphereShotIntoAWallStopsNamingItInsteadOfPassing) {
            {100.0, "overlap of particle 0 is above half the smaller radius"},
            {5000.0, "particle 0 moved"}}) {
     const auto out = fresh_output_dir(fmt::format("stress_shot_{}", speed));
-    const ProcessResult r =
-        run_with("validation/N3.toml", out,
-                 {"particles.0.position=[0.0, 0.0, 0.01]",
-                  fmt::format("particles.0.velocity=[0.0, 0.0, {}]", -speed),
-                  "output.trace_interval=0", "simulation.end_time=1e-3"});
+    const ProcessResult r = run_with("validation/N3.toml", out,
+                                     {"particles.0.position=[0.0, 0.0, 0.01]",
+                                      fmt::format("particles.0.velocity=[0.0, 0.0, {}]", -speed),
+                                      "output.trace_interval=0", "simulation.end_time=1e-3"});
     EXPECT_EQ(r.exit_code, 3) << speed << ": " << r.output;
     EXPECT_NE(r.output.find(what), std::string::npos) << r.output;
     EXPECT_TRUE(fs::exists(out / "emergency_state.csv")) << speed;
     EXPECT_EQ(file_text(out / "summary.json").find("NaN"), std::string::npos);
     EXPECT_EQ(read_json(out / "summary.json")["particles_escaped"].get<double>(), 0.0) << speed;
+  }
+}
+
+// The same at a round wire of the section's deck (the sphere centred over the wire along x at
+// y = 0): at 100 m/s the overlap runs past half the radius, at 5 km/s it would cross in one step.
+TEST(Stress, SphereShotAtAWireStopsNamingItInsteadOfPassing) {
+  for (const auto& [speed, what] : std::vector<std::pair<double, std::string>>{
+           {100.0, "overlap of particle 0 is above half the smaller radius"},
+           {5000.0, "particle 0 moved"}}) {
+    const auto out = fresh_output_dir(fmt::format("stress_wire_shot_{}", speed));
+    const ProcessResult r =
+        run_with("validation/screen_section.toml", out,
+                 {fmt::format("particles=[{{position=[0.05, 0.0, 0.01], velocity=[0.0, 0.0, {}], "
+                              "radius=0.002, material=\"glass\"}}]",
+                              -speed),
+                  "feed.mass_flow_rate=0.0001", "simulation.end_time=0.01"});
+    EXPECT_EQ(r.exit_code, 3) << speed << ": " << r.output;
+    EXPECT_NE(r.output.find(what), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::exists(out / "emergency_state.csv")) << speed;
+    const auto s = read_json(out / "summary.json");
+    EXPECT_EQ(s["particles_underflow"].get<double>(), 0.0) << speed << ": it passed the wire";
+    EXPECT_EQ(file_text(out / "summary.json").find("NaN"), std::string::npos);
   }
 }
 
