@@ -35,6 +35,11 @@ void refuse_meaningless_steps(const Scene& scene, const TimeStepReport& step) {
                                    "shortest contact duration)",
                                    step.time_step)
                      : fmt::format("simulation.time_step = {:g} s", step.time_step);
+  if (scene.end_time > 0.0 && step.time_step > scene.end_time)
+    throw std::invalid_argument(
+        fmt::format("{} is longer than simulation.end_time = {:g} s: the run would be one step; "
+                    "allowed: a time step below the end time",
+                    source, scene.end_time));
   constexpr double most_steps = 1e15;  // a million years at 30 M steps/s
   if (!(scene.end_time / step.time_step <= most_steps))
     throw std::invalid_argument(
@@ -92,7 +97,13 @@ std::optional<PreparedScene> prepare_scene(const std::string& config,
           ->insert_or_assign("end_time", *end_time);
     }
     prepared.time_step = plan_time_step(prepared.loaded.scene);
-    require_stable(prepared.time_step);
+    try {
+      require_stable(prepared.time_step);
+    } catch (const std::invalid_argument& e) {
+      // a given time step: named at its line
+      throw ConfigError(
+          fmt::format("{}: {}", where_in_config(config, "simulation.time_step"), e.what()));
+    }
     refuse_meaningless_steps(prepared.loaded.scene, prepared.time_step);
     refuse_too_large(config, prepared.loaded.scene, prepared.time_step);
     if (build) prepared.simulation = std::make_unique<Simulation>(prepared.loaded.scene);

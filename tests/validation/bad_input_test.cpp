@@ -103,6 +103,8 @@ TEST(MeaninglessValues, AreRefusedBeforeTheFirstStep) {
       {{n3, "--set", "simulation.time_step=1e-21"},
        "simulation.time_step = 1e-21 s would take 3e+17 steps to simulation.end_time = 0.0003 s; "
        "allowed: at most 1e+15 steps"},
+      {{n3, "--set", "contact.normal_stiffness=1e-308"},
+       "is longer than simulation.end_time = 0.0003 s: the run would be one step"},
       {{section, "--set", "contact.normal_stiffness=0.01"},
        "resolves a period of the deck's vibration (15 Hz) by"},
       {{section, "--set", "analysis.steady_state=5.0"},
