@@ -23,14 +23,16 @@ const toml::node* located(const toml::node& node) {
 
 }  // namespace
 
-std::string TomlReader::where(const toml::node& node) const {
+std::string location_of(const toml::node& node, const std::string& file) {
   const toml::node* at = located(node);
-  if (!at) return fmt::format("{}: ", file_);  // a filled-in table
+  if (!at) return fmt::format("{}: ", file);  // a filled-in table
   const auto& source = at->source();
-  if (!source.path) return fmt::format("{}: --set: ", file_);  // from the command line
+  if (!source.path) return fmt::format("{}: --set: ", file);  // from the command line
   // a value moved in from another file (a study's [set] or [[vary]]) names that file
   return fmt::format("{}:{}:{}: ", *source.path, source.begin.line, source.begin.column);
 }
+
+std::string TomlReader::where(const toml::node& node) const { return location_of(node, file_); }
 
 void TomlReader::refuse_unknown(std::initializer_list<const char*> known) const {
   for (const auto& [key, node] : table_) {

@@ -15,6 +15,10 @@
 
 namespace screendem {
 
+// "file:line:column: " of a node read from file, "file: --set: " for a value given on the command
+// line, "file: " for one filled in (what TomlReader::where says).
+std::string location_of(const toml::node& node, const std::string& file);
+
 class TomlReader {
  public:
   // table: the table to read; name: its dotted name ("contact.wall"); file: for messages.

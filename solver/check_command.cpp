@@ -20,7 +20,7 @@ int check_command(const CheckOptions& options) {
   // as `run` does; past a few million that is left to `run`
   constexpr std::size_t most_built = 4'000'000;
   if (particle_count(prepared->loaded.scene) <= most_built &&
-      !prepare_scene(options.config, options.overrides, std::nullopt, true))
+      !build_simulation(*prepared, options.config))
     return 2;
   const Scene& scene = prepared->loaded.scene;
   const TimeStepReport& plan = prepared->time_step;

@@ -14,35 +14,31 @@ namespace screendem {
 
 namespace {
 
-// "file:line:column" of a dotted key of the config file, or the file alone.
-std::string where_in_config(const std::string& config, const std::string& key) {
-  try {
-    const toml::table raw = parse_config_file(config);
-    if (const toml::node* node = key.empty() ? nullptr : node_at(raw, key))
-      if (node->source().begin.line > 0)
-        return fmt::format("{}:{}:{}", config, node->source().begin.line,
-                           node->source().begin.column);
-  } catch (const std::exception&) {
-  }
-  return config;
+// "file:line:column: " of a dotted key of the scene as read (see location_of), or "file: ".
+std::string where(const LoadedScene& loaded, const std::string& config, const std::string& key) {
+  const toml::node* node = node_at(loaded.effective, key);
+  return node ? location_of(*node, config) : config + ": ";
 }
 
-// A time step so small that the run would never end (or overflow the step counter), and one
-// that cannot resolve the deck's stroke, are refused; the message names the time step's source.
-void refuse_meaningless_steps(const Scene& scene, const TimeStepReport& step) {
+// A time step so small that the run would never end (or overflow the step counter), one longer
+// than the run, and one that cannot resolve the deck's stroke are refused.
+void refuse_meaningless_steps(const LoadedScene& loaded, const std::string& config,
+                              const TimeStepReport& step) {
+  const Scene& scene = loaded.scene;
   const std::string source =
-      step.automatic ? fmt::format("the automatic time step {:g} s (time_step_fraction x the "
-                                   "shortest contact duration)",
-                                   step.time_step)
-                     : fmt::format("simulation.time_step = {:g} s", step.time_step);
+      where(loaded, config, "simulation.time_step") +
+      (step.automatic ? fmt::format("the automatic time step {:g} s (time_step_fraction x the "
+                                    "shortest contact duration)",
+                                    step.time_step)
+                      : fmt::format("simulation.time_step = {:g} s", step.time_step));
   if (scene.end_time > 0.0 && step.time_step > scene.end_time)
-    throw std::invalid_argument(
+    throw ConfigError(
         fmt::format("{} is longer than simulation.end_time = {:g} s: the run would be one step; "
                     "allowed: a time step below the end time",
                     source, scene.end_time));
   constexpr double most_steps = 1e15;  // a million years at 30 M steps/s
   if (!(scene.end_time / step.time_step <= most_steps))
-    throw std::invalid_argument(
+    throw ConfigError(
         fmt::format("{} would take {:.3g} steps to simulation.end_time = {:g} s; allowed: at most "
                     "{:g} steps",
                     source, scene.end_time / step.time_step, scene.end_time, most_steps));
@@ -50,7 +46,7 @@ void refuse_meaningless_steps(const Scene& scene, const TimeStepReport& step) {
     constexpr double fewest_per_period = 20.0;
     const double per_period = 1.0 / (scene.screen->frequency * step.time_step);
     if (per_period < fewest_per_period)
-      throw std::invalid_argument(fmt::format(
+      throw ConfigError(fmt::format(
           "{} resolves a period of the deck's vibration ({:g} Hz) by {:.3g} steps; allowed: at "
           "least {:g} (a smaller time step, or a stiffer contact with \"auto\")",
           source, scene.screen->frequency, per_period, fewest_per_period));
@@ -59,7 +55,9 @@ void refuse_meaningless_steps(const Scene& scene, const TimeStepReport& step) {
 
 // A scene larger than the machine's memory is refused before anything is allocated, naming the
 // largest lattice (where most particles come from). Under MPI each rank holds its share.
-void refuse_too_large(const std::string& config, const Scene& scene, const TimeStepReport& step) {
+void refuse_too_large(const LoadedScene& loaded, const std::string& config,
+                      const TimeStepReport& step) {
+  const Scene& scene = loaded.scene;
   const double memory = static_cast<double>(sysconf(_SC_PHYS_PAGES)) *
                         static_cast<double>(sysconf(_SC_PAGESIZE));
   const double needed = estimate_scene(scene, step).memory_bytes / Communicator::world_size();
@@ -71,16 +69,44 @@ void refuse_too_large(const std::string& config, const Scene& scene, const TimeS
   std::size_t largest = 0;
   for (std::size_t k = 1; k < scene.lattices.size(); ++k)
     if (spheres(k) > spheres(largest)) largest = k;
-  const std::string where = scene.lattices.empty()
-                                ? config
-                                : where_in_config(config, fmt::format("lattices.{}", largest));
+  const std::string at = scene.lattices.empty()
+                             ? config + ": "
+                             : where(loaded, config, fmt::format("lattices.{}", largest));
   throw ConfigError(fmt::format(
-      "{}: the scene needs about {:.3g} GB per rank ({} particles at the start), more than this "
+      "{}the scene needs about {:.3g} GB per rank ({} particles at the start), more than this "
       "machine's {:.3g} GB; allowed: a scene that fits (fewer particles, or more ranks)",
-      where, needed / 1e9, particle_count(scene), memory / 1e9));
+      at, needed / 1e9, particle_count(scene), memory / 1e9));
 }
 
 }  // namespace
+
+TimeStepReport checked_time_step(const LoadedScene& loaded, const std::string& config) {
+  const TimeStepReport step = plan_time_step(loaded.scene);
+  try {
+    require_stable(step);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(where(loaded, config, "simulation.time_step") + e.what());
+  }
+  refuse_meaningless_steps(loaded, config, step);
+  refuse_too_large(loaded, config, step);
+  return step;
+}
+
+bool build_simulation(PreparedScene& prepared, const std::string& config) {
+  try {
+    prepared.simulation = std::make_unique<Simulation>(prepared.loaded.scene);
+    return true;
+  } catch (const InitialOverlap& e) {
+    // named by the entry's line in the config file
+    if (Communicator::world_rank() == 0)
+      std::fprintf(stderr, "screendem: %s%s\n", where(prepared.loaded, config, e.entry).c_str(),
+                   e.what());
+  } catch (const std::invalid_argument& e) {
+    if (Communicator::world_rank() == 0)
+      std::fprintf(stderr, "screendem: %s: %s\n", config.c_str(), e.what());
+  }
+  return false;
+}
 
 std::optional<PreparedScene> prepare_scene(const std::string& config,
                                            const std::vector<std::string>& overrides,
@@ -96,32 +122,17 @@ std::optional<PreparedScene> prepare_scene(const std::string& config,
           .as_table()
           ->insert_or_assign("end_time", *end_time);
     }
-    prepared.time_step = plan_time_step(prepared.loaded.scene);
-    try {
-      require_stable(prepared.time_step);
-    } catch (const std::invalid_argument& e) {
-      // a given time step: named at its line
-      throw ConfigError(
-          fmt::format("{}: {}", where_in_config(config, "simulation.time_step"), e.what()));
-    }
-    refuse_meaningless_steps(prepared.loaded.scene, prepared.time_step);
-    refuse_too_large(config, prepared.loaded.scene, prepared.time_step);
-    if (build) prepared.simulation = std::make_unique<Simulation>(prepared.loaded.scene);
+    prepared.time_step = checked_time_step(prepared.loaded, config);
   } catch (const ConfigError& e) {
     // every rank reads the same file and fails alike; one says so
     if (Communicator::world_rank() == 0) std::fprintf(stderr, "screendem: %s\n", e.what());
-    return std::nullopt;
-  } catch (const InitialOverlap& e) {
-    // named by the entry's line in the config file
-    if (Communicator::world_rank() == 0)
-      std::fprintf(stderr, "screendem: %s: %s\n", where_in_config(config, e.entry).c_str(),
-                   e.what());
     return std::nullopt;
   } catch (const std::invalid_argument& e) {
     if (Communicator::world_rank() == 0)
       std::fprintf(stderr, "screendem: %s: %s\n", config.c_str(), e.what());
     return std::nullopt;
   }
+  if (build && !build_simulation(prepared, config)) return std::nullopt;
   return prepared;
 }
 

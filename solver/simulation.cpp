@@ -216,12 +216,9 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart)
   wall_damping_per_sqrt_mass_ = damping_per_sqrt_mass(scene.wall_law);
 
   gravity_ = scene.screen ? scene.screen->deck_gravity(scene.gravity) : scene.gravity;
-  double max_radius = 0.0, min_radius = std::numeric_limits<double>::infinity();
-  for (const auto& [radius, mass] : sphere_kinds(scene)) {
-    max_radius = std::max(max_radius, radius);
-    min_radius = std::min(min_radius, radius);
-  }
-  if (!std::isfinite(min_radius)) min_radius = max_radius = 1.0;
+  double max_radius = 0.0;
+  for (const auto& [radius, mass] : sphere_kinds(scene)) max_radius = std::max(max_radius, radius);
+  if (max_radius == 0.0) max_radius = 1.0;  // no spheres at all
   const double skin = neighbour_skin(scene);
   if (scene.screen) set_up_screen(skin, max_radius);
   const CellBox box = search_.box();

@@ -22,6 +22,7 @@
 #include "io/scene_config.hpp"
 #include "partitioning/communicator.hpp"
 #include "scene_estimate.hpp"
+#include "scene_setup.hpp"
 #include "study/case_runner.hpp"
 #include "study/model_benchmark.hpp"
 #include "study/slurm_script.hpp"
@@ -80,8 +81,7 @@ PreparedRun prepare_run(const StudyPlan& plan, const StudyRun& run) {
   // read as the run will read it: the effective config its config.toml will hold
   const std::string input_path = (run.dir / "case.toml").string();
   LoadedScene loaded = read_scene(toml::parse(input, input_path), input_path);
-  const TimeStepReport step = plan_time_step(loaded.scene);
-  require_stable(step);
+  const TimeStepReport step = checked_time_step(loaded, input_path);  // as `run` checks it
   p.input = input;
   p.effective = toml_text(loaded.effective);
   p.estimate = estimate_scene(loaded.scene, step);

@@ -239,6 +239,16 @@ TEST(Tune, RefusesWhatItCannotAnswer) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("'speed' is not a result the sweep compares"), std::string::npos)
       << r.output;
+  // a damaged accuracy_sweep.json (the sweep's own file format)
+  {
+    const fs::path damaged = empty / "damaged_sweep";
+    fs::create_directories(damaged);
+    fs::copy_file(sweep / "accuracy_study.toml", damaged / "accuracy_study.toml");
+    std::ofstream(damaged / "accuracy_sweep.json") << "{\"config\": ";
+    r = run_screendem({"tune", section, "--from", damaged.string(), "--budget", "0.02"});
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("parse error"), std::string::npos) << r.output;
+  }
   // the config changed since the sweep: its cases are not this config's
   const fs::path changed = empty / "changed.toml";
   {
