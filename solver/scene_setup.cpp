@@ -81,8 +81,10 @@ void refuse_too_large(const LoadedScene& loaded, const std::string& config,
 }  // namespace
 
 TimeStepReport checked_time_step(const LoadedScene& loaded, const std::string& config) {
-  const TimeStepReport step = plan_time_step(loaded.scene);
+  // what plan_time_step and require_stable refuse is located at the time step's key
+  TimeStepReport step;
   try {
+    step = plan_time_step(loaded.scene);
     require_stable(step);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(where(loaded, config, "simulation.time_step") + e.what());

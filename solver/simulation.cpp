@@ -247,25 +247,34 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart)
     advance(0);
   } catch (const NumericalFailure& failure) {
     const auto [entry, said] = entry_of_particle(scene, failure.particle_id);
+    // only the rank that owns the particle can say what it overlaps; it tells the others
+    std::string overlap = deepest_overlap(scene, failure.particle_id).value_or("");
+    if (decomposition_) {
+      const std::vector<std::byte> mine(reinterpret_cast<const std::byte*>(overlap.data()),
+                                        reinterpret_cast<const std::byte*>(overlap.data()) +
+                                            overlap.size());
+      const std::vector<std::byte> all = decomposition_->communicator().all_gather(mine);
+      overlap.assign(reinterpret_cast<const char*>(all.data()), all.size());
+    }
     throw InitialOverlap(
         fmt::format("at the start, before the first step: particle {} ({}) overlaps {}; allowed: "
                     "less than half the smaller radius (place the particles apart from each "
                     "other, the walls and the deck)",
-                    failure.particle_id, said, deepest_overlap(scene, failure.particle_id)),
+                    failure.particle_id, said, overlap),
         entry);
   }
 }
 
-std::string Simulation::deepest_overlap(const Scene& scene, GlobalId id) const {
+std::optional<std::string> Simulation::deepest_overlap(const Scene& scene, GlobalId id) const {
   const auto& p = particles_;
-  std::size_t i = 0;
+  std::size_t i = p.first_owned;  // not a ghost copy of it, which has no list row
   while (i < p.size() && p.id[i] != id) ++i;
-  if (i == p.size()) return "another particle, a wall or the deck";
+  if (i == p.size()) return std::nullopt;
   const CellBox& box = search_.box();
   const PeriodicBox periodic{{box.length(0), box.length(1), box.length(2)}, search_.inv_length()};
   double deepest = -std::numeric_limits<double>::infinity(), smaller = p.radius[i];
   std::string what = "the deck";
-  for (std::uint32_t e = list_.offset[i]; e < list_.offset[i + 1]; ++e) {
+  for (std::uint32_t e = list_.offset[i]; e < list_.offset[i + 1]; ++e) {  // a full list
     const std::uint32_t j = list_.partner[e];
     double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
     minimum_image(dx, dy, dz, periodic);

@@ -252,8 +252,8 @@ class Simulation {
   // unseen; it stops the run (NumericalFailure, pending under MPI).
   void stop_if_too_fast();
   // At the start: what particle id overlaps most deeply, and by how much ("particle 1 ([[particles]]
-  // entry 1) by 4 mm, 100 % of the smaller radius", a wall, or else the deck).
-  std::string deepest_overlap(const Scene& scene, GlobalId id) const;
+  // entry 1) by 4 mm, 100 % of the smaller radius", a wall, or else the deck), if this rank owns it.
+  std::optional<std::string> deepest_overlap(const Scene& scene, GlobalId id) const;
   // which list entries hold the springs (the canonical order keeps them on both sides)
   SpringHolders spring_holders() const {
     return variant_.canonical ? SpringHolders::every_entry : SpringHolders::later_partner;

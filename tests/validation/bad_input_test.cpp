@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -31,17 +32,18 @@ TEST(BadConfigs, EveryFileOfTheCorpusIsRefusedByCheckAndByRunWithItsMessage) {
     ASSERT_TRUE(std::regex_match(first, m, expect)) << entry.path() << ": " << first;
     const int code = std::stoi(m[1].str());
     const std::string fragment = std::regex_replace(m[2].str(), std::regex(R"(\\")"), "\"");
-    const ProcessResult checked = run_screendem({"check", entry.path().string()});
-    EXPECT_EQ(checked.exit_code, code) << entry.path() << "\n" << checked.output;
-    EXPECT_NE(checked.output.find(fragment), std::string::npos)
-        << entry.path() << ": expected \"" << fragment << "\" in\n"
-        << checked.output;
+    auto expect_refused = [&](const ProcessResult& r, const std::string& how) {
+      EXPECT_EQ(r.exit_code, code) << entry.path() << " (" << how << ")\n" << r.output;
+      EXPECT_NE(r.output.find(fragment), std::string::npos)
+          << entry.path() << " (" << how << "): expected \"" << fragment << "\" in\n"
+          << r.output;
+    };
+    expect_refused(run_screendem({"check", entry.path().string()}), "check");
+    // run, and run at 2 ranks (where the particle at fault may be another rank's)
     const fs::path out = fresh_output_dir("bad_config_run");
-    const ProcessResult ran = run_screendem({"run", entry.path().string(), "--out", out.string()});
-    EXPECT_EQ(ran.exit_code, code) << entry.path() << "\n" << ran.output;
-    EXPECT_NE(ran.output.find(fragment), std::string::npos)
-        << entry.path() << ": expected \"" << fragment << "\" in\n"
-        << ran.output;
+    const std::vector<std::string> run{"run", entry.path().string(), "--out", out.string()};
+    expect_refused(run_screendem(run), "run");
+    expect_refused(run_screendem_ranks(2, run), "run at 2 ranks");
     EXPECT_TRUE(fs::is_empty(out)) << entry.path() << ": something was written";
     ++files;
   }
@@ -245,10 +247,16 @@ TEST(AutomaticStep, AboveTheStabilityLimitIsCappedAndSaysSo) {
 
 // A full disk crashed the program (SIGSEGV closing the HDF5 file after a failed flush), left
 // .tmp files and said "failed" without the reason (issue 16 item 1). Injected here with a file
-// size limit (ulimit -f, SIGXFSZ ignored: a write past it fails with EFBIG).
-ProcessResult run_with_file_size_limit(int kilobytes, const std::vector<std::string>& arguments) {
-  std::string command = "bash -c 'trap \"\" XFSZ; ulimit -f " + std::to_string(kilobytes) +
-                        "; exec \"$0\" \"$@\"' '" + std::string(SCREENDEM_EXECUTABLE) + "'";
+// size limit (ulimit -f, SIGXFSZ ignored: a write past it fails with EFBIG), set in each rank's
+// process (under mpiexec, whose own files must not hit it).
+ProcessResult run_with_file_size_limit(int kilobytes, int ranks,
+                                       const std::vector<std::string>& arguments) {
+  std::string command;
+  if (ranks > 1)
+    command = std::string(SCREENDEM_MPIEXEC) + " --oversubscribe" +
+              (geteuid() == 0 ? " --allow-run-as-root" : "") + " -n " + std::to_string(ranks) + " ";
+  command += "bash -c 'trap \"\" XFSZ; ulimit -f " + std::to_string(kilobytes) +
+             "; exec \"$0\" \"$@\"' '" + std::string(SCREENDEM_EXECUTABLE) + "'";
   for (const auto& a : arguments) command += " '" + a + "'";
   command += " 2>&1";
   ProcessResult result;
@@ -262,29 +270,39 @@ ProcessResult run_with_file_size_limit(int kilobytes, const std::vector<std::str
 }
 
 // The section's checkpoints grow with the bed: 84 kB at 0.05 s, 137 kB at 0.1 s, 215 kB at
-// 0.15 s, so that under a 200 kB limit the third fails and the second is kept.
-TEST(FullDisk, AFailedWriteStopsTheRunWithItsReasonKeepingTheLastCheckpoint) {
-  const fs::path out = fresh_output_dir("full_disk");
+// 0.15 s, so that under a 200 kB limit the third fails and the second is kept, at any rank count.
+void expect_full_disk_survived(int ranks) {
+  const fs::path out = fresh_output_dir("full_disk_" + std::to_string(ranks));
   const std::string section = config_path("validation/screen_section.toml");
   const ProcessResult r =
-      run_with_file_size_limit(200, {"run", section, "--out", out.string(), "--quiet", "--end-time",
-                                     "0.6", "--set", "output.checkpoint_interval=0.05"});
+      run_with_file_size_limit(200, ranks,
+                               {"run", section, "--out", out.string(), "--quiet", "--end-time",
+                                "0.6", "--set", "output.checkpoint_interval=0.05"});
   EXPECT_EQ(r.exit_code, 5) << r.output;
   EXPECT_NE(r.output.find("checkpoint.h5 failed: File too large; the run stops at step"),
             std::string::npos)
       << r.output;
   for (const auto& entry : fs::directory_iterator(out))
     EXPECT_NE(entry.path().extension(), ".tmp") << entry.path() << " was left behind";
-  // the last checkpoint that fitted is whole: the run continues from it
-  ASSERT_TRUE(fs::exists(out / "checkpoint.h5"));
-  const fs::path again = fresh_output_dir("full_disk_continued");
-  const ProcessResult continued =
-      run_screendem({"run", section, "--out", again.string(), "--quiet", "--end-time", "0.6",
-                     "--restart", (out / "checkpoint.h5").string()});
-  EXPECT_EQ(continued.exit_code, 0) << continued.output;
   EXPECT_NE(read_json(out / "summary.json")["status"].get<std::string>().find("output failed"),
             std::string::npos);
+  // the last checkpoint that fitted is whole: the run continues from it
+  ASSERT_TRUE(fs::exists(out / "checkpoint.h5"));
+  const fs::path again = fresh_output_dir("full_disk_continued_" + std::to_string(ranks));
+  const std::vector<std::string> restart{
+      "run",          section,     "--out",
+      again.string(), "--quiet",   "--end-time",
+      "0.6",          "--restart", (out / "checkpoint.h5").string()};
+  const ProcessResult continued =
+      ranks > 1 ? run_screendem_ranks(ranks, restart) : run_screendem(restart);
+  EXPECT_EQ(continued.exit_code, 0) << continued.output;
 }
+
+TEST(FullDisk, AFailedWriteStopsTheRunWithItsReasonKeepingTheLastCheckpoint) {
+  expect_full_disk_survived(1);
+}
+
+TEST(FullDisk, AFailedWriteStopsEveryRankWithExit5) { expect_full_disk_survived(2); }
 
 // `check` said one step fewer than `run` takes where the end time is not a whole number of steps.
 TEST(CheckAndRun, CountTheSameSteps) {
