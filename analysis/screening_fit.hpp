@@ -22,22 +22,21 @@ struct ScreeningData {
 
 struct PredictionByModel {
   std::string key;
-  bool shared_law = false;  // predicts any diameter, not only the simulated classes
+  bool shared_law = false;       // predicts any diameter, not only the simulated classes
   std::vector<double> retained;  // R_i(L) per class: the predicted partition numbers
 };
 
 struct Prediction {
   double deck_length = 0.0;
-  std::vector<double> simulated;  // R_i(L) of the run per class (NaN: L beyond the data)
+  std::vector<double> simulated;          // R_i(L) of the run per class (NaN: L beyond the data)
   std::vector<PredictionByModel> models;  // the fitted spatial models
 };
 
 struct ScreeningFit {
-  double fit_length = 0.0;  // the spatial models saw x <= this
-  std::vector<ModelFit> spatial, separation;  // separation ends with S10
+  double fit_length = 0.0;                                      // the spatial models saw x <= this
+  std::vector<ModelFit> spatial, separation;                    // separation ends with S10
   std::vector<ProcessModel> spatial_models, separation_models;  // in the same order
-  std::vector<std::size_t> spatial_by_rmse, spatial_by_aicc, separation_by_rmse,
-      separation_by_aicc;
+  std::vector<std::size_t> spatial_by_rmse, spatial_by_aicc, separation_by_rmse, separation_by_aicc;
   std::optional<Prediction> prediction;
 };
 

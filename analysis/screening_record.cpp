@@ -10,9 +10,12 @@ namespace screendem {
 
 const char* exit_kind_name(ExitKind kind) {
   switch (kind) {
-    case ExitKind::underflow: return "underflow";
-    case ExitKind::overflow: return "overflow";
-    case ExitKind::escaped: return "escaped";
+    case ExitKind::underflow:
+      return "underflow";
+    case ExitKind::overflow:
+      return "overflow";
+    case ExitKind::escaped:
+      return "escaped";
   }
   return "escaped";
 }
@@ -52,8 +55,12 @@ void ScreeningRecord::removed(const RemovalEvent& e) {
       b.underflow[e.size_class] += m;
       b.underflow_by_bin[e.size_class * layout_.bins + bin_of(e.x)] += m;
       break;
-    case ExitKind::overflow: b.overflow[e.size_class] += m; break;
-    case ExitKind::escaped: b.escaped[e.size_class] += m; break;
+    case ExitKind::overflow:
+      b.overflow[e.size_class] += m;
+      break;
+    case ExitKind::escaped:
+      b.escaped[e.size_class] += m;
+      break;
   }
 }
 
@@ -131,9 +138,10 @@ void ScreeningRecord::merge_from(const std::vector<std::byte>& bytes, int ranks)
       });
     }
   }
-  std::stable_sort(events_.begin(), events_.end(), [](const RemovalEvent& a, const RemovalEvent& b) {
-    return a.t != b.t ? a.t < b.t : a.id < b.id;
-  });
+  std::stable_sort(events_.begin(), events_.end(),
+                   [](const RemovalEvent& a, const RemovalEvent& b) {
+                     return a.t != b.t ? a.t < b.t : a.id < b.id;
+                   });
 }
 
 }  // namespace screendem

@@ -14,13 +14,13 @@ enum class ExitKind : std::uint8_t { underflow, overflow, escaped };
 const char* exit_kind_name(ExitKind kind);
 
 struct RemovalEvent {
-  double t = 0.0;            // s
+  double t = 0.0;  // s
   std::uint64_t id = 0;
-  int size_class = 0;        // index into the layout's diameters; == classes for explicit particles
+  int size_class = 0;  // index into the layout's diameters; == classes for explicit particles
   ExitKind kind = ExitKind::escaped;
-  double x = 0.0;            // deck-frame x where it left (underflow: where it crossed z = 0), m
-  double mass = 0.0;         // kg
-  double residence = 0.0;    // s since it first crossed x = 0; NaN if it never did
+  double x = 0.0;          // deck-frame x where it left (underflow: where it crossed z = 0), m
+  double mass = 0.0;       // kg
+  double residence = 0.0;  // s since it first crossed x = 0; NaN if it never did
 };
 
 struct ScreenLayout {
@@ -36,8 +36,8 @@ struct ScreenLayout {
 struct Block {
   std::vector<std::int64_t> fed, underflow, overflow, escaped;  // mass units
   std::vector<std::int64_t> underflow_by_bin;
-  std::vector<std::int64_t> holdup_sum;                      // over samples, whole deck
-  std::vector<std::int64_t> velocity_sum, velocity_count;    // over the mesh, 0 <= x <= L
+  std::vector<std::int64_t> holdup_sum;                    // over samples, whole deck
+  std::vector<std::int64_t> velocity_sum, velocity_count;  // over the mesh, 0 <= x <= L
   std::vector<std::int64_t> slice_velocity_sum, slice_count;
   std::int64_t samples = 0;
 };

@@ -12,8 +12,12 @@ namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-double sum(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
-double kg(std::int64_t units) { return mass_kg(units); }
+double sum(const std::vector<double>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0);
+}
+double kg(std::int64_t units) {
+  return mass_kg(units);
+}
 double kg(const std::vector<std::int64_t>& v) {
   return mass_kg(std::accumulate(v.begin(), v.end(), std::int64_t{0}));
 }
@@ -68,16 +72,15 @@ std::optional<std::size_t> steady_state_block(const std::vector<Block>& blocks) 
   return std::nullopt;
 }
 
-ScreeningResults screening_results(const ScreeningRecord& record,
-                                   std::optional<double> steady_from, double end_time) {
+ScreeningResults screening_results(const ScreeningRecord& record, std::optional<double> steady_from,
+                                   double end_time) {
   const ScreenLayout& layout = record.layout();
   const std::size_t classes = record.classes();
   const auto bins = static_cast<std::size_t>(layout.bins);
   const double T = layout.block_duration;
   // whole blocks only: the last block counts when the run reached its end
-  const auto complete = static_cast<std::size_t>(
-      std::min<double>(static_cast<double>(record.blocks().size()),
-                       std::floor(end_time / T * (1.0 + 1e-12))));
+  const auto complete = static_cast<std::size_t>(std::min<double>(
+      static_cast<double>(record.blocks().size()), std::floor(end_time / T * (1.0 + 1e-12))));
   const std::vector<Block> blocks(record.blocks().begin(), record.blocks().begin() + complete);
 
   ScreeningResults r;
@@ -173,16 +176,16 @@ ScreeningResults screening_results(const ScreeningRecord& record,
         s.mass_kg += e.mass;
         weighted += e.mass * e.residence;
         weighted2 += e.mass * e.residence * e.residence;
-        const int bin = longest > 0 ? std::min(residence_bins - 1,
-                                               static_cast<int>(e.residence / longest *
-                                                                residence_bins))
-                                    : 0;
+        const int bin = longest > 0
+                            ? std::min(residence_bins - 1,
+                                       static_cast<int>(e.residence / longest * residence_bins))
+                            : 0;
         s.histogram_kg[bin] += e.mass;
       }
       s.mean_s = s.mass_kg > 0 ? weighted / s.mass_kg : nan;
-      s.spread_s = s.mass_kg > 0 ? std::sqrt(std::max(0.0, weighted2 / s.mass_kg -
-                                                               s.mean_s * s.mean_s))
-                                 : nan;
+      s.spread_s = s.mass_kg > 0
+                       ? std::sqrt(std::max(0.0, weighted2 / s.mass_kg - s.mean_s * s.mean_s))
+                       : nan;
     }
     k.length_over_residence = k.overflow.mean_s > 0 ? layout.length / k.overflow.mean_s : nan;
     r.classes.push_back(std::move(k));
@@ -205,9 +208,9 @@ ScreeningResults screening_results(const ScreeningRecord& record,
   r.retained_all.push_back(1.0);
   for (std::size_t s = 0; s < bins; ++s) {
     for (const auto& k : r.classes)
-      passed += k.feed_kg > 0 ? (1.0 - k.retained[s + 1]) * k.feed_kg -
-                                    (1.0 - k.retained[s]) * k.feed_kg
-                              : 0.0;
+      passed += k.feed_kg > 0
+                    ? (1.0 - k.retained[s + 1]) * k.feed_kg - (1.0 - k.retained[s]) * k.feed_kg
+                    : 0.0;
     r.retained_all.push_back(fed_all > 0 ? 1.0 - passed / fed_all : nan);
     double sum_v = 0.0, count = 0.0;
     for (std::size_t c = 0; c < classes; ++c)

@@ -13,15 +13,15 @@ namespace screendem {
 
 struct ResidenceStats {
   double count = 0, mass_kg = 0, mean_s = 0, spread_s = 0;  // spread: standard deviation
-  std::vector<double> histogram_kg;                          // over residence_bin_edges
+  std::vector<double> histogram_kg;                         // over residence_bin_edges
 };
 
 struct ClassResult {
   double diameter = 0.0;
   double feed_kg = 0, underflow_kg = 0, overflow_kg = 0, escaped_kg = 0;  // in the window
-  double feed_rate = 0.0;                                                  // kg/s
-  std::vector<double> retained, retained_spread;  // R_i at the bin edges (bins + 1 values)
-  double partition = 0, partition_spread = 0;      // T_i = overflow / feed
+  double feed_rate = 0.0;                                                 // kg/s
+  std::vector<double> retained, retained_spread;        // R_i at the bin edges (bins + 1 values)
+  double partition = 0, partition_spread = 0;           // T_i = overflow / feed
   double transport_velocity = 0, transport_spread = 0;  // mean lab-frame vx over the mesh, m/s
   std::vector<double> slice_velocity;                   // per bin, m/s (NaN where empty)
   double length_over_residence = 0;                     // L / mean overflow residence, m/s
@@ -29,10 +29,10 @@ struct ClassResult {
 };
 
 struct ScreeningResults {
-  bool steady = false;       // the auto criterion held (or a start time was given)
-  double window_from = 0.0;  // s
-  double window_to = 0.0;    // s
-  int blocks = 0;            // whole blocks in the window
+  bool steady = false;            // the auto criterion held (or a start time was given)
+  double window_from = 0.0;       // s
+  double window_to = 0.0;         // s
+  int blocks = 0;                 // whole blocks in the window
   std::vector<double> bin_edges;  // x, m
   std::vector<double> retained_all, retained_all_spread;
   std::vector<double> slice_velocity_all;
@@ -47,7 +47,7 @@ struct ScreeningResults {
 std::optional<std::size_t> steady_state_block(const std::vector<Block>& blocks);
 
 // steady_from: a given start time, or empty for "auto"; end_time: the simulated time reached.
-ScreeningResults screening_results(const ScreeningRecord& record,
-                                   std::optional<double> steady_from, double end_time);
+ScreeningResults screening_results(const ScreeningRecord& record, std::optional<double> steady_from,
+                                   double end_time);
 
 }  // namespace screendem

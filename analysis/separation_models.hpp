@@ -18,7 +18,8 @@
 namespace screendem {
 
 // Every fitted separation curve, with d50 started where the data cross T = 0.5.
-std::vector<ProcessModel> separation_models(const ScreenClasses& screen, const ModelData& partition);
+std::vector<ProcessModel> separation_models(const ScreenClasses& screen,
+                                            const ModelData& partition);
 
 // One of them by key; throws std::invalid_argument if unknown.
 ProcessModel separation_model(const std::string& key, const ScreenClasses& screen,

@@ -27,7 +27,9 @@ namespace screendem {
 std::vector<ProcessModel> spatial_models(const ScreenClasses& screen, const ModelData& retained);
 
 // Whether the model of this key is a shared law (K1s, K2s, K4s): it predicts any diameter.
-inline bool is_shared_law(const std::string& key) { return !key.empty() && key.back() == 's'; }
+inline bool is_shared_law(const std::string& key) {
+  return !key.empty() && key.back() == 's';
+}
 
 // One of them by key (for tests and synthetic data); throws std::invalid_argument if unknown.
 ProcessModel spatial_model(const std::string& key, const ScreenClasses& screen,

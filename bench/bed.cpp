@@ -47,9 +47,10 @@ double touching_per_particle(const Simulation& sim) {
 // (and cached when a file is named).
 Simulation settled_bed(const Scene& scene, double settle, int layers) {
   const char* cache_variable = std::getenv("BENCH_BED_SETTLED");
-  const std::string cache_name = cache_variable == nullptr ? std::string()
-                                 : std::string(cache_variable) +
-                                       (scene.canonical_order ? "" : ".scatter");
+  const std::string cache_name =
+      cache_variable == nullptr
+          ? std::string()
+          : std::string(cache_variable) + (scene.canonical_order ? "" : ".scatter");
   const char* cache = cache_variable == nullptr ? nullptr : cache_name.c_str();
   const std::string key = "bench_bed layers " + std::to_string(layers) + " settle " +
                           std::to_string(settle) + (scene.canonical_order ? "" : " scatter");

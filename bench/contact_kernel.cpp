@@ -61,7 +61,7 @@ void touch_test_bed(benchmark::State& state) {
     else
 #endif
 #if defined(__AVX2__)
-    if constexpr (Lanes == 4)
+        if constexpr (Lanes == 4)
       touch_test_lanes<4, true>(particles.view.data(), list.owner.data(), list.partner.data(),
                                 count, box, touches.data(), list.shear_x.data(),
                                 list.shear_y.data(), list.shear_z.data());
@@ -91,10 +91,9 @@ void entry_forces_bed(benchmark::State& state) {
   const auto count = static_cast<std::uint32_t>(list.entries());
   std::vector<std::uint32_t> touches(count), entry(count + 16);
   NeighbourList springs = list;
-  const PairConstants c{
-      bench::bed_scene(4).particle_law,
-      1e-5,
-      {{0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}}};
+  const PairConstants c{bench::bed_scene(4).particle_law,
+                        1e-5,
+                        {{0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}}};
   touch_test_portable<true>(particles.view.data(), list.owner.data(), list.partner.data(), count,
                             c.box, touches.data(), springs.shear_x.data(), springs.shear_y.data(),
                             springs.shear_z.data());
@@ -110,7 +109,7 @@ void entry_forces_bed(benchmark::State& state) {
     else
 #endif
 #if defined(__AVX2__)
-    if constexpr (Lanes == 4)
+        if constexpr (Lanes == 4)
       entry_forces_lanes<4, true, false, true>(particles.view.data(), list.owner.data(),
                                                list.partner.data(), entry.data(), touching, c, a);
     else
@@ -137,7 +136,10 @@ BENCHMARK(contact_kernel<true>)
     ->Arg(1024)
     ->Arg(4096)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK(contact_kernel<false>)->Name("pair_contacts/frictionless")->Arg(1024)->Unit(benchmark::kMicrosecond);
+BENCHMARK(contact_kernel<false>)
+    ->Name("pair_contacts/frictionless")
+    ->Arg(1024)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(contact_kernel<true, false>)
     ->Name("pair_contacts/friction/every_pair_twice")
     ->Arg(1024)

@@ -36,9 +36,8 @@ int main(int argc, char** argv) {
   const auto start = Clock::now();
   auto last_report = start;
   while (sim.time() < settle) {
-    sim.advance(std::min<std::int64_t>(20000, static_cast<std::int64_t>(
-                                                  (settle - sim.time()) / sim.time_step()) +
-                                                  1));
+    sim.advance(std::min<std::int64_t>(
+        20000, static_cast<std::int64_t>((settle - sim.time()) / sim.time_step()) + 1));
     if (seconds_since(last_report) > 30.0) {
       last_report = Clock::now();
       std::fprintf(stderr, "settling: t = %.2f of %.2f s, %zu particles, %.0f s\n", sim.time(),
@@ -61,14 +60,16 @@ int main(int argc, char** argv) {
   const double phases = neighbour + contacts + integration + screen;
   std::printf("reference screen after %.2f s: %zu particles on the deck, %s\n", sim.time(),
               sim.particles().size(), sim.variant().name().c_str());
-  std::printf("phases: neighbour %.1f %%, contacts %.1f %%, integration %.1f %%, feed+samples %.1f %%\n",
-              100 * neighbour / phases, 100 * contacts / phases, 100 * integration / phases,
-              100 * screen / phases);
+  std::printf(
+      "phases: neighbour %.1f %%, contacts %.1f %%, integration %.1f %%, feed+samples %.1f %%\n",
+      100 * neighbour / phases, 100 * contacts / phases, 100 * integration / phases,
+      100 * screen / phases);
   std::printf("PSPS %.0f\n", static_cast<double>(sim.particle_steps() - particle_steps) / wall);
 
   const double walls = after.wall_contacts - before.wall_contacts, pairs = contacts - walls;
-  std::printf("contacts per step: particle-particle %.3g s, particle-deck and walls %.3g s: the "
-              "wires cost %.3f of the pairs\n",
-              pairs / static_cast<double>(steps), walls / static_cast<double>(steps), walls / pairs);
+  std::printf(
+      "contacts per step: particle-particle %.3g s, particle-deck and walls %.3g s: the "
+      "wires cost %.3f of the pairs\n",
+      pairs / static_cast<double>(steps), walls / static_cast<double>(steps), walls / pairs);
   return 0;
 }

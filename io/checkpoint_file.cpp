@@ -57,7 +57,9 @@ std::vector<T> get(hid_t file, const char* name) {
   return values;
 }
 
-std::vector<std::uint8_t> bytes_of(const std::string& s) { return {s.begin(), s.end()}; }
+std::vector<std::uint8_t> bytes_of(const std::string& s) {
+  return {s.begin(), s.end()};
+}
 std::vector<std::uint8_t> bytes_of(const std::vector<std::byte>& b) {
   std::vector<std::uint8_t> v(b.size());
   if (!b.empty()) std::memcpy(v.data(), b.data(), b.size());
@@ -68,10 +70,12 @@ std::vector<std::uint8_t> bytes_of(const std::vector<std::byte>& b) {
 void flatten(const toml::node& node, const std::string& prefix,
              std::map<std::string, std::string>& out) {
   if (const auto* t = node.as_table()) {
-    for (const auto& [k, v] : *t) flatten(v, prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str()), out);
+    for (const auto& [k, v] : *t)
+      flatten(v, prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str()), out);
   } else if (const auto* a = node.as_array()) {
     if (!a->empty() && a->front().is_table()) {
-      for (std::size_t i = 0; i < a->size(); ++i) flatten(*a->get(i), prefix + "." + std::to_string(i), out);
+      for (std::size_t i = 0; i < a->size(); ++i)
+        flatten(*a->get(i), prefix + "." + std::to_string(i), out);
     } else {
       std::ostringstream s;
       s << *a;
@@ -145,7 +149,8 @@ CheckpointState read_checkpoint(const std::filesystem::path& path, const std::st
   if (!std::filesystem::is_regular_file(path))
     throw std::runtime_error(where + "no such checkpoint file");
   const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (id < 0) throw std::runtime_error(where + "not a readable HDF5 checkpoint (truncated or corrupt?)");
+  if (id < 0)
+    throw std::runtime_error(where + "not a readable HDF5 checkpoint (truncated or corrupt?)");
   Hdf5Handle file(id, H5Fclose, "open");
   CheckpointState s;
   try {
@@ -162,10 +167,12 @@ CheckpointState read_checkpoint(const std::filesystem::path& path, const std::st
       for (const auto& [key, value] : mine) {
         const auto it = theirs.find(key);
         const std::string other = it == theirs.end() ? "(absent)" : it->second;
-        if (other != value) differences += fmt::format("\n  {} = {} here, {} in the checkpoint", key, value, other);
+        if (other != value)
+          differences += fmt::format("\n  {} = {} here, {} in the checkpoint", key, value, other);
       }
       for (const auto& [key, value] : theirs)
-        if (!mine.count(key)) differences += fmt::format("\n  {} is only in the checkpoint ({})", key, value);
+        if (!mine.count(key))
+          differences += fmt::format("\n  {} is only in the checkpoint ({})", key, value);
       throw std::runtime_error("it comes from another configuration:" + differences);
     }
     const auto scalars = get<std::int64_t>(file, "scalars");
@@ -199,7 +206,8 @@ CheckpointState read_checkpoint(const std::filesystem::path& path, const std::st
     if (!bodies.empty()) std::memcpy(s.bodies.data(), bodies.data(), bodies.size());
     s.counters = get<std::int64_t>(file, "counters");
   } catch (const toml::parse_error& e) {
-    throw std::runtime_error(where + "its configuration cannot be read: " + std::string(e.description()));
+    throw std::runtime_error(where +
+                             "its configuration cannot be read: " + std::string(e.description()));
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(where + e.what());
   }

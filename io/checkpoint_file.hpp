@@ -4,9 +4,10 @@
 // restart needs: a foreign checkpoint (another deck, other contact parameters, ...) is refused
 // naming the keys that differ; a truncated or corrupt file is refused too.
 
+#include <toml++/toml.h>
+
 #include <filesystem>
 #include <string>
-#include <toml++/toml.h>
 
 #include "checkpoint_state.hpp"
 

@@ -1,7 +1,8 @@
 #pragma once
 // What `screendem fit` writes and prints: fit.json (every model's parameters with standard errors,
-// SSE, RMSE, R², AICc, max |error|, degrees of freedom; the rankings; the prediction), fit/<key>.csv
-// (each fitted curve on a fine grid), fit/prediction.csv and fit/prediction_partition.csv (with
+// SSE, RMSE, R², AICc, max |error|, degrees of freedom; the rankings; the prediction),
+// fit/<key>.csv (each fitted curve on a fine grid), fit/prediction.csv and
+// fit/prediction_partition.csv (with
 // --deck-length), and the table for the terminal.
 
 #include <filesystem>

@@ -18,7 +18,7 @@ template <class T>
 void write_dataset(hid_t group, const std::string& name, const std::vector<T>& values) {
   const hsize_t size = values.size();
   Handle space(H5Screate_simple(1, &size, nullptr), H5Sclose, "make a dataspace");
-  const hid_t type = std::is_same_v<T, double> ? H5T_NATIVE_DOUBLE
+  const hid_t type = std::is_same_v<T, double>          ? H5T_NATIVE_DOUBLE
                      : std::is_same_v<T, std::uint64_t> ? H5T_NATIVE_UINT64
                                                         : H5T_NATIVE_INT;
   Handle set(H5Dcreate2(group, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
@@ -105,8 +105,7 @@ void write_results_h5(const std::filesystem::path& path, const ScreeningRecord& 
       for (const auto& e : record.events()) {
         t.push_back(e.t), x.push_back(e.x), mass.push_back(e.mass);
         residence.push_back(e.residence), id.push_back(e.id);
-        size_class.push_back(e.size_class < static_cast<int>(record.classes()) ? e.size_class
-                                                                               : -1);
+        size_class.push_back(e.size_class < static_cast<int>(record.classes()) ? e.size_class : -1);
         kind.push_back(static_cast<int>(e.kind));
       }
       write_dataset(g, "t_s", t);

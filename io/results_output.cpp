@@ -13,11 +13,15 @@ namespace {
 namespace fs = std::filesystem;
 
 // 17 significant digits, "nan" where a value is undefined (an empty class or window)
-std::string number(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : "nan"; }
+std::string number(double v) {
+  return std::isfinite(v) ? fmt::format("{:.17g}", v) : "nan";
+}
 
 }  // namespace
 
-std::string class_label(double diameter) { return fmt::format("{:g}mm", diameter * 1e3); }
+std::string class_label(double diameter) {
+  return fmt::format("{:g}mm", diameter * 1e3);
+}
 
 void write_results(const fs::path& directory, const ScreeningRecord& record,
                    const ScreeningResults& r, const std::vector<BalanceSample>& balance) {
@@ -43,8 +47,8 @@ void write_results(const fs::path& directory, const ScreeningRecord& record,
     s << "diameter_m,feed_kg,overflow_kg,underflow_kg,partition_number,spread\n";
     for (const auto& c : r.classes)
       s << number(c.diameter) << "," << number(c.feed_kg) << "," << number(c.overflow_kg) << ","
-        << number(c.underflow_kg) << "," << number(c.partition) << ","
-        << number(c.partition_spread) << "\n";
+        << number(c.underflow_kg) << "," << number(c.partition) << "," << number(c.partition_spread)
+        << "\n";
   });
 
   write_atomically(directory / "transport.csv", [&](std::ostream& s) {
@@ -66,8 +70,8 @@ void write_results(const fs::path& directory, const ScreeningRecord& record,
         for (std::size_t b = 0; b < stats->histogram_kg.size(); ++b)
           s << number(c.diameter) << "," << (stats == &c.underflow ? "underflow" : "overflow")
             << "," << number(r.residence_bin_edges[b]) << ","
-            << number(r.residence_bin_edges[b + 1]) << "," << number(stats->histogram_kg[b])
-            << "," << number(stats->histogram_kg[b] / stats->mass_kg) << "\n";
+            << number(r.residence_bin_edges[b + 1]) << "," << number(stats->histogram_kg[b]) << ","
+            << number(stats->histogram_kg[b] / stats->mass_kg) << "\n";
   });
 
   write_atomically(directory / "events.csv", [&](std::ostream& s) {

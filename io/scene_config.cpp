@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -10,8 +11,6 @@
 #include <numbers>
 #include <sstream>
 #include <string_view>
-
-#include <Eigen/Geometry>
 
 #include "io/config_error.hpp"
 #include "io/screen_config.hpp"
@@ -89,7 +88,8 @@ void assign_value(toml::table& table, const std::string& key, toml::node&& value
   std::stringstream stream(key);
   for (std::string part; std::getline(stream, part, '.');) parts.push_back(part);
   if (parts.empty() || std::any_of(parts.begin(), parts.end(), [](auto& p) { return p.empty(); }))
-    throw ConfigError(fmt::format("{}: '{}' is not a dotted key (e.g. screen.aperture)", what, key));
+    throw ConfigError(
+        fmt::format("{}: '{}' is not a dotted key (e.g. screen.aperture)", what, key));
   toml::node* here = &table;
   for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
     if (auto t = here->as_table()) {
@@ -111,7 +111,8 @@ void assign_value(toml::table& table, const std::string& key, toml::node&& value
     }
   }
   auto t = here->as_table();
-  if (!t) throw ConfigError(fmt::format("{}: the parent of '{}' is not a table", what, parts.back()));
+  if (!t)
+    throw ConfigError(fmt::format("{}: the parent of '{}' is not a table", what, parts.back()));
   // moved, not copied: the value keeps its source (toml++ copies drop it), so that a message about
   // it names the file and line it came from
   value.visit([&](auto& v) { t->insert_or_assign(parts.back(), std::move(v)); });
@@ -253,8 +254,9 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
       for (const auto& other : s.shapes)
         if (other.name == t.name) r.fail("name", fmt::format("\"{}\" is defined twice", t.name));
       if (r.has("spheres") && r.has("builtin"))
-        r.fail("builtin", "and spheres both given; allowed: one of them (a built-in shape, or "
-                          "the member spheres)");
+        r.fail("builtin",
+               "and spheres both given; allowed: one of them (a built-in shape, or "
+               "the member spheres)");
       if (r.has("spheres")) {
         toml::array* spheres = r.table_array_of_arrays("spheres");
         for (auto& row : *spheres) {
@@ -315,8 +317,7 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
     derive_screen_domain(s);
   } else {
     for (const char* needs_screen : {"feed", "analysis"})
-      if (top.has(needs_screen))
-        top.fail(needs_screen, "needs a [screen] to feed and to analyse");
+      if (top.has(needs_screen)) top.fail(needs_screen, "needs a [screen] to feed and to analyse");
     {
       TomlReader r(top.table("domain"), "domain", path);
       s.domain_lower = r.vector3("lower", std::nullopt);
@@ -338,8 +339,9 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
       p.velocity = r.vector3("velocity", Eigen::Vector3d::Zero());
       p.angular_velocity = r.vector3("angular_velocity", Eigen::Vector3d::Zero());
       if (r.has("shape") && r.has("radius"))
-        r.fail("radius", "and shape both given; allowed: one of them (a sphere's radius, or a "
-                         "clump's shape with its diameter)");
+        r.fail("radius",
+               "and shape both given; allowed: one of them (a sphere's radius, or a "
+               "clump's shape with its diameter)");
       if (r.has("shape")) {
         p.shape = shape_index(s, r);
         p.diameter = r.number("diameter", 0.0, non_negative,
@@ -415,7 +417,8 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
     s.snapshot_interval =
         r.number("snapshot_interval", 0.0, non_negative, ">= 0 s (0: no particles.h5)");
     s.compression = static_cast<int>(r.integer("compression", 4, 0));
-    if (s.compression > 9) r.fail("compression", "is above 9; allowed: deflate level 0 (none) to 9");
+    if (s.compression > 9)
+      r.fail("compression", "is above 9; allowed: deflate level 0 (none) to 9");
     s.final_state = r.boolean("final_state", true);
     s.trace_interval = r.number("trace_interval", 0.0, non_negative, ">= 0 s (0: no trace)");
     r.finish();

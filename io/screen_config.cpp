@@ -46,13 +46,14 @@ void read_screen(TomlReader& r, Scene& s) {
       "inclination_deg", 0.0, [](double a) { return a >= 0.0 && a < 60.0; },
       "0 <= degrees < 60 (sloping down toward the discharge)");
   d.wire_shape = r.choice("wire_shape", "round", {"round", "square"}) == 0 ? WireShape::round
-                                                                         : WireShape::square;
+                                                                           : WireShape::square;
   d.mesh = r.choice("mesh", "square", {"square", "slots"},
                     "(wires both ways, or along the deck only)") == 0
                ? MeshKind::square
                : MeshKind::slots;
   d.periodic_width = r.boolean("periodic_width", true);
-  d.feed_length = r.number("feed_length", 0.1, non_negative, ">= 0 m (solid plate before the mesh)");
+  d.feed_length =
+      r.number("feed_length", 0.1, non_negative, ">= 0 m (solid plate before the mesh)");
   const double pitch = d.pitch();
   if (d.length < pitch)
     r.fail("length", fmt::format("is {:g} m, shorter than one pitch (aperture + wire_diameter = "
@@ -93,8 +94,7 @@ void read_feed(TomlReader& r, Scene& s) {
   f.mass_flow_rate = r.number("mass_flow_rate", std::nullopt, positive, "> 0 kg/s (whole width)");
   const double upstream = d.feed_length + d.length;
   f.inlet_length = r.number(
-      "inlet_length", std::min(0.1, upstream),
-      [&](double v) { return v > 0.0 && v <= upstream; },
+      "inlet_length", std::min(0.1, upstream), [&](double v) { return v > 0.0 && v <= upstream; },
       fmt::format("0 < m <= feed_length + length = {:g}", upstream));
   f.drop_height = r.number("drop_height", 0.05, positive, "> 0 m (centres above the deck)");
   f.inlet_velocity = r.vector3("inlet_velocity", Eigen::Vector3d::Zero());
@@ -103,8 +103,9 @@ void read_feed(TomlReader& r, Scene& s) {
   f.material = material_index(s, r);
   toml::array* classes = r.array_of_tables("size_classes");
   if (!classes || classes->empty())
-    r.fail("size_classes", "at least one [[feed.size_classes]] (diameter, mass_fraction) is "
-                           "required");
+    r.fail("size_classes",
+           "at least one [[feed.size_classes]] (diameter, mass_fraction) is "
+           "required");
   double total = 0.0, largest = 0.0;
   toml::table* last_class = nullptr;
   for (auto& node : *classes) {

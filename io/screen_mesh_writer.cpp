@@ -16,7 +16,7 @@ namespace screendem {
 namespace {
 
 struct Mesh {
-  std::vector<double> points;      // x, y, z in the lab frame
+  std::vector<double> points;       // x, y, z in the lab frame
   std::vector<std::int64_t> quads;  // four point indices each
   LabFrame frame;
 

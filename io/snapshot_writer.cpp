@@ -22,7 +22,9 @@ bool mpi_running() {
   return size > 1;
 }
 
-std::string group_name(std::int64_t step) { return fmt::format("step_{:010d}", step); }
+std::string group_name(std::int64_t step) {
+  return fmt::format("step_{:010d}", step);
+}
 
 // One dataset of `total` rows of `columns` values; this rank writes rows [offset, offset+rows).
 template <class T>
@@ -118,13 +120,12 @@ void SnapshotWriter::write(double t, std::int64_t step, const ParticleStore& p,
     H5Pset_dxpl_mpio(transfer, H5FD_MPIO_COLLECTIVE);  // filters need collective writes
   }
   {
-    Hdf5Handle h5(steps_.empty()
-                      ? H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access)
-                      : H5Fopen(file.c_str(), H5F_ACC_RDWR, access),
+    Hdf5Handle h5(steps_.empty() ? H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access)
+                                 : H5Fopen(file.c_str(), H5F_ACC_RDWR, access),
                   H5Fclose, "open " + file.string());
-    Hdf5Handle group(H5Gcreate2(h5, group_name(step).c_str(), H5P_DEFAULT, H5P_DEFAULT,
-                                H5P_DEFAULT),
-                     H5Gclose, "create a snapshot group");
+    Hdf5Handle group(
+        H5Gcreate2(h5, group_name(step).c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+        "create a snapshot group");
     write_rows(group, "position", H5T_NATIVE_DOUBLE, position, total, offset, 3, compression_,
                transfer);
     write_rows(group, "velocity", H5T_NATIVE_DOUBLE, velocity, total, offset, 3, compression_,
@@ -139,8 +140,8 @@ void SnapshotWriter::write(double t, std::int64_t step, const ParticleStore& p,
     write_rows(group, "material", H5T_NATIVE_INT32, material, total, offset, 1, compression_,
                transfer);
     write_rows(group, "body", H5T_NATIVE_UINT64, body, total, offset, 1, compression_, transfer);
-    write_rows(group, "orientation", H5T_NATIVE_DOUBLE, quaternion, total, offset, 4,
-               compression_, transfer);
+    write_rows(group, "orientation", H5T_NATIVE_DOUBLE, quaternion, total, offset, 4, compression_,
+               transfer);
     write_rows(group, "connectivity", H5T_NATIVE_INT64, connectivity, total, offset, 1,
                compression_, transfer);
     H5Fflush(h5, H5F_SCOPE_GLOBAL);
@@ -156,15 +157,15 @@ void SnapshotWriter::write_xdmf() const {
     for (const auto& w : steps_) {
       const std::string g = group_name(w.step);
       auto item = [&](const char* name, const char* type, int precision, int columns) {
-        const std::string dims = columns > 1 ? fmt::format("{} {}", w.count, columns)
-                                             : fmt::format("{}", w.count);
+        const std::string dims =
+            columns > 1 ? fmt::format("{} {}", w.count, columns) : fmt::format("{}", w.count);
         return fmt::format(
             "<DataItem Dimensions=\"{}\" NumberType=\"{}\" Precision=\"{}\" Format=\"HDF\">"
             "particles.h5:/{}/{}</DataItem>",
             dims, type, precision, g, name);
       };
-      s << fmt::format("   <Grid Name=\"{}\" GridType=\"Uniform\">\n    <Time Value=\"{:.17g}\"/>\n",
-                       g, w.t);
+      s << fmt::format(
+          "   <Grid Name=\"{}\" GridType=\"Uniform\">\n    <Time Value=\"{:.17g}\"/>\n", g, w.t);
       s << fmt::format(
           "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" "
           "NodesPerElement=\"1\">\n     {}\n    </Topology>\n",
@@ -174,8 +175,7 @@ void SnapshotWriter::write_xdmf() const {
       for (const auto& [name, type, precision, columns, kind] :
            {std::tuple{"velocity", "Float", 8, 3, "Vector"},
             std::tuple{"angular_velocity", "Float", 8, 3, "Vector"},
-            std::tuple{"radius", "Float", 8, 1, "Scalar"},
-            std::tuple{"id", "UInt", 8, 1, "Scalar"},
+            std::tuple{"radius", "Float", 8, 1, "Scalar"}, std::tuple{"id", "UInt", 8, 1, "Scalar"},
             std::tuple{"size_class", "Int", 4, 1, "Scalar"},
             std::tuple{"material", "Int", 4, 1, "Scalar"},
             std::tuple{"body", "UInt", 8, 1, "Scalar"},

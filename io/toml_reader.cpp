@@ -32,7 +32,9 @@ std::string location_of(const toml::node& node, const std::string& file) {
   return fmt::format("{}:{}:{}: ", *source.path, source.begin.line, source.begin.column);
 }
 
-std::string TomlReader::where(const toml::node& node) const { return location_of(node, file_); }
+std::string TomlReader::where(const toml::node& node) const {
+  return location_of(node, file_);
+}
 
 void TomlReader::refuse_unknown(std::initializer_list<const char*> known) const {
   for (const auto& [key, node] : table_) {
@@ -200,14 +202,18 @@ toml::table& TomlReader::table(const std::string& key) {
 }
 
 std::size_t TomlReader::choice(const std::string& key, const std::string& fallback,
-                              std::initializer_list<const char*> allowed,
-                              const std::string& note) {
+                               std::initializer_list<const char*> allowed,
+                               const std::string& note) {
   const std::string value = string(key, fallback);
   std::string names;
   std::size_t index = 0;
   for (const char* a : allowed) {
     if (value == a) return index;
-    names += fmt::format("{}\"{}\"", index == 0 ? "" : index + 1 == allowed.size() ? " or " : ", ", a);
+    names += fmt::format("{}\"{}\"",
+                         index == 0                    ? ""
+                         : index + 1 == allowed.size() ? " or "
+                                                       : ", ",
+                         a);
     ++index;
   }
   fail(key, fmt::format("is \"{}\"; allowed: {}{}", value, names, note.empty() ? "" : " " + note));

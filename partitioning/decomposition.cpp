@@ -117,8 +117,7 @@ void Decomposition::refresh_ghosts(ParticleStore& p) {
   const auto& from_upper = from_upper_bytes_;
   // (no copy from an empty message: its data() may be null)
   if (!from_lower.empty()) std::memcpy(&p.view[0], from_lower.data(), from_lower.size());
-  if (!from_upper.empty())
-    std::memcpy(&p.view[from_lower_], from_upper.data(), from_upper.size());
+  if (!from_upper.empty()) std::memcpy(&p.view[from_lower_], from_upper.data(), from_upper.size());
 }
 
 }  // namespace screendem

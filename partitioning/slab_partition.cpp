@@ -1,9 +1,9 @@
 #include "partitioning/slab_partition.hpp"
 
+#include <fmt/format.h>
 #include <metis.h>
 
 #include <algorithm>
-#include <fmt/format.h>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -72,8 +72,7 @@ CellSplit prefix_partition(const std::vector<std::int64_t>& cost, int parts, int
 }
 
 CellSplit metis_partition(const std::vector<std::int64_t>& cost,
-                          const std::vector<std::int64_t>& halo_traffic, int parts,
-                          int min_cells) {
+                          const std::vector<std::int64_t>& halo_traffic, int parts, int min_cells) {
   require_fit(cost.size(), parts, min_cells);
   if (parts == 1) return {0, static_cast<int>(cost.size())};
   idx_t n = static_cast<idx_t>(cost.size()), constraints = 1, nparts = parts, objective = 0;
@@ -123,7 +122,8 @@ Slabs slabs_of(const CellSplit& split, double first_x, double cell_width) {
   Slabs s;
   const double inf = std::numeric_limits<double>::infinity();
   s.lower_x.push_back(-inf);
-  for (std::size_t r = 1; r + 1 < split.size(); ++r) s.lower_x.push_back(first_x + split[r] * cell_width);
+  for (std::size_t r = 1; r + 1 < split.size(); ++r)
+    s.lower_x.push_back(first_x + split[r] * cell_width);
   s.lower_x.push_back(inf);
   return s;
 }

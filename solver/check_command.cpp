@@ -4,8 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "commands.hpp"
 #include "scene_estimate.hpp"
@@ -87,20 +87,23 @@ int check_command(const CheckOptions& options) {
       std::printf("transport velocity:    %.4f m/s (point-mass throw theory)\n",
                   theory->transport_velocity);
     else
-      std::printf("transport velocity:    no theory for K_v >= 3.297 (several flights per period)\n");
+      std::printf(
+          "transport velocity:    no theory for K_v >= 3.297 (several flights per period)\n");
     if (scene.feed)
-      std::printf("feed:                  %.0f particles/s, about %.0f on the deck at steady state\n",
-                  feed_per_second, expected_holdup);
+      std::printf(
+          "feed:                  %.0f particles/s, about %.0f on the deck at steady state\n",
+          feed_per_second, expected_holdup);
   }
   for (const auto& shape : scene.shapes) {
     // dimensionless, so that they hold for every size class the shape is scaled to
     const MassProperties m = mass_properties(shape.members);
     const double d = m.volume_equivalent_diameter, vd2 = m.volume * d * d;
-    std::printf("shape %-16s %zu spheres; sieve / volume-equivalent diameter %.4f; principal "
-                "moments / (V d^2) %.5f %.5f %.5f (%d voxels along its longest extent)\n",
-                shape.name.c_str(), shape.members.size(), m.sieve_diameter / d,
-                m.principal_moments[0] / vd2, m.principal_moments[1] / vd2,
-                m.principal_moments[2] / vd2, m.resolution);
+    std::printf(
+        "shape %-16s %zu spheres; sieve / volume-equivalent diameter %.4f; principal "
+        "moments / (V d^2) %.5f %.5f %.5f (%d voxels along its longest extent)\n",
+        shape.name.c_str(), shape.members.size(), m.sieve_diameter / d,
+        m.principal_moments[0] / vd2, m.principal_moments[1] / vd2, m.principal_moments[2] / vd2,
+        m.resolution);
   }
   std::printf("contacts:\n");
   for (const auto& d : plan.durations)
@@ -117,9 +120,10 @@ int check_command(const CheckOptions& options) {
                   ? fmt::format("auto, T_c / {:g}", 1.0 / scene.time_step_fraction).c_str()
                   : "configured");
   std::printf("steps to end time:     %.0f\n", steps);
-  std::printf("particle-steps:        %.3g (steps x particles at the start and the expected "
-              "hold-up)\n",
-              estimate.particle_steps);
+  std::printf(
+      "particle-steps:        %.3g (steps x particles at the start and the expected "
+      "hold-up)\n",
+      estimate.particle_steps);
   std::printf("memory estimate:       %.3g MB\n", estimate.memory_bytes / 1e6);
   return 0;
 }

@@ -14,15 +14,15 @@
 namespace screendem {
 
 struct CheckpointState {
-  std::string config;        // the effective configuration that matters (see checkpoint_file.hpp)
+  std::string config;  // the effective configuration that matters (see checkpoint_file.hpp)
   std::int64_t step = 0;
   double time_step = 0.0;
   std::uint64_t next_id = 0;
   std::uint64_t feeder_attempts = 0;
   std::vector<std::int64_t> feeder_inserted;  // per size class
   std::uint64_t particle_count = 0;
-  std::vector<std::byte> particles;  // ParticleStore::pack of every particle
-  ContactHistory history;            // every spring between particles, both orientations
+  std::vector<std::byte> particles;           // ParticleStore::pack of every particle
+  ContactHistory history;                     // every spring between particles, both orientations
   std::vector<std::int64_t> balance;          // MassBalance, 8 values
   std::vector<std::int64_t> balance_samples;  // per sample: t bits, then 10 values
   std::vector<std::byte> record;              // ScreeningRecord::to_bytes of the whole run

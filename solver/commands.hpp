@@ -59,7 +59,7 @@ struct AccuracyOptions {
 struct TuneOptions {
   std::string config;
   double budget = 0.0;
-  std::optional<std::string> from;  // the sweep's folder (default as accuracy's)
+  std::optional<std::string> from;   // the sweep's folder (default as accuracy's)
   std::vector<std::string> metrics;  // the results held to the budget (default all)
   std::optional<std::string> write;  // the tuned config (default <sweep>/tuned.toml)
 };

@@ -1,7 +1,7 @@
 #pragma once
 // Velocity Verlet for spheres (PHYSICS.md §1), as simple loops over the arrays that vectorise. They
-// run over the particles this rank owns, [first_owned, size()). `omp simd` because GCC does not take
-// the __restrict of local pointers at its word: with more arrays than its alias-check limit it
+// run over the particles this rank owns, [first_owned, size()). `omp simd` because GCC does not
+// take the __restrict of local pointers at its word: with more arrays than its alias-check limit it
 // left these loops scalar. Element-wise, without contraction: the same bits as the scalar loop.
 
 #include <cmath>

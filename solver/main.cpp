@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <cstdlib>
 #include <optional>
-#include <cstdio>
 
 #include "commands.hpp"
 #include "partitioning/communicator.hpp"
@@ -40,8 +40,9 @@ int main(int argc, char** argv) {
 
   FitOptions fit;
   auto* fit_cmd = app.add_subcommand(
-      "fit", "fit the process models to a finished run's results; print the table, write fit.json "
-             "and fit/*.csv");
+      "fit",
+      "fit the process models to a finished run's results; print the table, write fit.json "
+      "and fit/*.csv");
   fit_cmd->add_option("results_dir", fit.results_dir, "the run's output directory")->required();
   fit_cmd->add_flag("--json", fit.json, "print fit.json instead of the table");
   fit_cmd->add_option("--deck-length", fit.deck_length,
@@ -51,8 +52,9 @@ int main(int argc, char** argv) {
 
   StudyOptions study;
   auto* study_cmd = app.add_subcommand(
-      "study", "run a family of screens made from one base config, collect their results and "
-               "benchmark the process models across them");
+      "study",
+      "run a family of screens made from one base config, collect their results and "
+      "benchmark the process models across them");
   study_cmd->add_option("study", study.study, "study file (TOML)")->required();
   study_cmd->add_option("--jobs", study.jobs, "runs at a time (default: cores / ranks)");
   study_cmd->add_option("--ranks", study.ranks, "MPI ranks per run (mpiexec -n P)");
@@ -68,9 +70,10 @@ int main(int argc, char** argv) {
 
   AccuracyOptions accuracy;
   auto* accuracy_cmd = app.add_subcommand(
-      "accuracy", "run time against error: the config's time step, stiffness and skin varied "
-                  "around a reference run at T_c/200 (a study), each case's errors and cost in "
-                  "accuracy.csv");
+      "accuracy",
+      "run time against error: the config's time step, stiffness and skin varied "
+      "around a reference run at T_c/200 (a study), each case's errors and cost in "
+      "accuracy.csv");
   accuracy_cmd->add_option("config", accuracy.config, "scene file (TOML) with a [screen]")
       ->required();
   accuracy_cmd->add_option("--budget", accuracy.budget,
@@ -93,16 +96,17 @@ int main(int argc, char** argv) {
 
   TuneOptions tune;
   auto* tune_cmd = app.add_subcommand(
-      "tune", "from an accuracy sweep (finished or running), write the cheapest config whose "
-              "every error is within the budget");
+      "tune",
+      "from an accuracy sweep (finished or running), write the cheapest config whose "
+      "every error is within the budget");
   tune_cmd->add_option("config", tune.config, "the scene file the sweep was made for")->required();
-  tune_cmd->add_option("--budget", tune.budget, "the largest error allowed, e.g. 0.02")
-      ->required();
+  tune_cmd->add_option("--budget", tune.budget, "the largest error allowed, e.g. 0.02")->required();
   tune_cmd->add_option("--from", tune.from,
                        "the sweep's folder (default output/<config name>_accuracy)");
-  tune_cmd->add_option("--metrics", tune.metrics,
-                       "the results held to the budget: partition, retained, d50, transport, "
-                       "residence (default all)")
+  tune_cmd
+      ->add_option("--metrics", tune.metrics,
+                   "the results held to the budget: partition, retained, d50, transport, "
+                   "residence (default all)")
       ->delimiter(',');
   tune_cmd->add_option("--write", tune.write, "the tuned config (default <sweep>/tuned.toml)");
 

@@ -4,9 +4,9 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -63,12 +63,9 @@ nlohmann::json summary_of(const Simulation& sim, const ParticleStore& all, doubl
   j["particles_escaped"] = b.escaped;
   j["feed_backlog"] = sim.feed_backlog();
   j["neighbour_rebuilds"] = sim.rebuilds();
-  j["phase_seconds"] = {{"neighbour", t.neighbour},
-                        {"contacts", t.contacts},
-                        {"wall_contacts", t.wall_contacts},
-                        {"integration", t.integration},
-                        {"screen", t.screen},
-                        {"halo", t.halo}};
+  j["phase_seconds"] = {
+      {"neighbour", t.neighbour},     {"contacts", t.contacts}, {"wall_contacts", t.wall_contacts},
+      {"integration", t.integration}, {"screen", t.screen},     {"halo", t.halo}};
   // the share of rank 0's loop time in ghost refreshes and the step's reductions (part of
   // neighbour and contacts)
   j["halo_fraction"] = loop_seconds > 0 ? t.halo / loop_seconds : 0.0;
@@ -132,8 +129,8 @@ bool claim_output_folder(const fs::path& out, const std::string& relevant_config
 }  // namespace
 
 int run_command(const RunOptions& options) {
-  auto prepared = prepare_scene(options.config, options.overrides, options.end_time,
-                                options.restart.empty());
+  auto prepared =
+      prepare_scene(options.config, options.overrides, options.end_time, options.restart.empty());
   if (!prepared) return 2;
   const std::string relevant_config = restart_relevant_config(prepared->loaded.effective);
   if (!options.restart.empty()) {
@@ -200,9 +197,9 @@ int run_command(const RunOptions& options) {
     std::string failure;
     if (writer) {
       write_trace_rows(trace->stream(), sim.time(), all);
-      if (!trace->stream()) failure = fmt::format("writing {} failed: {}",
-                                                  (out / "trace.csv").string(),
-                                                  std::strerror(errno));
+      if (!trace->stream())
+        failure = fmt::format("writing {} failed: {}", (out / "trace.csv").string(),
+                              std::strerror(errno));
     }
     stop_if_output_failed(sim, failure);
   };
@@ -238,9 +235,9 @@ int run_command(const RunOptions& options) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   };
   if (snapshot_every) {
-    snapshots.emplace(out, scene.compression,
-                      scene.screen ? LabFrame::of_inclination(scene.screen->inclination())
-                                   : LabFrame{});
+    snapshots.emplace(
+        out, scene.compression,
+        scene.screen ? LabFrame::of_inclination(scene.screen->inclination()) : LabFrame{});
     snapshot();
   }
 
@@ -285,7 +282,8 @@ int run_command(const RunOptions& options) {
       if (snapshot_every && sim.step() % snapshot_every == 0) snapshot();
       const auto now = std::chrono::steady_clock::now();
       // rank 0's clock decides, and every rank joins the sums it prints
-      bool report = !options.quiet && std::chrono::duration<double>(now - last_progress).count() > 2.0;
+      bool report =
+          !options.quiet && std::chrono::duration<double>(now - last_progress).count() > 2.0;
       if (sim.ranks() > 1) report = sim.broadcast_flag(report);
       if (report) {
         last_progress = now;
@@ -300,17 +298,17 @@ int run_command(const RunOptions& options) {
                        "fed %lld = on deck + underflow %lld + overflow %lld + escaped %lld, "
                        "ETA %.0f s\n",
                        sim.time(), scene.end_time, static_cast<double>(sim.step()) / wall,
-                       static_cast<double>(particle_steps) / wall,
-                       static_cast<long long>(on_deck), static_cast<long long>(b.fed),
-                       static_cast<long long>(b.underflow), static_cast<long long>(b.overflow),
-                       static_cast<long long>(b.escaped),
+                       static_cast<double>(particle_steps) / wall, static_cast<long long>(on_deck),
+                       static_cast<long long>(b.fed), static_cast<long long>(b.underflow),
+                       static_cast<long long>(b.overflow), static_cast<long long>(b.escaped),
                        wall * (1.0 - done) / std::max(done, 1e-9));
       }
     }
   } catch (const OutputFailure& failure) {
     // the disk is full or the folder unwritable: stop, keep the last good checkpoint
-    if (writer) std::fprintf(stderr, "screendem: %s; the run stops at step %lld\n", failure.what(),
-                             static_cast<long long>(sim.step()));
+    if (writer)
+      std::fprintf(stderr, "screendem: %s; the run stops at step %lld\n", failure.what(),
+                   static_cast<long long>(sim.step()));
     status = fmt::format("output failed at step {}: {}", sim.step(), failure.what());
     exit_code = 5;
   } catch (const NumericalFailure& failure) {
@@ -345,9 +343,10 @@ int run_command(const RunOptions& options) {
   // collective: every rank takes part, rank 0 writes
   const ParticleStore all = sim.gather_particles();
   nlohmann::json summary = summary_of(sim, all, wall, status);
-  summary["output_seconds"] = {{"snapshots", snapshot_seconds}, {"checkpoints", checkpoint_seconds}};
-  summary["restarted_from"] = options.restart.empty() ? nlohmann::json(nullptr)
-                                                      : nlohmann::json(options.restart);
+  summary["output_seconds"] = {{"snapshots", snapshot_seconds},
+                               {"checkpoints", checkpoint_seconds}};
+  summary["restarted_from"] =
+      options.restart.empty() ? nlohmann::json(nullptr) : nlohmann::json(options.restart);
   summary["snapshots"] = snapshots ? snapshots->snapshots() : 0;
   const std::optional<ScreeningRecord> record = sim.global_record();
   const std::vector<BalanceSample> balance = sim.global_balance_samples();

@@ -1,10 +1,10 @@
 #include "scene_setup.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
-#include <unistd.h>
 
 #include "io/config_error.hpp"
 #include "partitioning/communicator.hpp"
@@ -58,8 +58,8 @@ void refuse_meaningless_steps(const LoadedScene& loaded, const std::string& conf
 void refuse_too_large(const LoadedScene& loaded, const std::string& config,
                       const TimeStepReport& step) {
   const Scene& scene = loaded.scene;
-  const double memory = static_cast<double>(sysconf(_SC_PHYS_PAGES)) *
-                        static_cast<double>(sysconf(_SC_PAGESIZE));
+  const double memory =
+      static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
   const double needed = estimate_scene(scene, step).memory_bytes / Communicator::world_size();
   if (!(memory > 0.0) || needed <= memory) return;
   auto spheres = [&](std::size_t k) {

@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 
@@ -250,9 +250,9 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart)
     // only the rank that owns the particle can say what it overlaps; it tells the others
     std::string overlap = deepest_overlap(scene, failure.particle_id).value_or("");
     if (decomposition_) {
-      const std::vector<std::byte> mine(reinterpret_cast<const std::byte*>(overlap.data()),
-                                        reinterpret_cast<const std::byte*>(overlap.data()) +
-                                            overlap.size());
+      const std::vector<std::byte> mine(
+          reinterpret_cast<const std::byte*>(overlap.data()),
+          reinterpret_cast<const std::byte*>(overlap.data()) + overlap.size());
       const std::vector<std::byte> all = decomposition_->communicator().all_gather(mine);
       overlap.assign(reinterpret_cast<const char*>(all.data()), all.size());
     }
@@ -308,7 +308,7 @@ std::pair<std::string, std::string> entry_of_particle(const Scene& scene, Global
         s.shape < 0 ? 1 : static_cast<GlobalId>(scene.shapes[s.shape].members.size());
     if (id < first + count)
       return {fmt::format("particles.{}", k),
-               fmt::format("[[particles]] entry {}{}", k, s.shape < 0 ? "" : " (a clump member)")};
+              fmt::format("[[particles]] entry {}{}", k, s.shape < 0 ? "" : " (a clump member)")};
     first += count;
   }
   for (std::size_t k = 0; k < scene.lattices.size(); ++k) {
@@ -350,9 +350,9 @@ void Simulation::restore(const CheckpointState& s) {
     for (std::size_t i = 0; i < all.size(); ++i)
       cost[std::min(cost.size() - 1, static_cast<std::size_t>(std::max(
                                          0.0, (all.x[i] - first_cell_x_) / cell_width_)))] += 16;
-    split_ = scene_.parallel.metis ? metis_partition(cost, halo_traffic(cost),
-                                                     decomposition_->ranks(), min_cells_)
-                                   : prefix_partition(cost, decomposition_->ranks(), min_cells_);
+    split_ = scene_.parallel.metis
+                 ? metis_partition(cost, halo_traffic(cost), decomposition_->ranks(), min_cells_)
+                 : prefix_partition(cost, decomposition_->ranks(), min_cells_);
     decomposition_->set_slabs(slabs_of(split_, first_cell_x_, cell_width_));
     std::vector<std::uint8_t> mine(all.size());
     for (std::size_t i = 0; i < all.size(); ++i)
@@ -446,10 +446,10 @@ CheckpointState Simulation::checkpoint() const {
   for (const BalanceSample& x : global_balance_samples()) {
     std::int64_t t;
     std::memcpy(&t, &x.t, sizeof(double));
-    for (std::int64_t v : {t, x.on_deck, x.on_deck_mass, x.balance.fed, x.balance.underflow,
-                           x.balance.overflow, x.balance.escaped, x.balance.fed_mass,
-                           x.balance.underflow_mass, x.balance.overflow_mass,
-                           x.balance.escaped_mass})
+    for (std::int64_t v :
+         {t, x.on_deck, x.on_deck_mass, x.balance.fed, x.balance.underflow, x.balance.overflow,
+          x.balance.escaped, x.balance.fed_mass, x.balance.underflow_mass, x.balance.overflow_mass,
+          x.balance.escaped_mass})
       s.balance_samples.push_back(v);
   }
   if (const auto record = global_record()) s.record = record->to_bytes();
@@ -486,8 +486,8 @@ void Simulation::set_up_screen(double skin, double max_radius) {
   layout.block_duration = scene_.analysis.block_duration;
   record_.emplace(layout);
   if (scene_.feed)
-    feeder_.emplace(*scene_.feed, s, scene_.materials[scene_.feed->material].density,
-                    scene_.seed, skin, scene_.shapes);
+    feeder_.emplace(*scene_.feed, s, scene_.materials[scene_.feed->material].density, scene_.seed,
+                    skin, scene_.shapes);
 }
 
 void Simulation::set_up_decomposition(double cutoff) {
@@ -511,7 +511,8 @@ void Simulation::set_up_decomposition(double cutoff) {
   // feed will be (re-partitioning follows the measured cost)
   std::vector<std::int64_t> cost(cells, 0);
   auto cell_of = [&](double x) {
-    return std::min(cells - 1, static_cast<std::size_t>(std::max(0.0, (x - first_cell_x_) / cell_width_)));
+    return std::min(cells - 1,
+                    static_cast<std::size_t>(std::max(0.0, (x - first_cell_x_) / cell_width_)));
   };
   for (const auto& s : scene_.particles) cost[cell_of(s.position.x())] += 16;
   for (const auto& l : scene_.lattices)
@@ -559,8 +560,9 @@ void Simulation::rebalance() {
   const std::vector<std::int64_t> cost = cell_costs();
   if (imbalance(cost, split_) <= scene_.parallel.imbalance_tolerance) return;
   const int ranks = decomposition_->ranks();
-  CellSplit split = scene_.parallel.metis ? metis_partition(cost, halo_traffic(cost), ranks, min_cells_)
-                                          : prefix_partition(cost, ranks, min_cells_);
+  CellSplit split = scene_.parallel.metis
+                        ? metis_partition(cost, halo_traffic(cost), ranks, min_cells_)
+                        : prefix_partition(cost, ranks, min_cells_);
   if (imbalance(cost, split) >= imbalance(cost, split_)) return;  // no better
   split_ = split;
   decomposition_->set_slabs(slabs_of(split_, first_cell_x_, cell_width_));
@@ -574,9 +576,9 @@ void Simulation::raise_failures() {
   // every rank learns the smallest failing particle id; the failing ranks keep their message
   const double id = comm.min(mine ? static_cast<double>(pending_failure_->particle_id) : 1e300);
   if (mine) throw *pending_failure_;
-  throw NumericalFailure(fmt::format("numerical failure of particle {} on another rank",
-                                     static_cast<GlobalId>(id)),
-                         static_cast<GlobalId>(id), step_);
+  throw NumericalFailure(
+      fmt::format("numerical failure of particle {} on another rank", static_cast<GlobalId>(id)),
+      static_cast<GlobalId>(id), step_);
 }
 
 std::size_t Simulation::append_particle(const NewParticle& n) {
@@ -606,8 +608,8 @@ std::size_t Simulation::append_particle(const NewParticle& n) {
   return i;
 }
 
-NewParticle Simulation::free_sphere(GlobalId id, const Eigen::Vector3d& x,
-                                    const Eigen::Vector3d& v, double radius, double mass) const {
+NewParticle Simulation::free_sphere(GlobalId id, const Eigen::Vector3d& x, const Eigen::Vector3d& v,
+                                    double radius, double mass) const {
   NewParticle n;
   n.id = id;
   n.position = x;
@@ -627,8 +629,9 @@ void Simulation::create_particles(const Scene& scene) {
   particles_.walls = walls_.size();
   // explicit particles have no size class of the feed: they get the class count
   const int no_class = scene.feed ? static_cast<int>(scene.feed->classes.size()) : 0;
-  auto add_sphere = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& v, const Eigen::Vector3d& w,
-                        double radius, int material, bool fixed_rotation) {
+  auto add_sphere = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& v,
+                        const Eigen::Vector3d& w, double radius, int material,
+                        bool fixed_rotation) {
     const GlobalId id = next_id_++;  // ids count every particle, wherever it lives
     if (!owns(x.x())) return;
     NewParticle n =
@@ -658,8 +661,8 @@ void Simulation::create_particles(const Scene& scene) {
     b.rotation.orientation =
         Eigen::Quaterniond(s.orientation[0], s.orientation[1], s.orientation[2], s.orientation[3])
             .normalized();
-    b.rotation.momentum_body = b.rotation.inertia.cwiseProduct(
-        b.rotation.orientation.conjugate() * s.angular_velocity);
+    b.rotation.momentum_body =
+        b.rotation.inertia.cwiseProduct(b.rotation.orientation.conjugate() * s.angular_velocity);
     add_clump(std::move(b), t, s.material, no_class, not_a_number);
   }
   std::uint64_t lattice_index = 0;
@@ -681,8 +684,8 @@ void Simulation::create_particles(const Scene& scene) {
 void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
   // the springs leave the old list by pair of ids and come back into the new one
   if (variant_.friction) export_history(particles_, list_, history_, spring_holders());
-  if (decomposition_) rebalance();  // needs the old list (its costs)
-  particles_.drop_ghosts();  // keep is indexed over the owned particles
+  if (decomposition_) rebalance();       // needs the old list (its costs)
+  particles_.drop_ghosts();              // keep is indexed over the owned particles
   if (keep && clumps_) index_members();  // the removals below look members up, without ghosts
   if (keep) {
     // in id order, so that sums over removals do not depend on the storage order
@@ -724,8 +727,8 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
     // a clump's members go where its centre of mass is
     owner_x_.resize(particles_.size());
     for (std::size_t i = 0; i < particles_.size(); ++i)
-      owner_x_[i] = particles_.body[i] != 0 ? bodies_[particles_.body[i] - 1].position.x()
-                                            : particles_.x[i];
+      owner_x_[i] =
+          particles_.body[i] != 0 ? bodies_[particles_.body[i] - 1].position.x() : particles_.x[i];
     decomposition_->migrate(particles_, history_, owner_x_);
     if (clumps_) migrate_bodies();
   }
@@ -866,11 +869,7 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
   if constexpr (V::screen)
     for (std::uint32_t k = 0; k < n; ++k)
       deck_contacts<V::friction, V::rolling>(first + k, deck_, deck, p, wall, sums[k]);
-  double *__restrict fx = p.fx.data() + first, *__restrict fy = p.fy.data() + first,
-         *__restrict fz = p.fz.data() + first, *__restrict tx = p.tx.data() + first,
-         *__restrict ty = p.ty.data() + first, *__restrict tz = p.tz.data() + first,
-         *__restrict ex = p.ex.data() + first, *__restrict ey = p.ey.data() + first,
-         *__restrict ez = p.ez.data() + first;
+  double* __restrict fx = p.fx.data() + first, * __restrict fy = p.fy.data() + first, * __restrict fz = p.fz.data() + first, * __restrict tx = p.tx.data() + first, * __restrict ty = p.ty.data() + first, * __restrict tz = p.tz.data() + first, * __restrict ex = p.ex.data() + first, * __restrict ey = p.ey.data() + first, * __restrict ez = p.ez.data() + first;
   bool bad = false;
   for (std::uint32_t k = 0; k < n; ++k) {
     const ContactSum& sum = sums[k];
@@ -937,10 +936,9 @@ void Simulation::advance_variant(std::int64_t steps) {
     upper[a] = box.periodic[a] ? inf : box.upper[a];
   }
   const double rebuild_distance2 = 0.25 * search_.skin() * search_.skin();
-  const PairConstants pair{
-      scene_.particle_law,
-      dt,
-      {{box.length(0), box.length(1), box.length(2)}, search_.inv_length()}};
+  const PairConstants pair{scene_.particle_law,
+                           dt,
+                           {{box.length(0), box.length(1), box.length(2)}, search_.inv_length()}};
   const WallConstants wall{scene_.wall_law, dt};
   const std::size_t wall_count = walls_.size();
   std::vector<WallState>& wall_state = wall_state_;
@@ -969,8 +967,8 @@ void Simulation::advance_variant(std::int64_t steps) {
       if (check.not_finite)
         for (std::size_t i = first_owned; i < n; ++i)
           if (!std::isfinite(p.x[i] + p.y[i] + p.z[i])) {
-            NumericalFailure failure(
-                fmt::format("position of particle {} is not finite", p.id[i]), p.id[i], step_);
+            NumericalFailure failure(fmt::format("position of particle {} is not finite", p.id[i]),
+                                     p.id[i], step_);
             if (!decomposition_) throw failure;
             if (!pending_failure_) pending_failure_ = failure;
           }
@@ -979,8 +977,8 @@ void Simulation::advance_variant(std::int64_t steps) {
       if (decomposition_) {
         // rebuild and remove on every rank at the same steps: where one rank needs it
         const auto halo_start = std::chrono::steady_clock::now();
-        const std::uint32_t any = decomposition_->communicator().any(
-            (check.moved_far ? 1u : 0u) | (check.outside ? 2u : 0u));
+        const std::uint32_t any = decomposition_->communicator().any((check.moved_far ? 1u : 0u) |
+                                                                     (check.outside ? 2u : 0u));
         check.moved_far = any & 1u, check.outside = any & 2u;
         times_.halo += seconds_since(halo_start);
       }
@@ -1018,14 +1016,14 @@ void Simulation::advance_variant(std::int64_t steps) {
     if constexpr (V::canonical) {
       std::chrono::steady_clock::duration walls{};
       try {
-      for (auto first = static_cast<std::uint32_t>(p.first_owned); first < n; first += block) {
-        const std::uint32_t last = std::min(n, first + block);
-        pair_contacts_block<V::friction, V::rolling>(first, last, p, list_, pair, pair_scratch_,
-                                                     block_sums_.data());
-        const auto walls_start = std::chrono::steady_clock::now();
-        finish_block<V>(first, last, wall_state, deck, wall, block_sums_.data());
-        walls += std::chrono::steady_clock::now() - walls_start;
-      }
+        for (auto first = static_cast<std::uint32_t>(p.first_owned); first < n; first += block) {
+          const std::uint32_t last = std::min(n, first + block);
+          pair_contacts_block<V::friction, V::rolling>(first, last, p, list_, pair, pair_scratch_,
+                                                       block_sums_.data());
+          const auto walls_start = std::chrono::steady_clock::now();
+          finish_block<V>(first, last, wall_state, deck, wall, block_sums_.data());
+          walls += std::chrono::steady_clock::now() - walls_start;
+        }
       } catch (const NumericalFailure& failure) {
         if (!decomposition_) throw;
         if (!pending_failure_) pending_failure_ = failure;
@@ -1049,9 +1047,9 @@ void Simulation::advance_variant(std::int64_t steps) {
       for (std::uint32_t first = 0; first < n; first += block) {
         const std::uint32_t last = std::min(n, first + block);
         for (std::uint32_t i = first; i < last; ++i)
-          block_sums_[i - first] = {p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i], p.tz[i],
-                                    p.ex[i], p.ey[i], p.ez[i],
-                                    runaway && pair_overlap_runs_away(i, pair)};
+          block_sums_[i - first] = {
+              p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i],
+              p.tz[i], p.ex[i], p.ey[i], p.ez[i], runaway && pair_overlap_runs_away(i, pair)};
         finish_block<V>(first, last, wall_state, deck, wall, block_sums_.data());
       }
       times_.wall_contacts += seconds_since(walls_start);
@@ -1097,8 +1095,8 @@ ParticleStore Simulation::gather_particles() const {
 
 MassBalance Simulation::global_balance() const {
   if (!decomposition_) return balance_;
-  std::vector<std::int64_t> v{balance_.fed,      balance_.underflow,      balance_.overflow,
-                              balance_.escaped,  balance_.fed_mass,       balance_.underflow_mass,
+  std::vector<std::int64_t> v{balance_.fed,           balance_.underflow,   balance_.overflow,
+                              balance_.escaped,       balance_.fed_mass,    balance_.underflow_mass,
                               balance_.overflow_mass, balance_.escaped_mass};
   decomposition_->communicator().sum(v);
   return {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]};
@@ -1109,10 +1107,10 @@ std::vector<BalanceSample> Simulation::global_balance_samples() const {
   // every rank sampled at the same steps: add them up field by field
   std::vector<std::int64_t> v;
   for (const auto& s : balance_samples_)
-    for (std::int64_t x : {s.on_deck, s.on_deck_mass, s.balance.fed, s.balance.underflow,
-                           s.balance.overflow, s.balance.escaped, s.balance.fed_mass,
-                           s.balance.underflow_mass, s.balance.overflow_mass,
-                           s.balance.escaped_mass})
+    for (std::int64_t x :
+         {s.on_deck, s.on_deck_mass, s.balance.fed, s.balance.underflow, s.balance.overflow,
+          s.balance.escaped, s.balance.fed_mass, s.balance.underflow_mass, s.balance.overflow_mass,
+          s.balance.escaped_mass})
       v.push_back(x);
   decomposition_->communicator().sum(v);
   std::vector<BalanceSample> all(balance_samples_.size());

@@ -6,24 +6,24 @@
 #include <chrono>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
-#include <optional>
 #include <vector>
 
+#include "analysis/fixed_point.hpp"
+#include "analysis/screening_record.hpp"
 #include "bodies/free_rotation.hpp"
 #include "checkpoint_state.hpp"
 #include "contact/contact_history.hpp"
-#include "analysis/fixed_point.hpp"
-#include "analysis/screening_record.hpp"
 #include "contact/contact_law.hpp"
 #include "contact/deck_contact.hpp"
 #include "contact/pair_contact.hpp"
 #include "contact/wall_contact.hpp"
 #include "geometry/plane_wall.hpp"
-#include "partitioning/decomposition.hpp"
 #include "particles/neighbour_list.hpp"
 #include "particles/particle_store.hpp"
+#include "partitioning/decomposition.hpp"
 #include "scene/feeder.hpp"
 #include "scene/kernel_variant.hpp"
 #include "scene/scene.hpp"
@@ -86,8 +86,8 @@ void require_stable(const TimeStepReport& plan);
 // The Verlet skin the scene runs with: simulation.skin, or half the smallest radius.
 double neighbour_skin(const Scene& scene);
 
-// Where the mass went; fed = on deck + underflow + overflow + escaped at every step, exactly: masses
-// are counted in the integer units of analysis/fixed_point.hpp.
+// Where the mass went; fed = on deck + underflow + overflow + escaped at every step, exactly:
+// masses are counted in the integer units of analysis/fixed_point.hpp.
 struct MassBalance {
   std::int64_t fed = 0, underflow = 0, overflow = 0, escaped = 0;  // particles
   std::int64_t fed_mass = 0, underflow_mass = 0, overflow_mass = 0, escaped_mass = 0;
@@ -95,8 +95,9 @@ struct MassBalance {
     return k == ExitKind::underflow ? underflow : k == ExitKind::overflow ? overflow : escaped;
   }
   std::int64_t& mass(ExitKind k) {
-    return k == ExitKind::underflow ? underflow_mass
-                                    : k == ExitKind::overflow ? overflow_mass : escaped_mass;
+    return k == ExitKind::underflow  ? underflow_mass
+           : k == ExitKind::overflow ? overflow_mass
+                                     : escaped_mass;
   }
 };
 
@@ -114,7 +115,7 @@ struct ClumpBody {
   double mass = 0.0;
   RigidRotation rotation;  // principal frame
   bool fixed_rotation = false;
-  std::vector<GlobalId> members;        // ascending: the order of the sums
+  std::vector<GlobalId> members;         // ascending: the order of the sums
   std::vector<Eigen::Vector3d> offsets;  // each member's centre in the principal frame
   Eigen::Vector3d force{0, 0, 0}, torque{0, 0, 0}, edge_force{0, 0, 0}, edge_torque{0, 0, 0};
 };
@@ -251,8 +252,9 @@ class Simulation {
   // than its radius in this step can have passed through a wall, a wire or another particle
   // unseen; it stops the run (NumericalFailure, pending under MPI).
   void stop_if_too_fast();
-  // At the start: what particle id overlaps most deeply, and by how much ("particle 1 ([[particles]]
-  // entry 1) by 4 mm, 100 % of the smaller radius", a wall, or else the deck), if this rank owns it.
+  // At the start: what particle id overlaps most deeply, and by how much ("particle 1
+  // ([[particles]] entry 1) by 4 mm, 100 % of the smaller radius", a wall, or else the deck), if
+  // this rank owns it.
   std::optional<std::string> deepest_overlap(const Scene& scene, GlobalId id) const;
   // which list entries hold the springs (the canonical order keeps them on both sides)
   SpringHolders spring_holders() const {
@@ -268,7 +270,7 @@ class Simulation {
   ContactHistory history_;
   NeighbourSearch search_;
   std::vector<PlaneWall> walls_;
-  double particle_damping_ = 0.0;  // gamma_n per sqrt(m*) between particles
+  double particle_damping_ = 0.0;            // gamma_n per sqrt(m*) between particles
   double wall_damping_per_sqrt_mass_ = 0.0;  // gamma_n per sqrt(m) against walls
   PhaseTimes times_;
   std::int64_t rebuilds_ = 0, particle_steps_ = 0;
@@ -293,7 +295,7 @@ class Simulation {
   std::optional<NumericalFailure> pending_failure_;
   // clumps
   std::vector<ClumpBody> bodies_;
-  bool clumps_ = false;      // the scene has clumps (explicit or fed)
+  bool clumps_ = false;       // the scene has clumps (explicit or fed)
   double clump_reach_ = 0.0;  // the largest distance of a member's centre from its clump's
   std::int64_t clump_migrations_ = 0;
   std::vector<std::uint32_t> index_of_id_;  // storage index of each id (bodies' members)

@@ -9,14 +9,18 @@
 namespace screendem {
 namespace {
 
-bool same(double a, double b) { return std::abs(a - b) <= 1e-12 * std::abs(b); }
+bool same(double a, double b) {
+  return std::abs(a - b) <= 1e-12 * std::abs(b);
+}
 
 bool same(const NumericalSettings& a, const NumericalSettings& b) {
   return same(a.time_step_fraction, b.time_step_fraction) &&
          same(a.stiffness_factor, b.stiffness_factor) && same(a.skin, b.skin);
 }
 
-std::string step_name(double fraction) { return fmt::format("dt=Tc_{:g}", 1.0 / fraction); }
+std::string step_name(double fraction) {
+  return fmt::format("dt=Tc_{:g}", 1.0 / fraction);
+}
 
 }  // namespace
 

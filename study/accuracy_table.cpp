@@ -66,7 +66,9 @@ Moments moments(const std::vector<double>& v) {
 }
 
 // NaN-aware maximum: NaN only when every value is
-double larger(double a, double b) { return std::isnan(a) || b > a ? b : a; }
+double larger(double a, double b) {
+  return std::isnan(a) || b > a ? b : a;
+}
 
 std::string cell(double error, double noise) {
   if (std::isnan(error)) return "-";

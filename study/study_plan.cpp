@@ -104,7 +104,6 @@ std::string value_text(const toml::node& node) {
   return s;
 }
 
-
 StudyPlan read_study(const fs::path& file, const std::optional<std::string>& out) {
   StudyPlan plan;
   plan.file = file;
@@ -124,7 +123,8 @@ StudyPlan read_study(const fs::path& file, const std::optional<std::string>& out
     top.fail("base", fmt::format("\"{}\" is not a file (paths are relative to the study file: {})",
                                  base, plan.base.string()));
   // the file's out is read (and checked) even where --out replaces it
-  plan.out = top.has("out") ? here / top.string("out", std::nullopt) : fs::path("output") / plan.name;
+  plan.out =
+      top.has("out") ? here / top.string("out", std::nullopt) : fs::path("output") / plan.name;
   if (out) plan.out = *out;
   plan.one_at_a_time =
       top.choice("mode", "grid", {"grid", "one_at_a_time"},

@@ -40,7 +40,9 @@ std::size_t StudyTable::column(const std::string& name, bool text) {
   return c;
 }
 
-void StudyTable::declare(const std::string& name, bool text) { column(name, text); }
+void StudyTable::declare(const std::string& name, bool text) {
+  column(name, text);
+}
 
 void StudyTable::add_row() {
   ++rows_;

@@ -24,7 +24,8 @@ ClumpTemplate builtin_template(const std::string& name, double aspect, int count
     t.members = {{{1, 0, -s}, 1.0}, {{-1, 0, -s}, 1.0}, {{0, 1, s}, 1.0}, {{0, -1, s}, 1.0}};
   } else if (name == "cube8") {
     for (int k = 0; k < 8; ++k)
-      t.members.push_back({{k & 1 ? 0.75 : -0.75, k & 2 ? 0.75 : -0.75, k & 4 ? 0.75 : -0.75}, 1.0});
+      t.members.push_back(
+          {{k & 1 ? 0.75 : -0.75, k & 2 ? 0.75 : -0.75, k & 4 ? 0.75 : -0.75}, 1.0});
   } else if (name == "rod") {
     if (count < 2) throw std::invalid_argument("rod: count must be at least 2");
     for (int k = 0; k < count; ++k) t.members.push_back({{k - 0.5 * (count - 1), 0, 0}, 1.0});
@@ -65,7 +66,8 @@ MassProperties mass_properties(const std::vector<MemberSphere>& members, int res
         for (int k = 0; k < n[2]; ++k) {
           const Eigen::Vector3d p = lower + h * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
           int inside = 0;
-          for (const auto& m : members) inside += (p - m.centre).squaredNorm() < m.radius * m.radius;
+          for (const auto& m : members)
+            inside += (p - m.centre).squaredNorm() < m.radius * m.radius;
           if (inside < 2) continue;
           const double extra = (inside - 1) * cell;
           volume -= extra;
@@ -106,8 +108,8 @@ ClumpTemplate scaled_to(const ClumpTemplate& t, double diameter) {
   ClumpTemplate s;
   s.name = t.name;
   for (const auto& m : t.members)
-    s.members.push_back({scale * p.principal_axes.transpose() * (m.centre - p.centre),
-                         scale * m.radius});
+    s.members.push_back(
+        {scale * p.principal_axes.transpose() * (m.centre - p.centre), scale * m.radius});
   return s;
 }
 

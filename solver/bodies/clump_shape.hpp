@@ -26,14 +26,14 @@ struct ClumpTemplate {
 ClumpTemplate builtin_template(const std::string& name, double aspect = 1.5, int count = 4);
 
 struct MassProperties {
-  double volume = 0.0;                       // m^3
-  Eigen::Vector3d centre{0, 0, 0};           // centre of mass in the template's frame
-  Eigen::Matrix3d inertia_per_density;       // about the centre of mass, m^5 (times density: kg m^2)
+  double volume = 0.0;                  // m^3
+  Eigen::Vector3d centre{0, 0, 0};      // centre of mass in the template's frame
+  Eigen::Matrix3d inertia_per_density;  // about the centre of mass, m^5 (times density: kg m^2)
   Eigen::Vector3d principal_moments{0, 0, 0};  // per density, ascending
-  Eigen::Matrix3d principal_axes;            // columns, right-handed
-  double volume_equivalent_diameter = 0.0;   // (6 V / pi)^(1/3)
-  double sieve_diameter = 0.0;               // the second largest extent along the principal axes
-  int resolution = 0;                        // voxels along the longest extent
+  Eigen::Matrix3d principal_axes;              // columns, right-handed
+  double volume_equivalent_diameter = 0.0;     // (6 V / pi)^(1/3)
+  double sieve_diameter = 0.0;                 // the second largest extent along the principal axes
+  int resolution = 0;                          // voxels along the longest extent
 };
 
 // The union of the members: the spheres' exact moments, less the overlaps (counted more than once),

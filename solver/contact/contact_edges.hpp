@@ -19,8 +19,7 @@ namespace screendem {
 
 // Whether a contact begins or ends within this step (a mask per lane).
 template <class T>
-[[gnu::always_inline]]
-inline auto contact_edge(T overlap, T vn, double dt) {
+[[gnu::always_inline]] inline auto contact_edge(T overlap, T vn, double dt) {
   // "<=" with a little slack: a contact that starts exactly at the step (a sphere placed touching)
   // is new too, and its overlap equals the swept distance only up to round-off
   return overlap <= (abs_of(vn) * dt) * (1.0 + 1e-9);
@@ -30,8 +29,8 @@ inline auto contact_edge(T overlap, T vn, double dt) {
 // part of the step since the normal force fn went through zero, if it did (|fn| / (k |v_n| dt):
 // the friction spring restarts there, force_parts.hpp). One division for both.
 template <class T, class Mask>
-[[gnu::always_inline]]
-inline T contact_edge_share(Mask edge, T overlap, T vn, T fn, double inverse_kn, double dt) {
+[[gnu::always_inline]] inline T contact_edge_share(Mask edge, T overlap, T vn, T fn,
+                                                   double inverse_kn, double dt) {
   return select(edge, overlap, abs_of(fn) * inverse_kn) / (abs_of(vn) * dt);
 }
 
@@ -39,8 +38,8 @@ inline T contact_edge_share(Mask edge, T overlap, T vn, T fn, double inverse_kn,
 // the step, normal speed v_n (negative approaching), spring force k overlap and dashpot
 // coefficient gamma.
 template <class T, class Mask>
-[[gnu::always_inline]]
-inline T contact_edge_correction(Mask edge, T f, T vn, T spring_force, T gamma) {
+[[gnu::always_inline]] inline T contact_edge_correction(Mask edge, T f, T vn, T spring_force,
+                                                        T gamma) {
   return select(edge, (f - 1.0) * spring_force + (2.0 * f - 1.0) * (-gamma * vn), splat<T>(0.0));
 }
 

@@ -55,10 +55,9 @@ void export_history(const ParticleStore& particles, const NeighbourList& list,
     thread_local std::vector<std::uint32_t> by_id;
     by_id.resize(owners);
     for (std::uint32_t i = 0; i < owners; ++i) by_id[i] = i;
-    std::sort(by_id.begin(), by_id.end(),
-              [&particles](std::uint32_t a, std::uint32_t b) {
-                return particles.id[a] < particles.id[b];
-              });
+    std::sort(by_id.begin(), by_id.end(), [&particles](std::uint32_t a, std::uint32_t b) {
+      return particles.id[a] < particles.id[b];
+    });
     for (const std::uint32_t i : by_id)
       for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
         if (!holds_spring(e)) continue;

@@ -18,10 +18,10 @@ namespace screendem {
 
 struct DeckConstants {
   double pitch = 0.0, wire_radius = 0.0, length = 0.0, feed_length = 0.0;
-  int wires_across = 0;      // wires along x per period of the width (periodic) or the last index
-  int last_cross_wire = 0;   // wires along y at x = i p, i = 0 .. last_cross_wire
+  int wires_across = 0;     // wires along x per period of the width (periodic) or the last index
+  int last_cross_wire = 0;  // wires along y at x = i p, i = 0 .. last_cross_wire
   bool periodic_width = true, square_wires = false, cross_wires = true;
-  std::uint32_t slots = 0;   // spring slots per particle
+  std::uint32_t slots = 0;  // spring slots per particle
 
   static DeckConstants of(const ScreenSpec& s, std::uint32_t slots) {
     DeckConstants d;

@@ -25,9 +25,8 @@ struct EntryForceArrays {
   double *fx, *fy, *fz, *tx, *ty, *tz, *ptx, *pty, *ptz, *ex, *ey, *ez, *excess, *sx, *sy, *sz;
   // the same, with the outputs from position k on
   EntryForceArrays from(std::uint32_t k) const {
-    return {damping, shear_x, shear_y, shear_z, fx + k,     fy + k, fz + k,
-            tx + k,  ty + k,  tz + k,  ptx + k, pty + k,    ptz + k, ex + k,
-            ey + k,  ez + k,  excess + k, sx + k, sy + k, sz + k};
+    return {damping, shear_x, shear_y, shear_z, fx + k, fy + k, fz + k,     tx + k, ty + k, tz + k,
+            ptx + k, pty + k, ptz + k, ex + k,  ey + k, ez + k, excess + k, sx + k, sy + k, sz + k};
   }
 };
 
@@ -40,21 +39,20 @@ inline void entry_forces_portable(const PartnerView* __restrict view,
                                   std::uint32_t count, const PairConstants& c,
                                   const EntryForceArrays& a) {
   const double* __restrict damping = a.damping;
-  const double *__restrict shear_x = a.shear_x, *__restrict shear_y = a.shear_y,
-               *__restrict shear_z = a.shear_z;
-  double *__restrict fx = a.fx, *__restrict fy = a.fy, *__restrict fz = a.fz;
-  double *__restrict tx = a.tx, *__restrict ty = a.ty, *__restrict tz = a.tz;
-  double *__restrict ptx = a.ptx, *__restrict pty = a.pty, *__restrict ptz = a.ptz;
-  double *__restrict ex = a.ex, *__restrict ey = a.ey, *__restrict ez = a.ez;
+  const double* __restrict shear_x = a.shear_x, * __restrict shear_y = a.shear_y, * __restrict shear_z = a.shear_z;
+  double* __restrict fx = a.fx, * __restrict fy = a.fy, * __restrict fz = a.fz;
+  double* __restrict tx = a.tx, * __restrict ty = a.ty, * __restrict tz = a.tz;
+  double* __restrict ptx = a.ptx, * __restrict pty = a.pty, * __restrict ptz = a.ptz;
+  double* __restrict ex = a.ex, * __restrict ey = a.ey, * __restrict ez = a.ez;
   double* __restrict excess = a.excess;
-  double *__restrict osx = a.sx, *__restrict osy = a.sy, *__restrict osz = a.sz;
+  double* __restrict osx = a.sx, * __restrict osy = a.sy, * __restrict osz = a.sz;
 #pragma omp simd
   for (std::uint32_t k = begin; k < count; ++k) {
     const std::uint32_t e = entry[k];
     double sx = 0.0, sy = 0.0, sz = 0.0;
     if constexpr (Friction) sx = shear_x[e], sy = shear_y[e], sz = shear_z[e];
-    const PairResult<double> r = pair_force<Friction, Rolling>(view[owner[e]], view[partner[e]],
-                                                               damping[e], sx, sy, sz, c);
+    const PairResult<double> r =
+        pair_force<Friction, Rolling>(view[owner[e]], view[partner[e]], damping[e], sx, sy, sz, c);
     fx[k] = r.fx, fy[k] = r.fy, fz[k] = r.fz;
     tx[k] = r.tx, ty[k] = r.ty, tz[k] = r.tz;
     ex[k] = r.ex, ey[k] = r.ey, ez[k] = r.ez;
@@ -67,8 +65,7 @@ inline void entry_forces_portable(const PartnerView* __restrict view,
 #if defined(__AVX2__)
 // The views of W particles as lanes.
 template <int W>
-[[gnu::always_inline]]
-inline PairSide<Lanes<W>> load_sides(const PartnerView* const (&view)[W]) {
+[[gnu::always_inline]] inline PairSide<Lanes<W>> load_sides(const PartnerView* const (&view)[W]) {
   static_assert(sizeof(PartnerView) == 96 && offsetof(PartnerView, vx) == 32 &&
                 offsetof(PartnerView, wy) == 64);
   __m256d row[W];
@@ -120,8 +117,8 @@ inline void entry_forces_lanes(const PartnerView* __restrict view,
     entry_forces_lanes<4, Friction, Rolling, WithPartner>(view, owner, partner, entry + k,
                                                           count - k, c, a.from(k));
   } else {
-    entry_forces_portable<Friction, Rolling, WithPartner>(view, owner, partner, entry, k, count,
-                                                          c, a);
+    entry_forces_portable<Friction, Rolling, WithPartner>(view, owner, partner, entry, k, count, c,
+                                                          a);
   }
 }
 #endif

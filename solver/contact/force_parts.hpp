@@ -23,10 +23,10 @@ namespace screendem {
 // error. fn: the normal force; spring: its spring part k overlap (kn: k); share: see
 // contact_edge_share.
 template <class T, class Mask>
-[[gnu::always_inline]]
-inline void tangential_spring(T& sx, T& sy, T& sz, T nx, T ny, T nz, T vtx, T vty, T vtz, double kt,
-                              double mu, double kn, T fn, T spring, Mask edge, T share, T vn,
-                              double dt, T& fx, T& fy, T& fz) {
+[[gnu::always_inline]] inline void tangential_spring(T& sx, T& sy, T& sz, T nx, T ny, T nz, T vtx,
+                                                     T vty, T vtz, double kt, double mu, double kn,
+                                                     T fn, T spring, Mask edge, T share, T vn,
+                                                     double dt, T& fx, T& fy, T& fz) {
   const T tiny = splat<T>(1e-300), one = splat<T>(1.0);
   const double half = 0.5 * dt;
   const T along = sx * nx + sy * ny + sz * nz;
@@ -65,9 +65,9 @@ inline void tangential_spring(T& sx, T& sy, T& sz, T nx, T ny, T nz, T vtx, T vt
 // the relative angular velocity u (its component normal to n), at most what stops it within one
 // step (inv_inertia_sum = 1/I_i + 1/I_j). Added to m.
 template <class T>
-[[gnu::always_inline]]
-inline void rolling_torque(T ux, T uy, T uz, T nx, T ny, T nz, T max_torque, T inv_inertia_sum,
-                           double dt, T& mx, T& my, T& mz) {
+[[gnu::always_inline]] inline void rolling_torque(T ux, T uy, T uz, T nx, T ny, T nz, T max_torque,
+                                                  T inv_inertia_sum, double dt, T& mx, T& my,
+                                                  T& mz) {
   const T tiny = splat<T>(1e-300);
   const T along = ux * nx + uy * ny + uz * nz;
   ux -= along * nx, uy -= along * ny, uz -= along * nz;

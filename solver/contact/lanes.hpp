@@ -22,17 +22,27 @@ inline T splat(double v) {
   }
 }
 
-inline double sqrt_of(double x) { return std::sqrt(x); }
-inline double abs_of(double x) { return std::fabs(x); }
-inline double nearest_of(double x) { return std::nearbyint(x); }  // ties to even
+inline double sqrt_of(double x) {
+  return std::sqrt(x);
+}
+inline double abs_of(double x) {
+  return std::fabs(x);
+}
+inline double nearest_of(double x) {
+  return std::nearbyint(x);
+}  // ties to even
 
 #if defined(__AVX2__)
 // Four doubles in a 256-bit register: GCC's vector type (__m256d itself cannot be a template
 // argument: its may_alias attribute would be dropped), converting to and from __m256d freely.
 typedef double Double4 __attribute__((vector_size(32)));
 
-inline Double4 sqrt_of(Double4 x) { return _mm256_sqrt_pd(x); }
-inline Double4 abs_of(Double4 x) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), x); }
+inline Double4 sqrt_of(Double4 x) {
+  return _mm256_sqrt_pd(x);
+}
+inline Double4 abs_of(Double4 x) {
+  return _mm256_andnot_pd(_mm256_set1_pd(-0.0), x);
+}
 inline Double4 nearest_of(Double4 x) {
   return _mm256_round_pd(x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
 }
@@ -52,8 +62,12 @@ typedef double Double8 __attribute__((vector_size(64)));
 
 // (the masked forms, all lanes: GCC 12's unmasked ones start from an "undefined" register that
 // -Wmaybe-uninitialized reports)
-inline Double8 sqrt_of(Double8 x) { return _mm512_mask_sqrt_pd(x, 0xff, x); }
-inline Double8 abs_of(Double8 x) { return _mm512_mask_abs_pd(x, 0xff, x); }
+inline Double8 sqrt_of(Double8 x) {
+  return _mm512_mask_sqrt_pd(x, 0xff, x);
+}
+inline Double8 abs_of(Double8 x) {
+  return _mm512_mask_abs_pd(x, 0xff, x);
+}
 inline Double8 nearest_of(Double8 x) {
   return _mm512_mask_roundscale_pd(x, 0xff, x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
 }
@@ -111,8 +125,7 @@ inline Lanes<W> gather_lanes(const double* v, const std::uint32_t* e) {
   if constexpr (W == 4) {
     return _mm256_setr_pd(v[e[0]], v[e[1]], v[e[2]], v[e[3]]);
   } else {
-    return _mm512_setr_pd(v[e[0]], v[e[1]], v[e[2]], v[e[3]], v[e[4]], v[e[5]], v[e[6]],
-                          v[e[7]]);
+    return _mm512_setr_pd(v[e[0]], v[e[1]], v[e[2]], v[e[3]], v[e[4]], v[e[5]], v[e[6]], v[e[7]]);
   }
 }
 #endif

@@ -26,10 +26,10 @@ namespace screendem {
 
 // Which touching entries of a block the kernel computes.
 enum class PairSelection {
-  every,         // all of them (single calls)
-  once_in_block, // a pair of two particles of the block once (from the earlier's entry); a pair
-                 // whose partner is outside the block (or a ghost) from this side too
-  later_partner  // only those whose partner comes later in storage (each pair once; scatter mode)
+  every,          // all of them (single calls)
+  once_in_block,  // a pair of two particles of the block once (from the earlier's entry); a pair
+                  // whose partner is outside the block (or a ghost) from this side too
+  later_partner   // only those whose partner comes later in storage (each pair once; scatter mode)
 };
 
 // Work space of the pair kernels: the entries of a block of particles that are computed, compacted,
@@ -41,9 +41,9 @@ struct PairBlockScratch {
   // ... and is computed first: a pair inside the block (later_partner: any later partner) / the
   // others this side computes (once_in_block)
   std::vector<std::uint32_t> in_block, crossing;
-  std::vector<std::uint32_t> slot;          // per entry of the block: where its result is
+  std::vector<std::uint32_t> slot;  // per entry of the block: where its result is
   std::vector<double> fx, fy, fz, tx, ty, tz, ex, ey, ez;
-  std::vector<double> excess;  // overlap minus half the smaller radius (> 0: runaway)
+  std::vector<double> excess;      // overlap minus half the smaller radius (> 0: runaway)
   std::vector<double> sx, sy, sz;  // the springs after the step
   std::vector<double> partner_tx, partner_ty, partner_tz;  // torque on the partner
   // the rare results, kept out of the sums' loop: computed entries with an edge correction or a
@@ -88,7 +88,8 @@ inline std::uint32_t compact_flagged(const std::uint32_t* __restrict flags, std:
   for (; k0 + 16 <= count; k0 += 16) {
     const __m512i t = _mm512_loadu_si512(flags + k0);
     const __mmask16 flagged = _mm512_test_epi32_mask(t, t);
-    const __m512i e = _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(first_index + k0)), lanes);
+    const __m512i e =
+        _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(first_index + k0)), lanes);
     _mm512_storeu_si512(out + kept, _mm512_maskz_compress_epi32(flagged, e));
     kept += static_cast<std::uint32_t>(std::popcount(static_cast<unsigned>(flagged)));
   }
@@ -173,8 +174,7 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
     // the springs back into the list: plain stores (a vector scatter costs more on some machines)
     double *__restrict shear_x = list.shear_x.data(), *__restrict shear_y = list.shear_y.data(),
            *__restrict shear_z = list.shear_z.data();
-    const double *__restrict osx = o.sx.data(), *__restrict osy = o.sy.data(),
-                 *__restrict osz = o.sz.data();
+    const double* __restrict osx = o.sx.data(), * __restrict osy = o.sy.data(), * __restrict osz = o.sz.data();
     for (std::uint32_t k = 0; k < touching_count; ++k) {
       const std::uint32_t e = touching_entry[k];
       shear_x[e] = osx[k], shear_y[e] = osy[k], shear_z[e] = osz[k];
@@ -215,15 +215,14 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
     const std::uint32_t n = computed.in_block, at = computed.total;
     const double *__restrict optx = o.partner_tx.data(), *__restrict opty = o.partner_ty.data(),
                  *__restrict optz = o.partner_tz.data();
-    double *__restrict mfx = ofx + at, *__restrict mfy = ofy + at, *__restrict mfz = ofz + at;
-    double *__restrict mtx = otx + at, *__restrict mty = oty + at, *__restrict mtz = otz + at;
+    double* __restrict mfx = ofx + at, * __restrict mfy = ofy + at, * __restrict mfz = ofz + at;
+    double* __restrict mtx = otx + at, * __restrict mty = oty + at, * __restrict mtz = otz + at;
 #pragma omp simd
     for (std::uint32_t k = 0; k < n; ++k) {
       mfx[k] = -ofx[k], mfy[k] = -ofy[k], mfz[k] = -ofz[k];
       mtx[k] = optx[k], mty[k] = opty[k], mtz[k] = optz[k];
     }
-    const double *__restrict osx = o.sx.data(), *__restrict osy = o.sy.data(),
-                 *__restrict osz = o.sz.data();
+    const double* __restrict osx = o.sx.data(), * __restrict osy = o.sy.data(), * __restrict osz = o.sz.data();
     double *__restrict shear_x = list.shear_x.data(), *__restrict shear_y = list.shear_y.data(),
            *__restrict shear_z = list.shear_z.data();
     for (std::uint32_t k = 0; k < n; ++k) {

@@ -43,9 +43,9 @@ struct PairResult {
 // The contact of i with j; the spring (sx, sy, sz), kept from the step before, is updated (and
 // released where they do not touch).
 template <bool Friction, bool Rolling, class T, class Side>
-[[gnu::always_inline]]
-inline PairResult<T> pair_force(const Side& pi, const Side& pj, T damping, T& sx, T& sy, T& sz,
-                                const PairConstants& c) {
+[[gnu::always_inline]] inline PairResult<T> pair_force(const Side& pi, const Side& pj, T damping,
+                                                       T& sx, T& sy, T& sz,
+                                                       const PairConstants& c) {
   const double kn = c.law.normal_stiffness, kt = c.law.tangential_stiffness, mu = c.law.friction;
   const double mu_roll = c.law.rolling_friction, dt = c.dt;
   const T zero = splat<T>(0.0);
@@ -70,8 +70,8 @@ inline PairResult<T> pair_force(const Side& pi, const Side& pj, T damping, T& sx
   const T fn = spring - damping * vn;
   const auto at_edge = contact_edge(overlap, vn, dt);
   const T share = contact_edge_share(at_edge, overlap, vn, fn, 1.0 / kn, dt);
-  const T edge = contact_edge_correction(at_edge, select(at_edge, share, splat<T>(1.0)), vn, spring,
-                                         damping);
+  const T edge =
+      contact_edge_correction(at_edge, select(at_edge, share, splat<T>(1.0)), vn, spring, damping);
   T cx = fn * nx, cy = fn * ny, cz = fn * nz;
   T mx = zero, my = zero, mz = zero, pmx = zero, pmy = zero, pmz = zero;
   if constexpr (Friction) {

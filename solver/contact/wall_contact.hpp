@@ -62,8 +62,7 @@ inline void surface_contact(std::uint32_t i, double nx, double ny, double nz, do
     double ftx, fty, ftz;
     tangential_spring(shear[0], shear[1], shear[2], nx, ny, nz, rx - vn * nx, ry - vn * ny,
                       rz - vn * nz, c.law.tangential_stiffness, c.law.friction,
-                      c.law.normal_stiffness, fn, spring, at_edge,
-                      share, vn, c.dt, ftx, fty, ftz);
+                      c.law.normal_stiffness, fn, spring, at_edge, share, vn, c.dt, ftx, fty, ftz);
     sum.fx += ftx, sum.fy += fty, sum.fz += ftz;
     sum.tx += -(a * (ny * ftz - nz * fty));
     sum.ty += -(a * (nz * ftx - nx * ftz));

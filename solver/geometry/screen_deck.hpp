@@ -22,10 +22,10 @@ struct ScreenSpec {
   WireShape wire_shape = WireShape::round;
   MeshKind mesh = MeshKind::square;
   bool periodic_width = true;
-  double feed_length = 0.1;      // solid plate from x = -feed_length to 0, m
-  double height = 0.25;          // top of the domain above the deck, m
-  double amplitude = 0.0;        // A, half stroke, m
-  double frequency = 0.0;        // f, Hz
+  double feed_length = 0.1;  // solid plate from x = -feed_length to 0, m
+  double height = 0.25;      // top of the domain above the deck, m
+  double amplitude = 0.0;    // A, half stroke, m
+  double frequency = 0.0;    // f, Hz
   double stroke_angle_deg = 45.0;
 
   double pitch() const { return aperture + wire_diameter; }
@@ -52,13 +52,14 @@ struct ScreenSpec {
 
 // The point-mass throw theory of PHYSICS.md §3.
 struct ThrowTheory {
-  double throw_number = 0.0;       // K_v
-  double lift_off_phase_deg = 0.0; // asin(1/K_v); NaN when K_v <= 1
-  double flight_phase_deg = 0.0;   // Phi; NaN outside 1 < K_v < 3.297
-  double transport_velocity = 0.0; // m/s; 0 when K_v <= 1, NaN above 3.297
+  double throw_number = 0.0;        // K_v
+  double lift_off_phase_deg = 0.0;  // asin(1/K_v); NaN when K_v <= 1
+  double flight_phase_deg = 0.0;    // Phi; NaN outside 1 < K_v < 3.297
+  double transport_velocity = 0.0;  // m/s; 0 when K_v <= 1, NaN above 3.297
 };
 
-// K_v, lift-off and flight phase and the mean transport velocity for a deck under gravity g (m/s^2).
+// K_v, lift-off and flight phase and the mean transport velocity for a deck under gravity g
+// (m/s^2).
 ThrowTheory throw_theory(const ScreenSpec& screen, double g);
 
 }  // namespace screendem

@@ -31,7 +31,7 @@ struct NeighbourList {
   // the partner's entry for the same pair, or no_mirror when the partner is a ghost (no list)
   HotVector<std::uint32_t> mirror;
   static constexpr std::uint32_t no_mirror = 0xffffffffu;
-  HotVector<double> damping;         // gamma_n of the pair, N s/m
+  HotVector<double> damping;                    // gamma_n of the pair, N s/m
   HotVector<double> shear_x, shear_y, shear_z;  // tangential spring displacement, m (history)
 
   std::size_t entries() const { return partner.size(); }

@@ -3,8 +3,8 @@
 // entry per particle, in storage order (cell order after each neighbour-list rebuild).
 
 #include <cstddef>
-#include <cstring>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "particles/staggered_allocator.hpp"

@@ -100,8 +100,9 @@ void Feeder::place(double t, const Eigen::Vector3d& shift, const Eigen::Vector3d
       const double jitter = feed_.random_velocity;
       // a uniform random orientation (Shoemake) from three more numbers of the same counter
       const double a = u(6), b = 2 * std::numbers::pi * u(7), g = 2 * std::numbers::pi * u(8);
-      const Eigen::Quaterniond orientation(std::sqrt(a) * std::cos(g), std::sqrt(1 - a) * std::sin(b),
-                                           std::sqrt(1 - a) * std::cos(b), std::sqrt(a) * std::sin(g));
+      const Eigen::Quaterniond orientation(
+          std::sqrt(a) * std::cos(g), std::sqrt(1 - a) * std::sin(b),
+          std::sqrt(1 - a) * std::cos(b), std::sqrt(a) * std::sin(g));
       placed.push_back({lx, ly, lz, r, k.mass,
                         deck_velocity.x() + feed_.inlet_velocity.x() + jitter * (2 * u(2) - 1),
                         deck_velocity.y() + feed_.inlet_velocity.y() + jitter * (2 * u(3) - 1),

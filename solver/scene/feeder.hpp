@@ -2,15 +2,15 @@
 // The feed of PHYSICS.md §3: each size class enters at its constant mass rate (the count due by
 // time t is floor(rate t / particle mass)), at drop_height above the deck over the inlet stretch,
 // with the deck's velocity plus the inlet velocity plus a small random part. Centres enter between
-// drop_height and drop_height plus the largest diameter, which spreads them over a layer. Positions come from a
-// counter-based generator keyed by (seed, attempt number), so they do not depend on ranks or on
-// restarts. A particle is placed only with a gap of more than the neighbour skin to every other
-// particle, so it can join the neighbour list at the next rebuild; a crowded inlet defers it.
-
-#include <cstdint>
-#include <vector>
+// drop_height and drop_height plus the largest diameter, which spreads them over a layer. Positions
+// come from a counter-based generator keyed by (seed, attempt number), so they do not depend on
+// ranks or on restarts. A particle is placed only with a gap of more than the neighbour skin to
+// every other particle, so it can join the neighbour list at the next rebuild; a crowded inlet
+// defers it.
 
 #include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
 
 #include "bodies/clump_shape.hpp"
 #include "geometry/screen_deck.hpp"

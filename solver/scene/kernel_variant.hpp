@@ -7,12 +7,12 @@
 namespace screendem {
 
 struct KernelVariant {
-  bool friction = false;      // tangential springs (particle or wall friction > 0)
-  bool rolling = false;       // rolling resistance
-  bool moving_walls = false;  // any wall vibrates
-  bool canonical = true;      // sums in partner-id order (false: each pair once, scattered)
-  bool screen = false;        // a wire deck, a feed and sinks
-  bool several_ranks = false; // slabs, ghosts and reductions (else no MPI call in the loop)
+  bool friction = false;       // tangential springs (particle or wall friction > 0)
+  bool rolling = false;        // rolling resistance
+  bool moving_walls = false;   // any wall vibrates
+  bool canonical = true;       // sums in partner-id order (false: each pair once, scattered)
+  bool screen = false;         // a wire deck, a feed and sinks
+  bool several_ranks = false;  // slabs, ghosts and reductions (else no MPI call in the loop)
 
   std::string name() const {
     std::string n = "spheres";

@@ -52,29 +52,29 @@ struct SizeClass {
 };
 
 struct FeedSpec {
-  double mass_flow_rate = 0.0;  // kg/s, the whole width
-  double inlet_length = 0.0;    // m, from the upstream end
-  double drop_height = 0.0;     // m, of the centres above the deck
+  double mass_flow_rate = 0.0;              // kg/s, the whole width
+  double inlet_length = 0.0;                // m, from the upstream end
+  double drop_height = 0.0;                 // m, of the centres above the deck
   Eigen::Vector3d inlet_velocity{0, 0, 0};  // deck frame, relative to the deck, m/s
-  double random_velocity = 0.0;  // each component plus uniform(-this, this), m/s
+  double random_velocity = 0.0;             // each component plus uniform(-this, this), m/s
   int material = 0;
   std::vector<SizeClass> classes;
 };
 
 // [analysis]: the screening results of PHYSICS.md §4.
 struct AnalysisSpec {
-  int bins = 0;                         // along the mesh; 0 = one per pitch
-  int interval = 100;                   // steps between samples of hold-up and velocities
-  std::optional<double> steady_from;    // empty: "auto"
-  double block_duration = 1.0;          // s, for steady-state detection and the spread
-  bool fit = false;                     // fit the process models at the end (screendem fit)
+  int bins = 0;                       // along the mesh; 0 = one per pitch
+  int interval = 100;                 // steps between samples of hold-up and velocities
+  std::optional<double> steady_from;  // empty: "auto"
+  double block_duration = 1.0;        // s, for steady-state detection and the spread
+  bool fit = false;                   // fit the process models at the end (screendem fit)
 };
 
 // [parallel]: the slabs along x and their balance (DESIGN.md §3).
 struct ParallelSpec {
-  bool metis = true;                  // partitioner "metis", else "prefix" (exact 1-D split)
+  bool metis = true;                       // partitioner "metis", else "prefix" (exact 1-D split)
   std::int64_t rebalance_interval = 2000;  // steps, at least, between re-partitions
-  double imbalance_tolerance = 1.1;   // re-partition above this max/mean cost per rank
+  double imbalance_tolerance = 1.1;        // re-partition above this max/mean cost per rank
 };
 
 struct Scene {
@@ -107,7 +107,7 @@ struct Scene {
   ParallelSpec parallel;
   // [output]
   bool final_state = true;
-  double trace_interval = 0.0;  // s of simulated time; 0 = no trace
+  double trace_interval = 0.0;       // s of simulated time; 0 = no trace
   double snapshot_interval = 0.0;    // s; 0 = no particles.h5
   int compression = 4;               // deflate level of the snapshots, 0..9
   double checkpoint_interval = 0.0;  // s; 0 = a checkpoint at the end (and on exit 3) only

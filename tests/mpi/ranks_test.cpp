@@ -104,9 +104,9 @@ TEST(Ranks, MigrationKeepsEveryParticleOnceAndItsSprings) {
 TEST(Ranks, TooManyRanksForTheDeckIsRefused) {
   // a 0.136 m domain with a 6 cm cutoff holds two slabs at most
   const auto out = fresh_output_dir("too_many_ranks");
-  const auto r = run_screendem_ranks(3, {"run", config_path("validation/A1.toml"), "--out",
-                                         out.string(), "--set", "simulation.skin=0.05", "--set",
-                                         "screen.periodic_width=false"});
+  const auto r = run_screendem_ranks(
+      3, {"run", config_path("validation/A1.toml"), "--out", out.string(), "--set",
+          "simulation.skin=0.05", "--set", "screen.periodic_width=false"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("use at most 2 ranks"), std::string::npos) << r.output;
 }

@@ -30,7 +30,8 @@ std::string config_path(const std::string& relative);
 std::filesystem::path fresh_output_dir(const std::string& name);
 
 // One column of a CSV file as text.
-std::vector<std::string> read_csv_text(const std::filesystem::path& path, const std::string& column);
+std::vector<std::string> read_csv_text(const std::filesystem::path& path,
+                                       const std::string& column);
 
 // A CSV file as columns of numbers keyed by header name (text cells read as NaN).
 std::map<std::string, std::vector<double>> read_csv(const std::filesystem::path& path);

@@ -33,7 +33,8 @@ TEST(ClumpMass, OverlappingSpheresCountTheLensOnce) {
   const MassProperties p = mass_properties(builtin_template("dimer", 1.5).members);
   const double sphere = 4.0 / 3.0 * pi, lens = pi * (4 + d) * (2 - d) * (2 - d) / 12;
   EXPECT_NEAR(p.volume, 2 * sphere - lens, 0.005 * (2 * sphere - lens));
-  // axial moment: two spheres' 2/5 V r^2 minus the lens (two caps, each pi h^3 (20 - 15 h + 3 h^2) / 30)
+  // axial moment: two spheres' 2/5 V r^2 minus the lens (two caps, each pi h^3 (20 - 15 h + 3 h^2)
+  // / 30)
   const double cap = pi * h * h * h * (20 - 15 * h + 3 * h * h) / 30;
   const double axial = 2 * 0.4 * sphere - 2 * cap;
   EXPECT_NEAR(p.principal_moments[0], axial, 0.005 * axial);

@@ -36,8 +36,7 @@ std::pair<std::string, int> variant_of(const std::string& name, const std::strin
 }
 
 void expect_refused(const std::string& name, const std::string& from, const std::string& to,
-                    const std::string& message,
-                    const std::string& config = "validation/N3.toml") {
+                    const std::string& message, const std::string& config = "validation/N3.toml") {
   const auto [path, line] = variant_of(name, from, to, config);
   for (std::string command : {"check", "run"}) {
     std::vector<std::string> args{command, path};
@@ -137,8 +136,10 @@ TEST(ConfigErrors, ScreenGeometryAndFeedAreChecked) {
   expect_refused("fractions_not_one", "mass_fraction = 0.4", "mass_fraction = 0.5",
                  "the mass fractions sum to 1.1; they must sum to 1", screen);
   expect_refused("wire_thicker_than_pitch", "wire_diameter = 0.0015",
-                 "wire_diameter = 0.008\npitch = 0.0075", "thicker than the pitch 0.0075 m", screen);
-  expect_refused("pitch_disagrees", "wire_diameter = 0.0015", "pitch = 0.008\nwire_diameter = 0.0015",
+                 "wire_diameter = 0.008\npitch = 0.0075", "thicker than the pitch 0.0075 m",
+                 screen);
+  expect_refused("pitch_disagrees", "wire_diameter = 0.0015",
+                 "pitch = 0.008\nwire_diameter = 0.0015",
                  "screen.pitch: is 0.008 m, but aperture + wire_diameter = 0.0075 m", screen);
   expect_refused("wire_shape", "wire_shape = \"round\"", "wire_shape = \"oval\"",
                  "allowed: \"round\" or \"square\"", screen);
@@ -159,8 +160,9 @@ TEST(ConfigErrors, ShapesAreChecked) {
   const auto ok = run_screendem({"check", path});
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
   // two touching spheres: sieve / volume-equivalent diameter 2 / (2 cbrt 2) = 0.7937
-  EXPECT_NE(ok.output.find("shape d                2 spheres; sieve / volume-equivalent diameter 0.79"),
-            std::string::npos)
+  EXPECT_NE(
+      ok.output.find("shape d                2 spheres; sieve / volume-equivalent diameter 0.79"),
+      std::string::npos)
       << ok.output;
   // the message points at the offending key, two lines into the inserted [[shapes]] table
   for (const auto& [name, member, message] :

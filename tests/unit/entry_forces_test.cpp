@@ -1,11 +1,12 @@
 // Pass 2 of the pair kernel in four and eight lanes gives the portable loop's results bit for bit
 // (the time loop runs the widest the machine has; this compares all of them on one machine).
 
+#include "contact/entry_forces.hpp"
+
 #include <gtest/gtest.h>
 
 #include <vector>
 
-#include "contact/entry_forces.hpp"
 #include "random_packing.hpp"
 
 namespace screendem {
@@ -18,9 +19,10 @@ struct Results {
   }
   EntryForceArrays arrays(const NeighbourList& list) {
     return {list.damping.data(), list.shear_x.data(), list.shear_y.data(), list.shear_z.data(),
-            v[0].data(),  v[1].data(),  v[2].data(),  v[3].data(),  v[4].data(),  v[5].data(),
-            v[6].data(),  v[7].data(),  v[8].data(),  v[9].data(),  v[10].data(), v[11].data(),
-            v[12].data(), v[13].data(), v[14].data(), v[15].data()};
+            v[0].data(),         v[1].data(),         v[2].data(),         v[3].data(),
+            v[4].data(),         v[5].data(),         v[6].data(),         v[7].data(),
+            v[8].data(),         v[9].data(),         v[10].data(),        v[11].data(),
+            v[12].data(),        v[13].data(),        v[14].data(),        v[15].data()};
   }
 };
 

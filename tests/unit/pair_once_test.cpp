@@ -66,9 +66,9 @@ TEST(PairOnce, EdgeSumsAndRunawaysAreThoseOfAPlainLoopOverEveryEntry) {
     bool runaway = false;
     for (std::uint32_t e = before.list.offset[i]; e < before.list.offset[i + 1]; ++e) {
       double sx = before.list.shear_x[e], sy = before.list.shear_y[e], sz = before.list.shear_z[e];
-      const PairResult<double> r = pair_force<true, false>(
-          before.p.view[i], before.p.view[before.list.partner[e]], before.list.damping[e], sx, sy,
-          sz, before.constants);
+      const PairResult<double> r =
+          pair_force<true, false>(before.p.view[i], before.p.view[before.list.partner[e]],
+                                  before.list.damping[e], sx, sy, sz, before.constants);
       ex += r.ex, ey += r.ey, ez += r.ez;
       runaway |= r.excess > 0.0;
     }

@@ -2,11 +2,12 @@
 // springs bit for bit (the time loop runs the widest the machine has; this compares all of them on
 // one machine).
 
+#include "contact/touch_test.hpp"
+
 #include <gtest/gtest.h>
 
 #include <vector>
 
-#include "contact/touch_test.hpp"
 #include "random_packing.hpp"
 
 namespace screendem {

@@ -46,7 +46,9 @@ std::map<std::string, std::map<std::string, std::string>> accuracy_rows() {
   return rows;
 }
 
-double number(const std::string& cell) { return cell == "nan" ? NAN : std::stod(cell); }
+double number(const std::string& cell) {
+  return cell == "nan" ? NAN : std::stod(cell);
+}
 
 // The finished runs' summary.json of one case.
 std::vector<nlohmann::json> summaries(const std::string& name) {

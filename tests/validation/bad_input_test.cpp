@@ -302,7 +302,9 @@ TEST(FullDisk, AFailedWriteStopsTheRunWithItsReasonKeepingTheLastCheckpoint) {
   expect_full_disk_survived(1);
 }
 
-TEST(FullDisk, AFailedWriteStopsEveryRankWithExit5) { expect_full_disk_survived(2); }
+TEST(FullDisk, AFailedWriteStopsEveryRankWithExit5) {
+  expect_full_disk_survived(2);
+}
 
 // `check` said one step fewer than `run` takes where the end time is not a whole number of steps.
 TEST(CheckAndRun, CountTheSameSteps) {

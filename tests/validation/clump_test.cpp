@@ -29,8 +29,9 @@ TEST(Clumps, DimerDroppedFlatRestsFlatOnHalfItsWeightEach) {
   ASSERT_EQ(s.at("z").size(), 2u);
   const double r = 0.0025, clump = 2 * 2500.0 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   // each member's overlap holds half the clump: k delta = M g / 2
-  for (double z : s.at("z")) EXPECT_NEAR(1e5 * (r - z), 0.5 * clump * 9.81, 1e-6 * 0.5 * clump * 9.81);
-  EXPECT_EQ(s.at("z")[0], s.at("z")[1]);  // flat to the last bit
+  for (double z : s.at("z"))
+    EXPECT_NEAR(1e5 * (r - z), 0.5 * clump * 9.81, 1e-6 * 0.5 * clump * 9.81);
+  EXPECT_EQ(s.at("z")[0], s.at("z")[1]);                   // flat to the last bit
   EXPECT_NEAR(s.at("x")[1] - s.at("x")[0], 2 * r, 1e-12);  // still touching: rigid
 }
 
@@ -43,8 +44,8 @@ TEST(Clumps, RodThinnerThanTheApertureButLongerPassesEndOnNotFlat) {
   // three lenses of 5 pi r^3 / 12 each, V = 49 pi r^3 / 12
   const double mass = 2500.0 * 49.0 / 12.0 * std::numbers::pi * std::pow(0.0045, 3);
   EXPECT_NEAR(events.at("mass_kg")[0], mass, 0.005 * mass);
-  const auto flat =
-      run("clump_rod_flat", "validation/clump_aperture.toml", {"particles.0.orientation_angle_deg=0.0"});
+  const auto flat = run("clump_rod_flat", "validation/clump_aperture.toml",
+                        {"particles.0.orientation_angle_deg=0.0"});
   EXPECT_EQ(read_json(flat / "summary.json")["particles_underflow"], 0);
   const auto s = read_csv(flat / "final_state.csv");
   ASSERT_EQ(s.at("z").size(), 4u);
@@ -68,8 +69,8 @@ TEST(Clumps, FedClumpsKeepTheMassBalanceAndCube8sStayOnTheDeck) {
   const auto b = read_csv(out / "results" / "mass_balance.csv");
   for (std::size_t i = 0; i < b.at("t_s").size(); ++i) {
     // a clump counts once, and its mass once: exact in the balance's integer units
-    ASSERT_EQ(b.at("fed")[i], b.at("on_deck")[i] + b.at("underflow")[i] + b.at("overflow")[i] +
-                                  b.at("escaped")[i]);
+    ASSERT_EQ(b.at("fed")[i],
+              b.at("on_deck")[i] + b.at("underflow")[i] + b.at("overflow")[i] + b.at("escaped")[i]);
     ASSERT_NEAR(b.at("fed_kg")[i],
                 b.at("on_deck_kg")[i] + b.at("underflow_kg")[i] + b.at("overflow_kg")[i] +
                     b.at("escaped_kg")[i],

@@ -1,6 +1,7 @@
 // Checkpoint and restart (DESIGN.md §4, VALIDATION.md "Restart") through `screendem run`: a run
 // continued from a checkpoint ends bit for bit where the uninterrupted run does; a run killed while
-// it writes a checkpoint restarts from the previous one; foreign and damaged checkpoints are refused.
+// it writes a checkpoint restarts from the previous one; foreign and damaged checkpoints are
+// refused.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -38,17 +39,18 @@ TEST(Restart, ContinuesBitForBit) {
   const auto whole = run("restart_whole", {"--end-time", "0.8"});
   const auto first = run("restart_first", {"--end-time", "0.4"});
   ASSERT_TRUE(std::filesystem::exists(first / "checkpoint.h5"));
-  const auto second = run("restart_second",
-                          {"--end-time", "0.8", "--restart", (first / "checkpoint.h5").string()});
+  const auto second =
+      run("restart_second", {"--end-time", "0.8", "--restart", (first / "checkpoint.h5").string()});
   EXPECT_EQ(digest(second), digest(whole));
   for (const auto& f : compared) EXPECT_EQ(file_text(second / f), file_text(whole / f)) << f;
-  EXPECT_EQ(read_json(second / "summary.json")["steps"], read_json(whole / "summary.json")["steps"]);
+  EXPECT_EQ(read_json(second / "summary.json")["steps"],
+            read_json(whole / "summary.json")["steps"]);
 }
 
 TEST(Restart, CheckpointsOnTheWayChangeNothing) {
   const auto plain = run("checkpoints_none", {"--end-time", "0.5"});
-  const auto often = run("checkpoints_often",
-                         {"--end-time", "0.5", "--set", "output.checkpoint_interval=0.05"});
+  const auto often =
+      run("checkpoints_often", {"--end-time", "0.5", "--set", "output.checkpoint_interval=0.05"});
   EXPECT_EQ(digest(often), digest(plain));
 }
 
@@ -83,8 +85,8 @@ TEST(Restart, AKillDuringACheckpointWriteLeavesThePreviousOneValid) {
   ASSERT_TRUE(killed) << "never saw a checkpoint being written";
   ASSERT_TRUE(WIFSIGNALED(status));
   // the half-written one is left behind under its temporary name; the previous one restarts
-  const auto resumed = run("kill_resumed", {"--end-time", "0.6", "--restart",
-                                            (out / "checkpoint.h5").string()});
+  const auto resumed =
+      run("kill_resumed", {"--end-time", "0.6", "--restart", (out / "checkpoint.h5").string()});
   EXPECT_EQ(digest(resumed), digest(whole));
   for (const auto& f : compared) EXPECT_EQ(file_text(resumed / f), file_text(whole / f)) << f;
 }
@@ -100,9 +102,8 @@ TEST(Restart, ForeignAndDamagedCheckpointsAreRefused) {
   EXPECT_NE(r.output.find("contact.friction = 0.2999"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("0.5 in the checkpoint"), std::string::npos) << r.output;
   // another deck
-  r = run_screendem({"run", config_path(section), "--out",
-                     fresh_output_dir("refuse_deck").string(), "--set", "screen.wire_shape=\"square\"",
-                     "--restart", checkpoint.string()});
+  r = run_screendem({"run", config_path(section), "--out", fresh_output_dir("refuse_deck").string(),
+                     "--set", "screen.wire_shape=\"square\"", "--restart", checkpoint.string()});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("screen.wire_shape = 'square' here, 'round' in the checkpoint"),
             std::string::npos)

@@ -12,7 +12,9 @@ namespace {
 
 constexpr double g = 9.81, density = 2500.0, stiffness = 1.0e5;
 
-double sphere_mass(double r) { return density * 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+double sphere_mass(double r) {
+  return density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+}
 
 std::map<std::string, std::vector<double>> run_final_state(const std::string& name,
                                                            const std::string& config,
@@ -39,9 +41,9 @@ TEST(W1, SphereRestsOnTwoRoundWires) {
 TEST(W1, SphereRestsOnTheEdgesOfTwoSquareWires) {
   // square wires of side 2 mm: the sphere touches the two inner top edges, 4 mm from its centre
   // line across and 1 mm above the axes' plane, so the normal is 3:4 and N = m g / (2 * 3/5)
-  const auto s = run_final_state("W1_square", "validation/W1.toml",
-                                 {"screen.wire_shape=\"square\"",
-                                  "particles.0.position=[0.025, 0.015, 0.0041]"});
+  const auto s = run_final_state(
+      "W1_square", "validation/W1.toml",
+      {"screen.wire_shape=\"square\"", "particles.0.position=[0.025, 0.015, 0.0041]"});
   const double r = 0.005, h = s.at("z")[0];
   const double force = sphere_mass(r) * g / (2 * 0.6);
   const double distance = r - force / stiffness;
@@ -51,8 +53,8 @@ TEST(W1, SphereRestsOnTheEdgesOfTwoSquareWires) {
 
 TEST(A1, SphereSlightlySmallerThanTheApertureFallsThroughWithoutContact) {
   const auto out = fresh_output_dir("A1_pass");
-  const auto r = run_screendem(
-      {"run", config_path("validation/A1.toml"), "--out", out.string(), "--quiet"});
+  const auto r =
+      run_screendem({"run", config_path("validation/A1.toml"), "--out", out.string(), "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto events = read_csv(out / "results" / "events.csv");
   ASSERT_EQ(events.at("id").size(), 1u);
@@ -74,9 +76,9 @@ TEST(A1, SphereSlightlySmallerThanTheApertureFallsThroughWithoutContact) {
 
 TEST(A1, SphereSlightlyLargerThanTheApertureIsRetainedOnFourWires) {
   const auto out = fresh_output_dir("A1_retain");
-  const auto r = run_screendem({"run", config_path("validation/A1.toml"), "--out", out.string(),
-                                "--quiet", "--set", "particles.0.radius=0.00505", "--set",
-                                "simulation.end_time=1.0"});
+  const auto r =
+      run_screendem({"run", config_path("validation/A1.toml"), "--out", out.string(), "--quiet",
+                     "--set", "particles.0.radius=0.00505", "--set", "simulation.end_time=1.0"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(read_json(out / "summary.json")["particles_underflow"], 0);
   const auto s = read_csv(out / "final_state.csv");
@@ -104,8 +106,8 @@ constexpr double frequency = 15.0, amplitude = 0.004, stroke = std::numbers::pi 
 constexpr double radius = 0.005, plate_top = 0.001;
 
 double gap(double t, double z) {
-  return z - radius - plate_top - amplitude * std::sin(2 * std::numbers::pi * frequency * t) *
-                                      std::sin(stroke);
+  return z - radius - plate_top -
+         amplitude * std::sin(2 * std::numbers::pi * frequency * t) * std::sin(stroke);
 }
 
 TEST(V, TransportVelocityOnTheVibratingDeck) {
@@ -134,9 +136,9 @@ TEST(V, SphereAtRestOnTheDeckLiftsOffAtAsinOneOverKv) {
   // moving with the deck from t = 0, it lifts off when the deck's downward acceleration first
   // exceeds g: phase asin(1/K_v) = 22.98 deg (later lift-offs follow the e = 0.1 bounce instead)
   const auto out = fresh_output_dir("V_deck_lift_off");
-  const auto r = run_screendem({"run", config_path("validation/V_deck.toml"), "--out",
-                                out.string(), "--quiet", "--set", "simulation.end_time=0.01",
-                                "--set", "output.trace_interval=1e-5"});
+  const auto r =
+      run_screendem({"run", config_path("validation/V_deck.toml"), "--out", out.string(), "--quiet",
+                     "--set", "simulation.end_time=0.01", "--set", "output.trace_interval=1e-5"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto trace = read_csv(out / "trace.csv");
   const auto& t = trace.at("t");
@@ -150,11 +152,11 @@ TEST(V, SphereAtRestOnTheDeckLiftsOffAtAsinOneOverKv) {
 
 TEST(V, BelowThrowNumberOneTheSphereStaysOnTheDeck) {
   const auto out = fresh_output_dir("V_deck_no_throw");
-  const auto r = run_screendem(
-      {"run", config_path("validation/V_deck.toml"), "--out", out.string(), "--quiet", "--set",
-       "screen.vibration.amplitude=0.001", "--set", "particles.0.velocity=[0.0666432, 0.0, "
-                                                     "0.0666432]",
-       "--set", "simulation.end_time=1.0"});
+  const auto r = run_screendem({"run", config_path("validation/V_deck.toml"), "--out", out.string(),
+                                "--quiet", "--set", "screen.vibration.amplitude=0.001", "--set",
+                                "particles.0.velocity=[0.0666432, 0.0, "
+                                "0.0666432]",
+                                "--set", "simulation.end_time=1.0"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto trace = read_csv(out / "trace.csv");
   for (std::size_t i = 0; i < trace.at("t").size(); ++i) {
@@ -165,8 +167,8 @@ TEST(V, BelowThrowNumberOneTheSphereStaysOnTheDeck) {
 }
 
 TEST(Inclination, SphereSlidesDownTheInclinedFeedPlateAtGSinAlphaMinusMuGCosAlpha) {
-  // the V deck at rest, inclined 20 deg, wall friction 0.1 < tan 20 deg, rotation locked: gravity in
-  // the deck frame is g (sin a, 0, -cos a), so the sphere slides at a = g (sin a - mu cos a)
+  // the V deck at rest, inclined 20 deg, wall friction 0.1 < tan 20 deg, rotation locked: gravity
+  // in the deck frame is g (sin a, 0, -cos a), so the sphere slides at a = g (sin a - mu cos a)
   const double alpha = 20.0 * std::numbers::pi / 180.0, mu = 0.1, t = 0.2;
   const auto s = run_final_state(
       "inclination", "validation/V_deck.toml",

@@ -97,8 +97,8 @@ TEST_F(ScreenSection, SummaryCarriesTheContractKeys) {
   for (const char* key :
        {"version", "ranks", "steps", "sim_time_s", "wall_time_s", "particle_steps_per_second",
         "particles_final", "mass_fed_kg", "mass_underflow_kg", "mass_overflow_kg",
-        "mass_escaped_kg", "mass_on_deck_kg", "state_digest", "size_classes",
-        "steady_state_from_s", "load_balance", "kernel_variant"})
+        "mass_escaped_kg", "mass_on_deck_kg", "state_digest", "size_classes", "steady_state_from_s",
+        "load_balance", "kernel_variant"})
     EXPECT_TRUE(s.contains(key)) << key;
   ASSERT_EQ(s["size_classes"].size(), 3u);
   for (const auto& c : s["size_classes"])
@@ -124,9 +124,8 @@ TEST(ScreenBalance, FedEqualsOnDeckPlusUnderflowPlusOverflowPlusEscapedAtEverySt
   // a 4-pitch mesh fed over the plate and the mesh, so that all sinks act within 0.6 s
   const auto out = fresh_output_dir("screen_balance");
   const auto r = run_screendem({"run", config_path(section), "--out", out.string(), "--quiet",
-                                "--set", "simulation.end_time=0.6", "--set",
-                                "screen.length=0.03", "--set", "feed.inlet_length=0.09", "--set",
-                                "analysis.interval=1"});
+                                "--set", "simulation.end_time=0.6", "--set", "screen.length=0.03",
+                                "--set", "feed.inlet_length=0.09", "--set", "analysis.interval=1"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto b = read_csv(out / "results" / "mass_balance.csv");
   const auto summary = read_json(out / "summary.json");
@@ -146,17 +145,17 @@ TEST(ScreenBalance, FedEqualsOnDeckPlusUnderflowPlusOverflowPlusEscapedAtEverySt
   EXPECT_GT(b.at("overflow").back(), 0);
   // every removal is an event, with a unique id
   const auto events = read_csv(out / "results" / "events.csv");
-  EXPECT_EQ(events.at("id").size(), b.at("underflow").back() + b.at("overflow").back() +
-                                        b.at("escaped").back());
+  EXPECT_EQ(events.at("id").size(),
+            b.at("underflow").back() + b.at("overflow").back() + b.at("escaped").back());
   std::set<double> ids(events.at("id").begin(), events.at("id").end());
   EXPECT_EQ(ids.size(), events.at("id").size());
 }
 
 TEST(ScreenSquareWires, SquareWiresScreenToo) {
   const auto out = fresh_output_dir("screen_square");
-  const auto r = run_screendem({"run", config_path(section), "--out", out.string(), "--quiet",
-                                "--set", "screen.wire_shape=\"square\"", "--set",
-                                "simulation.end_time=1.5"});
+  const auto r =
+      run_screendem({"run", config_path(section), "--out", out.string(), "--quiet", "--set",
+                     "screen.wire_shape=\"square\"", "--set", "simulation.end_time=1.5"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto s = read_json(out / "summary.json");
   EXPECT_EQ(s["mass_escaped_kg"].get<double>(), 0.0);

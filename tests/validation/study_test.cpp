@@ -65,9 +65,13 @@ std::vector<std::map<std::string, std::string>> read_rows(const fs::path& path) 
   return rows;
 }
 
-double number(const std::string& cell) { return cell == "nan" ? std::nan("") : std::stod(cell); }
+double number(const std::string& cell) {
+  return cell == "nan" ? std::nan("") : std::stod(cell);
+}
 
-double json_number(const nlohmann::json& j) { return j.is_null() ? std::nan("") : j.get<double>(); }
+double json_number(const nlohmann::json& j) {
+  return j.is_null() ? std::nan("") : j.get<double>();
+}
 
 void expect_same(double expected, double actual, const std::string& what) {
   if (std::isnan(expected))
