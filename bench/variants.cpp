@@ -73,8 +73,8 @@ int main(int argc, char** argv) {
   {
     Scene s = base;
     // a floor vibrating by a nanometre: the moving-wall kernel on the same bed
-    s.walls.front().amplitude = 1e-9;
-    s.walls.front().frequency = 15.0;
+    s.walls.front().motion.amplitude = 1e-9;
+    s.walls.front().motion.frequency = 15.0;
     variants.push_back({"vibrating floor", s});
   }
   variants.push_back({"clumps of one sphere", as_clumps(base)});

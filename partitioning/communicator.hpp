@@ -8,6 +8,8 @@
 #include <cstring>
 #include <vector>
 
+#include "particles/bytes.hpp"  // the messages' format
+
 namespace screendem {
 
 class Communicator {
@@ -60,20 +62,5 @@ class MpiSession {
  private:
   bool initialised_here_ = false;
 };
-
-// Raw bytes of trivially copyable values, for the messages above.
-template <class T>
-void append_bytes(std::vector<std::byte>& out, const T& value) {
-  const std::size_t at = out.size();
-  out.resize(at + sizeof(T));
-  std::memcpy(out.data() + at, &value, sizeof(T));
-}
-template <class T>
-T read_bytes(const std::byte*& in) {
-  T value;
-  std::memcpy(&value, in, sizeof(T));
-  in += sizeof(T);
-  return value;
-}
 
 }  // namespace screendem

@@ -38,13 +38,8 @@ void Decomposition::migrate(ParticleStore& p, ContactHistory& history,
     const auto first = std::lower_bound(history.owner.begin(), history.owner.end(), id);
     const auto last = std::upper_bound(first, history.owner.end(), id);
     append_bytes(out, static_cast<std::uint64_t>(last - first));
-    for (auto it = first; it != last; ++it) {
-      const auto k = static_cast<std::size_t>(it - history.owner.begin());
-      append_bytes(out, history.partner[k]);
-      append_bytes(out, history.shear_x[k]);
-      append_bytes(out, history.shear_y[k]);
-      append_bytes(out, history.shear_z[k]);
-    }
+    for (auto it = first; it != last; ++it)
+      history.pack_row(static_cast<std::size_t>(it - history.owner.begin()), out);
   }
   if (any) p.compact(keep);
   const std::vector<std::byte> received = comm_.exchange(outgoing);
@@ -53,15 +48,8 @@ void Decomposition::migrate(ParticleStore& p, ContactHistory& history,
   const std::byte* end = in + received.size();
   while (in < end) {
     in = p.unpack(in);
-    const GlobalId id = p.id[p.size() - 1];
     const auto rows = read_bytes<std::uint64_t>(in);
-    for (std::uint64_t k = 0; k < rows; ++k) {
-      history.owner.push_back(id);
-      history.partner.push_back(read_bytes<GlobalId>(in));
-      history.shear_x.push_back(read_bytes<double>(in));
-      history.shear_y.push_back(read_bytes<double>(in));
-      history.shear_z.push_back(read_bytes<double>(in));
-    }
+    for (std::uint64_t k = 0; k < rows; ++k) in = history.unpack_row(in);
   }
   history.sort();
 }

@@ -11,7 +11,16 @@ target_include_directories(screendem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${P
 target_link_libraries(screendem_core PUBLIC Eigen3::Eigen fmt::fmt)
 
 # the time loop, over the core, the decomposition and the screening analysis
-add_library(screendem_solver simulation.cpp simulation_bodies.cpp)
+add_library(screendem_solver
+  scene_facts.cpp
+  time_step_plan.cpp
+  simulation.cpp
+  simulation_bodies.cpp
+  particle_creation.cpp
+  time_step.cpp
+  neighbours_and_removals.cpp
+  load_balance.cpp
+  checkpoint_codec.cpp)
 target_link_libraries(screendem_solver PUBLIC screendem_core screendem_analysis
                       screendem_partitioning)
 

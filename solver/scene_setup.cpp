@@ -42,7 +42,7 @@ void refuse_meaningless_steps(const LoadedScene& loaded, const std::string& conf
         fmt::format("{} would take {:.3g} steps to simulation.end_time = {:g} s; allowed: at most "
                     "{:g} steps",
                     source, scene.end_time / step.time_step, scene.end_time, most_steps));
-  if (scene.screen && scene.screen->frequency > 0.0) {
+  if (scene.screen && scene.screen->stroke().moves()) {
     constexpr double fewest_per_period = 20.0;
     const double per_period = 1.0 / (scene.screen->frequency * step.time_step);
     if (per_period < fewest_per_period)

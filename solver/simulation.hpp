@@ -21,12 +21,16 @@
 #include "contact/pair_contact.hpp"
 #include "contact/wall_contact.hpp"
 #include "geometry/plane_wall.hpp"
+#include "integrator.hpp"
 #include "particles/neighbour_list.hpp"
 #include "particles/particle_store.hpp"
 #include "partitioning/decomposition.hpp"
+#include "phase_times.hpp"
 #include "scene/feeder.hpp"
 #include "scene/kernel_variant.hpp"
 #include "scene/scene.hpp"
+#include "scene_facts.hpp"
+#include "time_step_plan.hpp"
 
 namespace screendem {
 
@@ -51,41 +55,6 @@ struct InitialOverlap : std::invalid_argument {
 // The config entry ("particles.k" or "lattices.k") particle id comes from, and how to say it.
 std::pair<std::string, std::string> entry_of_particle(const Scene& scene, GlobalId id);
 
-// Wall-clock seconds spent per phase of the step.
-struct PhaseTimes {
-  double neighbour = 0.0, contacts = 0.0, integration = 0.0;
-  double wall_contacts = 0.0;  // the part of contacts spent on walls and the deck
-  double screen = 0.0;         // feed and samples
-  double halo = 0.0;           // several ranks: ghost refresh and the step's flag reductions
-};
-
-// What the scene needs before the first step: time step and its limits (also printed by check).
-struct TimeStepReport {
-  struct Duration {
-    std::string pair;  // e.g. "particle-particle r=0.0025+0.0025"
-    double reduced_mass, contact_duration, stability_limit;
-  };
-  std::vector<Duration> durations;
-  double shortest_contact_duration = 0.0;
-  double stability_limit = 0.0;
-  double time_step = 0.0;
-  bool automatic = true;
-  // "auto" with a time_step_fraction that would put the step above the stability limit: the step
-  // is capped at stable_share of the limit (`check` and `run` say so)
-  bool capped = false;
-  static constexpr double stable_share = 0.9;
-};
-
-TimeStepReport plan_time_step(const Scene& scene);
-// The kernel variant the scene needs.
-KernelVariant choose_variant(const Scene& scene);
-// Number of particles the scene starts with.
-std::size_t particle_count(const Scene& scene);
-// Throws std::invalid_argument naming the limit when the time step is above it.
-void require_stable(const TimeStepReport& plan);
-// The Verlet skin the scene runs with: simulation.skin, or half the smallest radius.
-double neighbour_skin(const Scene& scene);
-
 // Where the mass went; fed = on deck + underflow + overflow + escaped at every step, exactly:
 // masses are counted in the integer units of analysis/fixed_point.hpp.
 struct MassBalance {
@@ -99,6 +68,15 @@ struct MassBalance {
            : k == ExitKind::overflow ? overflow_mass
                                      : escaped_mass;
   }
+  // its wire format (the sums over ranks, the checkpoint): the fields in this order
+  static constexpr std::size_t fields = 8;
+  std::array<std::int64_t, fields> values() const {
+    return {fed,      underflow,      overflow,      escaped,
+            fed_mass, underflow_mass, overflow_mass, escaped_mass};
+  }
+  static MassBalance from(const std::int64_t* v) {
+    return {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]};
+  }
 };
 
 // One sample of the balance (every analysis.interval steps of a screen run).
@@ -106,6 +84,16 @@ struct BalanceSample {
   double t;
   std::int64_t on_deck, on_deck_mass;
   MassBalance balance;
+  // its counts' wire format (t apart): on_deck, on_deck_mass, then the balance's
+  static constexpr std::size_t fields = 2 + MassBalance::fields;
+  void append_counts(std::vector<std::int64_t>& out) const {
+    out.push_back(on_deck);
+    out.push_back(on_deck_mass);
+    for (std::int64_t v : balance.values()) out.push_back(v);
+  }
+  static BalanceSample from(double at, const std::int64_t* v) {
+    return {at, v[0], v[1], MassBalance::from(v + 2)};
+  }
 };
 
 // A rigid multi-sphere particle: its members are spheres in the store (body = index + 1) whose
@@ -210,6 +198,8 @@ class Simulation {
   std::vector<std::int64_t> cell_costs() const;
   // Edge weights of the cell chain for METIS: the cost within a cutoff of each face.
   std::vector<std::int64_t> halo_traffic(const std::vector<std::int64_t>& cost) const;
+  // The slabs of these cell costs for that many ranks: METIS (parallel.metis) or the prefix split.
+  CellSplit partition(const std::vector<std::int64_t>& cost, int ranks) const;
   // Re-partitions when the cells' cost is out of balance (at rebuilds, at most every interval).
   void rebalance();
   // Clumps: the first half-step of the bodies (kick, drift, predicted velocities), then their
@@ -236,8 +226,26 @@ class Simulation {
   void feed_particles();
   // Adds a balance sample and a statistics sample.
   void sample_screen();
+  // The time step's verbs, in the order advance_variant runs them.
+  struct RemovalBox {  // particles outside it leave (the sinks move with the deck)
+    double lower[3], upper[3];
+  };
   template <class V>
   void advance_variant(std::int64_t steps);
+  RemovalBox removal_box() const;
+  // Kick and drift (bodies too), the step counted, the sinks moved with the deck, and the drift
+  // checked: whether some particle moved far enough for a rebuild or left the box.
+  template <class V>
+  DriftCheck integrate_first_half(RemovalBox& removal);
+  // Agreed on every rank: the particles outside removed, the list rebuilt, or the ghosts
+  // refreshed.
+  void update_neighbours(DriftCheck drift, const RemovalBox& removal);
+  // Pair, wall, deck contacts (and the bodies' sums) of the current state.
+  template <class V>
+  void compute_forces(const PairConstants& pair, const WallConstants& wall);
+  void integrate_second_half();
+  // The feed's insertions due now and the screen's samples.
+  void feed_and_sample();
   // Adds the wall and deck contacts to the pair sums of particles first .. last-1, stores them
   // and checks them.
   template <class V>
@@ -278,7 +286,8 @@ class Simulation {
   Eigen::Vector3d gravity_{0, 0, 0};  // in the frame the particles move in
   // screen scenes
   DeckConstants deck_;
-  double sink_depth_ = 0.0;  // a centre this far below the deck (z < -sink_depth) has passed
+  HarmonicMotion deck_motion_;  // the stroke every surface of the deck moves with
+  double sink_depth_ = 0.0;     // a centre this far below the deck (z < -sink_depth) has passed
   std::optional<Feeder> feeder_;
   std::optional<ScreeningRecord> record_;
   std::vector<BalanceSample> balance_samples_;

@@ -36,6 +36,10 @@ ClumpTemplate builtin_template(const std::string& name, double aspect, int count
   return t;
 }
 
+double sphere_mass(double radius, double density) {
+  return density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+}
+
 MassProperties mass_properties(const std::vector<MemberSphere>& members, int resolution) {
   if (members.empty()) throw std::invalid_argument("a clump needs at least one member sphere");
   Eigen::Vector3d lower = Eigen::Vector3d::Constant(INFINITY), upper = -lower;

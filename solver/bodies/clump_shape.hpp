@@ -40,6 +40,8 @@ struct MassProperties {
 // which are integrated on a grid of `resolution` voxels along the longest extent of the bounding
 // box (midpoint rule). Members that only touch are exact; overlaps come to about 0.1 % at 200.
 MassProperties mass_properties(const std::vector<MemberSphere>& members, int resolution = 200);
+// The mass of a sphere, kg (every sphere's mass in the scene comes from here).
+double sphere_mass(double radius, double density);
 
 // The template moved to its centre of mass, turned to its principal axes and scaled so that its
 // volume-equivalent diameter is `diameter`.

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "particles/bytes.hpp"
+
 namespace screendem {
 
 void ContactHistory::clear() {
@@ -10,6 +12,23 @@ void ContactHistory::clear() {
   shear_x.clear();
   shear_y.clear();
   shear_z.clear();
+}
+
+void ContactHistory::pack_row(std::size_t k, std::vector<std::byte>& out) const {
+  append_bytes(out, owner[k]);
+  append_bytes(out, partner[k]);
+  append_bytes(out, shear_x[k]);
+  append_bytes(out, shear_y[k]);
+  append_bytes(out, shear_z[k]);
+}
+
+const std::byte* ContactHistory::unpack_row(const std::byte* in) {
+  owner.push_back(read_bytes<GlobalId>(in));
+  partner.push_back(read_bytes<GlobalId>(in));
+  shear_x.push_back(read_bytes<double>(in));
+  shear_y.push_back(read_bytes<double>(in));
+  shear_z.push_back(read_bytes<double>(in));
+  return in;
 }
 
 void ContactHistory::sort() {

@@ -4,6 +4,7 @@
 // survives re-sorting, removals and (later) migration between ranks; it is also what a checkpoint
 // stores.
 
+#include <cstddef>
 #include <vector>
 
 #include "particles/neighbour_list.hpp"
@@ -16,6 +17,10 @@ struct ContactHistory {
   std::vector<double> shear_x, shear_y, shear_z;
   std::size_t size() const { return owner.size(); }
   void clear();
+  // Row k as bytes (owner, partner, spring: what migration sends and a checkpoint gathers); the
+  // row read back is appended.
+  void pack_row(std::size_t k, std::vector<std::byte>& out) const;
+  const std::byte* unpack_row(const std::byte* in);
   // Restores the (owner, partner) order after rows were appended (migration).
   void sort();
 };

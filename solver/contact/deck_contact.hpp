@@ -48,8 +48,8 @@ struct DeckConstants {
 // The deck's displacement and velocity at the current time (deck frame, y components are 0).
 struct DeckState {
   double sx = 0, sz = 0, ux = 0, uz = 0;
-  static DeckState at(const ScreenSpec& s, double t) {
-    const Eigen::Vector3d d = s.displacement(t), u = s.velocity(t);
+  static DeckState at(const HarmonicMotion& stroke, double t) {
+    const Eigen::Vector3d d = stroke.displacement(t), u = stroke.velocity(t);
     return {d.x(), d.z(), u.x(), u.z()};
   }
 };

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "contact/contact_edges.hpp"
 #include "contact/contact_law.hpp"
@@ -27,8 +28,8 @@ struct WallState {
   double nx = 0, ny = 0, nz = 1;  // unit normal
   double ux = 0, uy = 0, uz = 0;  // velocity, m/s
   static WallState at(const PlaneWall& wall, double t) {
-    const Eigen::Vector3d p = wall.point + wall.displacement(t);
-    const Eigen::Vector3d u = wall.velocity(t);
+    const Eigen::Vector3d p = wall.point + wall.motion.displacement(t);
+    const Eigen::Vector3d u = wall.motion.velocity(t);
     return {p.x(), p.y(), p.z(), wall.normal.x(), wall.normal.y(), wall.normal.z(),
             u.x(), u.y(), u.z()};
   }
@@ -74,18 +75,34 @@ inline void surface_contact(std::uint32_t i, double nx, double ny, double nz, do
   }
 }
 
+// The contacts of particles first .. last-1 with every plane wall, as the time step runs them:
+// each wall's overlaps for the whole block in one loop that vectorises, then the few that touch
+// one by one, adding into sums[k] for particle first + k (walls in order). A wall that no longer
+// touches forgets the particle's spring. overlap: scratch for last - first values.
 template <bool Friction, bool Rolling>
-inline void wall_contact(std::uint32_t i, std::size_t w, const WallState& s, ParticleStore& p,
-                         const WallConstants& c, ContactSum& sum) {
-  const double overlap =
-      p.radius[i] - ((p.x[i] - s.px) * s.nx + (p.y[i] - s.py) * s.ny + (p.z[i] - s.pz) * s.nz);
-  double* shear = Friction ? &p.wall_shear[3 * (i * p.walls + w)] : nullptr;
-  if (!(overlap > 0.0)) {
-    if constexpr (Friction) shear[0] = shear[1] = shear[2] = 0.0;
-    return;
+inline void wall_contacts(std::uint32_t first, std::uint32_t last,
+                          const std::vector<WallState>& walls, ParticleStore& p,
+                          const WallConstants& c, double* __restrict overlap, ContactSum* sums) {
+  const std::uint32_t n = last - first;
+  const double* __restrict x = p.x.data() + first;
+  const double* __restrict y = p.y.data() + first;
+  const double* __restrict z = p.z.data() + first;
+  const double* __restrict radius = p.radius.data() + first;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const WallState& s = walls[w];
+#pragma omp simd
+    for (std::uint32_t k = 0; k < n; ++k)
+      overlap[k] = radius[k] - ((x[k] - s.px) * s.nx + (y[k] - s.py) * s.ny + (z[k] - s.pz) * s.nz);
+    for (std::uint32_t k = 0; k < n; ++k) {
+      double* shear = Friction ? &p.wall_shear[3 * ((first + k) * p.walls + w)] : nullptr;
+      if (overlap[k] > 0.0) {
+        surface_contact<Friction, Rolling>(first + k, s.nx, s.ny, s.nz, overlap[k], s.ux, s.uy,
+                                           s.uz, shear, p, c, sums[k]);
+      } else if constexpr (Friction) {
+        shear[0] = shear[1] = shear[2] = 0.0;
+      }
+    }
   }
-  surface_contact<Friction, Rolling>(i, s.nx, s.ny, s.nz, overlap, s.ux, s.uy, s.uz, shear, p, c,
-                                     sum);
 }
 
 }  // namespace screendem

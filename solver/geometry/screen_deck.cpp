@@ -7,8 +7,8 @@ namespace screendem {
 ThrowTheory throw_theory(const ScreenSpec& s, double g) {
   ThrowTheory t;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const double beta = s.stroke_angle(), alpha = s.inclination();
-  t.throw_number = s.amplitude * s.omega() * s.omega() * std::sin(beta) / (g * std::cos(alpha));
+  const double beta = s.stroke_angle(), alpha = s.inclination(), omega = s.stroke().omega();
+  t.throw_number = s.amplitude * omega * omega * std::sin(beta) / (g * std::cos(alpha));
   const double kv = t.throw_number;
   if (!(kv > 1.0)) {
     t.lift_off_phase_deg = t.flight_phase_deg = nan;
@@ -36,8 +36,8 @@ ThrowTheory throw_theory(const ScreenSpec& s, double g) {
   const double flight = 0.5 * (lower + upper);
   t.flight_phase_deg = flight * 180.0 / std::numbers::pi;
   const double ratio = flight / (2.0 * std::numbers::pi);
-  t.transport_velocity = std::numbers::pi * s.amplitude * s.omega() * std::cos(beta) * ratio *
-                         ratio * (1.0 + std::tan(alpha) * std::tan(beta)) / kv;
+  t.transport_velocity = std::numbers::pi * s.amplitude * omega * std::cos(beta) * ratio * ratio *
+                         (1.0 + std::tan(alpha) * std::tan(beta)) / kv;
   return t;
 }
 

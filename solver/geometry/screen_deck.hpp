@@ -1,11 +1,14 @@
 #pragma once
 // The screen deck of PHYSICS.md §3 in the deck frame (x along the deck toward the discharge, y
 // across, z normal): a solid feed plate before x = 0, a wire mesh between x = 0 and x = L, a rigid
-// harmonic stroke s(t) = A sin(2 pi f t) e_s with e_s = (cos beta, 0, sin beta).
+// harmonic stroke s(t) = A sin(2 pi f t) e_s with e_s = (cos beta, 0, sin beta)
+// (harmonic_motion.hpp).
 
 #include <Eigen/Core>
 #include <cmath>
 #include <numbers>
+
+#include "geometry/harmonic_motion.hpp"
 
 namespace screendem {
 
@@ -30,18 +33,13 @@ struct ScreenSpec {
 
   double pitch() const { return aperture + wire_diameter; }
   double wire_radius() const { return 0.5 * wire_diameter; }
-  double omega() const { return 2.0 * std::numbers::pi * frequency; }
   double inclination() const { return inclination_deg * std::numbers::pi / 180.0; }
   double stroke_angle() const { return stroke_angle_deg * std::numbers::pi / 180.0; }
   Eigen::Vector3d stroke_direction() const {
     return {std::cos(stroke_angle()), 0.0, std::sin(stroke_angle())};
   }
-  Eigen::Vector3d displacement(double t) const {
-    return amplitude * std::sin(omega() * t) * stroke_direction();
-  }
-  Eigen::Vector3d velocity(double t) const {
-    return amplitude * omega() * std::cos(omega() * t) * stroke_direction();
-  }
+  // the deck's linear stroke, which the mesh, the feed plate and the deck's walls share
+  HarmonicMotion stroke() const { return {amplitude, frequency, stroke_direction()}; }
   // Lab gravity (along -z of the lab) seen in the deck frame: g (sin alpha, 0, -cos alpha).
   Eigen::Vector3d deck_gravity(const Eigen::Vector3d& lab_gravity) const {
     const double a = inclination();

@@ -20,7 +20,7 @@ Feeder::Feeder(const FeedSpec& feed, const ScreenSpec& screen, double density, s
     : feed_(feed), screen_(screen), seed_(seed), skin_(skin) {
   for (const auto& c : feed.classes) {
     double r = 0.5 * c.diameter;
-    double mass = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    double mass = sphere_mass(r, density);
     ClumpTemplate shape;
     Eigen::Vector3d moments = Eigen::Vector3d::Zero();
     if (c.shape >= 0) {

@@ -1,5 +1,6 @@
-// The particle-particle and particle-wall kernels on single configurations with hand-computed
-// forces, and the exact antisymmetry that makes results independent of which side computes a pair.
+// The particle-particle, particle-wall and particle-wire kernels the time step runs, on single
+// configurations with hand-computed forces, and the exact antisymmetry that makes results
+// independent of which side computes a pair.
 
 #include "contact/pair_contact.hpp"
 
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <random>
 
+#include "contact/deck_contact.hpp"
 #include "contact/wall_contact.hpp"
 
 namespace screendem {
@@ -178,13 +180,44 @@ TEST(WallContact, PlaneSpringDashpotAgainstAMovingWall) {
   p.wall_damping = {3.0};
   p.pvz = {-0.2};
   PlaneWall wall;
-  wall.amplitude = 0.001, wall.frequency = 10.0;  // velocity at t = 0: A 2 pi f = 0.0628 m/s up
-  const WallState state = WallState::at(wall, 0.0);
+  wall.motion.amplitude = 0.001,
+  wall.motion.frequency = 10.0;  // velocity at t = 0: A 2 pi f = 0.0628 m/s up
+  const std::vector<WallState> state{WallState::at(wall, 0.0)};
   ContactSum s;
-  wall_contact<false, false>(0, 0, state, p,
-                             WallConstants{ContactLaw{1e5, 0.5, 0.0, 0.0, 0.0}, 1e-6}, s);
+  double overlap = 0.0;
+  wall_contacts<false, false>(
+      0, 1, state, p, WallConstants{ContactLaw{1e5, 0.5, 0.0, 0.0, 0.0}, 1e-6}, &overlap, &s);
   const double vn = -0.2 - 0.001 * 2.0 * M_PI * 10.0;
   EXPECT_NEAR(s.fz, 1e5 * 1e-4 - 3.0 * vn, 1e-12);
+}
+
+// A sphere on a round wire along x of a deck in mid-stroke: the force is along the line from the
+// wire's axis to the centre, k_n overlap minus the dashpot on the normal velocity relative to the
+// deck's (the stroke's analytic velocity at t = 0: A 2 pi f along (cos 45, 0, sin 45)).
+TEST(DeckContact, ARoundWireOfAMovingDeckPushesAlongTheLineOfCentres) {
+  ScreenSpec screen;
+  screen.aperture = 0.01, screen.wire_diameter = 0.002, screen.width = 0.12;
+  screen.amplitude = 0.001, screen.frequency = 10.0, screen.stroke_angle_deg = 45.0;
+  const DeckConstants deck = DeckConstants::of(screen, 0);
+  const double r = 0.004, overlap = 1e-4, dy = 0.002;
+  const double distance = r + screen.wire_radius() - overlap;
+  const double dz = std::sqrt(distance * distance - dy * dy);
+  ParticleStore p;
+  p.resize(1);
+  p.x = {0.006}, p.y = {dy}, p.z = {dz};  // between the cross wires at x = 0 and 0.012
+  p.radius = {r};
+  p.wall_damping = {3.0};
+  p.pvz = {-0.1};
+  ContactSum s;
+  deck_contacts<false, false>(0, deck, DeckState::at(screen.stroke(), 0.0), p,
+                              WallConstants{ContactLaw{1e5, 0.5, 0.0, 0.0, 0.0}, 1e-6}, s);
+  const double ny = dy / distance, nz = dz / distance;
+  const double u = 0.001 * 2.0 * M_PI * 10.0 * std::sqrt(0.5);  // the deck's velocity along x, z
+  const double vn = (-0.1 - u) * nz;
+  const double fn = 1e5 * overlap - 3.0 * vn;
+  EXPECT_NEAR(s.fx, 0.0, 1e-15);
+  EXPECT_NEAR(s.fy, fn * ny, 1e-12);
+  EXPECT_NEAR(s.fz, fn * nz, 1e-12);
 }
 
 }  // namespace

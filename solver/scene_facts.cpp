@@ -1,0 +1,94 @@
+// Facts of a scene that several parts of the solver need: the spheres it can hold, how many it
+// starts with, its skin, its clumps and the kernel variant its physics needs.
+
+#include "scene_facts.hpp"
+
+#include <algorithm>
+#include <numbers>
+
+#include "bodies/clump_shape.hpp"
+
+namespace screendem {
+
+// (radius, mass) of every kind of sphere the scene can hold: explicit, lattices and feed classes.
+std::vector<std::pair<double, double>> sphere_kinds(const Scene& scene) {
+  std::vector<std::pair<double, double>> kinds;
+  for (const auto& s : scene.particles) {
+    const double density = scene.materials[s.material].density;
+    if (s.shape < 0) {
+      kinds.emplace_back(s.radius, sphere_mass(s.radius, density));
+      continue;
+    }
+    // a clump's members: their own radius, the whole clump's mass
+    const ClumpTemplate t = scaled_to(scene.shapes[s.shape], 2.0 * s.radius);
+    const double mass = density * mass_properties(t.members).volume;
+    for (const auto& m : t.members) kinds.emplace_back(m.radius, mass);
+  }
+  for (const auto& l : scene.lattices)
+    kinds.emplace_back(l.radius, sphere_mass(l.radius, scene.materials[l.material].density));
+  if (scene.feed)
+    for (const auto& c : scene.feed->classes) {
+      const double density = scene.materials[scene.feed->material].density;
+      if (c.shape < 0) {
+        kinds.emplace_back(0.5 * c.diameter, sphere_mass(0.5 * c.diameter, density));
+        continue;
+      }
+      const ClumpTemplate t = scaled_to(scene.shapes[c.shape], c.diameter);
+      const double mass = density * mass_properties(t.members).volume;
+      for (const auto& m : t.members) kinds.emplace_back(m.radius, mass);
+    }
+  std::sort(kinds.begin(), kinds.end());
+  kinds.erase(std::unique(kinds.begin(), kinds.end()), kinds.end());
+  return kinds;
+}
+
+// The largest distance of a member's centre from its clump's centre of mass over the clumps the
+// scene can hold (0 without clumps): how far outside its owner's slab a member can lie.
+double clump_reach(const Scene& scene) {
+  double reach = 0.0;
+  auto add = [&](int shape, double diameter) {
+    if (shape < 0) return;
+    for (const auto& m : scaled_to(scene.shapes[shape], diameter).members)
+      reach = std::max(reach, m.centre.norm());
+  };
+  for (const auto& s : scene.particles) add(s.shape, 2.0 * s.radius);
+  if (scene.feed)
+    for (const auto& c : scene.feed->classes) add(c.shape, c.diameter);
+  return reach;
+}
+
+bool scene_has_clumps(const Scene& scene) {
+  bool clumps = false;
+  for (const auto& s : scene.particles) clumps |= s.shape >= 0;
+  if (scene.feed)
+    for (const auto& c : scene.feed->classes) clumps |= c.shape >= 0;
+  return clumps;
+}
+
+KernelVariant choose_variant(const Scene& scene) {
+  KernelVariant v;
+  v.friction = scene.particle_law.friction > 0.0 || scene.wall_law.friction > 0.0;
+  v.rolling = scene.particle_law.rolling_friction > 0.0 || scene.wall_law.rolling_friction > 0.0;
+  v.moving_walls = std::any_of(scene.walls.begin(), scene.walls.end(),
+                               [](const PlaneWall& w) { return w.motion.moves(); });
+  v.canonical = scene.canonical_order;
+  v.screen = scene.screen.has_value();
+  v.moving_walls |= v.screen && scene.screen->stroke().moves();
+  return v;
+}
+
+std::size_t particle_count(const Scene& scene) {
+  std::size_t n = scene.particles.size();
+  for (const auto& l : scene.lattices)
+    n += static_cast<std::size_t>(l.counts[0]) * l.counts[1] * l.counts[2];
+  return n;
+}
+
+double neighbour_skin(const Scene& scene) {
+  if (scene.skin) return *scene.skin;
+  double min_radius = std::numeric_limits<double>::infinity();
+  for (const auto& kind : sphere_kinds(scene)) min_radius = std::min(min_radius, kind.first);
+  return 0.5 * (std::isfinite(min_radius) ? min_radius : 1.0);
+}
+
+}  // namespace screendem

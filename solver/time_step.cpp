@@ -1,0 +1,249 @@
+// The time step and its verbs (README, "The time step"), one instantiation per kernel variant.
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "contact/pair_contact.hpp"
+#include "contact/wall_contact.hpp"
+#include "integrator.hpp"
+#include "phase_times.hpp"
+#include "simulation.hpp"
+
+namespace screendem {
+
+namespace {
+
+template <bool Friction, bool Rolling, bool MovingWalls, bool Canonical, bool Screen>
+struct Variant {
+  static constexpr bool friction = Friction, rolling = Rolling, moving_walls = MovingWalls,
+                        canonical = Canonical, screen = Screen;
+};
+
+// One dispatch per call: each combination of the scene's physics is its own instantiation.
+template <bool... Chosen>
+struct VariantDispatch {
+  template <class Run>
+  static void run(const bool* flags, Run&& run_variant) {
+    if constexpr (sizeof...(Chosen) == 5) {
+      run_variant(Variant<Chosen...>{});
+    } else if (*flags) {
+      VariantDispatch<Chosen..., true>::run(flags + 1, run_variant);
+    } else {
+      VariantDispatch<Chosen..., false>::run(flags + 1, run_variant);
+    }
+  }
+};
+
+}  // namespace
+
+void Simulation::advance(std::int64_t steps) {
+  const bool flags[5] = {variant_.friction, variant_.rolling, variant_.moving_walls,
+                         variant_.canonical, variant_.screen};
+  VariantDispatch<>::run(flags, [&](auto v) { advance_variant<decltype(v)>(steps); });
+}
+
+template <class V>
+void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
+                              const std::vector<WallState>& wall_state, const DeckState& deck,
+                              const WallConstants& wall, ContactSum* sums) {
+  auto& p = particles_;
+  const std::uint32_t n = last - first;
+  // per particle: the plane walls in order, then the deck
+  wall_contacts<V::friction, V::rolling>(first, last, wall_state, p, wall, wall_overlap_.data(),
+                                         sums);
+  if constexpr (V::screen)
+    for (std::uint32_t k = 0; k < n; ++k)
+      deck_contacts<V::friction, V::rolling>(first + k, deck_, deck, p, wall, sums[k]);
+  double* __restrict fx = p.fx.data() + first;
+  double* __restrict fy = p.fy.data() + first;
+  double* __restrict fz = p.fz.data() + first;
+  double* __restrict tx = p.tx.data() + first;
+  double* __restrict ty = p.ty.data() + first;
+  double* __restrict tz = p.tz.data() + first;
+  double* __restrict ex = p.ex.data() + first;
+  double* __restrict ey = p.ey.data() + first;
+  double* __restrict ez = p.ez.data() + first;
+  bool bad = false;
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const ContactSum& sum = sums[k];
+    fx[k] = sum.fx, fy[k] = sum.fy, fz[k] = sum.fz;
+    tx[k] = sum.tx, ty[k] = sum.ty, tz[k] = sum.tz;
+    ex[k] = sum.ex, ey[k] = sum.ey, ez[k] = sum.ez;
+    bad |= sum.runaway || !std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz);
+  }
+  if (bad) [[unlikely]]
+    for (std::uint32_t k = 0; k < n; ++k) raise_if_bad(first + k, sums[k]);
+}
+
+void Simulation::raise_if_bad(std::uint32_t i, const ContactSum& sum) const {
+  const bool finite = std::isfinite(sum.fx + sum.fy + sum.fz + sum.tx + sum.ty + sum.tz);
+  if (sum.runaway || !finite)
+    throw NumericalFailure(
+        finite ? fmt::format("overlap of particle {} is above half the smaller radius",
+                             particles_.id[i])
+               : fmt::format("force on particle {} is not finite", particles_.id[i]),
+        particles_.id[i], step_);
+}
+
+void Simulation::raise_failures() {
+  const auto& comm = decomposition_->communicator();
+  const bool mine = pending_failure_.has_value();
+  if (!comm.any(mine ? 1u : 0u)) return;
+  // every rank learns the smallest failing particle id; the failing ranks keep their message
+  const double id = comm.min(mine ? static_cast<double>(pending_failure_->particle_id) : 1e300);
+  if (mine) throw *pending_failure_;
+  throw NumericalFailure(
+      fmt::format("numerical failure of particle {} on another rank", static_cast<GlobalId>(id)),
+      static_cast<GlobalId>(id), step_);
+}
+
+bool Simulation::pair_overlap_runs_away(std::uint32_t i, const PairConstants& pair) const {
+  const auto& p = particles_;
+  for (std::uint32_t e = list_.offset[i]; e < list_.offset[i + 1]; ++e) {
+    const std::uint32_t j = list_.partner[e];
+    double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+    minimum_image(dx, dy, dz, pair.box);
+    const double overlap = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+    if (overlap > 0.5 * std::min(p.radius[i], p.radius[j])) return true;
+  }
+  return false;
+}
+
+// The time step (velocity Verlet, PHYSICS.md §1) as its verbs, in the order LAMMPS's Verlet::run
+// has them: integrate the first half, decide and update the neighbours (removals, rebuild or ghost
+// refresh), compute the forces, integrate the second half, then feed and sample.
+template <class V>
+void Simulation::advance_variant(std::int64_t steps) {
+  RemovalBox removal = removal_box();
+  const CellBox& box = search_.box();
+  const PairConstants pair{scene_.particle_law,
+                           dt_,
+                           {{box.length(0), box.length(1), box.length(2)}, search_.inv_length()}};
+  const WallConstants wall{scene_.wall_law, dt_};
+  wall_state_.resize(walls_.size());
+
+  // steps == 0 computes the forces of the current state only (start-up); otherwise each pass is
+  // one whole step and the forces of the step before are reused, never recomputed (a second
+  // evaluation would advance the springs twice, and the result would depend on how the run is cut
+  // into calls)
+  for (std::int64_t s = steps == 0 ? 0 : 1; s <= steps; ++s) {
+    if (s > 0) {
+      const DriftCheck drift = integrate_first_half<V>(removal);
+      update_neighbours(drift, removal);
+    }
+    compute_forces<V>(pair, wall);
+    if (s > 0) {
+      integrate_second_half();
+      if constexpr (V::screen) feed_and_sample();
+    }
+  }
+}
+
+template <class V>
+DriftCheck Simulation::integrate_first_half(RemovalBox& removal) {
+  auto& p = particles_;
+  const std::size_t first_owned = p.first_owned, n = p.size();
+  const auto start = std::chrono::steady_clock::now();
+  const double gx = gravity_.x(), gy = gravity_.y(), gz = gravity_.z();
+  kick_drift(p, dt_, gx, gy, gz);
+  if (!bodies_.empty()) bodies_first_half(gx, gy, gz);  // members follow their bodies
+  ++step_;
+  if constexpr (V::screen) {
+    // the sinks move with the deck: overflow past x = L, underflow below the deck
+    const Eigen::Vector3d shift = deck_motion_.displacement(time());
+    removal.upper[0] = scene_.screen->length + shift.x();
+    removal.lower[2] = -sink_depth_ + shift.z();
+    track_deck_crossings(p, time(), shift.x(), shift.z());
+  }
+  const double rebuild_distance2 = 0.25 * search_.skin() * search_.skin();
+  const DriftCheck drift = check_drift(p, rebuild_distance2, removal.lower, removal.upper);
+  particle_steps_ += static_cast<std::int64_t>(n - first_owned);
+  if (drift.not_finite)
+    for (std::size_t i = first_owned; i < n; ++i)
+      if (!std::isfinite(p.x[i] + p.y[i] + p.z[i])) {
+        NumericalFailure failure(fmt::format("position of particle {} is not finite", p.id[i]),
+                                 p.id[i], step_);
+        if (!decomposition_) throw failure;
+        if (!pending_failure_) pending_failure_ = failure;
+      }
+  times_.integration += seconds_since(start);
+  return drift;
+}
+
+template <class V>
+void Simulation::compute_forces(const PairConstants& pair, const WallConstants& wall) {
+  auto& p = particles_;
+  const auto start = std::chrono::steady_clock::now();
+  const double t = time();
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    wall_state_[w] = WallState::at(walls_[w], V::moving_walls ? t : 0.0);
+  DeckState deck;
+  if constexpr (V::screen) deck = DeckState::at(deck_motion_, V::moving_walls ? t : 0.0);
+  const auto n = static_cast<std::uint32_t>(p.size());
+  constexpr std::uint32_t block = pair_block;
+  if constexpr (V::canonical) {
+    // per block of particles: the pairs in partner-id order, then walls and deck (finish_block)
+    std::chrono::steady_clock::duration walls{};
+    try {
+      for (auto first = static_cast<std::uint32_t>(p.first_owned); first < n; first += block) {
+        const std::uint32_t last = std::min(n, first + block);
+        pair_contacts_block<V::friction, V::rolling>(first, last, p, list_, pair, pair_scratch_,
+                                                     block_sums_.data());
+        const auto walls_start = std::chrono::steady_clock::now();
+        finish_block<V>(first, last, wall_state_, deck, wall, block_sums_.data());
+        walls += std::chrono::steady_clock::now() - walls_start;
+      }
+    } catch (const NumericalFailure& failure) {
+      if (!decomposition_) throw;
+      if (!pending_failure_) pending_failure_ = failure;
+    }
+    times_.wall_contacts += std::chrono::duration<double>(walls).count();
+    if (decomposition_) {
+      const auto halo_start = std::chrono::steady_clock::now();
+      raise_failures();
+      times_.halo += seconds_since(halo_start);
+    }
+  } else {
+    // each pair once, scattered to both particles; then walls and deck
+    for (auto* a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz, &p.ex, &p.ey, &p.ez})
+      std::fill(a->begin(), a->end(), 0.0);
+    const ForceArrays f{p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(),
+                        p.tz.data(), p.ex.data(), p.ey.data(), p.ez.data()};
+    bool runaway = false;
+    for (std::uint32_t first = 0; first < n; first += block)
+      runaway |= pair_contacts_scatter<V::friction, V::rolling>(first, std::min(n, first + block),
+                                                                p, list_, pair, pair_scratch_, f);
+    const auto walls_start = std::chrono::steady_clock::now();
+    for (std::uint32_t first = 0; first < n; first += block) {
+      const std::uint32_t last = std::min(n, first + block);
+      for (std::uint32_t i = first; i < last; ++i)
+        block_sums_[i - first] = {
+            p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i],
+            p.tz[i], p.ex[i], p.ey[i], p.ez[i], runaway && pair_overlap_runs_away(i, pair)};
+      finish_block<V>(first, last, wall_state_, deck, wall, block_sums_.data());
+    }
+    times_.wall_contacts += seconds_since(walls_start);
+  }
+  times_.contacts += seconds_since(start);
+  if (!bodies_.empty()) bodies_collect_forces();
+}
+
+void Simulation::integrate_second_half() {
+  const auto start = std::chrono::steady_clock::now();
+  const double gx = gravity_.x(), gy = gravity_.y(), gz = gravity_.z();
+  kick(particles_, dt_, gx, gy, gz);
+  if (!bodies_.empty()) bodies_second_half(gx, gy, gz);
+  times_.integration += seconds_since(start);
+}
+
+void Simulation::feed_and_sample() {
+  const auto start = std::chrono::steady_clock::now();
+  if (feeder_ && feeder_->due(time())) feed_particles();
+  if (step_ % scene_.analysis.interval == 0) sample_screen();
+  times_.screen += seconds_since(start);
+}
+
+}  // namespace screendem

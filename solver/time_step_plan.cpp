@@ -1,0 +1,78 @@
+// The time step a scene runs with: from its shortest contact duration ("auto") or as given, and
+// refused above the stability limit (PHYSICS.md §1).
+
+#include "time_step_plan.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "contact/contact_law.hpp"
+#include "scene_facts.hpp"
+
+namespace screendem {
+
+TimeStepReport plan_time_step(const Scene& scene) {
+  TimeStepReport report;
+  // the masses and radii that can meet
+  const auto kinds = sphere_kinds(scene);
+  const std::size_t count = particle_count(scene) + (scene.feed ? 2 : 0);
+
+  auto add = [&](std::string pair, const ContactLaw& law, double reduced_mass) {
+    report.durations.push_back({std::move(pair), reduced_mass, contact_duration(law, reduced_mass),
+                                stability_limit(law, reduced_mass)});
+  };
+  if (count >= 2)
+    for (std::size_t a = 0; a < kinds.size(); ++a)
+      for (std::size_t b = a; b < kinds.size(); ++b) {
+        const double ma = kinds[a].second, mb = kinds[b].second;
+        add(fmt::format("particle-particle r={:g}+{:g} m", kinds[a].first, kinds[b].first),
+            scene.particle_law, ma * mb / (ma + mb));
+      }
+  if (!scene.walls.empty() || scene.screen)
+    for (const auto& [radius, mass] : kinds)
+      add(fmt::format("particle-wall r={:g} m", radius), scene.wall_law, mass);
+
+  report.shortest_contact_duration = std::numeric_limits<double>::infinity();
+  report.stability_limit = std::numeric_limits<double>::infinity();
+  for (const auto& d : report.durations) {
+    report.shortest_contact_duration =
+        std::min(report.shortest_contact_duration, d.contact_duration);
+    report.stability_limit = std::min(report.stability_limit, d.stability_limit);
+  }
+  report.automatic = !scene.time_step.has_value();
+  if (scene.time_step) {
+    report.time_step = *scene.time_step;
+  } else if (std::isfinite(report.shortest_contact_duration)) {
+    report.time_step = report.shortest_contact_duration * scene.time_step_fraction;
+    if (report.time_step > TimeStepReport::stable_share * report.stability_limit) {
+      report.time_step = TimeStepReport::stable_share * report.stability_limit;
+      report.capped = true;
+    }
+  } else if (!report.durations.empty()) {
+    // masses, radii or stiffnesses so extreme that T_c is not a finite number
+    const auto& d = report.durations.front();
+    throw std::invalid_argument(fmt::format(
+        "simulation.time_step = \"auto\": the contact duration of {} (m* = {:g} kg, k_n = {:g} "
+        "N/m) is not a finite number; allowed: densities, radii and stiffnesses whose contacts "
+        "last a finite time",
+        d.pair, d.reduced_mass, scene.particle_law.normal_stiffness));
+  } else {
+    throw std::invalid_argument(
+        "simulation.time_step = \"auto\" needs a contact in the scene; give a time step in "
+        "seconds");
+  }
+  return report;
+}
+
+void require_stable(const TimeStepReport& plan) {
+  if (plan.time_step > plan.stability_limit)
+    throw std::invalid_argument(fmt::format(
+        "simulation.time_step = {:g} s is above the stability limit {:g} s of velocity Verlet for "
+        "the stiffest contact; use at most {:g} s, or \"auto\"",
+        plan.time_step, plan.stability_limit, plan.stability_limit));
+}
+
+}  // namespace screendem
