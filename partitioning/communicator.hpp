@@ -1,7 +1,9 @@
 #pragma once
-// The few collective operations the time loop needs, over MPI_COMM_WORLD. Every one of them is
-// exact (integer or bitwise reductions, or data moved unchanged), so no result depends on the
-// rank count. A single-rank run never calls them (DESIGN.md §2).
+// The few collective operations the time loop needs, as verbs over a communicator that is passed
+// in: the world, any MPI communicator (mpi_communicator.hpp: several independent runs can share
+// one mpirun), or a single rank without MPI, on which every verb is the identity. Every one of them
+// is exact (integer or bitwise reductions, or data moved unchanged), so no result depends on the
+// rank count (DESIGN.md §2).
 
 #include <cstddef>
 #include <cstdint>
@@ -14,12 +16,20 @@ namespace screendem {
 
 class Communicator {
  public:
-  // The number of ranks, 1 when MPI was not initialised (tests and benchmarks of one rank).
+  // The number of ranks of MPI_COMM_WORLD, 1 when MPI was not initialised (tests and benchmarks of
+  // one rank).
   static int world_size();
-  // This process's rank, 0 when MPI was not initialised.
+  // This process's rank in MPI_COMM_WORLD, 0 when MPI was not initialised.
   static int world_rank();
-  // MPI_Init if needed (the executable's main owns the lifetime: see MpiSession).
-  Communicator();
+  // MPI_COMM_WORLD (MPI_Init if needed: the executable's main owns the lifetime, see MpiSession).
+  static Communicator world();
+  // One rank and no MPI call: every verb is the identity.
+  static Communicator single();
+  // The world when MPI runs with several ranks, else single().
+  static Communicator of_this_process();
+  // Any MPI communicator by its Fortran handle (MPI_Comm_c2f; see mpi_communicator.hpp).
+  static Communicator over(int fortran_handle);
+
   int rank() const { return rank_; }
   int size() const { return size_; }
 
@@ -48,6 +58,10 @@ class Communicator {
   void broadcast(std::vector<std::byte>& bytes) const;
 
  private:
+  Communicator(int handle, int rank, int size) : handle_(handle), rank_(rank), size_(size) {}
+  bool single_rank() const { return handle_ == no_mpi; }
+  static constexpr int no_mpi = -1;
+  int handle_ = no_mpi;  // the MPI communicator's Fortran handle, or no_mpi
   int rank_ = 0, size_ = 1;
 };
 

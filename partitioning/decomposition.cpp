@@ -17,21 +17,21 @@ struct GhostRecord {
 
 }  // namespace
 
-Decomposition::Decomposition(Slabs slabs, double ghost_width)
-    : slabs_(std::move(slabs)), ghost_width_(ghost_width) {}
+Decomposition::Decomposition(Slabs slabs, double ghost_width, Communicator comm)
+    : comm_(comm), slabs_(std::move(slabs)), ghost_width_(ghost_width) {}
 
 void Decomposition::migrate(ParticleStore& p, ContactHistory& history,
-                            const std::vector<double>& owner_x) {
+                            const std::vector<double>& rank_x) {
   const int me = rank();
   std::vector<std::vector<std::byte>> outgoing(static_cast<std::size_t>(ranks()));
   std::vector<std::uint8_t> keep(p.size(), 1);
   bool any = false;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const int owner = slabs_.owner_of(owner_x[i]);
-    if (owner == me) continue;
+    const int to = slabs_.rank_of(rank_x[i]);
+    if (to == me) continue;
     keep[i] = 0;
     any = true;
-    auto& out = outgoing[static_cast<std::size_t>(owner)];
+    auto& out = outgoing[static_cast<std::size_t>(to)];
     // the particle, then the history rows it owns
     p.pack(i, out);
     const GlobalId id = p.id[i];

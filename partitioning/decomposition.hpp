@@ -21,7 +21,7 @@ class Decomposition {
   // ghost_width: how far beyond a face a neighbour's particle can still meet one of ours (the
   // largest interaction range, largest diameter + skin, plus the reach of the largest clump,
   // whose members may lie that far outside their owner's slab).
-  Decomposition(Slabs slabs, double ghost_width);
+  Decomposition(Slabs slabs, double ghost_width, Communicator comm);
 
   const Communicator& communicator() const { return comm_; }
   int rank() const { return comm_.rank(); }
@@ -31,11 +31,11 @@ class Decomposition {
   double slab_lower() const { return slabs_.lower_x[rank()]; }
   double slab_upper() const { return slabs_.lower_x[rank() + 1]; }
 
-  // Sends every owned particle whose owner_x (its x, or its clump's centre of mass) lies outside
+  // Sends every owned particle whose rank_x (its x, or its clump's centre of mass) lies outside
   // this slab to its owner, with the history rows it owns (owner id = its id); appends what
   // arrives. Ghosts must have been dropped.
   void migrate(ParticleStore& particles, ContactHistory& history,
-               const std::vector<double>& owner_x);
+               const std::vector<double>& rank_x);
   // Puts the neighbours' particles within one cutoff of this slab in front as ghosts.
   void gather_ghosts(ParticleStore& particles);
   // Copies the current views of the owners into the ghosts.

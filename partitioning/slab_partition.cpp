@@ -51,7 +51,7 @@ bool fits(const std::vector<std::int64_t>& cost, int parts, int min_cells, std::
 
 }  // namespace
 
-int Slabs::owner_of(double x) const {
+int Slabs::rank_of(double x) const {
   // lower_x is sorted; the owner is the last slab whose lower bound is <= x
   const auto it = std::upper_bound(lower_x.begin() + 1, lower_x.end() - 1, x);
   return static_cast<int>(it - (lower_x.begin() + 1));

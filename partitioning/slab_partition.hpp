@@ -14,7 +14,7 @@ namespace screendem {
 // +infinity).
 struct Slabs {
   std::vector<double> lower_x;  // P + 1 values, the ends infinite
-  int owner_of(double x) const;
+  int rank_of(double x) const;
   int count() const { return static_cast<int>(lower_x.size()) - 1; }
 };
 

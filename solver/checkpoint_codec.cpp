@@ -17,8 +17,8 @@ constexpr double not_a_number = std::numeric_limits<double>::quiet_NaN();
 
 // The x that decides each particle's rank: its own, or its clump's centre of mass; throws
 // std::invalid_argument when the checkpoint's particles and clumps do not agree.
-std::vector<double> owner_positions(const ParticleStore& p, const std::vector<ClumpBody>& bodies,
-                                    GlobalId next_id) {
+std::vector<double> rank_positions(const ParticleStore& p, const std::vector<ClumpBody>& bodies,
+                                   GlobalId next_id) {
   std::vector<double> body_x(next_id, not_a_number);
   for (const ClumpBody& b : bodies)
     for (GlobalId id : b.members) {
@@ -26,7 +26,7 @@ std::vector<double> owner_positions(const ParticleStore& p, const std::vector<Cl
         throw std::invalid_argument("a clump in the checkpoint has an unknown member");
       body_x[id] = b.position.x();
     }
-  std::vector<double> owner_x(p.x.begin(), p.x.end());
+  std::vector<double> rank_x(p.x.begin(), p.x.end());
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.id[i] >= next_id)
       throw std::invalid_argument(fmt::format(
@@ -34,9 +34,9 @@ std::vector<double> owner_positions(const ParticleStore& p, const std::vector<Cl
     if ((p.body[i] != 0) != !std::isnan(body_x[p.id[i]]))
       throw std::invalid_argument(
           fmt::format("the checkpoint's particle {} and its clumps do not agree", p.id[i]));
-    if (p.body[i] != 0) owner_x[i] = body_x[p.id[i]];
+    if (p.body[i] != 0) rank_x[i] = body_x[p.id[i]];
   }
-  return owner_x;
+  return rank_x;
 }
 
 }  // namespace
@@ -60,7 +60,7 @@ void Simulation::restore(const CheckpointState& s) {
   const std::byte* in = s.particles.data();
   for (std::uint64_t k = 0; k < s.particle_count; ++k) in = all.unpack(in);
   std::vector<ClumpBody> bodies = unpack_bodies(s.bodies);
-  const std::vector<double> owner_x = owner_positions(all, bodies, next_id_);
+  const std::vector<double> rank_x = rank_positions(all, bodies, next_id_);
   if (decomposition_) {
     std::vector<std::int64_t> cost(static_cast<std::size_t>(split_.back()), 1);
     for (std::size_t i = 0; i < all.size(); ++i)
@@ -70,10 +70,10 @@ void Simulation::restore(const CheckpointState& s) {
     decomposition_->set_slabs(slabs_of(split_, first_cell_x_, cell_width_));
     std::vector<std::uint8_t> mine(all.size());
     for (std::size_t i = 0; i < all.size(); ++i)
-      mine[i] = decomposition_->slabs().owner_of(owner_x[i]) == decomposition_->rank();
+      mine[i] = decomposition_->slabs().rank_of(rank_x[i]) == decomposition_->rank();
     all.compact(mine);
     std::erase_if(bodies, [&](const ClumpBody& b) {
-      return decomposition_->slabs().owner_of(b.position.x()) != decomposition_->rank();
+      return decomposition_->slabs().rank_of(b.position.x()) != decomposition_->rank();
     });
   }
   particles_ = std::move(all);
@@ -126,7 +126,7 @@ CheckpointState Simulation::checkpoint() const {
   for (std::size_t k = 0; k < local.size(); ++k) local.pack_row(k, springs);
   const std::uint64_t owned_here = owned();
   if (decomposition_) {
-    const auto& comm = decomposition_->communicator();
+    const Communicator& comm = comm_;
     particles = comm.gather(particles);
     springs = comm.gather(springs);
     bodies = comm.gather(bodies);

@@ -41,8 +41,9 @@ void Simulation::set_up_decomposition(double cutoff) {
     const double x = first_cell_x_ + (static_cast<double>(k) + 0.5) * cell_width_;
     cost[k] += scene_.screen ? (x >= -scene_.screen->feed_length && x <= scene_.screen->length) : 1;
   }
-  split_ = partition(cost, Communicator::world_size());
-  decomposition_.emplace(slabs_of(split_, first_cell_x_, cell_width_), cutoff + clump_reach_);
+  split_ = partition(cost, comm_.size());
+  decomposition_.emplace(slabs_of(split_, first_cell_x_, cell_width_), cutoff + clump_reach_,
+                         comm_);
 }
 
 std::vector<std::int64_t> Simulation::cell_costs() const {
@@ -56,7 +57,7 @@ std::vector<std::int64_t> Simulation::cell_costs() const {
         i + 1 < list_.offset.size() ? list_.offset[i + 1] - list_.offset[i] : 0;
     cost[k] += 4 + entries;  // a particle's own work, and its partners
   }
-  decomposition_->communicator().sum(cost);
+  comm_.sum(cost);
   return cost;
 }
 

@@ -56,11 +56,11 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
   if (clumps_) wrap_bodies();
   if (decomposition_) {
     // a clump's members go where its centre of mass is
-    owner_x_.resize(particles_.size());
+    rank_x_.resize(particles_.size());
     for (std::size_t i = 0; i < particles_.size(); ++i)
-      owner_x_[i] =
+      rank_x_[i] =
           particles_.body[i] != 0 ? bodies_[particles_.body[i] - 1].position.x() : particles_.x[i];
-    decomposition_->migrate(particles_, history_, owner_x_);
+    decomposition_->migrate(particles_, history_, rank_x_);
     if (clumps_) migrate_bodies();
   }
   search_.prepare(particles_);
@@ -110,8 +110,7 @@ void Simulation::update_neighbours(DriftCheck drift, const RemovalBox& removal) 
   if (decomposition_) {
     // rebuild and remove on every rank at the same steps: where one rank needs it
     const auto halo_start = std::chrono::steady_clock::now();
-    const std::uint32_t any =
-        decomposition_->communicator().any((drift.moved_far ? 1u : 0u) | (drift.outside ? 2u : 0u));
+    const std::uint32_t any = comm_.any((drift.moved_far ? 1u : 0u) | (drift.outside ? 2u : 0u));
     drift.moved_far = any & 1u, drift.outside = any & 2u;
     times_.halo += seconds_since(halo_start);
   }

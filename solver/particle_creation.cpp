@@ -58,7 +58,7 @@ NewParticle Simulation::free_sphere(GlobalId id, const Eigen::Vector3d& x, const
 }
 
 bool Simulation::owns(double x) const {
-  return !decomposition_ || decomposition_->slabs().owner_of(x) == decomposition_->rank();
+  return !decomposition_ || decomposition_->slabs().rank_of(x) == decomposition_->rank();
 }
 
 void Simulation::create_particles(const Scene& scene) {
@@ -130,7 +130,7 @@ void Simulation::feed_particles() {
     // those in its slab
     std::vector<std::byte> mine;
     for (const auto& q : near_inlet_) append_bytes(mine, q);
-    const std::vector<std::byte> all = decomposition_->communicator().all_gather(mine);
+    const std::vector<std::byte> all = comm_.all_gather(mine);
     near_inlet_.resize(all.size() / sizeof(near_inlet_[0]));
     if (!all.empty()) std::memcpy(near_inlet_.data(), all.data(), all.size());
   }

@@ -15,8 +15,9 @@
 
 namespace screendem {
 
-Simulation::Simulation(const Scene& scene, const CheckpointState* restart)
+Simulation::Simulation(const Scene& scene, const CheckpointState* restart, Communicator comm)
     : scene_(scene),
+      comm_(comm),
       search_(CellBox{{scene.domain_lower.x(), scene.domain_lower.y(), scene.domain_lower.z()},
                       {scene.domain_upper.x(), scene.domain_upper.y(), scene.domain_upper.z()},
                       scene.periodic},
@@ -46,7 +47,7 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart)
   search_ = NeighbourSearch(box, skin, max_radius);
   clumps_ = scene_has_clumps(scene);
   clump_reach_ = clump_reach(scene);
-  if (Communicator::world_size() > 1) {
+  if (comm_.size() > 1) {
     set_up_decomposition(2.0 * max_radius + skin);
     variant_.several_ranks = true;
   }
@@ -68,7 +69,7 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart)
       const std::vector<std::byte> mine(
           reinterpret_cast<const std::byte*>(overlap.data()),
           reinterpret_cast<const std::byte*>(overlap.data()) + overlap.size());
-      const std::vector<std::byte> all = decomposition_->communicator().all_gather(mine);
+      const std::vector<std::byte> all = comm_.all_gather(mine);
       overlap.assign(reinterpret_cast<const char*>(all.data()), all.size());
     }
     throw InitialOverlap(
@@ -140,7 +141,7 @@ ParticleStore Simulation::gather_particles() const {
   std::vector<std::byte> bytes;
   for (std::size_t i = particles_.first_owned; i < particles_.size(); ++i)
     particles_.pack(i, bytes);
-  const std::vector<std::byte> gathered = decomposition_->communicator().gather(bytes);
+  const std::vector<std::byte> gathered = comm_.gather(bytes);
   for (const std::byte* in = gathered.data(); in < gathered.data() + gathered.size();)
     in = all.unpack(in);
   return all;
@@ -150,7 +151,7 @@ MassBalance Simulation::global_balance() const {
   if (!decomposition_) return balance_;
   const auto mine = balance_.values();
   std::vector<std::int64_t> v(mine.begin(), mine.end());
-  decomposition_->communicator().sum(v);
+  comm_.sum(v);
   return MassBalance::from(v.data());
 }
 
@@ -159,7 +160,7 @@ std::vector<BalanceSample> Simulation::global_balance_samples() const {
   // every rank sampled at the same steps: add them up field by field
   std::vector<std::int64_t> v;
   for (const auto& s : balance_samples_) s.append_counts(v);
-  decomposition_->communicator().sum(v);
+  comm_.sum(v);
   std::vector<BalanceSample> all(balance_samples_.size());
   for (std::size_t k = 0; k < all.size(); ++k)
     all[k] = BalanceSample::from(balance_samples_[k].t, &v[BalanceSample::fields * k]);
@@ -169,7 +170,7 @@ std::vector<BalanceSample> Simulation::global_balance_samples() const {
 std::optional<ScreeningRecord> Simulation::global_record() const {
   if (!record_) return std::nullopt;
   if (!decomposition_) return record_;
-  const auto& comm = decomposition_->communicator();
+  const Communicator& comm = comm_;
   const std::vector<std::byte> all = comm.gather(record_->to_bytes());
   ScreeningRecord merged(record_->layout());
   if (comm.rank() == 0) merged.merge_from(all, comm.size());
@@ -179,16 +180,16 @@ std::optional<ScreeningRecord> Simulation::global_record() const {
 bool Simulation::broadcast_flag(bool flag) const {
   if (!decomposition_) return flag;
   std::vector<std::byte> bytes{flag ? std::byte{1} : std::byte{0}};
-  decomposition_->communicator().broadcast(bytes);
+  comm_.broadcast(bytes);
   return bytes[0] != std::byte{0};
 }
 
 bool Simulation::any_rank(bool flag) const {
-  return decomposition_ ? decomposition_->communicator().any(flag ? 1u : 0u) != 0 : flag;
+  return decomposition_ ? comm_.any(flag ? 1u : 0u) != 0 : flag;
 }
 
 std::int64_t Simulation::global_particle_steps() const {
-  return decomposition_ ? decomposition_->communicator().sum(particle_steps_) : particle_steps_;
+  return decomposition_ ? comm_.sum(particle_steps_) : particle_steps_;
 }
 
 std::array<double, 3> Simulation::loop_seconds_per_rank() const {
@@ -197,7 +198,7 @@ std::array<double, 3> Simulation::loop_seconds_per_rank() const {
   const double loop =
       times_.neighbour + times_.contacts + times_.integration + times_.screen - times_.halo;
   if (!decomposition_) return {loop, loop, loop};
-  const auto& comm = decomposition_->communicator();
+  const Communicator& comm = comm_;
   std::vector<std::int64_t> micro{static_cast<std::int64_t>(loop * 1e6)};
   comm.sum(micro);
   return {comm.min(loop), static_cast<double>(micro[0]) * 1e-6 / comm.size(), comm.max(loop)};

@@ -123,7 +123,10 @@ class Simulation {
  public:
   // Builds the particles, walls and time step; throws std::invalid_argument on a bad scene. With a
   // checkpoint, continues from it instead (on any rank count).
-  explicit Simulation(const Scene& scene, const CheckpointState* restart = nullptr);
+  // comm: the ranks this run is spread over (one slab each), by default every rank of the process
+  // (a single rank without MPI when there is one).
+  explicit Simulation(const Scene& scene, const CheckpointState* restart = nullptr,
+                      Communicator comm = Communicator::of_this_process());
 
   // Collective: the whole state, complete on rank 0.
   CheckpointState checkpoint() const;
@@ -145,7 +148,7 @@ class Simulation {
   const Scene& scene() const { return scene_; }
 
   // With several ranks (collective calls: every rank must make them, in the same order):
-  int rank() const { return decomposition_ ? decomposition_->rank() : 0; }
+  int rank() const { return comm_.rank(); }
   int ranks() const { return decomposition_ ? decomposition_->ranks() : 1; }
   // Every rank's owned particles, on rank 0 (a copy of the store with one rank; empty elsewhere).
   ParticleStore gather_particles() const;
@@ -270,6 +273,7 @@ class Simulation {
   }
 
   Scene scene_;
+  Communicator comm_;  // every collective of the run goes through it
   KernelVariant variant_;
   double dt_ = 0.0;
   std::int64_t step_ = 0;
@@ -308,7 +312,7 @@ class Simulation {
   double clump_reach_ = 0.0;  // the largest distance of a member's centre from its clump's
   std::int64_t clump_migrations_ = 0;
   std::vector<std::uint32_t> index_of_id_;  // storage index of each id (bodies' members)
-  std::vector<double> owner_x_;             // per particle: the x that decides its rank
+  std::vector<double> rank_x_;              // per particle: the x that decides its rank
   void index_members();
   // After the store was sorted or changed: gone clumps dropped, the others in the order of their
   // first member id, each member's body index set.

@@ -81,17 +81,17 @@ std::vector<ClumpBody> Simulation::unpack_bodies(const std::vector<std::byte>& b
 }
 
 void Simulation::migrate_bodies() {
-  const auto& comm = decomposition_->communicator();
+  const Communicator& comm = comm_;
   const Slabs& slabs = decomposition_->slabs();
   std::vector<std::vector<std::byte>> outgoing(static_cast<std::size_t>(comm.size()));
   std::vector<ClumpBody> staying;
   for (ClumpBody& b : bodies_) {
     if (b.members.empty()) continue;  // gone
-    const int owner = slabs.owner_of(b.position.x());
-    if (owner == comm.rank()) {
+    const int to = slabs.rank_of(b.position.x());
+    if (to == comm.rank()) {
       staying.push_back(std::move(b));
     } else {
-      pack_body(b, outgoing[static_cast<std::size_t>(owner)]);
+      pack_body(b, outgoing[static_cast<std::size_t>(to)]);
       ++clump_migrations_;
     }
   }
@@ -100,7 +100,7 @@ void Simulation::migrate_bodies() {
 }
 
 std::int64_t Simulation::global_clump_migrations() const {
-  return decomposition_ ? decomposition_->communicator().sum(clump_migrations_) : 0;
+  return decomposition_ ? comm_.sum(clump_migrations_) : 0;
 }
 
 void Simulation::attach_members() {

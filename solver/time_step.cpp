@@ -89,7 +89,7 @@ void Simulation::raise_if_bad(std::uint32_t i, const ContactSum& sum) const {
 }
 
 void Simulation::raise_failures() {
-  const auto& comm = decomposition_->communicator();
+  const Communicator& comm = comm_;
   const bool mine = pending_failure_.has_value();
   if (!comm.any(mine ? 1u : 0u)) return;
   // every rank learns the smallest failing particle id; the failing ranks keep their message
@@ -129,13 +129,13 @@ void Simulation::advance_variant(std::int64_t steps) {
   // one whole step and the forces of the step before are reused, never recomputed (a second
   // evaluation would advance the springs twice, and the result would depend on how the run is cut
   // into calls)
-  for (std::int64_t s = steps == 0 ? 0 : 1; s <= steps; ++s) {
-    if (s > 0) {
+  for (std::int64_t pass = steps == 0 ? 0 : 1; pass <= steps; ++pass) {
+    if (pass > 0) {
       const DriftCheck drift = integrate_first_half<V>(removal);
       update_neighbours(drift, removal);
     }
     compute_forces<V>(pair, wall);
-    if (s > 0) {
+    if (pass > 0) {
       integrate_second_half();
       if constexpr (V::screen) feed_and_sample();
     }

@@ -73,6 +73,18 @@ add_executable(mpi_tests mpi/ranks_test.cpp)
 target_link_libraries(mpi_tests PRIVATE screendem_test_support GTest::gtest_main)
 gtest_discover_tests(mpi_tests TEST_PREFIX "mpi." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mpi)
 
+# the parallel layer in process: the communicator's verbs and the decomposition at 1-4 ranks
+add_executable(decomposition_tests mpi/decomposition_test.cpp)
+target_link_libraries(decomposition_tests PRIVATE screendem_partitioning MPI::MPI_CXX GTest::gtest)
+foreach(ranks 1 2 3 4)
+  add_test(NAME mpi.decomposition_n${ranks}
+           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -n ${ranks}
+                   $<TARGET_FILE:decomposition_tests>)
+  # Open MPI refuses root without these (scripts must work as root and as a user)
+  set_tests_properties(mpi.decomposition_n${ranks} PROPERTIES LABELS mpi
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endforeach()
+
 # the quickstart's snapshots in ParaView and h5py (issue 5) and its process-model fit (issue 7):
 # one short run, then the checks
 set(QUICKSTART_OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/output/quickstart_snapshots")

@@ -1,7 +1,7 @@
 #pragma once
 // The tangential springs of all active particle-particle contacts, keyed by the pair of global ids.
 // A neighbour-list rebuild exports the history here and imports it into the new list, so it
-// survives re-sorting, removals and (later) migration between ranks; it is also what a checkpoint
+// survives re-sorting, removals and migration between ranks; it is also what a checkpoint
 // stores.
 
 #include <cstddef>

@@ -14,8 +14,8 @@ namespace screendem {
 using GlobalId = std::uint64_t;
 
 // What a partner's side of a contact reads, packed so that one partner costs one or two cache lines
-// instead of eleven; refreshed from the arrays below after every drift (and, later, sent as a
-// ghost).
+// instead of eleven; refreshed from the arrays below after every drift, and what a ghost carries
+// (partitioning/decomposition.hpp, GhostRecord).
 struct PartnerView {
   double x, y, z, radius;
   double vx, vy, vz;  // predicted velocity

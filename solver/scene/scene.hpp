@@ -93,8 +93,7 @@ struct Scene {
   // [domain]
   Eigen::Vector3d domain_lower{0, 0, 0}, domain_upper{0, 0, 0};
   std::array<bool, 3> periodic{false, false, false};
-  // [[shapes]]: clump templates (their mass properties are computed; the time loop does not move
-  // clumps yet)
+  // [[shapes]]: clump templates, moved as rigid bodies (bodies/free_rotation.hpp)
   std::vector<ClumpTemplate> shapes;
   // [[particles]], [[lattices]], [[walls]]
   std::vector<ParticleSpec> particles;

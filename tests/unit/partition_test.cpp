@@ -61,11 +61,11 @@ TEST(Partition, BothRefuseMoreSlabsThanTheDeckHolds) {
 TEST(Partition, SlabsOwnTheirHalfOpenRanges) {
   const Slabs s = slabs_of({0, 10, 20, 30}, -0.1, 0.01);
   EXPECT_EQ(s.count(), 3);
-  EXPECT_EQ(s.owner_of(-5.0), 0);
-  EXPECT_EQ(s.owner_of(-0.0000001), 0);
-  EXPECT_EQ(s.owner_of(0.0), 1);  // -0.1 + 10 * 0.01
-  EXPECT_EQ(s.owner_of(0.1), 2);
-  EXPECT_EQ(s.owner_of(5.0), 2);
+  EXPECT_EQ(s.rank_of(-5.0), 0);
+  EXPECT_EQ(s.rank_of(-0.0000001), 0);
+  EXPECT_EQ(s.rank_of(0.0), 1);  // -0.1 + 10 * 0.01
+  EXPECT_EQ(s.rank_of(0.1), 2);
+  EXPECT_EQ(s.rank_of(5.0), 2);
 }
 
 }  // namespace
