@@ -11,7 +11,7 @@
 // that fraction, the exact impulse is f dt (k overlap / 2 - gamma v_n) where the trapezoid gave
 // dt/2 (k overlap - gamma v_n). The difference is returned as a force applied in the second
 // half-kick only (impulse dt/2 times it), which makes the rebound error second order. The
-// tangential force is corrected at the same edges (force_parts.hpp, tangential_spring).
+// tangential force is corrected at the same edges (linear_spring_dashpot.hpp, tangential_spring).
 
 #include "contact/lanes.hpp"
 
@@ -27,7 +27,7 @@ template <class T>
 
 // At an edge, the fraction of the step the contact covers, overlap / (|v_n| dt); elsewhere the
 // part of the step since the normal force fn went through zero, if it did (|fn| / (k |v_n| dt):
-// the friction spring restarts there, force_parts.hpp). One division for both.
+// the friction spring restarts there, linear_spring_dashpot.hpp). One division for both.
 template <class T, class Mask>
 [[gnu::always_inline]] inline T contact_edge_share(Mask edge, T overlap, T vn, T fn,
                                                    double inverse_kn, double dt) {

@@ -12,8 +12,8 @@
 
 #include "contact/contact_edges.hpp"
 #include "contact/contact_law.hpp"
-#include "contact/force_parts.hpp"
 #include "contact/lanes.hpp"
+#include "contact/linear_spring_dashpot.hpp"
 #include "contact/touch_test.hpp"
 
 namespace screendem {
@@ -65,13 +65,9 @@ template <bool Friction, bool Rolling, class T, class Side>
   const T ry = (pi.vy - pj.vy) - (ai * (wzi * nx - wxi * nz) + aj * (wzj * nx - wxj * nz));
   const T rz = (pi.vz - pj.vz) - (ai * (wxi * ny - wyi * nx) + aj * (wxj * ny - wyj * nx));
   const T vn = rx * nx + ry * ny + rz * nz;
-  // normal: unclamped spring-dashpot
-  const T spring = kn * overlap;
-  const T fn = spring - damping * vn;
-  const auto at_edge = contact_edge(overlap, vn, dt);
-  const T share = contact_edge_share(at_edge, overlap, vn, fn, 1.0 / kn, dt);
-  const T edge =
-      contact_edge_correction(at_edge, select(at_edge, share, splat<T>(1.0)), vn, spring, damping);
+  const auto normal = normal_spring_dashpot(overlap, vn, damping, kn, dt);
+  const T spring = normal.spring, fn = normal.force, share = normal.share, edge = normal.edge;
+  const auto at_edge = normal.at_edge;
   T cx = fn * nx, cy = fn * ny, cz = fn * nz;
   T mx = zero, my = zero, mz = zero, pmx = zero, pmy = zero, pmz = zero;
   if constexpr (Friction) {

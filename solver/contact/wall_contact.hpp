@@ -11,7 +11,7 @@
 #include "contact/contact_edges.hpp"
 #include "contact/contact_law.hpp"
 #include "contact/contact_sum.hpp"
-#include "contact/force_parts.hpp"
+#include "contact/linear_spring_dashpot.hpp"
 #include "geometry/plane_wall.hpp"
 #include "particles/particle_store.hpp"
 
@@ -49,14 +49,11 @@ inline void surface_contact(std::uint32_t i, double nx, double ny, double nz, do
   const double ry = (p.pvy[i] - uy) - a * (wz * nx - wx * nz);
   const double rz = (p.pvz[i] - uz) - a * (wx * ny - wy * nx);
   const double vn = rx * nx + ry * ny + rz * nz;
-  const double spring = c.law.normal_stiffness * overlap;
-  const double fn = spring - p.wall_damping[i] * vn;
+  const auto normal =
+      normal_spring_dashpot(overlap, vn, p.wall_damping[i], c.law.normal_stiffness, c.dt);
+  const double spring = normal.spring, fn = normal.force, share = normal.share, edge = normal.edge;
+  const bool at_edge = normal.at_edge;
   sum.fx += fn * nx, sum.fy += fn * ny, sum.fz += fn * nz;
-  const bool at_edge = contact_edge(overlap, vn, c.dt);
-  const double share =
-      contact_edge_share(at_edge, overlap, vn, fn, 1.0 / c.law.normal_stiffness, c.dt);
-  const double edge =
-      contact_edge_correction(at_edge, at_edge ? share : 1.0, vn, spring, p.wall_damping[i]);
   sum.ex += edge * nx, sum.ey += edge * ny, sum.ez += edge * nz;
   sum.runaway |= overlap > 0.5 * ri;
   if constexpr (Friction) {

@@ -106,7 +106,7 @@ TEST(PairContact, TangentialSpringStuckAndSliding) {
   pair.place(1, 0.0039, 0.0, 0.0, 0.002);
   pair.p.pvy[0] = 0.1;  // sliding along +y, no spin
   ContactSum s = pair.on(0, true);
-  // stuck (the staggered spring, force_parts.hpp): from a history of 0 the spring now is
+  // stuck (the staggered spring, linear_spring_dashpot.hpp): from a history of 0 the spring now is
   // xi = v_t dt/2, F_t = -k_t xi, and the history half a step ahead xi + v_t dt/2 = v_t dt;
   // torque on i = (-a_i n) x F_t, a_i = r - delta/2
   EXPECT_NEAR(pair.list.shear_y[0], 0.1 * dt, 1e-18);

@@ -1,12 +1,40 @@
 #pragma once
-// The force parts that read a contact's geometry (PHYSICS.md §2), shared by particle-particle and
-// particle-wall contacts. Plain inline arithmetic over a lane type T (double, or four lanes: see
-// lanes.hpp), so they vectorise inside the callers' loops.
+// The linear spring-dashpot law with a Coulomb-capped tangential spring and rolling resistance
+// (PHYSICS.md §2), as the forces of one contact once its geometry is known: the normal
+// spring-dashpot (with its contact-edge correction), the tangential spring and the rolling torque.
+// Particle pairs (pair_force.hpp), plane walls, wires and the feed plate (surface_contact in
+// wall_contact.hpp) all call these; the law's coefficients and what follows from them (damping,
+// contact duration, stability limit) are contact_law.hpp. Plain inline arithmetic over a lane type
+// T (double, or four lanes: see lanes.hpp), so it vectorises inside the callers' loops.
 
 #include "contact/contact_edges.hpp"
 #include "contact/lanes.hpp"
 
 namespace screendem {
+
+// The normal force of a contact: spring k_n overlap and dashpot -gamma v_n, unclamped (it may pull
+// as the spheres part), and at a contact's edge the correction for the part of the step in contact
+// (contact_edges.hpp).
+template <class T, class Mask>
+struct NormalForce {
+  T spring;  // k_n overlap, N
+  T force;   // spring - gamma v_n, N
+  Mask at_edge;
+  T share;  // contact_edge_share
+  T edge;   // the edge correction along n, N
+};
+
+template <class T>
+[[gnu::always_inline]] inline auto normal_spring_dashpot(T overlap, T vn, T damping, double kn,
+                                                         double dt) {
+  const T spring = kn * overlap;
+  const T force = spring - damping * vn;
+  const auto at_edge = contact_edge(overlap, vn, dt);
+  const T share = contact_edge_share(at_edge, overlap, vn, force, 1.0 / kn, dt);
+  const T edge =
+      contact_edge_correction(at_edge, select(at_edge, share, splat<T>(1.0)), vn, spring, damping);
+  return NormalForce<T, decltype(at_edge)>{spring, force, at_edge, share, edge};
+}
 
 // Tangential spring, staggered by half a step so that it is second order in dt. The history s is
 // the spring half a step behind the force's time, s(t - dt/2): turned into the tangent plane of n
