@@ -4,8 +4,9 @@
 
 #include <cmath>
 
+#include "analysis/fixed_point.hpp"
+#include "analysis/mass_balance.hpp"
 #include "io/atomic_file.hpp"
-#include "simulation.hpp"
 
 namespace screendem {
 namespace {

@@ -45,6 +45,36 @@ void Simulation::advance(std::int64_t steps) {
   VariantDispatch<>::run(flags, [&](auto v) { advance_variant<decltype(v)>(steps); });
 }
 
+// The time step (velocity Verlet, PHYSICS.md §1) as its verbs, in the order LAMMPS's Verlet::run
+// has them: integrate the first half, decide and update the neighbours (removals, rebuild or ghost
+// refresh), compute the forces, integrate the second half, then feed and sample.
+template <class V>
+void Simulation::advance_variant(std::int64_t steps) {
+  RemovalBox removal = removal_box();
+  const CellBox& box = search_.box();
+  const PairConstants pair{scene_.particle_law,
+                           dt_,
+                           {{box.length(0), box.length(1), box.length(2)}, search_.inv_length()}};
+  const WallConstants wall{scene_.wall_law, dt_};
+  wall_state_.resize(walls_.size());
+
+  // steps == 0 computes the forces of the current state only (start-up); otherwise each pass is
+  // one whole step and the forces of the step before are reused, never recomputed (a second
+  // evaluation would advance the springs twice, and the result would depend on how the run is cut
+  // into calls)
+  for (std::int64_t pass = steps == 0 ? 0 : 1; pass <= steps; ++pass) {
+    if (pass > 0) {
+      const DriftCheck drift = integrate_first_half<V>(removal);
+      update_neighbours(drift, removal);
+    }
+    compute_forces<V>(pair, wall);
+    if (pass > 0) {
+      integrate_second_half();
+      if constexpr (V::screen) feed_and_sample();
+    }
+  }
+}
+
 template <class V>
 void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
                               const std::vector<WallState>& wall_state, const DeckState& deck,
@@ -110,36 +140,6 @@ bool Simulation::pair_overlap_runs_away(std::uint32_t i, const PairConstants& pa
     if (overlap > 0.5 * std::min(p.radius[i], p.radius[j])) return true;
   }
   return false;
-}
-
-// The time step (velocity Verlet, PHYSICS.md §1) as its verbs, in the order LAMMPS's Verlet::run
-// has them: integrate the first half, decide and update the neighbours (removals, rebuild or ghost
-// refresh), compute the forces, integrate the second half, then feed and sample.
-template <class V>
-void Simulation::advance_variant(std::int64_t steps) {
-  RemovalBox removal = removal_box();
-  const CellBox& box = search_.box();
-  const PairConstants pair{scene_.particle_law,
-                           dt_,
-                           {{box.length(0), box.length(1), box.length(2)}, search_.inv_length()}};
-  const WallConstants wall{scene_.wall_law, dt_};
-  wall_state_.resize(walls_.size());
-
-  // steps == 0 computes the forces of the current state only (start-up); otherwise each pass is
-  // one whole step and the forces of the step before are reused, never recomputed (a second
-  // evaluation would advance the springs twice, and the result would depend on how the run is cut
-  // into calls)
-  for (std::int64_t pass = steps == 0 ? 0 : 1; pass <= steps; ++pass) {
-    if (pass > 0) {
-      const DriftCheck drift = integrate_first_half<V>(removal);
-      update_neighbours(drift, removal);
-    }
-    compute_forces<V>(pair, wall);
-    if (pass > 0) {
-      integrate_second_half();
-      if constexpr (V::screen) feed_and_sample();
-    }
-  }
 }
 
 template <class V>
