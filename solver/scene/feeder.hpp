@@ -44,14 +44,12 @@ class Feeder {
   // particles below cannot be near a placement.
   double nearby_from_z() const;
 
-  double class_mass(int c) const { return classes_[c].mass; }
   // A class of clumps: its template scaled to the class's diameter, centred, in principal axes.
   const ClumpTemplate* class_shape(int c) const {
     return classes_[c].shape.members.empty() ? nullptr : &classes_[c].shape;
   }
   // Its principal moments per density (computed once: the voxel integration is not cheap).
   const Eigen::Vector3d& class_moments(int c) const { return classes_[c].moments; }
-  double class_radius(int c) const { return classes_[c].radius; }
   std::int64_t inserted(int c) const { return classes_[c].inserted; }
   std::uint64_t attempts() const { return attempts_; }
   // A checkpoint's counters back in place.
