@@ -35,6 +35,7 @@ add_subdirectory(solver)
 add_subdirectory(partitioning)
 add_subdirectory(io)
 add_subdirectory(study)
+add_subdirectory(app)
 
 option(SCREENDEM_TESTS "build the tests" ON)
 if(SCREENDEM_TESTS)

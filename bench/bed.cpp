@@ -20,7 +20,7 @@
 
 #include "bed_scene.hpp"
 #include "io/checkpoint_file.hpp"
-#include "simulation.hpp"
+#include "solver/simulation.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 
 #include "bed_scene.hpp"
 #include "contact/pair_contact.hpp"
-#include "simulation.hpp"
+#include "solver/simulation.hpp"
 
 namespace {
 

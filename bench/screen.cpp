@@ -12,7 +12,7 @@
 #include <string>
 
 #include "io/scene_config.hpp"
-#include "simulation.hpp"
+#include "solver/simulation.hpp"
 
 namespace {
 

@@ -18,7 +18,7 @@
 
 #include "bed_scene.hpp"
 #include "bodies/clump_shape.hpp"
-#include "simulation.hpp"
+#include "solver/simulation.hpp"
 
 namespace {
 

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <string>
 
-#include "checkpoint_state.hpp"
+#include "solver/checkpoint_state.hpp"
 
 namespace screendem {
 

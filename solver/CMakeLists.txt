@@ -23,9 +23,3 @@ add_library(screendem_solver
   checkpoint_codec.cpp)
 target_link_libraries(screendem_solver PUBLIC screendem_core screendem_analysis
                       screendem_partitioning)
-
-add_executable(screendem main.cpp scene_setup.cpp scene_estimate.cpp run_command.cpp
-               check_command.cpp fit_command.cpp study_command.cpp accuracy_command.cpp)
-target_link_libraries(screendem PRIVATE screendem_solver screendem_io screendem_study CLI11::CLI11
-                      MPI::MPI_CXX HDF5::HDF5)
-target_compile_definitions(screendem PRIVATE SCREENDEM_VERSION="${PROJECT_VERSION}")

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <limits>
 
-#include "simulation.hpp"
+#include "solver/simulation.hpp"
 
 namespace screendem {
 

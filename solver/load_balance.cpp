@@ -5,7 +5,7 @@
 
 #include <algorithm>
 
-#include "simulation.hpp"
+#include "solver/simulation.hpp"
 
 namespace screendem {
 

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <limits>
 
-#include "phase_times.hpp"
-#include "simulation.hpp"
+#include "solver/phase_times.hpp"
+#include "solver/simulation.hpp"
 
 namespace screendem {
 

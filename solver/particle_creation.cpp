@@ -8,8 +8,8 @@
 #include <limits>
 
 #include "scene/counter_random.hpp"
-#include "scene_facts.hpp"
-#include "simulation.hpp"
+#include "solver/scene_facts.hpp"
+#include "solver/simulation.hpp"
 
 namespace screendem {
 

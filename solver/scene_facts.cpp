@@ -1,7 +1,7 @@
 // Facts of a scene that several parts of the solver need: the spheres it can hold, how many it
 // starts with, its skin, its clumps and the kernel variant its physics needs.
 
-#include "scene_facts.hpp"
+#include "solver/scene_facts.hpp"
 
 #include <algorithm>
 #include <numbers>

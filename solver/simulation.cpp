@@ -1,4 +1,4 @@
-#include "simulation.hpp"
+#include "solver/simulation.hpp"
 
 #include <fmt/format.h>
 
@@ -10,8 +10,8 @@
 
 #include "contact/pair_contact.hpp"
 #include "contact/wall_contact.hpp"
-#include "integrator.hpp"
 #include "scene/counter_random.hpp"
+#include "solver/integrator.hpp"
 
 namespace screendem {
 

@@ -1,4 +1,4 @@
-#include "simulation.hpp"
+#include "solver/simulation.hpp"
 
 // The clumps' part of the simulation: their bodies' half steps, the members placed from them and
 // their forces summed on them, clumps in the feed, and (several ranks, checkpoints) bodies sent

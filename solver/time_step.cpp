@@ -8,9 +8,9 @@
 
 #include "contact/pair_contact.hpp"
 #include "contact/wall_contact.hpp"
-#include "integrator.hpp"
-#include "phase_times.hpp"
-#include "simulation.hpp"
+#include "solver/integrator.hpp"
+#include "solver/phase_times.hpp"
+#include "solver/simulation.hpp"
 
 namespace screendem {
 

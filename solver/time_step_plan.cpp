@@ -1,7 +1,7 @@
 // The time step a scene runs with: from its shortest contact duration ("auto") or as given, and
 // refused above the stability limit (PHYSICS.md §1).
 
-#include "time_step_plan.hpp"
+#include "solver/time_step_plan.hpp"
 
 #include <fmt/format.h>
 
@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "contact/contact_law.hpp"
-#include "scene_facts.hpp"
+#include "solver/scene_facts.hpp"
 
 namespace screendem {
 

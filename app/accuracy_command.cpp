@@ -11,11 +11,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "commands.hpp"
+#include "app/commands.hpp"
 #include "io/atomic_file.hpp"
 #include "io/config_error.hpp"
 #include "io/scene_config.hpp"
-#include "simulation.hpp"
+#include "solver/simulation.hpp"
 #include "study/accuracy_table.hpp"
 
 namespace screendem {

@@ -1,4 +1,4 @@
-#include "scene_setup.hpp"
+#include "app/scene_setup.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "app/scene_estimate.hpp"
 #include "io/config_error.hpp"
 #include "partitioning/communicator.hpp"
-#include "scene_estimate.hpp"
 
 namespace screendem {
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "simulation.hpp"
+#include "solver/simulation.hpp"
 
 namespace screendem {
 

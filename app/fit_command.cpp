@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "analysis/screening_fit.hpp"
-#include "commands.hpp"
+#include "app/commands.hpp"
 #include "io/config_error.hpp"
 #include "io/fit_input.hpp"
 #include "io/fit_report.hpp"

@@ -15,14 +15,14 @@
 #include <sstream>
 #include <thread>
 
-#include "commands.hpp"
+#include "app/commands.hpp"
+#include "app/scene_estimate.hpp"
+#include "app/scene_setup.hpp"
 #include "io/atomic_file.hpp"
 #include "io/config_error.hpp"
 #include "io/hdf5_handle.hpp"
 #include "io/scene_config.hpp"
 #include "partitioning/communicator.hpp"
-#include "scene_estimate.hpp"
-#include "scene_setup.hpp"
 #include "study/case_runner.hpp"
 #include "study/model_benchmark.hpp"
 #include "study/slurm_script.hpp"

@@ -8,7 +8,7 @@
 
 #include "io/scene_config.hpp"
 #include "io/toml_reader.hpp"
-#include "simulation.hpp"
+#include "solver/simulation.hpp"
 
 namespace screendem {
 

@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
-#include "commands.hpp"
-#include "scene_estimate.hpp"
-#include "scene_setup.hpp"
+#include "app/commands.hpp"
+#include "app/scene_estimate.hpp"
+#include "app/scene_setup.hpp"
 
 namespace screendem {
 

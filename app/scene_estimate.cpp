@@ -1,4 +1,4 @@
-#include "scene_estimate.hpp"
+#include "app/scene_estimate.hpp"
 
 #include <algorithm>
 #include <cmath>

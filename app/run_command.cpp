@@ -13,7 +13,9 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/screening_results.hpp"
-#include "commands.hpp"
+#include "app/commands.hpp"
+#include "app/scene_estimate.hpp"
+#include "app/scene_setup.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint_file.hpp"
 #include "io/results_h5.hpp"
@@ -21,8 +23,6 @@
 #include "io/screen_mesh_writer.hpp"
 #include "io/snapshot_writer.hpp"
 #include "io/state_output.hpp"
-#include "scene_estimate.hpp"
-#include "scene_setup.hpp"
 
 namespace screendem {
 namespace {

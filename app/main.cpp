@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <optional>
 
-#include "commands.hpp"
+#include "app/commands.hpp"
 #include "partitioning/communicator.hpp"
 
 int main(int argc, char** argv) {
