@@ -168,14 +168,10 @@ int accuracy_command(const AccuracyOptions& options) {
 
   StudyOptions study;
   study.study = (folder / study_file_name).string();
-  study.jobs = options.jobs;
-  study.ranks = options.ranks;
-  study.dry_run = options.dry_run;
-  study.slurm = options.slurm;
-  study.collect = options.collect;
+  study.runs = options.runs;
   study.print_benchmark = false;  // the accuracy table is this command's answer
   const int code = study_command(study);
-  if (options.dry_run || !options.slurm.empty() || code == 2 || code == 130) return code;
+  if (options.runs.dry_run || !options.runs.slurm.empty() || code == 2 || code == 130) return code;
 
   try {
     const AccuracyReport report = read_report(folder, cases, basis);

@@ -30,13 +30,18 @@ struct FitOptions {
   std::optional<double> fit_length;   // fit the spatial models on x <= this only, m
 };
 
-struct StudyOptions {
-  std::string study;
+// How a study's runs are run: `study` and `accuracy` (whose sweep is a study) share these options.
+struct RunsOptions {
   std::optional<int> jobs;  // runs at a time (default: cores / ranks)
   int ranks = 1;            // per run
   bool dry_run = false;
   std::string slurm;  // write a Slurm job-array script here instead of running
   bool collect = false;
+};
+
+struct StudyOptions {
+  std::string study;
+  RunsOptions runs;
   std::optional<std::string> out;
   std::optional<double> fit_length;
   bool print_benchmark = true;  // the process models' table at the end
@@ -45,15 +50,11 @@ struct StudyOptions {
 struct AccuracyOptions {
   std::string config;
   std::optional<double> budget;  // also say which case is the cheapest within it
-  std::optional<int> jobs;
-  int ranks = 1;
+  RunsOptions runs;
   int replicates = 3;
   std::optional<double> end_time;
   std::vector<std::string> overrides;  // --set: every run of the sweep, not the tuned config
   std::optional<std::string> out;      // default output/<config stem>_accuracy
-  bool dry_run = false;
-  std::string slurm;
-  bool collect = false;
 };
 
 struct TuneOptions {

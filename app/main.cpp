@@ -10,6 +10,22 @@
 #include "app/commands.hpp"
 #include "partitioning/communicator.hpp"
 
+namespace {
+
+// The options of how a study's runs are run, for `study` and `accuracy`.
+void add_runs_options(CLI::App& command, screendem::RunsOptions& runs) {
+  command.add_option("--jobs", runs.jobs, "runs at a time (default: cores / ranks)");
+  command.add_option("--ranks", runs.ranks, "MPI ranks per run (mpiexec -n P)");
+  command.add_flag("--dry-run", runs.dry_run,
+                   "check every run's config, print the runs and their estimated cost");
+  command.add_option("--slurm", runs.slurm,
+                     "write a Slurm job-array script (one task per run) instead of running");
+  command.add_flag("--collect", runs.collect,
+                   "run nothing: collect the finished runs into the tables");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace screendem;
   // MPI only under mpirun/mpiexec (Open MPI sets OMPI_COMM_WORLD_SIZE, PMIx launchers PMIX_RANK):
@@ -56,14 +72,7 @@ int main(int argc, char** argv) {
       "run a family of screens made from one base config, collect their results and "
       "benchmark the process models across them");
   study_cmd->add_option("study", study.study, "study file (TOML)")->required();
-  study_cmd->add_option("--jobs", study.jobs, "runs at a time (default: cores / ranks)");
-  study_cmd->add_option("--ranks", study.ranks, "MPI ranks per run (mpiexec -n P)");
-  study_cmd->add_flag("--dry-run", study.dry_run,
-                      "check every run's config, print the runs and their estimated cost");
-  study_cmd->add_option("--slurm", study.slurm,
-                        "write a Slurm job-array script (one task per run) instead of running");
-  study_cmd->add_flag("--collect", study.collect,
-                      "run nothing: collect the finished runs into the tables");
+  add_runs_options(*study_cmd, study.runs);
   study_cmd->add_option("--out", study.out, "the study folder (default: the file's out)");
   study_cmd->add_option("--fit-length", study.fit_length,
                         "the scale-up check fits the spatial models on x <= this, m (default L/2)");
@@ -78,8 +87,7 @@ int main(int argc, char** argv) {
       ->required();
   accuracy_cmd->add_option("--budget", accuracy.budget,
                            "also name the cheapest case whose every error is within this");
-  accuracy_cmd->add_option("--jobs", accuracy.jobs, "runs at a time (default: cores / ranks)");
-  accuracy_cmd->add_option("--ranks", accuracy.ranks, "MPI ranks per run");
+  add_runs_options(*accuracy_cmd, accuracy.runs);
   accuracy_cmd->add_option("--replicates", accuracy.replicates,
                            "seeds per case, to tell an error from the noise (default 3)");
   accuracy_cmd->add_option("--end-time", accuracy.end_time,
@@ -88,11 +96,6 @@ int main(int argc, char** argv) {
                            "override a config key in every run of the sweep: KEY=VALUE");
   accuracy_cmd->add_option("--out", accuracy.out,
                            "the sweep's folder (default output/<config name>_accuracy)");
-  accuracy_cmd->add_flag("--dry-run", accuracy.dry_run,
-                         "write the sweep's study file, print its runs and their cost");
-  accuracy_cmd->add_option("--slurm", accuracy.slurm,
-                           "write a Slurm job-array script instead of running");
-  accuracy_cmd->add_flag("--collect", accuracy.collect, "run nothing: tabulate the finished runs");
 
   TuneOptions tune;
   auto* tune_cmd = app.add_subcommand(

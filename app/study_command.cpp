@@ -197,7 +197,7 @@ int study_command(const StudyOptions& options) {
                  "screendem study: run it without mpirun; --ranks P runs each case on P ranks\n");
     return 2;
   }
-  if (options.ranks < 1 || (options.jobs && *options.jobs < 1)) {
+  if (options.runs.ranks < 1 || (options.runs.jobs && *options.runs.jobs < 1)) {
     std::fprintf(stderr, "screendem study: --ranks and --jobs must be >= 1\n");
     return 2;
   }
@@ -233,21 +233,22 @@ int study_command(const StudyOptions& options) {
                  runs.size());
     return 2;
   }
-  if (options.dry_run) {
+  if (options.runs.dry_run) {
     print_plan(plan, runs, prepared);
     return 0;
   }
 
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  LaunchSettings launch{own_executable(), options.ranks,
-                        options.jobs.value_or(std::max(1, cores / options.ranks)), plan.name};
+  LaunchSettings launch{own_executable(), options.runs.ranks,
+                        options.runs.jobs.value_or(std::max(1, cores / options.runs.ranks)),
+                        plan.name};
   std::vector<CaseJob> jobs;
   std::vector<std::size_t> job_run;
   try {
     fs::create_directories(plan.out);
     write_atomically(plan.out / "study.toml",
                      [&](std::ostream& s) { s << file_or_empty(plan.file); });
-    if (!options.collect)
+    if (!options.runs.collect)
       for (std::size_t r = 0; r < runs.size(); ++r) {
         if (prepared[r].state == RunState::done) continue;
         if (prepared[r].state == RunState::fresh) clear_run_dir(runs[r].dir);
@@ -258,16 +259,19 @@ int study_command(const StudyOptions& options) {
                         prepared[r].estimate.particle_steps});
         job_run.push_back(r);
       }
-    if (!options.slurm.empty()) {
-      SlurmJob slurm{
-          plan.name, fs::absolute(launch.executable), fs::absolute(plan.out), options.ranks, {}};
+    if (!options.runs.slurm.empty()) {
+      SlurmJob slurm{plan.name,
+                     fs::absolute(launch.executable),
+                     fs::absolute(plan.out),
+                     options.runs.ranks,
+                     {}};
       for (const auto& run : runs) slurm.run_dirs.push_back(fs::absolute(run.dir));
-      write_atomically(options.slurm, [&](std::ostream& s) { s << slurm_script(slurm); });
-      fs::permissions(options.slurm, fs::perms::owner_exec | fs::perms::group_exec,
+      write_atomically(options.runs.slurm, [&](std::ostream& s) { s << slurm_script(slurm); });
+      fs::permissions(options.runs.slurm, fs::perms::owner_exec | fs::perms::group_exec,
                       fs::perm_options::add);
       std::printf(
           "study %s: %zu array tasks in %s (sbatch %s); then screendem study %s --collect\n",
-          plan.name.c_str(), runs.size(), options.slurm.c_str(), options.slurm.c_str(),
+          plan.name.c_str(), runs.size(), options.runs.slurm.c_str(), options.runs.slurm.c_str(),
           plan.file.c_str());
       return 0;
     }
@@ -279,11 +283,11 @@ int study_command(const StudyOptions& options) {
   std::vector<CaseOutcome> outcomes;
   bool interrupted = false;
   const auto start = std::chrono::steady_clock::now();
-  if (!options.collect) {
-    std::fprintf(stderr, "study %s: %zu runs, %zu done before, %zu to run, %d at a time%s\n",
-                 plan.name.c_str(), runs.size(), runs.size() - jobs.size(), jobs.size(),
-                 launch.jobs,
-                 options.ranks > 1 ? fmt::format(" on {} ranks each", options.ranks).c_str() : "");
+  if (!options.runs.collect) {
+    std::fprintf(
+        stderr, "study %s: %zu runs, %zu done before, %zu to run, %d at a time%s\n",
+        plan.name.c_str(), runs.size(), runs.size() - jobs.size(), jobs.size(), launch.jobs,
+        options.runs.ranks > 1 ? fmt::format(" on {} ranks each", options.runs.ranks).c_str() : "");
     outcomes = run_cases(launch, jobs, interrupted);
   }
   const double running_seconds =
