@@ -13,6 +13,63 @@
 
 namespace screendem {
 
+namespace {
+
+// The deck's motion and what a point mass does on it: the closed-form throw theory for a linear
+// stroke, and the integrated point-mass model for any stroke.
+void print_deck_motion(const Scene& scene, const SceneEstimate& estimate) {
+  const HarmonicMotion& m = scene.screen->motion;
+  const std::optional<ThrowTheory>& theory = estimate.theory;
+  const std::optional<PointMassTransport>& point_mass = estimate.point_mass;
+  if (!m.moves()) {
+    std::printf("deck motion:           none (at rest)\n");
+  } else if (m.lowest_frequency() == m.highest_frequency()) {
+    std::printf("deck motion:           %s, %g Hz\n", scene.screen->motion_kind.c_str(),
+                m.lowest_frequency());
+  } else {
+    std::printf("deck motion:           %s, %zu harmonics from %g to %g Hz\n",
+                scene.screen->motion_kind.c_str(), m.harmonics.size(), m.lowest_frequency(),
+                m.highest_frequency());
+  }
+  if (point_mass)
+    std::printf(
+        "peak normal accel.:    %.3f g, the same all along the deck (a rigid translation)\n",
+        point_mass->peak_normal_acceleration_g);
+  if (theory) {
+    std::printf("throw number K_v:      %.4f\n", theory->throw_number);
+    if (theory->throw_number > 1.0) {
+      std::printf("lift-off phase:        %.2f deg (asin(1/K_v))\n", theory->lift_off_phase_deg);
+      std::printf("flight phase:          %.2f deg\n", theory->flight_phase_deg);
+    } else {
+      std::printf("lift-off:              none, K_v <= 1: particles stay on the deck\n");
+    }
+    if (std::isfinite(theory->transport_velocity))
+      std::printf("transport velocity:    %.4f m/s (point-mass throw theory)\n",
+                  theory->transport_velocity);
+    else
+      std::printf(
+          "transport velocity:    no closed form for K_v >= 3.297 (several flights per period)\n");
+  } else if (point_mass) {
+    std::printf("throw number:          %.4f (peak downward normal acceleration / g cos alpha)\n",
+                point_mass->throw_number);
+    if (std::isfinite(point_mass->lift_off_phase_deg))
+      std::printf("lift-off phase:        %.2f deg of the %g Hz period, resting from t = 0\n",
+                  point_mass->lift_off_phase_deg, m.lowest_frequency());
+    else
+      std::printf("lift-off:              none: particles stay on the deck\n");
+  }
+  if (point_mass)
+    std::printf(
+        "point-mass transport:  %.4f m/s along the deck, %.4f across (integrated, no sliding, "
+        "plastic landing; %.2f flights per period)\n",
+        point_mass->transport_velocity, point_mass->cross_velocity, point_mass->flights_per_period);
+  if (scene.feed)
+    std::printf("feed:                  %.0f particles/s, about %.0f on the deck at steady state\n",
+                estimate.feed_per_second, estimate.expected_holdup);
+}
+
+}  // namespace
+
 int check_command(const CheckOptions& options) {
   auto prepared = prepare_scene(options.config, options.overrides, std::nullopt, false);
   if (!prepared) return 2;
@@ -27,6 +84,7 @@ int check_command(const CheckOptions& options) {
   const KernelVariant variant = choose_variant(scene);
   const SceneEstimate estimate = estimate_scene(scene, plan);
   const std::optional<ThrowTheory>& theory = estimate.theory;
+  const std::optional<PointMassTransport>& point_mass = estimate.point_mass;
   const double feed_per_second = estimate.feed_per_second,
                expected_holdup = estimate.expected_holdup;
   const double steps = estimate.steps;
@@ -56,13 +114,31 @@ int check_command(const CheckOptions& options) {
                                m.principal_moments[2] / (m.volume * d * d)}},
                              {"voxels_along_longest_extent", m.resolution}});
     }
+    if (scene.screen) {
+      j["motion"] = scene.screen->motion_kind;
+      for (const Harmonic& h : scene.screen->motion.harmonics)
+        j["motion_harmonics"].push_back(
+            {{"amplitude_m", h.amplitude},
+             {"frequency_hz", h.frequency},
+             {"phase_deg", h.phase * 180.0 / std::numbers::pi},
+             {"direction", {h.direction.x(), h.direction.y(), h.direction.z()}}});
+      j["feed_particles_per_second"] = feed_per_second;
+      j["expected_holdup_particles"] = expected_holdup;
+    }
     if (theory) {
       j["throw_number"] = theory->throw_number;
       j["lift_off_phase_deg"] = theory->lift_off_phase_deg;
       j["flight_phase_deg"] = theory->flight_phase_deg;
       j["theoretical_transport_velocity_m_s"] = theory->transport_velocity;
-      j["feed_particles_per_second"] = feed_per_second;
-      j["expected_holdup_particles"] = expected_holdup;
+    } else if (point_mass) {  // the throw number generalised
+      j["throw_number"] = point_mass->throw_number;
+      j["lift_off_phase_deg"] = point_mass->lift_off_phase_deg;
+    }
+    if (point_mass) {
+      j["peak_normal_acceleration_g"] = point_mass->peak_normal_acceleration_g;
+      j["point_mass_transport_velocity_m_s"] = point_mass->transport_velocity;
+      j["point_mass_cross_velocity_m_s"] = point_mass->cross_velocity;
+      j["point_mass_flights_per_period"] = point_mass->flights_per_period;
     }
     for (const auto& d : plan.durations)
       j["contacts"].push_back({{"pair", d.pair},
@@ -75,25 +151,7 @@ int check_command(const CheckOptions& options) {
   std::printf("%s: valid\n", options.config.c_str());
   std::printf("kernel variant:        %s\n", variant.name().c_str());
   std::printf("particles at start:    %zu\n", particle_count(scene));
-  if (theory) {
-    std::printf("throw number K_v:      %.4f\n", theory->throw_number);
-    if (theory->throw_number > 1.0) {
-      std::printf("lift-off phase:        %.2f deg (asin(1/K_v))\n", theory->lift_off_phase_deg);
-      std::printf("flight phase:          %.2f deg\n", theory->flight_phase_deg);
-    } else {
-      std::printf("lift-off:              none, K_v <= 1: particles stay on the deck\n");
-    }
-    if (std::isfinite(theory->transport_velocity))
-      std::printf("transport velocity:    %.4f m/s (point-mass throw theory)\n",
-                  theory->transport_velocity);
-    else
-      std::printf(
-          "transport velocity:    no theory for K_v >= 3.297 (several flights per period)\n");
-    if (scene.feed)
-      std::printf(
-          "feed:                  %.0f particles/s, about %.0f on the deck at steady state\n",
-          feed_per_second, expected_holdup);
-  }
+  if (scene.screen) print_deck_motion(scene, estimate);
   for (const auto& shape : scene.shapes) {
     // dimensionless, so that they hold for every size class the shape is scaled to
     const MassProperties m = mass_properties(shape.members);

@@ -11,7 +11,10 @@ SceneEstimate estimate_scene(const Scene& scene, const TimeStepReport& plan) {
   e.particles_at_start = particle_count(scene);
   // a screen: the throw theory, and the feed's particle rate and expected hold-up
   if (scene.screen) {
-    e.theory = throw_theory(*scene.screen, scene.gravity.norm());
+    const ScreenSpec& screen = *scene.screen;
+    e.theory = throw_theory(screen, scene.gravity.norm());
+    if (screen.motion.moves())
+      e.point_mass = point_mass_transport(screen.motion, screen.deck_gravity(scene.gravity));
     if (scene.feed) {
       const double density = scene.materials[scene.feed->material].density;
       for (const auto& k : scene.feed->classes) {
@@ -23,10 +26,12 @@ SceneEstimate estimate_scene(const Scene& scene, const TimeStepReport& plan) {
         e.feed_per_second += scene.feed->mass_flow_rate * k.mass_fraction / (density * volume);
       }
       // everything on the deck for the time the throw theory needs to carry it over the deck
-      const double speed =
-          std::isfinite(e.theory->transport_velocity) && e.theory->transport_velocity > 0
-              ? e.theory->transport_velocity
-              : 0.1;
+      auto usable = [](double v) { return std::isfinite(v) && v > 0.0; };
+      const double speed = e.theory && usable(e.theory->transport_velocity)
+                               ? e.theory->transport_velocity
+                           : e.point_mass && usable(e.point_mass->transport_velocity)
+                               ? e.point_mass->transport_velocity
+                               : 0.1;
       e.expected_holdup =
           e.feed_per_second * (scene.screen->length + scene.screen->feed_length) / speed;
     }

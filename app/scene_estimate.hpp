@@ -6,18 +6,22 @@
 #include <cstdint>
 #include <optional>
 
+#include "geometry/throw_theory.hpp"
 #include "solver/simulation.hpp"
 
 namespace screendem {
 
 struct SceneEstimate {
   std::size_t particles_at_start = 0;
-  std::optional<ThrowTheory> theory;  // a screen: the point-mass throw theory of PHYSICS.md §3
-  double feed_per_second = 0.0;       // particles fed per second
-  double expected_holdup = 0.0;       // particles on the deck at steady state
-  double particles = 0.0;             // at the start plus the expected hold-up
-  double steps = 0.0;                 // to the end time
-  double particle_steps = 0.0;        // steps × particles: an upper bound while the deck fills
+  // a screen: the closed-form throw theory of PHYSICS.md §3 (at rest or a linear stroke), and the
+  // point-mass model integrated for any stroke that moves
+  std::optional<ThrowTheory> theory;
+  std::optional<PointMassTransport> point_mass;
+  double feed_per_second = 0.0;  // particles fed per second
+  double expected_holdup = 0.0;  // particles on the deck at steady state
+  double particles = 0.0;        // at the start plus the expected hold-up
+  double steps = 0.0;            // to the end time
+  double particle_steps = 0.0;   // steps × particles: an upper bound while the deck fills
   double memory_bytes = 0.0;
 };
 

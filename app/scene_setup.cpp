@@ -42,14 +42,15 @@ void refuse_meaningless_steps(const LoadedScene& loaded, const std::string& conf
         fmt::format("{} would take {:.3g} steps to simulation.end_time = {:g} s; allowed: at most "
                     "{:g} steps",
                     source, scene.end_time / step.time_step, scene.end_time, most_steps));
-  if (scene.screen && scene.screen->stroke().moves()) {
+  if (scene.screen && scene.screen->motion.moves()) {
     constexpr double fewest_per_period = 20.0;
-    const double per_period = 1.0 / (scene.screen->frequency * step.time_step);
+    const double frequency = scene.screen->motion.highest_frequency();
+    const double per_period = 1.0 / (frequency * step.time_step);
     if (per_period < fewest_per_period)
       throw ConfigError(fmt::format(
           "{} resolves a period of the deck's vibration ({:g} Hz) by {:.3g} steps; allowed: at "
           "least {:g} (a smaller time step, or a stiffer contact with \"auto\")",
-          source, scene.screen->frequency, per_period, fewest_per_period));
+          source, frequency, per_period, fewest_per_period));
   }
 }
 

@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   }
 
   const auto steps = static_cast<std::int64_t>(
-      std::llround(periods / (scene.screen->frequency * sim.time_step())));
+      std::llround(periods / (scene.screen->motion.lowest_frequency() * sim.time_step())));
   const PhaseTimes before = sim.phase_times();
   const std::int64_t particle_steps = sim.particle_steps();
   const auto timed = Clock::now();

@@ -73,8 +73,7 @@ int main(int argc, char** argv) {
   {
     Scene s = base;
     // a floor vibrating by a nanometre: the moving-wall kernel on the same bed
-    s.walls.front().motion.amplitude = 1e-9;
-    s.walls.front().motion.frequency = 15.0;
+    s.walls.front().motion = HarmonicMotion::linear(1e-9, 15.0, {0, 0, 1});
     variants.push_back({"vibrating floor", s});
   }
   variants.push_back({"clumps of one sphere", as_clumps(base)});

@@ -400,9 +400,9 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
       w.normal = unit(r, "normal", std::nullopt);
       if (r.has("vibration")) {
         TomlReader v(r.table("vibration"), "walls.vibration", path);
-        w.motion.amplitude = v.number("amplitude", std::nullopt, non_negative, ">= 0 m");
-        w.motion.frequency = v.number("frequency", std::nullopt, non_negative, ">= 0 Hz");
-        w.motion.direction = unit(v, "direction", w.normal);
+        const double amplitude = v.number("amplitude", std::nullopt, non_negative, ">= 0 m");
+        const double frequency = v.number("frequency", std::nullopt, non_negative, ">= 0 Hz");
+        w.motion = HarmonicMotion::linear(amplitude, frequency, unit(v, "direction", w.normal));
         v.finish();
       }
       s.walls.push_back(w);

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <numbers>
 
 namespace screendem {
 namespace {
@@ -16,7 +18,68 @@ double deck_margin(const Scene& s) {
   double largest = 0.0;
   if (s.feed)
     for (const auto& c : s.feed->classes) largest = std::max(largest, c.diameter);
-  return std::max(0.05, 2.0 * (largest + s.screen->amplitude));
+  return std::max(0.05, 2.0 * (largest + s.screen->motion.reach()));
+}
+
+constexpr double degree = std::numbers::pi / 180.0;
+
+int read_sense(TomlReader& v) {
+  return v.choice("sense", "with_flow", {"with_flow", "against_flow"},
+                  "(the deck moves toward the discharge, or back, at the top of its path)") == 0
+             ? 1
+             : -1;
+}
+
+// [screen.vibration]: the deck's stroke in the deck frame, by a named shortcut or as harmonics.
+void read_vibration(TomlReader& v, ScreenSpec& d) {
+  const std::size_t kind =
+      v.choice("motion", "linear", {"linear", "circular", "elliptical", "harmonics"});
+  d.motion_kind = std::array{"linear", "circular", "elliptical", "harmonics"}[kind];
+  if (kind == 0) {  // today's keys: A sin(2 pi f t) (cos beta, 0, sin beta)
+    const double amplitude = v.number("amplitude", 0.0, non_negative, ">= 0 m (half stroke)");
+    const double frequency = v.number("frequency", 0.0, non_negative, ">= 0 Hz");
+    const double angle =
+        v.number(
+            "stroke_angle_deg", 45.0, [](double b) { return b >= 0.0 && b <= 90.0; },
+            "0 <= degrees <= 90 (from the deck, toward the discharge and up)") *
+        std::numbers::pi / 180.0;
+    d.motion =
+        HarmonicMotion::linear(amplitude, frequency, {std::cos(angle), 0.0, std::sin(angle)});
+  } else if (kind == 1) {
+    const double radius = v.number("radius", std::nullopt, positive, "> 0 m (of the circle)");
+    const double frequency = v.number("frequency", std::nullopt, positive, "> 0 Hz");
+    d.motion = HarmonicMotion::circular(radius, frequency, read_sense(v));
+  } else if (kind == 2) {
+    const double major = v.number("major", std::nullopt, positive, "> 0 m (half-axis)");
+    const double minor = v.number(
+        "minor", std::nullopt, [&](double b) { return b >= 0.0 && b <= major; },
+        fmt::format("0 <= m <= major = {:g} (half-axis; 0 is the linear stroke)", major));
+    const double angle = v.number(
+        "angle_deg", std::nullopt, [](double a) { return a >= 0.0 && a < 180.0; },
+        "0 <= degrees < 180 (of the major axis, from the deck toward the discharge and up)");
+    const double frequency = v.number("frequency", std::nullopt, positive, "> 0 Hz");
+    d.motion = HarmonicMotion::elliptical(major, minor, angle * degree, frequency, read_sense(v));
+  } else {
+    toml::array* list = v.array_of_tables("harmonics");
+    if (!list || list->empty())
+      v.fail("harmonics",
+             "motion = \"harmonics\" needs at least one [[screen.vibration.harmonics]] (axis, "
+             "amplitude, frequency, phase_deg)");
+    for (auto& node : *list) {
+      TomlReader h(*node.as_table(), "screen.vibration.harmonics", v.file());
+      Harmonic k;
+      const std::size_t axis = h.choice("axis", std::nullopt, {"x", "y", "z"},
+                                        "(of the deck frame: along, across, normal to the deck)");
+      k.direction = Eigen::Vector3d::Unit(static_cast<Eigen::Index>(axis));
+      k.amplitude = h.number("amplitude", std::nullopt, non_negative, ">= 0 m");
+      k.frequency = h.number("frequency", std::nullopt, positive, "> 0 Hz");
+      k.phase = h.number(
+                    "phase_deg", 0.0, [](double p) { return std::isfinite(p); }, "finite degrees") *
+                degree;
+      d.motion.harmonics.push_back(k);
+      h.finish();
+    }
+  }
 }
 
 }  // namespace
@@ -77,11 +140,7 @@ void read_screen(TomlReader& r, Scene& s) {
   d.height = r.number("height", 0.25, positive, "> 0 m (top of the domain above the deck)");
   {
     TomlReader v(r.table("vibration"), "screen.vibration", r.file());
-    d.amplitude = v.number("amplitude", 0.0, non_negative, ">= 0 m (half stroke)");
-    d.frequency = v.number("frequency", 0.0, non_negative, ">= 0 Hz");
-    d.stroke_angle_deg = v.number(
-        "stroke_angle_deg", 45.0, [](double b) { return b >= 0.0 && b <= 90.0; },
-        "0 <= degrees <= 90 (from the deck, toward the discharge and up)");
+    read_vibration(v, d);
     v.finish();
   }
   r.finish();
@@ -138,7 +197,7 @@ void read_feed(TomlReader& r, Scene& s) {
     r.fail("size_classes", fmt::format("the largest diameter {:g} m does not fit in the width "
                                        "{:g} m",
                                        largest, d.width));
-  const double lowest = 0.5 * largest + d.wire_radius() + d.amplitude;
+  const double lowest = 0.5 * largest + d.wire_radius() + d.motion.reach();
   if (f.drop_height <= lowest || f.drop_height + 1.5 * largest >= d.height)
     r.fail("drop_height",
            fmt::format("is {:g} m; the largest sphere must start clear of the vibrating deck and "

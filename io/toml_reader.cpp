@@ -201,7 +201,7 @@ toml::table& TomlReader::table(const std::string& key) {
   return *t;
 }
 
-std::size_t TomlReader::choice(const std::string& key, const std::string& fallback,
+std::size_t TomlReader::choice(const std::string& key, const std::optional<std::string>& fallback,
                                std::initializer_list<const char*> allowed,
                                const std::string& note) {
   const std::string value = string(key, fallback);

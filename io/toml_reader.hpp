@@ -33,7 +33,7 @@ class TomlReader {
   std::string string(const std::string& key, std::optional<std::string> fallback);
   // A string that must be one of `allowed`; returns its index there. note: said after the allowed
   // values in the message (e.g. what each means).
-  std::size_t choice(const std::string& key, const std::string& fallback,
+  std::size_t choice(const std::string& key, const std::optional<std::string>& fallback,
                      std::initializer_list<const char*> allowed, const std::string& note = "");
   // A number or the string "auto" (empty result).
   std::optional<double> number_or_auto(const std::string& key,

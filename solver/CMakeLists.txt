@@ -4,7 +4,7 @@ add_library(screendem_core
   particles/neighbour_list.cpp
   contact/contact_law.cpp
   contact/contact_history.cpp
-  geometry/screen_deck.cpp
+  geometry/throw_theory.cpp
   scene/feeder.cpp
   bodies/clump_shape.cpp)
 target_include_directories(screendem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})

@@ -73,7 +73,7 @@ KernelVariant choose_variant(const Scene& scene) {
                                [](const PlaneWall& w) { return w.motion.moves(); });
   v.canonical = scene.canonical_order;
   v.screen = scene.screen.has_value();
-  v.moving_walls |= v.screen && scene.screen->stroke().moves();
+  v.moving_walls |= v.screen && scene.screen->motion.moves();
   return v;
 }
 

@@ -83,7 +83,7 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart, Commu
 
 void Simulation::set_up_screen(double skin, double max_radius) {
   const ScreenSpec& s = *scene_.screen;
-  deck_motion_ = s.stroke();
+  deck_motion_ = s.motion;
   auto deck_wall = [&](Eigen::Vector3d point, Eigen::Vector3d normal) {
     PlaneWall w;
     w.point = point;

@@ -219,7 +219,20 @@ StudyPlan read_study(const fs::path& file, const std::optional<std::string>& out
         r.fail("name", fmt::format("\"{}\": allowed: letters, digits and . _ = + - (it names the "
                                    "case's folder)",
                                    c.name));
-      if (r.has("set"))
+      // replace = { "screen.vibration" = { ... } }: a table of the run config replaced whole, for
+      // variants whose keys differ (a circular stroke has no stroke angle)
+      if (r.has("replace"))
+        for (const auto& [key, node] : r.table("replace")) {
+          const std::string table(key.str());
+          if (!node.is_table())
+            throw ConfigError(fmt::format(
+                "{}cases.replace.\"{}\": must be a table (the run config's table of that dotted "
+                "name, replaced whole)",
+                r.where(node), table));
+          c.assignments.push_back(
+              {table, {std::string("cases"), k, std::string("replace"), table}});
+        }
+      if (r.has("set"))  // after replace: a case may replace a table and set keys in it
         flatten(r.table("set"), "", {std::string("cases"), k, std::string("set")}, c.assignments);
       r.finish();
       for (const auto& a : c.assignments)

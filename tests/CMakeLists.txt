@@ -14,6 +14,7 @@ include(GoogleTest)
 add_executable(unit_tests
   unit/contact_law_test.cpp
   unit/pair_contact_test.cpp
+  unit/deck_motion_test.cpp
   unit/pair_once_test.cpp
   unit/touch_test_test.cpp
   unit/entry_forces_test.cpp

@@ -45,12 +45,12 @@ struct DeckConstants {
   }
 };
 
-// The deck's displacement and velocity at the current time (deck frame, y components are 0).
+// The deck's displacement and velocity at the current time (deck frame).
 struct DeckState {
-  double shift_x = 0, shift_z = 0, velocity_x = 0, velocity_z = 0;
+  double shift_x = 0, shift_y = 0, shift_z = 0, velocity_x = 0, velocity_y = 0, velocity_z = 0;
   static DeckState at(const HarmonicMotion& stroke, double t) {
     const Eigen::Vector3d d = stroke.displacement(t), u = stroke.velocity(t);
-    return {d.x(), d.z(), u.x(), u.z()};
+    return {d.x(), d.y(), d.z(), u.x(), u.y(), u.z()};
   }
 };
 
@@ -59,7 +59,7 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
                           ParticleStore& p, const WallConstants& c, ContactSum& sum) {
   const double r = p.radius[i], rw = d.wire_radius, reach = r + rw;
   // position relative to the deck at rest
-  const double x = p.x[i] - deck.shift_x, y = p.y[i], z = p.z[i] - deck.shift_z;
+  const double x = p.x[i] - deck.shift_x, y = p.y[i] - deck.shift_y, z = p.z[i] - deck.shift_z;
   std::int32_t* keys = Friction ? &p.deck_key[i * d.slots] : nullptr;
   double* springs = Friction ? &p.deck_shear[3 * i * d.slots] : nullptr;
   std::uint32_t used = 0;  // bit q: slot q holds a contact of this step
@@ -95,7 +95,7 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
         spring = &springs[3 * q];
       }
     }
-    surface_contact<Friction, Rolling>(i, nx, ny, nz, overlap, deck.velocity_x, 0.0,
+    surface_contact<Friction, Rolling>(i, nx, ny, nz, overlap, deck.velocity_x, deck.velocity_y,
                                        deck.velocity_z, spring, p, c, sum);
   };
 

@@ -151,6 +151,33 @@ TEST(ConfigErrors, ScreenGeometryAndFeedAreChecked) {
                  "a screen scene derives its domain from [screen]", screen);
 }
 
+TEST(ConfigErrors, TheDeckMotionIsChecked) {
+  const std::string circular = "validation/V_circular.toml";
+  expect_refused("motion_kind", "motion = \"circular\"", "motion = \"orbital\"",
+                 "allowed: \"linear\", \"circular\", \"elliptical\" or \"harmonics\"", circular);
+  // a linear key under a circular stroke is not silently ignored
+  expect_refused("stroke_angle_in_circle", "radius = 0.003",
+                 "stroke_angle_deg = 45.0\nradius = 0.003",
+                 "screen.vibration.stroke_angle_deg: unknown key", circular);
+  expect_refused("no_radius", "[screen.vibration]\nmotion = \"circular\"\nradius = 0.003\n",
+                 "[screen.vibration]\nmotion = \"circular\"\n",
+                 "screen.vibration.radius: is required", circular);
+  expect_refused("sense", "sense = \"with_flow\"", "sense = \"clockwise\"",
+                 "allowed: \"with_flow\" or \"against_flow\"", circular);
+  const std::string ellipse = "validation/V_elliptical.toml";
+  expect_refused("minor_above_major", "minor = 0.0015", "minor = 0.005",
+                 "screen.vibration.minor: is 0.005; allowed: 0 <= m <= major = 0.004", ellipse);
+  expect_refused("major_angle", "angle_deg = 45.0", "angle_deg = 180.0",
+                 "screen.vibration.angle_deg: is 180; allowed: 0 <= degrees < 180", ellipse);
+  expect_refused("no_harmonics", "[screen.vibration]\nmotion = \"elliptical\"",
+                 "[screen.vibration]\nmotion = \"harmonics\"",
+                 "needs at least one [[screen.vibration.harmonics]]", ellipse);
+  expect_refused("harmonic_axis", "motion = \"elliptical\"\nmajor = 0.004\n",
+                 "harmonics = [{ axis = \"w\", amplitude = 0.001, frequency = 15.0 }]\nmotion = "
+                 "\"harmonics\"\n",
+                 "allowed: \"x\", \"y\" or \"z\"", ellipse);
+}
+
 TEST(ConfigErrors, ShapesAreChecked) {
   // [[shapes]] are read and their mass properties printed; a particle must name one of them
   const std::string shapes =

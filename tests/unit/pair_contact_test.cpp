@@ -180,8 +180,8 @@ TEST(WallContact, PlaneSpringDashpotAgainstAMovingWall) {
   p.wall_damping = {3.0};
   p.pvz = {-0.2};
   PlaneWall wall;
-  wall.motion.amplitude = 0.001,
-  wall.motion.frequency = 10.0;  // velocity at t = 0: A 2 pi f = 0.0628 m/s up
+  // velocity at t = 0: A 2 pi f = 0.0628 m/s up
+  wall.motion = HarmonicMotion::linear(0.001, 10.0, {0, 0, 1});
   const std::vector<WallState> state{WallState::at(wall, 0.0)};
   ContactSum s;
   double overlap = 0.0;
@@ -197,7 +197,7 @@ TEST(WallContact, PlaneSpringDashpotAgainstAMovingWall) {
 TEST(DeckContact, ARoundWireOfAMovingDeckPushesAlongTheLineOfCentres) {
   ScreenSpec screen;
   screen.aperture = 0.01, screen.wire_diameter = 0.002, screen.width = 0.12;
-  screen.amplitude = 0.001, screen.frequency = 10.0, screen.stroke_angle_deg = 45.0;
+  screen.motion = HarmonicMotion::linear(0.001, 10.0, {std::sqrt(0.5), 0.0, std::sqrt(0.5)});
   const DeckConstants deck = DeckConstants::of(screen, 0);
   const double r = 0.004, overlap = 1e-4, dy = 0.002;
   const double distance = r + screen.wire_radius() - overlap;
@@ -209,7 +209,7 @@ TEST(DeckContact, ARoundWireOfAMovingDeckPushesAlongTheLineOfCentres) {
   p.wall_damping = {3.0};
   p.pvz = {-0.1};
   ContactSum s;
-  deck_contacts<false, false>(0, deck, DeckState::at(screen.stroke(), 0.0), p,
+  deck_contacts<false, false>(0, deck, DeckState::at(screen.motion, 0.0), p,
                               WallConstants{ContactLaw{1e5, 0.5, 0.0, 0.0, 0.0}, 1e-6}, s);
   const double ny = dy / distance, nz = dz / distance;
   const double u = 0.001 * 2.0 * M_PI * 10.0 * std::sqrt(0.5);  // the deck's velocity along x, z

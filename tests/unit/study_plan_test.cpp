@@ -34,6 +34,29 @@ std::vector<std::string> names(const StudyPlan& plan) {
   return n;
 }
 
+// replace = { "a.b" = { ... } } replaces the table a.b whole (a circular stroke has none of the
+// linear stroke's keys), then the case's set changes keys inside it
+TEST(StudyPlan, ACaseReplacesATableWhole) {
+  const StudyPlan plan = read_study(write_study("replace.toml", R"(base = "base.toml"
+[[cases]]
+name = "soft"
+replace = { "contact" = { normal_stiffness = 1e4 } }
+set = { contact.friction = 0.3 }
+)"),
+                                    std::nullopt);
+  const toml::table config = case_config(plan, study_runs(plan).at(0));
+  EXPECT_EQ(config.at_path("contact.normal_stiffness").value<double>(), 1e4);
+  EXPECT_EQ(config.at_path("contact.friction").value<double>(), 0.3);
+  EXPECT_FALSE(config.at_path("contact.restitution"));  // the base's, gone with its table
+  EXPECT_THROW(read_study(write_study("replace_value.toml", R"(base = "base.toml"
+[[cases]]
+name = "bad"
+replace = { "contact.restitution" = 0.3 }
+)"),
+                          std::nullopt),
+               ConfigError);
+}
+
 TEST(StudyPlan, AGridHasEveryCombinationTheLastKeyFastest) {
   const StudyPlan plan = read_study(write_study("grid.toml", R"(base = "base.toml"
 [[vary]]

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "screendem_process.hpp"
 
@@ -110,26 +113,56 @@ double gap(double t, double z) {
          amplitude * std::sin(2 * std::numbers::pi * frequency * t) * std::sin(stroke);
 }
 
-TEST(V, TransportVelocityOnTheVibratingDeck) {
-  const auto out = fresh_output_dir("V_deck");
-  const auto r = run_screendem(
-      {"run", config_path("validation/V_deck.toml"), "--out", out.string(), "--quiet"});
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+// The mean x-velocity over 50 periods after 9, from the trace of `run`.
+double mean_transport_velocity(const std::string& config, const std::vector<std::string>& sets) {
+  const auto out = fresh_output_dir(std::filesystem::path(config).stem().string());
+  std::vector<std::string> args{"run", config_path(config), "--out", out.string(), "--quiet"};
+  for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+  const auto r = run_screendem(args);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
   const auto trace = read_csv(out / "trace.csv");
   const auto& t = trace.at("t");
   const auto& x = trace.at("x");
-  // 50 whole periods after 9 to settle
   std::size_t first = 0, last = 0;
   while (t[first] < 9 / frequency) ++first;
   while (t[last] < 59 / frequency) ++last;
-  const double velocity = (x[last] - x[first]) / (t[last] - t[first]);
-  EXPECT_NEAR(velocity, 0.2472, 0.1 * 0.2472);
+  return (x[last] - x[first]) / (t[last] - t[first]);
+}
+
+double point_mass_velocity(const std::string& config, const std::vector<std::string>& sets) {
+  std::vector<std::string> args{"check", config_path(config), "--json"};
+  for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+  const auto c = run_screendem(args);
+  EXPECT_EQ(c.exit_code, 0) << c.output;
+  return nlohmann::json::parse(c.output)["point_mass_transport_velocity_m_s"].get<double>();
+}
+
+TEST(V, TransportVelocityOnTheVibratingDeck) {
+  EXPECT_NEAR(mean_transport_velocity("validation/V_deck.toml", {}), 0.2472, 0.1 * 0.2472);
   // check agrees with the theory it is compared with
   const auto c = run_screendem({"check", config_path("validation/V_deck.toml"), "--json"});
   const auto j = nlohmann::json::parse(c.output);
   EXPECT_NEAR(j["throw_number"].get<double>(), 2.5611, 1e-4);
   EXPECT_NEAR(j["lift_off_phase_deg"].get<double>(), 22.98, 0.01);
   EXPECT_NEAR(j["theoretical_transport_velocity_m_s"].get<double>(), 0.2472, 1e-4);
+}
+
+// A sphere with locked rotation and mu = 1 on a plate moving on a circle and on an ellipse (with
+// and against the flow) travels at the point-mass model's velocity that `check` integrates.
+TEST(V, CircularAndEllipticalStrokesTransportAtThePointMassVelocity) {
+  for (const std::string config : {"validation/V_circular.toml", "validation/V_elliptical.toml"}) {
+    const double expected = point_mass_velocity(config, {});
+    EXPECT_GT(expected, 0.05) << config;
+    EXPECT_NEAR(mean_transport_velocity(config, {}), expected, 0.03 * expected) << config;
+  }
+  // against the flow the circle carries the sphere back (from x = -0.2 m: it reaches neither the
+  // mesh nor the plate's back wall in 4 s)
+  const std::vector<std::string> back{"screen.vibration.sense=\"against_flow\"",
+                                      "particles.0.position=[-0.2, 0.018, 0.0059998715870]"};
+  const double expected = point_mass_velocity("validation/V_circular.toml", back);
+  EXPECT_LT(expected, -0.05);
+  EXPECT_NEAR(mean_transport_velocity("validation/V_circular.toml", back), expected,
+              0.03 * std::fabs(expected));
 }
 
 TEST(V, SphereAtRestOnTheDeckLiftsOffAtAsinOneOverKv) {
