@@ -44,11 +44,13 @@ struct ModelData {
   std::size_t size() const { return points.size(); }
 };
 
-// What the models know of the screen and the feed: the mesh's aperture w and wire diameter d_w,
-// the deck length L, and per size class (in the results' order) its diameter and feed mass
-// fraction.
+// What the models know of the screen and the feed: the mesh's aperture w and wire diameter d_w
+// (a slotted panel: the slot's width and the bar beside it, and the slot's length and pitch along
+// it, 0 for a square mesh), the deck length L, and per size class (in the results' order) its
+// diameter and feed mass fraction.
 struct ScreenClasses {
   double aperture = 0.0, wire_diameter = 0.0, deck_length = 0.0;
+  double slot_length = 0.0, slot_pitch = 0.0;
   std::vector<double> diameters, feed_fractions;
   std::size_t classes() const { return diameters.size(); }
 };

@@ -63,10 +63,12 @@ std::vector<ProcessModel> separation_models(const ScreenClasses& s, const ModelD
                       {{"n", 0.0, unbounded, 10.0}},
                       {},
                       {}};
-  gaudin.value = [w = s.aperture, dw = s.wire_diameter](const Eigen::VectorXd& p,
-                                                        const ModelPoint& at) {
+  gaudin.value = [w = s.aperture, dw = s.wire_diameter, l = s.slot_length, pl = s.slot_pitch](
+                     const Eigen::VectorXd& p, const ModelPoint& at) {
     if (at.x >= w) return 1.0;
-    const double pass = std::pow((w - at.x) / (w + dw), 2.0);
+    // the untouched-passage fraction of a square opening, or of a w x l slot
+    const double pass =
+        pl > 0.0 ? (w - at.x) / (w + dw) * (l - at.x) / pl : std::pow((w - at.x) / (w + dw), 2.0);
     return std::pow(1.0 - pass, p[0]);
   };
   models.push_back(std::move(gaudin));

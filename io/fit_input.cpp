@@ -39,10 +39,19 @@ void read_config(const fs::path& file, ScreenClasses& screen) {
   if (!config["screen"].is_table())
     throw ConfigError(
         fmt::format("{}: no [screen]: `screendem fit` needs a screen run", file.string()));
-  screen.wire_diameter = number_at(config, file, "screen.wire_diameter");
-  screen.aperture = config.at_path("screen.aperture").is_number()
-                        ? number_at(config, file, "screen.aperture")
-                        : number_at(config, file, "screen.pitch") - screen.wire_diameter;
+  if (config.at_path("screen.mesh").value<std::string>() == "slotted") {
+    // the slot's width against the side bar beside it, its length against the cross bar (either
+    // way the slots run)
+    screen.aperture = number_at(config, file, "screen.aperture");
+    screen.slot_length = number_at(config, file, "screen.slot_length");
+    screen.wire_diameter = number_at(config, file, "screen.side_bar");
+    screen.slot_pitch = screen.slot_length + number_at(config, file, "screen.cross_bar");
+  } else {
+    screen.wire_diameter = number_at(config, file, "screen.wire_diameter");
+    screen.aperture = config.at_path("screen.aperture").is_number()
+                          ? number_at(config, file, "screen.aperture")
+                          : number_at(config, file, "screen.pitch") - screen.wire_diameter;
+  }
   screen.deck_length = number_at(config, file, "screen.length");
   const toml::array* classes = config.at_path("feed.size_classes").as_array();
   if (!classes)

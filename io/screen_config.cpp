@@ -82,11 +82,8 @@ void read_vibration(TomlReader& v, ScreenSpec& d) {
   }
 }
 
-}  // namespace
-
-void read_screen(TomlReader& r, Scene& s) {
-  ScreenSpec d;
-  d.length = r.number("length", std::nullopt, positive, "> 0 m (mesh from x = 0 to x = length)");
+// The wire meshes: wire diameter and shape, and the aperture or the pitch.
+void read_wires(TomlReader& r, ScreenSpec& d) {
   d.wire_diameter = r.number("wire_diameter", std::nullopt, positive, "> 0 m");
   // the mesh is given by its clear aperture, or by its pitch (aperture = pitch - wire diameter)
   std::optional<double> pitch_given;
@@ -104,39 +101,69 @@ void read_screen(TomlReader& r, Scene& s) {
     r.fail("pitch", fmt::format("is {:g} m, but aperture + wire_diameter = {:g} m; give two of the "
                                 "three",
                                 *pitch_given, d.aperture + d.wire_diameter));
+  d.wire_shape = r.choice("wire_shape", "round", {"round", "square"}) == 0 ? WireShape::round
+                                                                           : WireShape::square;
+}
+
+// A slotted panel: slots of aperture x slot_length between side and cross bars, the panel's
+// thickness, and which way the slots run.
+void read_panel(TomlReader& r, ScreenSpec& d) {
+  d.wire_diameter = 0.0;
+  d.aperture = r.number("aperture", std::nullopt, positive, "> 0 m (the slots' clear width)");
+  d.slot_length = r.number(
+      "slot_length", std::nullopt, [&](double l) { return l >= d.aperture && std::isfinite(l); },
+      fmt::format(">= aperture = {:g} m (the slots' clear length)", d.aperture));
+  d.side_bar =
+      r.number("side_bar", std::nullopt, positive, "> 0 m (the bar between slots side by side)");
+  d.cross_bar =
+      r.number("cross_bar", std::nullopt, positive, "> 0 m (the bar between slots end to end)");
+  d.thickness = r.number("thickness", std::nullopt, positive, "> 0 m (of the panel)");
+  d.slots_along_flow = r.choice("slots", "along_flow", {"along_flow", "across_flow"},
+                                "(the slots' length along the deck, or across it)") == 0;
+}
+
+}  // namespace
+
+void read_screen(TomlReader& r, Scene& s) {
+  ScreenSpec d;
+  d.length = r.number("length", std::nullopt, positive, "> 0 m (mesh from x = 0 to x = length)");
+  constexpr std::array meshes{MeshKind::square, MeshKind::slots, MeshKind::slotted};
+  d.mesh = meshes[r.choice("mesh", "square", {"square", "slots", "slotted"},
+                           "(wires both ways, wires along the deck only, or a slotted panel)")];
+  if (d.panel())
+    read_panel(r, d);
+  else
+    read_wires(r, d);
   d.width = r.number("width", std::nullopt, positive, "> 0 m");
   d.inclination_deg = r.number(
       "inclination_deg", 0.0, [](double a) { return a >= 0.0 && a < 60.0; },
       "0 <= degrees < 60 (sloping down toward the discharge)");
-  d.wire_shape = r.choice("wire_shape", "round", {"round", "square"}) == 0 ? WireShape::round
-                                                                           : WireShape::square;
-  d.mesh = r.choice("mesh", "square", {"square", "slots"},
-                    "(wires both ways, or along the deck only)") == 0
-               ? MeshKind::square
-               : MeshKind::slots;
   d.periodic_width = r.boolean("periodic_width", true);
   d.feed_length =
       r.number("feed_length", 0.1, non_negative, ">= 0 m (solid plate before the mesh)");
-  const double pitch = d.pitch();
+  // along x and across: the wires' pitch both ways, or the panel's two pitches
+  const double pitch = d.pitch_x(), pitch_y = d.pitch_y();
+  const std::string along = d.panel() ? "a slot and a bar along x" : "aperture + wire_diameter";
+  const std::string across = d.panel() ? "a slot and a bar across" : "aperture + wire_diameter";
   if (d.length < pitch)
-    r.fail("length", fmt::format("is {:g} m, shorter than one pitch (aperture + wire_diameter = "
-                                 "{:g} m)",
-                                 d.length, pitch));
+    r.fail("length",
+           fmt::format("is {:g} m, shorter than one pitch ({} = {:g} m)", d.length, along, pitch));
   if (d.periodic_width) {
-    const double pitches = d.width / pitch;
+    const double pitches = d.width / pitch_y;
     if (std::fabs(pitches - std::round(pitches)) > 1e-6 * std::max(1.0, pitches) ||
         std::round(pitches) < 1.0)
-      r.fail("width",
-             fmt::format("is {:g} m = {:.4g} pitches; a periodic width must be a whole number of "
-                         "pitches (aperture + wire_diameter = {:g} m), e.g. {:g} or {:g} m",
-                         d.width, pitches, pitch, std::max(1.0, std::floor(pitches)) * pitch,
-                         std::ceil(pitches) * pitch));
+      r.fail(
+          "width",
+          fmt::format("is {:g} m = {:.4g} pitches; a periodic width must be a whole number of "
+                      "pitches ({} = {:g} m), e.g. {:g} or {:g} m",
+                      d.width, pitches, across, pitch_y,
+                      std::max(1.0, std::floor(pitches)) * pitch_y, std::ceil(pitches) * pitch_y));
   }
   // with side walls at y = 0 and W, an opening wider than the deck has no wire along x inside it
-  if (!d.periodic_width && d.width < pitch)
-    r.fail("width", fmt::format("is {:g} m, narrower than one pitch (aperture + wire_diameter = "
-                                "{:g} m) between the side walls; allowed: at least one pitch",
-                                d.width, pitch));
+  if (!d.periodic_width && d.width < pitch_y)
+    r.fail("width", fmt::format("is {:g} m, narrower than one pitch ({} = {:g} m) between the side "
+                                "walls; allowed: at least one pitch",
+                                d.width, across, pitch_y));
   d.height = r.number("height", 0.25, positive, "> 0 m (top of the domain above the deck)");
   {
     TomlReader v(r.table("vibration"), "screen.vibration", r.file());
@@ -197,7 +224,7 @@ void read_feed(TomlReader& r, Scene& s) {
     r.fail("size_classes", fmt::format("the largest diameter {:g} m does not fit in the width "
                                        "{:g} m",
                                        largest, d.width));
-  const double lowest = 0.5 * largest + d.wire_radius() + d.motion.reach();
+  const double lowest = 0.5 * largest + d.top() + d.motion.reach();
   if (f.drop_height <= lowest || f.drop_height + 1.5 * largest >= d.height)
     r.fail("drop_height",
            fmt::format("is {:g} m; the largest sphere must start clear of the vibrating deck and "
@@ -231,7 +258,7 @@ void read_analysis(TomlReader& r, Scene& s) {
 void derive_screen_domain(Scene& s) {
   const ScreenSpec& d = *s.screen;
   const double margin = deck_margin(s);
-  s.domain_lower = {-d.feed_length - margin, 0.0, -d.wire_diameter - margin};
+  s.domain_lower = {-d.feed_length - margin, 0.0, -d.depth() - margin};
   s.domain_upper = {d.length + margin, d.width, d.height};
   s.periodic = {false, d.periodic_width, false};
 }

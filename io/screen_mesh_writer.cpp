@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -28,6 +29,14 @@ struct Mesh {
   void quad(std::int64_t a, std::int64_t b, std::int64_t c, std::int64_t d) {
     quads.insert(quads.end(), {a, b, c, d});
   }
+  // An axis-aligned box from (x0, y0, z0) to (x1, y1, z1): its six faces.
+  void box(double x0, double y0, double z0, double x1, double y1, double z1) {
+    std::int64_t c[8];
+    for (int k = 0; k < 8; ++k) c[k] = point(k & 1 ? x1 : x0, k & 2 ? y1 : y0, k & 4 ? z1 : z0);
+    quad(c[0], c[2], c[3], c[1]), quad(c[4], c[5], c[7], c[6]);  // bottom, top
+    quad(c[0], c[1], c[5], c[4]), quad(c[2], c[6], c[7], c[3]);  // y0, y1
+    quad(c[0], c[4], c[6], c[2]), quad(c[1], c[3], c[7], c[5]);  // x0, x1
+  }
   // A prism along `axis` (0: x, 1: y) from `from` to `to`, its section a polygon of `sides`
   // corners at `radius` around (u, 0) in the plane across (u is y for axis x, x for axis y).
   void prism(int axis, double u, double from, double to, double radius, int sides,
@@ -51,16 +60,24 @@ struct Mesh {
 void write_screen_mesh(const std::filesystem::path& directory, const ScreenSpec& s) {
   Mesh m;
   m.frame = LabFrame::of_inclination(s.inclination());
-  const double p = s.pitch(), rw = s.wire_radius(), L = s.length, W = s.width, F = s.feed_length;
+  const double p = s.pitch(), rw = s.top(), L = s.length, W = s.width, F = s.feed_length;
   const bool square = s.wire_shape == WireShape::square;
   // a box of side d_w is a 4-sided prism of circumradius rw sqrt(2), turned 45 degrees
   const int sides = square ? 4 : 12;
   const double radius = square ? rw * std::numbers::sqrt2 : rw;
   const double turn = square ? std::numbers::pi / 4 : 0.0;
-  const int across = static_cast<int>(std::lround(W / p));
-  for (int j = 0; j <= across; ++j) m.prism(0, j * p, 0.0, L, radius, sides, turn);
-  if (s.mesh == MeshKind::square)
-    for (int i = 0; i * p <= L * (1 + 1e-12); ++i) m.prism(1, i * p, 0.0, W, radius, sides, turn);
+  if (s.panel()) {  // side and cross bars as boxes of the panel's thickness, cut at x = 0 and L
+    const double px = s.pitch_x(), py = s.pitch_y(), hx = 0.5 * s.bar_x(), hy = 0.5 * s.bar_y();
+    for (int j = 0; j * py <= W * (1 + 1e-12); ++j)
+      m.box(0.0, j * py - hy, -rw, L, j * py + hy, rw);
+    for (int i = 0; i * px <= L * (1 + 1e-12); ++i)
+      m.box(std::max(0.0, i * px - hx), 0.0, -rw, std::min(L, i * px + hx), W, rw);
+  } else {
+    const int across = static_cast<int>(std::lround(W / p));
+    for (int j = 0; j <= across; ++j) m.prism(0, j * p, 0.0, L, radius, sides, turn);
+    if (s.mesh == MeshKind::square)
+      for (int i = 0; i * p <= L * (1 + 1e-12); ++i) m.prism(1, i * p, 0.0, W, radius, sides, turn);
+  }
   if (F > 0)  // the feed plate at the wires' top
     m.quad(m.point(-F, 0, rw), m.point(0, 0, rw), m.point(0, W, rw), m.point(-F, W, rw));
   const double h = 0.05;  // walls drawn 5 cm high

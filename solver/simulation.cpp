@@ -98,14 +98,14 @@ void Simulation::set_up_screen(double skin, double max_radius) {
   }
   deck_ = DeckConstants::of(s, variant_.friction ? DeckConstants::slots_for(s, max_radius) : 0);
   particles_.deck_slots = deck_.slots;
-  sink_depth_ = s.wire_diameter + max_radius;
+  sink_depth_ = s.depth() + max_radius;
   ScreenLayout layout;
   if (scene_.feed)
     for (const auto& c : scene_.feed->classes) layout.diameters.push_back(c.diameter);
   layout.length = s.length;
   layout.bins = scene_.analysis.bins > 0
                     ? scene_.analysis.bins
-                    : std::max(1, static_cast<int>(std::lround(s.length / s.pitch())));
+                    : std::max(1, static_cast<int>(std::lround(s.length / s.pitch_x())));
   layout.block_duration = scene_.analysis.block_duration;
   record_.emplace(layout);
   if (scene_.feed)

@@ -36,6 +36,7 @@ add_executable(validation_tests
   validation/robustness_test.cpp
   validation/vibration_test.cpp
   validation/screen_deck_test.cpp
+  validation/untouched_passage_test.cpp
   validation/restart_test.cpp
   validation/clump_test.cpp
   validation/tangential_test.cpp)

@@ -17,28 +17,39 @@
 namespace screendem {
 
 struct DeckConstants {
-  double pitch = 0.0, wire_radius = 0.0, length = 0.0, feed_length = 0.0;
+  // the openings' lattice: pitch along x, pitch_y along y (the same for wires); wire_radius: the
+  // deck's top (a panel's half thickness)
+  double pitch = 0.0, pitch_y = 0.0, wire_radius = 0.0, length = 0.0, feed_length = 0.0;
   int wires_across = 0;     // wires along x per period of the width (periodic) or the last index
   int last_cross_wire = 0;  // wires along y at x = i p, i = 0 .. last_cross_wire
   bool periodic_width = true, square_wires = false, cross_wires = true;
+  // a slotted panel: bars along y at x = i pitch and along x at y = j pitch_y, of these half widths
+  bool panel = false;
+  double half_bar_x = 0.0, half_bar_y = 0.0;
   std::uint32_t slots = 0;  // spring slots per particle
 
   static DeckConstants of(const ScreenSpec& s, std::uint32_t slots) {
     DeckConstants d;
-    d.pitch = s.pitch();
-    d.wire_radius = s.wire_radius();
+    d.pitch = s.pitch_x();
+    d.pitch_y = s.pitch_y();
+    d.wire_radius = s.top();
     d.length = s.length;
     d.feed_length = s.feed_length;
-    d.wires_across = static_cast<int>(std::lround(s.width / d.pitch));
+    d.wires_across = static_cast<int>(std::lround(s.width / d.pitch_y));
     d.last_cross_wire = static_cast<int>(std::floor(s.length / d.pitch * (1.0 + 1e-12)));
     d.periodic_width = s.periodic_width;
     d.square_wires = s.wire_shape == WireShape::square;
     d.cross_wires = s.mesh == MeshKind::square;
+    d.panel = s.panel();
+    d.half_bar_x = 0.5 * s.bar_x();
+    d.half_bar_y = 0.5 * s.bar_y();
     d.slots = slots;
     return d;
   }
-  // Wires one sphere of radius r can touch at once: those within r + d_w/2 in x and in y.
+  // Wires one sphere of radius r can touch at once: those within r + d_w/2 in x and in y. A
+  // panel: an opening's four walls or a face, and the feed plate.
   static std::uint32_t slots_for(const ScreenSpec& s, double max_radius) {
+    if (s.panel()) return 6;
     const double reach = max_radius + s.wire_radius();
     const auto per_axis = static_cast<std::uint32_t>(std::floor(2.0 * reach / s.pitch())) + 1;
     return (s.mesh == MeshKind::square ? 2 : 1) * per_axis + 1;  // + the feed plate
@@ -53,6 +64,41 @@ struct DeckState {
     return {d.x(), d.y(), d.z(), u.x(), u.y(), u.z()};
   }
 };
+
+// A slotted panel: the slab |z| <= t/2 from x = 0 to L minus its openings. A centre over solid
+// material touches the top face (or the bottom one, from below); a centre over an opening touches
+// that opening's walls, each at its nearest point (the rim from above). touch(key, dx, dy, dz):
+// the vector from the nearest point of a surface to the centre. Keys: 3 the top face (the feed
+// plate's), 2 the bottom face, 8 * opening + 4 + side a wall.
+template <class Touch>
+inline void panel_contacts(const DeckConstants& d, double x, double y, double z, Touch&& touch) {
+  if (!(x > 0.0 && x <= d.length)) return;  // the feed plate's, or past the discharge
+  const double px = d.pitch, py = d.pitch_y, hx = d.half_bar_x, hy = d.half_bar_y;
+  const double ht = d.wire_radius;
+  // the opening whose cell holds the centre: cross bars at x = i px, side bars at y = j py
+  const int i = static_cast<int>(std::floor(x / px)), j = static_cast<int>(std::floor(y / py));
+  const double x0 = i * px + hx, x1 = (i + 1) * px - hx, y0 = j * py + hy, y1 = (j + 1) * py - hy;
+  const bool last = i >= d.last_cross_wire;  // no cross bar downstream: open to the discharge
+  const bool over_solid = x < x0 || (x > x1 && !last) || y < y0 || y > y1;
+  if (over_solid) {
+    if (z >= 0.0)
+      touch(3, 0.0, 0.0, z - ht);
+    else
+      touch(2, 0.0, 0.0, z + ht);
+    return;
+  }
+  int column = j;
+  if (d.periodic_width) {
+    column = j % d.wires_across;
+    if (column < 0) column += d.wires_across;
+  }
+  const std::int32_t key = 8 * (i * (d.wires_across + 1) + column) + 4;
+  const double dz = z - std::clamp(z, -ht, ht);
+  touch(key, x - x0, 0.0, dz);
+  if (!last) touch(key + 1, x - x1, 0.0, dz);
+  if (d.periodic_width || j >= 0) touch(key + 2, 0.0, y - y0, dz);
+  if (d.periodic_width || j + 1 <= d.wires_across) touch(key + 3, 0.0, y - y1, dz);
+}
 
 template <bool Friction, bool Rolling>
 inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckState& deck,
@@ -99,7 +145,11 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
                                        deck.velocity_z, spring, p, c, sum);
   };
 
-  if (z < reach) {
+  if (d.panel && z < reach && z > -reach)
+    panel_contacts(d, x, y, z, [&](std::int32_t key, double dx, double dy, double dz) {
+      touch(key, dx, dy, dz, 0.0);
+    });
+  if (!d.panel && z < reach) {
     const double pitch = d.pitch;
     // wires along x at y = j p, from x = 0 to L
     const int j_first = static_cast<int>(std::ceil((y - reach) / pitch));
@@ -134,10 +184,11 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
           touch(key, x - wx, 0.0, z, rw);
       }
     }
-    // the feed plate: its top face at the wires' top, from x = -feed_length to 0
-    if (d.feed_length > 0.0 && x < r)
-      touch(3, x - std::clamp(x, -d.feed_length, 0.0), 0.0, z - rw, 0.0);
   }
+  // the feed plate: its top face at the deck's top, from x = -feed_length to 0 (a panel takes over
+  // at x = 0, in the same plane)
+  if (z < reach && d.feed_length > 0.0 && (d.panel ? x <= 0.0 : x < r))
+    touch(3, x - std::clamp(x, -d.feed_length, 0.0), 0.0, z - rw, 0.0);
   if constexpr (Friction) {
     for (std::uint32_t q = 0; q < d.slots; ++q)
       if (!(used >> q & 1u) && keys[q] != 0) {

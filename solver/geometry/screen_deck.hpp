@@ -5,6 +5,7 @@
 // linear stroke s(t) = A sin(2 pi f t) e_s with e_s = (cos beta, 0, sin beta) is one).
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -14,15 +15,16 @@
 namespace screendem {
 
 enum class WireShape { round, square };
-// square: wires along x and along y; slots: wires along x only (a harp deck, and W1's two wires)
-enum class MeshKind { square, slots };
+// square: wires along x and along y; slots: wires along x only (a harp deck, and W1's two wires);
+// slotted: a panel of thickness t with rectangular openings between bars (polyurethane panels)
+enum class MeshKind { square, slots, slotted };
 
 struct ScreenSpec {
   double length = 1.0;           // L, mesh from x = 0 to x = L, m
   double width = 0.12;           // W, m
   double inclination_deg = 0.0;  // alpha, deck sloping down toward the discharge
-  double aperture = 0.01;        // w, clear opening, m
-  double wire_diameter = 0.002;  // d_w, m
+  double aperture = 0.01;        // w, clear opening, m (a slotted panel: the slot's width)
+  double wire_diameter = 0.002;  // d_w, m (0 for a slotted panel)
   WireShape wire_shape = WireShape::round;
   MeshKind mesh = MeshKind::square;
   bool periodic_width = true;
@@ -33,8 +35,38 @@ struct ScreenSpec {
   HarmonicMotion motion;
   std::string motion_kind = "linear";
 
+  // a slotted panel: slots of aperture x slot_length, side bars between slots side by side, cross
+  // bars between slots end to end, the slots' length along the flow (x) or across it (y)
+  double slot_length = 0.0, side_bar = 0.0, cross_bar = 0.0, thickness = 0.0;
+  bool slots_along_flow = true;
+
   double pitch() const { return aperture + wire_diameter; }
   double wire_radius() const { return 0.5 * wire_diameter; }
+  // The lattice of the openings: clear opening and bar width along x and along y. Wires: the
+  // aperture and the wire diameter both ways.
+  bool panel() const { return mesh == MeshKind::slotted; }
+  double opening_x() const {
+    return !panel() ? aperture : slots_along_flow ? slot_length : aperture;
+  }
+  double opening_y() const {
+    return !panel() ? aperture : slots_along_flow ? aperture : slot_length;
+  }
+  double bar_x() const {
+    return !panel() ? wire_diameter : slots_along_flow ? cross_bar : side_bar;
+  }
+  double bar_y() const {
+    return !panel() ? wire_diameter : slots_along_flow ? side_bar : cross_bar;
+  }
+  double pitch_x() const { return opening_x() + bar_x(); }
+  double pitch_y() const { return opening_y() + bar_y(); }
+  // the deck's top and its depth below it: the wires' axes (or the panel's mid-plane) at z = 0
+  double top() const { return panel() ? 0.5 * thickness : wire_radius(); }
+  double depth() const { return panel() ? thickness : wire_diameter; }
+  // Gaudin's untouched-passage fraction of a sphere of diameter d at normal incidence
+  double untouched_passage(double d) const {
+    return std::max(0.0, (opening_x() - d) / pitch_x()) *
+           std::max(0.0, (opening_y() - d) / pitch_y());
+  }
   double inclination() const { return inclination_deg * std::numbers::pi / 180.0; }
   // Lab gravity (along -z of the lab) seen in the deck frame: g (sin alpha, 0, -cos alpha).
   Eigen::Vector3d deck_gravity(const Eigen::Vector3d& lab_gravity) const {

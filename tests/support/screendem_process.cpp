@@ -1,5 +1,6 @@
 #include "screendem_process.hpp"
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -66,6 +67,16 @@ std::filesystem::path fresh_output_dir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+std::filesystem::path run_config(const std::string& name, const std::string& config,
+                                 const std::vector<std::string>& sets) {
+  const auto out = fresh_output_dir(name);
+  std::vector<std::string> args{"run", config_path(config), "--out", out.string(), "--quiet"};
+  for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+  const auto r = run_screendem(args);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return out;
 }
 
 namespace {

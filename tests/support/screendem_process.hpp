@@ -29,6 +29,10 @@ std::string config_path(const std::string& relative);
 // A fresh, empty directory for one run's output.
 std::filesystem::path fresh_output_dir(const std::string& name);
 
+// `screendem run CONFIG --set ...` into fresh_output_dir(name), expected to succeed; its folder.
+std::filesystem::path run_config(const std::string& name, const std::string& config,
+                                 const std::vector<std::string>& sets = {});
+
 // One column of a CSV file as text.
 std::vector<std::string> read_csv_text(const std::filesystem::path& path,
                                        const std::string& column);

@@ -178,6 +178,24 @@ TEST(ConfigErrors, TheDeckMotionIsChecked) {
                  "allowed: \"x\", \"y\" or \"z\"", ellipse);
 }
 
+TEST(ConfigErrors, ASlottedPanelIsChecked) {
+  const std::string panel = "validation/G_slotted.toml";
+  expect_refused("slot_shorter_than_wide", "slot_length = 0.02", "slot_length = 0.006",
+                 "screen.slot_length: is 0.006; allowed: >= aperture = 0.008 m", panel);
+  expect_refused("wire_on_a_panel", "thickness = 0.004", "wire_diameter = 0.002\nthickness = 0.004",
+                 "screen.wire_diameter: unknown key", panel);
+  expect_refused("negative_side_bar", "side_bar = 0.004", "side_bar = -0.004",
+                 "screen.side_bar: is -0.004; allowed: > 0 m", panel);
+  expect_refused("slots_way", "thickness = 0.004", "slots = \"diagonal\"\nthickness = 0.004",
+                 "allowed: \"along_flow\" or \"across_flow\"", panel);
+  // the periodic width in pitches across: 12 mm along the flow, 24 mm across it
+  expect_refused("panel_width", "width = 0.372               # 31 pitches across, periodic",
+                 "width = 0.372\nslots = \"across_flow\"",
+                 "a periodic width must be a whole number of pitches (a slot and a bar across = "
+                 "0.024 m)",
+                 panel);
+}
+
 TEST(ConfigErrors, ShapesAreChecked) {
   // [[shapes]] are read and their mass properties printed; a particle must name one of them
   const std::string shapes =

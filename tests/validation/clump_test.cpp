@@ -15,12 +15,7 @@ namespace {
 
 std::filesystem::path run(const std::string& name, const std::string& config,
                           const std::vector<std::string>& sets = {}) {
-  const auto out = fresh_output_dir(name);
-  std::vector<std::string> args{"run", config_path(config), "--out", out.string(), "--quiet"};
-  for (const auto& s : sets) args.insert(args.end(), {"--set", s});
-  const auto r = run_screendem(args);
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  return out;
+  return run_config(name, config, sets);
 }
 
 TEST(Clumps, DimerDroppedFlatRestsFlatOnHalfItsWeightEach) {

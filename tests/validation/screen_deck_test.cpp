@@ -115,11 +115,7 @@ double gap(double t, double z) {
 
 // The mean x-velocity over 50 periods after 9, from the trace of `run`.
 double mean_transport_velocity(const std::string& config, const std::vector<std::string>& sets) {
-  const auto out = fresh_output_dir(std::filesystem::path(config).stem().string());
-  std::vector<std::string> args{"run", config_path(config), "--out", out.string(), "--quiet"};
-  for (const auto& s : sets) args.insert(args.end(), {"--set", s});
-  const auto r = run_screendem(args);
-  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const auto out = run_config(std::filesystem::path(config).stem().string(), config, sets);
   const auto trace = read_csv(out / "trace.csv");
   const auto& t = trace.at("t");
   const auto& x = trace.at("x");
