@@ -32,9 +32,9 @@ void print_deck_motion(const Scene& scene, const SceneEstimate& estimate) {
                 m.highest_frequency());
   }
   if (point_mass)
-    std::printf(
-        "peak normal accel.:    %.3f g, the same all along the deck (a rigid translation)\n",
-        point_mass->peak_normal_acceleration_g);
+    std::printf("peak normal accel.:    %.3f g, %s\n", point_mass->peak_normal_acceleration_g,
+                estimate.panels.empty() ? "the same all along the deck (a rigid translation)"
+                                        : "on the first panel (each panel's throw below)");
   if (theory) {
     std::printf("throw number K_v:      %.4f\n", theory->throw_number);
     if (theory->throw_number > 1.0) {
@@ -63,6 +63,14 @@ void print_deck_motion(const Scene& scene, const SceneEstimate& estimate) {
         "point-mass transport:  %.4f m/s along the deck, %.4f across (integrated, no sliding, "
         "plastic landing; %.2f flights per period)\n",
         point_mass->transport_velocity, point_mass->cross_velocity, point_mass->flights_per_period);
+  for (std::size_t k = 0; k < estimate.panels.size(); ++k) {
+    const PanelSpec& panel = scene.screen->panels[k];
+    const PointMassTransport& t = estimate.panels[k];
+    std::printf(
+        "panel %zu:               %g m at %g deg: throw number %.3f, point-mass transport %.4f "
+        "m/s\n",
+        k + 1, panel.length, panel.inclination_deg, t.throw_number, t.transport_velocity);
+  }
   if (scene.feed)
     std::printf("feed:                  %.0f particles/s, about %.0f on the deck at steady state\n",
                 estimate.feed_per_second, estimate.expected_holdup);
@@ -134,6 +142,12 @@ int check_command(const CheckOptions& options) {
       j["throw_number"] = point_mass->throw_number;
       j["lift_off_phase_deg"] = point_mass->lift_off_phase_deg;
     }
+    for (std::size_t k = 0; k < estimate.panels.size(); ++k)
+      j["panels"].push_back(
+          {{"length_m", scene.screen->panels[k].length},
+           {"inclination_deg", scene.screen->panels[k].inclination_deg},
+           {"throw_number", estimate.panels[k].throw_number},
+           {"point_mass_transport_velocity_m_s", estimate.panels[k].transport_velocity}});
     if (point_mass) {
       j["peak_normal_acceleration_g"] = point_mass->peak_normal_acceleration_g;
       j["point_mass_transport_velocity_m_s"] = point_mass->transport_velocity;

@@ -369,6 +369,11 @@ int run_command(const RunOptions& options) {
       const ScreeningResults results =
           screening_results(*record, scene.analysis.steady_from, sim.time());
       write_results(out / "results", *record, results, balance);
+      if (scene.screen->panels.size() > 1) {
+        std::vector<double> starts;
+        for (const PanelFrame& f : scene.screen->path().panels) starts.push_back(f.path_start);
+        write_panel_results(out / "results", *record, results, starts, scene.screen->length);
+      }
       write_results_h5(out / "results.h5", *record, results);
       add_results(summary, results);
     }

@@ -15,6 +15,13 @@ SceneEstimate estimate_scene(const Scene& scene, const TimeStepReport& plan) {
     e.theory = throw_theory(screen, scene.gravity.norm());
     if (screen.motion.moves())
       e.point_mass = point_mass_transport(screen.motion, screen.deck_gravity(scene.gravity));
+    if (screen.motion.moves() && screen.panels.size() > 1)
+      for (const PanelFrame& f : screen.path().panels) {
+        HarmonicMotion seen = screen.motion;
+        for (Harmonic& h : seen.harmonics) h.direction = f.from_frame(h.direction);
+        e.panels.push_back(
+            point_mass_transport(seen, f.from_frame(screen.deck_gravity(scene.gravity))));
+      }
     if (scene.feed) {
       const double density = scene.materials[scene.feed->material].density;
       for (const auto& k : scene.feed->classes) {

@@ -17,6 +17,8 @@ struct SceneEstimate {
   // point-mass model integrated for any stroke that moves
   std::optional<ThrowTheory> theory;
   std::optional<PointMassTransport> point_mass;
+  // a banana deck: the point-mass model on each panel (the stroke and gravity in its frame)
+  std::vector<PointMassTransport> panels;
   double feed_per_second = 0.0;  // particles fed per second
   double expected_holdup = 0.0;  // particles on the deck at steady state
   double particles = 0.0;        // at the start plus the expected hold-up

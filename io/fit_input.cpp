@@ -52,7 +52,14 @@ void read_config(const fs::path& file, ScreenClasses& screen) {
                           ? number_at(config, file, "screen.aperture")
                           : number_at(config, file, "screen.pitch") - screen.wire_diameter;
   }
-  screen.deck_length = number_at(config, file, "screen.length");
+  if (const toml::array* panels = config.at_path("screen.panels").as_array()) {
+    screen.deck_length = 0.0;  // a banana deck: its path length
+    for (std::size_t k = 0; k < panels->size(); ++k)
+      screen.deck_length +=
+          number_at(config, file, fmt::format("screen.panels[{}].length", k).c_str());
+  } else {
+    screen.deck_length = number_at(config, file, "screen.length");
+  }
   const toml::array* classes = config.at_path("feed.size_classes").as_array();
   if (!classes)
     throw ConfigError(

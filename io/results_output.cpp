@@ -97,6 +97,31 @@ void write_results(const fs::path& directory, const ScreeningRecord& record,
   });
 }
 
+void write_panel_results(const fs::path& directory, const ScreeningRecord& record,
+                         const ScreeningResults& r, const std::vector<double>& starts,
+                         double deck_length) {
+  const std::size_t panels = starts.size(), classes = r.classes.size();
+  std::vector<double> passed(panels * classes, 0.0);
+  for (const auto& e : record.events()) {
+    if (e.kind != ExitKind::underflow || e.t < r.window_from || e.t > r.window_to) continue;
+    if (e.size_class < 0 || e.size_class >= static_cast<int>(classes)) continue;
+    std::size_t k = 0;  // the panel it passed through: the last one starting before it
+    while (k + 1 < panels && e.x >= starts[k + 1]) ++k;
+    passed[k * classes + e.size_class] += e.mass;
+  }
+  write_atomically(directory / "panels.csv", [&](std::ostream& s) {
+    s << "panel,from_m,to_m,diameter_m,passed_kg,fraction_of_feed\n";
+    for (std::size_t k = 0; k < panels; ++k)
+      for (std::size_t c = 0; c < classes; ++c) {
+        const double kg = passed[k * classes + c], feed = r.classes[c].feed_kg;
+        s << k << "," << number(starts[k]) << ","
+          << number(k + 1 < panels ? starts[k + 1] : deck_length) << ","
+          << number(r.classes[c].diameter) << "," << number(kg) << ","
+          << number(feed > 0.0 ? kg / feed : std::nan("")) << "\n";
+      }
+  });
+}
+
 void add_results(nlohmann::json& j, const ScreeningResults& r) {
   j["steady_state_reached"] = r.steady;
   j["steady_state_from_s"] = r.steady ? nlohmann::json(r.window_from) : nlohmann::json(nullptr);

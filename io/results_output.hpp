@@ -15,6 +15,12 @@ struct BalanceSample;
 
 // results/residual_mass_flow.csv, partition.csv, transport.csv, residence.csv, events.csv and
 // mass_balance.csv (the balance samples).
+// A banana deck's panels.csv: per panel (from s to s + length along the deck) and size class, the
+// mass that passed through it in the steady-state window and its share of the class's feed.
+void write_panel_results(const std::filesystem::path& directory, const ScreeningRecord& record,
+                         const ScreeningResults& r, const std::vector<double>& panel_starts,
+                         double deck_length);
+
 void write_results(const std::filesystem::path& directory, const ScreeningRecord& record,
                    const ScreeningResults& results, const std::vector<BalanceSample>& balance);
 

@@ -124,20 +124,61 @@ void read_panel(TomlReader& r, ScreenSpec& d) {
 
 }  // namespace
 
+// [[screen.panels]]: a banana deck's panels, each with its length and inclination; the deck's
+// length is their sum and its frame the first one's.
+void read_panels(TomlReader& r, toml::array& list, ScreenSpec& d) {
+  constexpr std::size_t most = 8;
+  if (list.size() > most)
+    r.fail("panels", fmt::format("has {} panels; allowed: 1 to {}", list.size(), most));
+  for (const char* key : {"length", "inclination_deg"})
+    if (r.has(key))
+      r.fail(key,
+             "is given by [[screen.panels]] (the sum of their lengths, the first one's "
+             "inclination); give the panels or the one flat deck");
+  d.length = 0.0;
+  for (auto& node : list) {
+    TomlReader p(*node.as_table(), "screen.panels", r.file());
+    PanelSpec panel;
+    panel.length = p.number("length", std::nullopt, positive, "> 0 m (along the deck)");
+    panel.inclination_deg = p.number(
+        "inclination_deg", std::nullopt, [](double a) { return a >= 0.0 && a < 60.0; },
+        "0 <= degrees < 60 (sloping down toward the discharge)");
+    // each joint a valley: the rule that gives a point to one panel (DeckPath::panel_of) holds
+    if (!d.panels.empty() && panel.inclination_deg > d.panels.back().inclination_deg)
+      p.fail("inclination_deg",
+             fmt::format("is {:g} deg, steeper than the panel before ({:g} deg); allowed: at most "
+                         "that (a banana deck gets flatter toward the discharge)",
+                         panel.inclination_deg, d.panels.back().inclination_deg));
+    p.finish();
+    d.length += panel.length;
+    d.panels.push_back(panel);
+  }
+  d.inclination_deg = d.panels.front().inclination_deg;
+}
+
 void read_screen(TomlReader& r, Scene& s) {
   ScreenSpec d;
-  d.length = r.number("length", std::nullopt, positive, "> 0 m (mesh from x = 0 to x = length)");
+  toml::array* panels = r.array_of_tables("panels");
+  if (panels && !panels->empty())
+    read_panels(r, *panels, d);
+  else
+    d.length = r.number("length", std::nullopt, positive, "> 0 m (mesh from x = 0 to x = length)");
   constexpr std::array meshes{MeshKind::square, MeshKind::slots, MeshKind::slotted};
   d.mesh = meshes[r.choice("mesh", "square", {"square", "slots", "slotted"},
                            "(wires both ways, wires along the deck only, or a slotted panel)")];
+  if (d.panel() && d.panels.size() > 1)
+    r.fail("mesh",
+           "\"slotted\" on a banana deck ([[screen.panels]]) is not supported yet; "
+           "allowed: a wire mesh on a banana deck, or one flat slotted panel");
   if (d.panel())
     read_panel(r, d);
   else
     read_wires(r, d);
   d.width = r.number("width", std::nullopt, positive, "> 0 m");
-  d.inclination_deg = r.number(
-      "inclination_deg", 0.0, [](double a) { return a >= 0.0 && a < 60.0; },
-      "0 <= degrees < 60 (sloping down toward the discharge)");
+  if (d.panels.empty())
+    d.inclination_deg = r.number(
+        "inclination_deg", 0.0, [](double a) { return a >= 0.0 && a < 60.0; },
+        "0 <= degrees < 60 (sloping down toward the discharge)");
   d.periodic_width = r.boolean("periodic_width", true);
   d.feed_length =
       r.number("feed_length", 0.1, non_negative, ">= 0 m (solid plate before the mesh)");
@@ -145,9 +186,14 @@ void read_screen(TomlReader& r, Scene& s) {
   const double pitch = d.pitch_x(), pitch_y = d.pitch_y();
   const std::string along = d.panel() ? "a slot and a bar along x" : "aperture + wire_diameter";
   const std::string across = d.panel() ? "a slot and a bar across" : "aperture + wire_diameter";
-  if (d.length < pitch)
+  if (d.panels.empty() && d.length < pitch)
     r.fail("length",
            fmt::format("is {:g} m, shorter than one pitch ({} = {:g} m)", d.length, along, pitch));
+  for (std::size_t k = 0; k < d.panels.size(); ++k)
+    if (d.panels[k].length < pitch)
+      TomlReader(*panels->get(k)->as_table(), "screen.panels", r.file())
+          .fail("length", fmt::format("is {:g} m, shorter than one pitch ({} = {:g} m)",
+                                      d.panels[k].length, along, pitch));
   if (d.periodic_width) {
     const double pitches = d.width / pitch_y;
     if (std::fabs(pitches - std::round(pitches)) > 1e-6 * std::max(1.0, pitches) ||
@@ -258,8 +304,10 @@ void read_analysis(TomlReader& r, Scene& s) {
 void derive_screen_domain(Scene& s) {
   const ScreenSpec& d = *s.screen;
   const double margin = deck_margin(s);
-  s.domain_lower = {-d.feed_length - margin, 0.0, -d.depth() - margin};
-  s.domain_upper = {d.length + margin, d.width, d.height};
+  // a banana deck's later panels rise (or fall) in the first one's frame
+  const DeckPath path = d.path();
+  s.domain_lower = {-d.feed_length - margin, 0.0, path.lowest_z() - d.depth() - margin};
+  s.domain_upper = {path.x_end() + margin, d.width, path.highest_z() + d.height};
   s.periodic = {false, d.periodic_width, false};
 }
 

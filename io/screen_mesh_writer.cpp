@@ -20,9 +20,12 @@ struct Mesh {
   std::vector<double> points;       // x, y, z in the lab frame
   std::vector<std::int64_t> quads;  // four point indices each
   LabFrame frame;
+  PanelFrame panel;  // a banana deck's panel being drawn: x along it, z above it
 
   std::int64_t point(double x, double y, double z) {
-    const Eigen::Vector3d p = frame({x, y, z});
+    const Eigen::Vector3d in_deck = panel.to_frame({x, y, z});
+    const Eigen::Vector3d p =
+        frame({panel.origin_x + in_deck.x(), y, panel.origin_z + in_deck.z()});
     points.insert(points.end(), {p.x(), p.y(), p.z()});
     return static_cast<std::int64_t>(points.size() / 3 - 1);
   }
@@ -60,31 +63,41 @@ struct Mesh {
 void write_screen_mesh(const std::filesystem::path& directory, const ScreenSpec& s) {
   Mesh m;
   m.frame = LabFrame::of_inclination(s.inclination());
-  const double p = s.pitch(), rw = s.top(), L = s.length, W = s.width, F = s.feed_length;
+  const double p = s.pitch(), rw = s.top(), W = s.width, F = s.feed_length;
   const bool square = s.wire_shape == WireShape::square;
   // a box of side d_w is a 4-sided prism of circumradius rw sqrt(2), turned 45 degrees
   const int sides = square ? 4 : 12;
   const double radius = square ? rw * std::numbers::sqrt2 : rw;
   const double turn = square ? std::numbers::pi / 4 : 0.0;
-  if (s.panel()) {  // side and cross bars as boxes of the panel's thickness, cut at x = 0 and L
-    const double px = s.pitch_x(), py = s.pitch_y(), hx = 0.5 * s.bar_x(), hy = 0.5 * s.bar_y();
-    for (int j = 0; j * py <= W * (1 + 1e-12); ++j)
-      m.box(0.0, j * py - hy, -rw, L, j * py + hy, rw);
-    for (int i = 0; i * px <= L * (1 + 1e-12); ++i)
-      m.box(std::max(0.0, i * px - hx), 0.0, -rw, std::min(L, i * px + hx), W, rw);
-  } else {
-    const int across = static_cast<int>(std::lround(W / p));
-    for (int j = 0; j <= across; ++j) m.prism(0, j * p, 0.0, L, radius, sides, turn);
-    if (s.mesh == MeshKind::square)
-      for (int i = 0; i * p <= L * (1 + 1e-12); ++i) m.prism(1, i * p, 0.0, W, radius, sides, turn);
+  // each panel of the deck (one for a flat deck) in its own frame
+  for (const PanelFrame& panel : s.path().panels) {
+    m.panel = panel;
+    const double L = panel.length;
+    if (s.panel()) {  // side and cross bars as boxes of the panel's thickness, cut at x = 0 and L
+      const double px = s.pitch_x(), py = s.pitch_y(), hx = 0.5 * s.bar_x(), hy = 0.5 * s.bar_y();
+      for (int j = 0; j * py <= W * (1 + 1e-12); ++j)
+        m.box(0.0, j * py - hy, -rw, L, j * py + hy, rw);
+      for (int i = 0; i * px <= L * (1 + 1e-12); ++i)
+        m.box(std::max(0.0, i * px - hx), 0.0, -rw, std::min(L, i * px + hx), W, rw);
+    } else {
+      const int across = static_cast<int>(std::lround(W / p));
+      for (int j = 0; j <= across; ++j) m.prism(0, j * p, 0.0, L, radius, sides, turn);
+      if (s.mesh == MeshKind::square)
+        for (int i = 0; i * p <= L * (1 + 1e-12); ++i)
+          m.prism(1, i * p, 0.0, W, radius, sides, turn);
+    }
   }
+  m.panel = PanelFrame{};
   if (F > 0)  // the feed plate at the wires' top
     m.quad(m.point(-F, 0, rw), m.point(0, 0, rw), m.point(0, W, rw), m.point(-F, W, rw));
   const double h = 0.05;  // walls drawn 5 cm high
   m.quad(m.point(-F, 0, 0), m.point(-F, W, 0), m.point(-F, W, h), m.point(-F, 0, h));
+  const DeckPath path = s.path();  // the side walls from the back wall to the deck's end
+  const double end = path.x_end(), low = path.lowest_z(), high = path.highest_z() + h;
   if (!s.periodic_width)
     for (double y : {0.0, W})
-      m.quad(m.point(-F, y, 0), m.point(L, y, 0), m.point(L, y, h), m.point(-F, y, h));
+      m.quad(m.point(-F, y, low), m.point(end, y, low), m.point(end, y, high),
+             m.point(-F, y, high));
 
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const std::filesystem::path h5 = directory / "screen.h5", staging = directory / "screen.h5.tmp";

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 
+#include "geometry/deck_path.hpp"
 #include "particles/particle_store.hpp"
 
 namespace screendem {
@@ -95,6 +96,29 @@ inline DriftCheck check_drift(const ParticleStore& p, double rebuild_distance2,
     not_finite |= !(std::fabs(x[i] + y[i] + z[i]) < INFINITY);
   }
   return {moved_far != 0, outside != 0, not_finite != 0};
+}
+
+// A banana deck's version of track_deck_crossings: the path length s along the panels for x, the
+// height above the panel under the centre for z; true when a centre is below its panel by more
+// than sink_depth (it has passed: the removal box only knows the lowest panel).
+inline bool track_panel_crossings(ParticleStore& p, const DeckPath& path, double t, double shift_x,
+                                  double shift_z, double sink_depth) {
+  bool below = false;
+  for (std::size_t i = p.first_owned; i < p.size(); ++i) {
+    const double xd = p.x[i] - shift_x, zd = p.z[i] - shift_z;
+    // the first panel starts at x = 0: s >= 0 there is x >= 0, as on a flat deck
+    if (p.entry_time[i] != p.entry_time[i] && xd >= 0.0) p.entry_time[i] = t;
+    const std::size_t k = panel_below(path.panels, path.panels.size(), xd);
+    if (path.panels[k].height(xd, zd) > 2.0 * sink_depth) {  // well above (panel_below)
+      p.cross_x[i] = NAN;
+      continue;
+    }
+    const PanelFrame& f = path.frame_of(xd, zd);
+    const double s = f.path(xd, zd), h = f.height(xd, zd);
+    p.cross_x[i] = h < 0.0 ? (p.cross_x[i] != p.cross_x[i] ? s : p.cross_x[i]) : NAN;
+    below |= h < -sink_depth;  // DeckPath::passed
+  }
+  return below;
 }
 
 // Screen scenes, after the drift: the time a particle first crosses x = 0 (its entry onto the mesh)

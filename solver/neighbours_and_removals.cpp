@@ -80,7 +80,17 @@ RemovalEvent Simulation::removal_of(std::uint32_t i) const {
   e.mass = p.mass[i];
   e.residence = e.t - p.entry_time[i];  // NaN when it never crossed x = 0
   e.x = p.x[i];
-  if (scene_.screen) {
+  if (scene_.screen && !deck_path_.flat()) {  // x is the path length, z the height above a panel
+    const Eigen::Vector3d shift = deck_motion_.displacement(e.t);
+    const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
+    e.x = deck_path_.frame_of(xd, zd).path(xd, zd);
+    if (deck_path_.passed(xd, zd, sink_depth_)) {
+      e.kind = ExitKind::underflow;
+      if (std::isfinite(p.cross_x[i])) e.x = p.cross_x[i];
+    } else if (xd > deck_path_.x_end()) {
+      e.kind = ExitKind::overflow;
+    }
+  } else if (scene_.screen) {
     const Eigen::Vector3d shift = deck_motion_.displacement(e.t);
     e.x = p.x[i] - shift.x();
     if (p.z[i] - shift.z() < -sink_depth_) {
@@ -120,6 +130,13 @@ void Simulation::update_neighbours(DriftCheck drift, const RemovalBox& removal) 
     keep_.resize(n - first_owned);
     for (std::size_t i = first_owned; i < n; ++i)
       keep_[i - first_owned] = inside_box(p.x[i], p.y[i], p.z[i], removal.lower, removal.upper);
+    if (scene_.screen && !deck_path_.flat()) {  // below a later panel of a banana deck: passed
+      const Eigen::Vector3d shift = deck_motion_.displacement(time());
+      for (std::size_t i = first_owned; i < n; ++i) {
+        const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
+        if (deck_path_.passed(xd, zd, sink_depth_)) keep_[i - first_owned] = 0;
+      }
+    }
     // a clump with one member out goes out whole (its event is the first member out)
     for (const ClumpBody& b : bodies_) {
       bool out = false;

@@ -84,6 +84,7 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart, Commu
 void Simulation::set_up_screen(double skin, double max_radius) {
   const ScreenSpec& s = *scene_.screen;
   deck_motion_ = s.motion;
+  deck_path_ = s.path();
   auto deck_wall = [&](Eigen::Vector3d point, Eigen::Vector3d normal) {
     PlaneWall w;
     w.point = point;
@@ -120,6 +121,19 @@ void Simulation::sample_screen() {
   for (std::size_t i = p.first_owned; i < p.size(); ++i) on_deck_mass += mass_units(p.mass[i]);
   balance_samples_.push_back({t, on_deck_count(), on_deck_mass, balance_});
   const std::size_t f = p.first_owned;
+  if (!deck_path_.flat()) {  // a banana deck: where along the panels, and how fast along them
+    const Eigen::Vector3d shift = deck_motion_.displacement(t);
+    along_x_.resize(owned()), along_v_.resize(owned());
+    for (std::size_t i = f; i < p.size(); ++i) {
+      const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
+      const PanelFrame& panel = deck_path_.frame_of(xd, zd);
+      along_x_[i - f] = panel.path(xd, zd);
+      along_v_[i - f] = panel.from_frame({p.vx[i], p.vy[i], p.vz[i]}).x();
+    }
+    record_->sample(t, along_x_.data(), along_v_.data(), p.mass.data() + f, p.size_class.data() + f,
+                    owned(), 0.0);
+    return;
+  }
   record_->sample(t, p.x.data() + f, p.vx.data() + f, p.mass.data() + f, p.size_class.data() + f,
                   owned(), deck_motion_.displacement(t).x());
 }

@@ -250,8 +250,10 @@ class Simulation {
   Eigen::Vector3d gravity_{0, 0, 0};  // in the frame the particles move in
   // screen scenes
   DeckConstants deck_;
-  HarmonicMotion deck_motion_;  // the stroke every surface of the deck moves with
-  double sink_depth_ = 0.0;     // a centre this far below the deck (z < -sink_depth) has passed
+  HarmonicMotion deck_motion_;             // the stroke every surface of the deck moves with
+  DeckPath deck_path_;                     // its panels (one for a flat deck)
+  std::vector<double> along_x_, along_v_;  // a banana deck's samples: path length, speed along it
+  double sink_depth_ = 0.0;  // a centre this far below the deck (z < -sink_depth) has passed
   std::optional<Feeder> feeder_;
   std::optional<ScreeningRecord> record_;
   std::vector<BalanceSample> balance_samples_;

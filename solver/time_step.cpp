@@ -151,15 +151,24 @@ DriftCheck Simulation::integrate_first_half(RemovalBox& removal) {
   kick_drift(p, dt_, gx, gy, gz);
   if (!bodies_.empty()) bodies_first_half(gx, gy, gz);  // members follow their bodies
   ++step_;
+  bool below_a_panel = false;  // of a banana deck, whose later panels the box cannot follow
   if constexpr (V::screen) {
     // the sinks move with the deck: overflow past x = L, underflow below the deck
     const Eigen::Vector3d shift = deck_motion_.displacement(time());
     removal.upper[0] = scene_.screen->length + shift.x();
     removal.lower[2] = -sink_depth_ + shift.z();
-    track_deck_crossings(p, time(), shift.x(), shift.z());
+    if (deck_path_.flat()) {
+      track_deck_crossings(p, time(), shift.x(), shift.z());
+    } else {
+      removal.upper[0] = deck_path_.x_end() + shift.x();
+      removal.lower[2] = deck_path_.lowest_z() - sink_depth_ + shift.z();
+      below_a_panel =
+          track_panel_crossings(p, deck_path_, time(), shift.x(), shift.z(), sink_depth_);
+    }
   }
   const double rebuild_distance2 = 0.25 * search_.skin() * search_.skin();
-  const DriftCheck drift = check_drift(p, rebuild_distance2, removal.lower, removal.upper);
+  DriftCheck drift = check_drift(p, rebuild_distance2, removal.lower, removal.upper);
+  drift.outside |= below_a_panel;
   particle_steps_ += static_cast<std::int64_t>(n - first_owned);
   if (drift.not_finite)
     for (std::size_t i = first_owned; i < n; ++i)

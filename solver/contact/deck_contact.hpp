@@ -8,10 +8,12 @@
 // (3 * index + kind), so it follows the contact from step to step.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 
 #include "contact/wall_contact.hpp"
+#include "geometry/deck_path.hpp"
 #include "geometry/screen_deck.hpp"
 
 namespace screendem {
@@ -26,6 +28,15 @@ struct DeckConstants {
   // a slotted panel: bars along y at x = i pitch and along x at y = j pitch_y, of these half widths
   bool panel = false;
   double half_bar_x = 0.0, half_bar_y = 0.0;
+  // a banana deck's panels (count 1: the flat deck, the first panel's frame, nothing turned); each
+  // panel's mesh starts at its start, its wire keys offset by k key_stride
+  struct Banana {
+    static constexpr int most = 8;
+    int count = 1;
+    std::array<PanelFrame, most> frames{};
+    std::array<int, most> last_cross{};
+    std::int32_t key_stride = 0;
+  } banana;
   std::uint32_t slots = 0;  // spring slots per particle
 
   static DeckConstants of(const ScreenSpec& s, std::uint32_t slots) {
@@ -43,6 +54,17 @@ struct DeckConstants {
     d.panel = s.panel();
     d.half_bar_x = 0.5 * s.bar_x();
     d.half_bar_y = 0.5 * s.bar_y();
+    const DeckPath path = s.path();
+    if (!path.flat()) {
+      d.banana.count = static_cast<int>(path.panels.size());
+      for (int k = 0; k < d.banana.count; ++k) {
+        d.banana.frames[k] = path.panels[k];
+        d.banana.last_cross[k] =
+            static_cast<int>(std::floor(path.panels[k].length / d.pitch * (1.0 + 1e-12)));
+      }
+      // above every key of one panel: 8 per opening of a slotted panel, 3 per wire
+      d.banana.key_stride = 8 * (d.last_cross_wire + 2) * (d.wires_across + 2);
+    }
     d.slots = slots;
     return d;
   }
@@ -71,14 +93,17 @@ struct DeckState {
 // the vector from the nearest point of a surface to the centre. Keys: 3 the top face (the feed
 // plate's), 2 the bottom face, 8 * opening + 4 + side a wall.
 template <class Touch>
-inline void panel_contacts(const DeckConstants& d, double x, double y, double z, Touch&& touch) {
-  if (!(x > 0.0 && x <= d.length)) return;  // the feed plate's, or past the discharge
+inline void panel_contacts(const DeckConstants& d, double length, int last_cross, bool joined,
+                           double x, double y, double z, Touch&& touch) {
+  // above a banana deck's joint, past this panel's end: the edge of its top face
+  if (joined && x > length) return touch(3, x - length, 0.0, z - d.wire_radius);
+  if (!(x > 0.0 && x <= length)) return;  // the feed plate's, or past the discharge
   const double px = d.pitch, py = d.pitch_y, hx = d.half_bar_x, hy = d.half_bar_y;
   const double ht = d.wire_radius;
   // the opening whose cell holds the centre: cross bars at x = i px, side bars at y = j py
   const int i = static_cast<int>(std::floor(x / px)), j = static_cast<int>(std::floor(y / py));
   const double x0 = i * px + hx, x1 = (i + 1) * px - hx, y0 = j * py + hy, y1 = (j + 1) * py - hy;
-  const bool last = i >= d.last_cross_wire;  // no cross bar downstream: open to the discharge
+  const bool last = i >= last_cross;  // no cross bar downstream: open to the discharge
   const bool over_solid = x < x0 || (x > x1 && !last) || y < y0 || y > y1;
   if (over_solid) {
     if (z >= 0.0)
@@ -105,12 +130,18 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
                           ParticleStore& p, const WallConstants& c, ContactSum& sum) {
   const double r = p.radius[i], rw = d.wire_radius, reach = r + rw;
   // position relative to the deck at rest
-  const double x = p.x[i] - deck.shift_x, y = p.y[i] - deck.shift_y, z = p.z[i] - deck.shift_z;
+  const double deck_x = p.x[i] - deck.shift_x, y = p.y[i] - deck.shift_y,
+               deck_z = p.z[i] - deck.shift_z;
   std::int32_t* keys = Friction ? &p.deck_key[i * d.slots] : nullptr;
   double* springs = Friction ? &p.deck_shear[3 * i * d.slots] : nullptr;
   std::uint32_t used = 0;  // bit q: slot q holds a contact of this step
+  // the panel of a banana deck being looked at (none: the first, whose frame is the deck's), and
+  // the centre's height above it
+  const PanelFrame* turned = nullptr;
+  double height = deck_z;
 
-  // one candidate: dx, dy, dz from the body's core (wire axis, box or plate surface) to the centre
+  // one candidate: dx, dy, dz from the body's core (wire axis, box or plate surface) to the centre,
+  // in the frame of the panel looked at
   auto touch = [&](std::int32_t key, double dx, double dy, double dz, double core_radius) {
     const double distance2 = dx * dx + dy * dy + dz * dz;
     const double contact = r + core_radius;
@@ -121,7 +152,11 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
       overlap = contact - distance;
     } else {  // centre inside a square wire: push up through its top face
       nx = 0.0, ny = 0.0, nz = 1.0;
-      overlap = r + (rw - z);
+      overlap = r + (rw - height);
+    }
+    if (turned) {
+      const Eigen::Vector3d n = turned->to_frame({nx, ny, nz});
+      nx = n.x(), ny = n.y(), nz = n.z();
     }
     double scratch[3] = {0.0, 0.0, 0.0};
     double* spring = scratch;
@@ -145,16 +180,23 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
                                        deck.velocity_z, spring, p, c, sum);
   };
 
-  if (d.panel && z < reach && z > -reach)
-    panel_contacts(d, x, y, z, [&](std::int32_t key, double dx, double dy, double dz) {
-      touch(key, dx, dy, dz, 0.0);
-    });
-  if (!d.panel && z < reach) {
+  // the mesh of one panel: x along it from its start, z above it; its keys offset by `keyed`
+  auto mesh = [&](double x, double z, double length, int last_cross, bool joined,
+                  std::int32_t keyed) {
+    if (d.panel) {
+      if (z < reach && z > -reach)
+        panel_contacts(d, length, last_cross, joined, x, y, z,
+                       [&](std::int32_t key, double dx, double dy, double dz) {
+                         touch(key + keyed, dx, dy, dz, 0.0);
+                       });
+      return;
+    }
+    if (!(z < reach)) return;
     const double pitch = d.pitch;
     // wires along x at y = j p, from x = 0 to L
     const int j_first = static_cast<int>(std::ceil((y - reach) / pitch));
     const int j_last = static_cast<int>(std::floor((y + reach) / pitch));
-    const double cx = std::clamp(x, 0.0, d.length);
+    const double cx = std::clamp(x, 0.0, length);
     for (int j = j_first; j <= j_last; ++j) {
       int index = j;
       if (d.periodic_width) {
@@ -164,7 +206,7 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
         continue;
       }
       const double wy = j * pitch;
-      const std::int32_t key = 3 * index + 1;
+      const std::int32_t key = 3 * index + 1 + keyed;
       if (d.square_wires)
         touch(key, x - cx, y - std::clamp(y, wy - rw, wy + rw), z - std::clamp(z, -rw, rw), 0.0);
       else
@@ -173,22 +215,40 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
     // wires along y at x = i p
     if (d.cross_wires) {
       const int i_first = std::max(0, static_cast<int>(std::ceil((x - reach) / pitch)));
-      const int i_last =
-          std::min(d.last_cross_wire, static_cast<int>(std::floor((x + reach) / pitch)));
+      const int i_last = std::min(last_cross, static_cast<int>(std::floor((x + reach) / pitch)));
       for (int k = i_first; k <= i_last; ++k) {
         const double wx = k * pitch;
-        const std::int32_t key = 3 * k + 2;
+        const std::int32_t key = 3 * k + 2 + keyed;
         if (d.square_wires)
           touch(key, x - std::clamp(x, wx - rw, wx + rw), 0.0, z - std::clamp(z, -rw, rw), 0.0);
         else
           touch(key, x - wx, 0.0, z, rw);
       }
     }
+  };
+
+  if (d.banana.count <= 1) {
+    mesh(deck_x, deck_z, d.length, d.last_cross_wire, false, 0);
+  } else {
+    // the one panel the centre belongs to (DeckPath::panel_of), in its own frame; well above the
+    // panel below it (twice the reach, panel_below) it touches none
+    const auto count = static_cast<std::size_t>(d.banana.count);
+    const std::size_t below = panel_below(d.banana.frames, count, deck_x);
+    if (d.banana.frames[below].height(deck_x, deck_z) < 2.0 * reach) {
+      const auto k = static_cast<int>(panel_of(d.banana.frames, count, deck_x, deck_z));
+      const PanelFrame& f = d.banana.frames[k];
+      turned = k == 0 ? nullptr : &f;
+      height = f.height(deck_x, deck_z);
+      mesh(f.path(deck_x, deck_z) - f.path_start, height, f.length, d.banana.last_cross[k],
+           k + 1 < d.banana.count, k * d.banana.key_stride);
+      turned = nullptr;
+      height = deck_z;
+    }
   }
   // the feed plate: its top face at the deck's top, from x = -feed_length to 0 (a panel takes over
   // at x = 0, in the same plane)
-  if (z < reach && d.feed_length > 0.0 && (d.panel ? x <= 0.0 : x < r))
-    touch(3, x - std::clamp(x, -d.feed_length, 0.0), 0.0, z - rw, 0.0);
+  if (deck_z < reach && d.feed_length > 0.0 && (d.panel ? deck_x <= 0.0 : deck_x < r))
+    touch(3, deck_x - std::clamp(deck_x, -d.feed_length, 0.0), 0.0, deck_z - rw, 0.0);
   if constexpr (Friction) {
     for (std::uint32_t q = 0; q < d.slots; ++q)
       if (!(used >> q & 1u) && keys[q] != 0) {

@@ -9,7 +9,9 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
+#include "geometry/deck_path.hpp"
 #include "geometry/harmonic_motion.hpp"
 
 namespace screendem {
@@ -19,10 +21,18 @@ enum class WireShape { round, square };
 // slotted: a panel of thickness t with rectangular openings between bars (polyurethane panels)
 enum class MeshKind { square, slots, slotted };
 
+// One panel of a banana deck: its length along the deck and its inclination.
+struct PanelSpec {
+  double length = 0.0, inclination_deg = 0.0;
+};
+
 struct ScreenSpec {
-  double length = 1.0;           // L, mesh from x = 0 to x = L, m
-  double width = 0.12;           // W, m
-  double inclination_deg = 0.0;  // alpha, deck sloping down toward the discharge
+  double length = 1.0;  // L, mesh from x = 0 to x = L (a banana deck: its path length), m
+  double width = 0.12;  // W, m
+  double inclination_deg =
+      0.0;  // alpha, deck sloping down toward the discharge (the first panel's)
+  // a banana deck: its panels in order, each joined to the last (empty: one flat panel)
+  std::vector<PanelSpec> panels;
   double aperture = 0.01;        // w, clear opening, m (a slotted panel: the slot's width)
   double wire_diameter = 0.002;  // d_w, m (0 for a slotted panel)
   WireShape wire_shape = WireShape::round;
@@ -68,6 +78,16 @@ struct ScreenSpec {
            std::max(0.0, (opening_y() - d) / pitch_y());
   }
   double inclination() const { return inclination_deg * std::numbers::pi / 180.0; }
+  // the panels in the first one's frame (deck_path.hpp); one for a flat deck
+  DeckPath path() const {
+    if (panels.size() <= 1) return DeckPath::of({length}, {inclination()});
+    std::vector<double> lengths, inclinations;
+    for (const PanelSpec& p : panels) {
+      lengths.push_back(p.length);
+      inclinations.push_back(p.inclination_deg * std::numbers::pi / 180.0);
+    }
+    return DeckPath::of(lengths, inclinations);
+  }
   // Lab gravity (along -z of the lab) seen in the deck frame: g (sin alpha, 0, -cos alpha).
   Eigen::Vector3d deck_gravity(const Eigen::Vector3d& lab_gravity) const {
     const double a = inclination();

@@ -1,0 +1,101 @@
+#pragma once
+// A banana deck's panels in the frame of the first one (x along it toward the discharge, z normal
+// to it, the frame every particle lives in): panel k starts where panel k-1 ends, turned about y
+// by alpha_1 - alpha_k (a flatter panel rises in this frame), and the deck's x becomes the path
+// length s along the panels. One panel is the flat deck, exactly: s = x, height = z.
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace screendem {
+
+struct PanelFrame {
+  double path_start = 0.0, length = 0.0;  // s at its start, and its length along the deck
+  double origin_x = 0.0, origin_z = 0.0;  // its start in the first panel's frame
+  double cos_turn = 1.0, sin_turn = 0.0;  // direction t = (cos, 0, sin), normal n = (-sin, 0, cos)
+  double x_end = 0.0;                     // the frame x of its end
+
+  // a point's path length and height above this panel (its plane)
+  double path(double x, double z) const {
+    return path_start + (x - origin_x) * cos_turn + (z - origin_z) * sin_turn;
+  }
+  double height(double x, double z) const {
+    return (z - origin_z) * cos_turn - (x - origin_x) * sin_turn;
+  }
+  // a vector of this panel's frame (along, across, normal) in the first panel's frame
+  Eigen::Vector3d to_frame(const Eigen::Vector3d& v) const {
+    return {v.x() * cos_turn - v.z() * sin_turn, v.y(), v.x() * sin_turn + v.z() * cos_turn};
+  }
+  Eigen::Vector3d from_frame(const Eigen::Vector3d& v) const {
+    return {v.x() * cos_turn + v.z() * sin_turn, v.y(), v.z() * cos_turn - v.x() * sin_turn};
+  }
+};
+
+// The one panel of frames[0 .. count) a point belongs to: the last one whose start it is past,
+// along that panel (before the deck the first). Above a joint of panels that get flatter (a
+// valley) the wedge between the two panels' normals goes to the earlier one, whose end is then its
+// nearest point; at the switch both panels' nearest point is the joint, so a contact moves over
+// continuously. (Steeper later panels, a ridge, are refused: there the rule would be wrong.)
+// The panel whose frame-x range holds x (the first before the deck, the last after it). Above a
+// valley joint the panel a point belongs to is this one or a neighbour, whose height is at least
+// this one's times the cosine of the turn between them (at least half: turns are below 60 deg).
+template <class Frames>
+std::size_t panel_below(const Frames& frames, std::size_t count, double x) {
+  std::size_t k = 0;
+  while (k + 1 < count && x > frames[k].x_end) ++k;
+  return k;
+}
+
+template <class Frames>
+std::size_t panel_of(const Frames& frames, std::size_t count, double x, double z) {
+  std::size_t k = panel_below(frames, count, x);
+  while (k > 0 && !(frames[k].path(x, z) > frames[k].path_start)) --k;
+  while (k + 1 < count && frames[k + 1].path(x, z) > frames[k + 1].path_start) ++k;
+  return k;
+}
+
+struct DeckPath {
+  std::vector<PanelFrame> panels;
+
+  // lengths and inclinations (rad, sloping down toward the discharge) of the panels in order
+  static DeckPath of(const std::vector<double>& lengths, const std::vector<double>& inclinations) {
+    DeckPath d;
+    double s = 0.0, x = 0.0, z = 0.0;
+    for (std::size_t k = 0; k < lengths.size(); ++k) {
+      PanelFrame f;
+      const double turn = inclinations.front() - inclinations[k];
+      f.path_start = s, f.length = lengths[k];
+      f.origin_x = x, f.origin_z = z;
+      f.cos_turn = k == 0 ? 1.0 : std::cos(turn), f.sin_turn = k == 0 ? 0.0 : std::sin(turn);
+      x += lengths[k] * f.cos_turn, z += lengths[k] * f.sin_turn, s += lengths[k];
+      f.x_end = x;
+      d.panels.push_back(f);
+    }
+    return d;
+  }
+  bool flat() const { return panels.size() <= 1; }
+  std::size_t panel_of(double x, double z) const {
+    return screendem::panel_of(panels, panels.size(), x, z);
+  }
+  const PanelFrame& frame_of(double x, double z) const { return panels[panel_of(x, z)]; }
+  // a centre this far below the panel it belongs to has passed through the deck
+  bool passed(double x, double z, double sink_depth) const {
+    return frame_of(x, z).height(x, z) < -sink_depth;
+  }
+  double x_end() const { return panels.empty() ? 0.0 : panels.back().x_end; }
+  // the deck's lowest and highest frame z (its panels' ends)
+  double lowest_z() const {
+    double z = 0.0;
+    for (const auto& p : panels) z = std::min(z, p.origin_z + p.length * p.sin_turn);
+    return z;
+  }
+  double highest_z() const {
+    double z = 0.0;
+    for (const auto& p : panels) z = std::max(z, p.origin_z + p.length * p.sin_turn);
+    return z;
+  }
+};
+
+}  // namespace screendem
