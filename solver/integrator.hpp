@@ -98,27 +98,30 @@ inline DriftCheck check_drift(const ParticleStore& p, double rebuild_distance2,
   return {moved_far != 0, outside != 0, not_finite != 0};
 }
 
-// A banana deck's version of track_deck_crossings: the path length s along the panels for x, the
-// height above the panel under the centre for z; true when a centre is below its panel by more
-// than sink_depth (it has passed: the removal box only knows the lowest panel).
+// A banana deck's version of track_deck_crossings: the path length s along the panel below the
+// centre (by x, DeckPath::passed) for x, the height above it for z; true when a centre is below it
+// by more than sink_depth (it has passed: the removal box only knows the lowest panel).
 inline bool track_panel_crossings(ParticleStore& p, const DeckPath& path, double t, double shift_x,
                                   double shift_z, double sink_depth) {
-  bool below = false;
-  for (std::size_t i = p.first_owned; i < p.size(); ++i) {
-    const double xd = p.x[i] - shift_x, zd = p.z[i] - shift_z;
+  const PanelColumns& c = path.columns;
+  const std::size_t first = p.first_owned, n = p.size();
+  const double* __restrict x = p.x.data(), * __restrict z = p.z.data();
+  double* __restrict entry = p.entry_time.data(), * __restrict cross = p.cross_x.data();
+  int below = 0;
+#pragma omp simd reduction(| : below)
+  for (std::size_t i = first; i < n; ++i) {
+    const double xd = x[i] - shift_x, zd = z[i] - shift_z;
+    int k = 0;
+    for (int j = 0; j + 1 < PanelColumns::most; ++j) k += xd > c.x_end[j];
+    const double dx = xd - c.origin_x[k], dz = zd - c.origin_z[k];
+    const double s = c.path_start[k] + dx * c.cos_turn[k] + dz * c.sin_turn[k];
+    const double h = dz * c.cos_turn[k] - dx * c.sin_turn[k];
     // the first panel starts at x = 0: s >= 0 there is x >= 0, as on a flat deck
-    if (p.entry_time[i] != p.entry_time[i] && xd >= 0.0) p.entry_time[i] = t;
-    const std::size_t k = panel_below(path.panels, path.panels.size(), xd);
-    if (path.panels[k].height(xd, zd) > 2.0 * sink_depth) {  // well above (panel_below)
-      p.cross_x[i] = NAN;
-      continue;
-    }
-    const PanelFrame& f = path.frame_of(xd, zd);
-    const double s = f.path(xd, zd), h = f.height(xd, zd);
-    p.cross_x[i] = h < 0.0 ? (p.cross_x[i] != p.cross_x[i] ? s : p.cross_x[i]) : NAN;
-    below |= h < -sink_depth;  // DeckPath::passed
+    entry[i] = entry[i] != entry[i] && xd >= 0.0 ? t : entry[i];
+    cross[i] = h < 0.0 ? (cross[i] != cross[i] ? s : cross[i]) : NAN;
+    below |= h < -sink_depth;
   }
-  return below;
+  return below != 0;
 }
 
 // Screen scenes, after the drift: the time a particle first crosses x = 0 (its entry onto the mesh)

@@ -161,7 +161,8 @@ DriftCheck Simulation::integrate_first_half(RemovalBox& removal) {
       track_deck_crossings(p, time(), shift.x(), shift.z());
     } else {
       removal.upper[0] = deck_path_.x_end() + shift.x();
-      removal.lower[2] = deck_path_.lowest_z() - sink_depth_ + shift.z();
+      // below every point not yet passed (a later panel's height is at most its z over cos 60)
+      removal.lower[2] = deck_path_.lowest_z() - 2.0 * sink_depth_ + shift.z();
       below_a_panel =
           track_panel_crossings(p, deck_path_, time(), shift.x(), shift.z(), sink_depth_);
     }

@@ -181,8 +181,9 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
   };
 
   // the mesh of one panel: x along it from its start, z above it; its keys offset by `keyed`
+  // inlined: a call per particle here cost the flat deck 6-10 % (bench_screen)
   auto mesh = [&](double x, double z, double length, int last_cross, bool joined,
-                  std::int32_t keyed) {
+                  std::int32_t keyed) __attribute__((always_inline)) {
     if (d.panel) {
       if (z < reach && z > -reach)
         panel_contacts(d, length, last_cross, joined, x, y, z,

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -56,8 +57,17 @@ std::size_t panel_of(const Frames& frames, std::size_t count, double x, double z
   return k;
 }
 
+// The panels as columns for the sinks' loop over every particle (vectorised): the panel below a
+// point is the number of panel ends before its x (ends past the last panel are +inf).
+struct PanelColumns {
+  static constexpr int most = 8;
+  int count = 0;
+  std::array<double, most> x_end{}, origin_x{}, origin_z{}, cos_turn{}, sin_turn{}, path_start{};
+};
+
 struct DeckPath {
   std::vector<PanelFrame> panels;
+  PanelColumns columns;
 
   // lengths and inclinations (rad, sloping down toward the discharge) of the panels in order
   static DeckPath of(const std::vector<double>& lengths, const std::vector<double>& inclinations) {
@@ -73,6 +83,15 @@ struct DeckPath {
       f.x_end = x;
       d.panels.push_back(f);
     }
+    PanelColumns& c = d.columns;
+    c.count = static_cast<int>(std::min<std::size_t>(d.panels.size(), PanelColumns::most));
+    c.x_end.fill(INFINITY);
+    for (int k = 0; k < c.count; ++k) {
+      const PanelFrame& f = d.panels[k];
+      if (k + 1 < c.count) c.x_end[k] = f.x_end;
+      c.origin_x[k] = f.origin_x, c.origin_z[k] = f.origin_z;
+      c.cos_turn[k] = f.cos_turn, c.sin_turn[k] = f.sin_turn, c.path_start[k] = f.path_start;
+    }
     return d;
   }
   bool flat() const { return panels.size() <= 1; }
@@ -80,9 +99,10 @@ struct DeckPath {
     return screendem::panel_of(panels, panels.size(), x, z);
   }
   const PanelFrame& frame_of(double x, double z) const { return panels[panel_of(x, z)]; }
-  // a centre this far below the panel it belongs to has passed through the deck
+  // a centre this far below the panel below it (panel_below, by x: no contact rule matters
+  // under the deck) has passed through the deck
   bool passed(double x, double z, double sink_depth) const {
-    return frame_of(x, z).height(x, z) < -sink_depth;
+    return panels[panel_below(panels, panels.size(), x)].height(x, z) < -sink_depth;
   }
   double x_end() const { return panels.empty() ? 0.0 : panels.back().x_end; }
   // the deck's lowest and highest frame z (its panels' ends)

@@ -1,8 +1,8 @@
 // The same bits at any rank count (DESIGN.md §3): `mpiexec -n P screendem run` for P = 1..4 gives
 // the same state_digest, events and results/*.csv as one rank, with round and square wires,
-// periodic width and side walls, with re-partitioning during the run, and with clumps; migration
-// keeps every particle once and carries its springs across slab faces; restarts continue bit for
-// bit on another rank count.
+// periodic width and side walls, on a banana deck, with re-partitioning during the run, and with
+// clumps; migration keeps every particle once and carries its springs across slab faces; restarts
+// continue bit for bit on another rank count.
 
 #include <gtest/gtest.h>
 
@@ -54,6 +54,17 @@ const std::string section = "validation/screen_section.toml";
 TEST(Ranks, ScreenSectionWithRoundWiresGivesTheSameBitsOnOneToFourRanks) {
   // several hundred particles fed, passing and crossing slab faces; slabs re-partitioned
   expect_same_at({2, 3, 4}, "round", section, {"simulation.end_time=0.8"}, result_files);
+}
+
+// a banana deck (configs/banana.toml, three panels at 30, 20, 10 deg): the slabs cut the first
+// panel's frame along x, the panels' sinks and results (panels.csv too) are rank-independent
+TEST(Ranks, ABananaDeckGivesTheSameBitsOnTwoRanks) {
+  std::vector<std::string> files = result_files;
+  files.push_back("results/panels.csv");
+  expect_same_at({2}, "banana", "banana.toml",
+                 {"simulation.end_time=1.0", "output.snapshot_interval=0.0", "analysis.fit=false",
+                  "analysis.steady_state=0.5", "analysis.block_duration=0.25"},
+                 files);
 }
 
 TEST(Ranks, SquareWiresGiveTheSameBitsOnThreeRanks) {

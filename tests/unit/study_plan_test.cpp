@@ -16,8 +16,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// In a folder of its own per study file: ctest runs the tests of this file at once, and one
+// rewriting base.toml while another reads it made them flaky.
 fs::path write_study(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / "screendem_study_plan_test";
+  const fs::path dir =
+      fs::temp_directory_path() / ("screendem_study_plan_test_" + fs::path(name).stem().string());
   fs::create_directories(dir);
   std::ofstream(dir / "base.toml") << "[simulation]\nend_time = 1.0\nseed = 3\n"
                                       "[[materials]]\nname = \"glass\"\ndensity = 2500.0\n"
