@@ -1,11 +1,12 @@
 #pragma once
-// Particle contacts with the screen deck: the wires of the mesh and the solid feed plate, found by
-// the O(1) lattice lookup of PHYSICS.md §3 (only wires whose index is within reach of x/p and y/p),
-// never by a search over wires. Each contact is the wall law of wall_contact.hpp against a body
-// moving rigidly with the deck.
+// Particle contacts with the screen deck: the wires of the mesh (or a slotted panel's faces and
+// walls) and the solid feed plate, found by the O(1) lattice lookup of PHYSICS.md §3 (only wires
+// whose index is within reach of x/p and y/p), never by a search over wires. Each contact is the
+// wall law of wall_contact.hpp against a body moving rigidly with the deck. On a banana deck the
+// lookup runs in the frame of the one panel the centre belongs to (geometry/deck_path.hpp).
 //
 // A wire contact's tangential spring lives in one of the particle's deck slots, keyed by the wire
-// (3 * index + kind), so it follows the contact from step to step.
+// (3 * index + kind, plus k key_stride on panel k), so it follows the contact from step to step.
 
 #include <algorithm>
 #include <array>
