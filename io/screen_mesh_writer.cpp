@@ -70,7 +70,8 @@ void write_screen_mesh(const std::filesystem::path& directory, const ScreenSpec&
   const double radius = square ? rw * std::numbers::sqrt2 : rw;
   const double turn = square ? std::numbers::pi / 4 : 0.0;
   // each panel of the deck (one for a flat deck) in its own frame
-  for (const PanelFrame& panel : s.path().panels) {
+  const DeckPath path = s.path();
+  for (const PanelFrame& panel : path.panels) {
     m.panel = panel;
     const double L = panel.length;
     if (s.panel()) {  // side and cross bars as boxes of the panel's thickness, cut at x = 0 and L
@@ -92,7 +93,7 @@ void write_screen_mesh(const std::filesystem::path& directory, const ScreenSpec&
     m.quad(m.point(-F, 0, rw), m.point(0, 0, rw), m.point(0, W, rw), m.point(-F, W, rw));
   const double h = 0.05;  // walls drawn 5 cm high
   m.quad(m.point(-F, 0, 0), m.point(-F, W, 0), m.point(-F, W, h), m.point(-F, 0, h));
-  const DeckPath path = s.path();  // the side walls from the back wall to the deck's end
+  // the side walls from the back wall to the deck's end
   const double end = path.x_end(), low = path.lowest_z(), high = path.highest_z() + h;
   if (!s.periodic_width)
     for (double y : {0.0, W})

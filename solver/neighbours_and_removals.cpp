@@ -83,7 +83,7 @@ RemovalEvent Simulation::removal_of(std::uint32_t i) const {
   if (scene_.screen && !deck_path_.flat()) {  // x is the path length, z the height above a panel
     const Eigen::Vector3d shift = deck_motion_.displacement(e.t);
     const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
-    e.x = deck_path_.frame_of(xd, zd).path(xd, zd);
+    e.x = deck_path_.frame_below(xd).path(xd, zd);
     if (deck_path_.passed(xd, zd, sink_depth_)) {
       e.kind = ExitKind::underflow;
       if (std::isfinite(p.cross_x[i])) e.x = p.cross_x[i];

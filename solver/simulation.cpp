@@ -126,7 +126,7 @@ void Simulation::sample_screen() {
     along_x_.resize(owned()), along_v_.resize(owned());
     for (std::size_t i = f; i < p.size(); ++i) {
       const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
-      const PanelFrame& panel = deck_path_.frame_of(xd, zd);
+      const PanelFrame& panel = deck_path_.frame_below(xd);
       along_x_[i - f] = panel.path(xd, zd);
       along_v_[i - f] = panel.from_frame({p.vx[i], p.vy[i], p.vz[i]}).x();
     }

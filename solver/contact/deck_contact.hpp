@@ -237,7 +237,7 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
     const auto count = static_cast<std::size_t>(d.banana.count);
     const std::size_t below = panel_below(d.banana.frames, count, deck_x);
     if (d.banana.frames[below].height(deck_x, deck_z) < 2.0 * reach) {
-      const auto k = static_cast<int>(panel_of(d.banana.frames, count, deck_x, deck_z));
+      const auto k = static_cast<int>(panel_of(d.banana.frames, count, below, deck_x, deck_z));
       const PanelFrame& f = d.banana.frames[k];
       turned = k == 0 ? nullptr : &f;
       height = f.height(deck_x, deck_z);

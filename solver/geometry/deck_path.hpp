@@ -49,9 +49,11 @@ std::size_t panel_below(const Frames& frames, std::size_t count, double x) {
   return k;
 }
 
+// below: panel_below(frames, count, x), which the caller has already.
 template <class Frames>
-std::size_t panel_of(const Frames& frames, std::size_t count, double x, double z) {
-  std::size_t k = panel_below(frames, count, x);
+std::size_t panel_of(const Frames& frames, std::size_t count, std::size_t below, double x,
+                     double z) {
+  std::size_t k = below;
   while (k > 0 && !(frames[k].path(x, z) > frames[k].path_start)) --k;
   while (k + 1 < count && frames[k + 1].path(x, z) > frames[k + 1].path_start) ++k;
   return k;
@@ -95,14 +97,14 @@ struct DeckPath {
     return d;
   }
   bool flat() const { return panels.size() <= 1; }
-  std::size_t panel_of(double x, double z) const {
-    return screendem::panel_of(panels, panels.size(), x, z);
+  // The panel below a point by x (panel_below): the sinks' and the results' panel, where no
+  // contact rule matters (contacts use panel_of).
+  const PanelFrame& frame_below(double x) const {
+    return panels[panel_below(panels, panels.size(), x)];
   }
-  const PanelFrame& frame_of(double x, double z) const { return panels[panel_of(x, z)]; }
-  // a centre this far below the panel below it (panel_below, by x: no contact rule matters
-  // under the deck) has passed through the deck
+  // a centre this far below the panel below it has passed through the deck
   bool passed(double x, double z, double sink_depth) const {
-    return panels[panel_below(panels, panels.size(), x)].height(x, z) < -sink_depth;
+    return frame_below(x).height(x, z) < -sink_depth;
   }
   double x_end() const { return panels.empty() ? 0.0 : panels.back().x_end; }
   // the deck's lowest and highest frame z (its panels' ends)

@@ -51,13 +51,19 @@ set = { contact.friction = 0.3 }
   EXPECT_EQ(config.at_path("contact.normal_stiffness").value<double>(), 1e4);
   EXPECT_EQ(config.at_path("contact.friction").value<double>(), 0.3);
   EXPECT_FALSE(config.at_path("contact.restitution"));  // the base's, gone with its table
-  EXPECT_THROW(read_study(write_study("replace_value.toml", R"(base = "base.toml"
+  // a value that is not a table, named at its file:line:column
+  try {
+    read_study(write_study("replace_value.toml", R"(base = "base.toml"
 [[cases]]
 name = "bad"
 replace = { "contact.restitution" = 0.3 }
 )"),
-                          std::nullopt),
-               ConfigError);
+               std::nullopt);
+    ADD_FAILURE() << "replace = { key = value } was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("replace_value.toml:4:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("must be a table"), std::string::npos) << e.what();
+  }
 }
 
 TEST(StudyPlan, AGridHasEveryCombinationTheLastKeyFastest) {

@@ -3,7 +3,9 @@
 // keeps the exact mass balance at every step, passes through every panel and reports each one.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -91,15 +93,24 @@ TEST(Banana, ThreePanelsKeepTheMassBalanceAndPassThroughEach) {
 // A later panel steeper than the one before (a ridge), a length beside the panels and a panel
 // shorter than a pitch are refused at their line (exit 2).
 TEST(Banana, PanelsThatDoNotMakeABananaDeckAreRefused) {
-  auto refused = [](const std::string& config, const std::string& message) {
+  // exit 2 and "config:line:column: message", the line the one holding the first `at` of the file
+  auto refused = [](const std::string& config, const std::string& at, const std::string& message) {
+    std::ifstream in(config);
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string t = text.str();
+    ASSERT_NE(t.find(at), std::string::npos) << at;
+    const auto line = 1 + std::count(t.begin(), t.begin() + static_cast<long>(t.find(at)), '\n');
     const auto r = run_screendem({"check", config});
     EXPECT_EQ(r.exit_code, 2) << r.output;
-    EXPECT_NE(r.output.find(config + ":"), std::string::npos) << r.output;
+    EXPECT_TRUE(
+        std::regex_search(r.output, std::regex(config + ":" + std::to_string(line) + ":[0-9]+: ")))
+        << "no " << config << ":" << line << ":column in: " << r.output;
     EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
   };
-  refused(with_panels("banana_ridge", {{0.06, 20.0}, {0.06, 25.0}}),
+  refused(with_panels("banana_ridge", {{0.06, 20.0}, {0.06, 25.0}}), "inclination_deg = 25",
           "screen.panels.inclination_deg: is 25 deg, steeper than the panel before (20 deg)");
-  refused(with_panels("banana_short", {{0.06, 20.0}, {0.005, 10.0}}),
+  refused(with_panels("banana_short", {{0.06, 20.0}, {0.005, 10.0}}), "length = 0.005",
           "screen.panels.length: is 0.005 m, shorter than one pitch");
   std::string both = with_panels("banana_both", {{0.06, 20.0}});
   {
@@ -109,10 +120,13 @@ TEST(Banana, PanelsThatDoNotMakeABananaDeckAreRefused) {
     std::ofstream(both)
         << std::string(text.str()).replace(text.str().find("width"), 5, "length = 0.06\nwidth");
   }
-  refused(both, "screen.length: is given by [[screen.panels]]");
+  refused(both, "length = 0.06\nwidth", "screen.length: is given by [[screen.panels]]");
   refused(with_panels("banana_slotted", {{0.06, 20.0}, {0.06, 10.0}}, "validation/G_slotted.toml",
                       "length = 0.408              # 17 pitches along\n"),
-          "screen.mesh: \"slotted\" on a banana deck");
+          "mesh = \"slotted\"", "screen.mesh: \"slotted\" on a banana deck");
+  // more than 8 panels: at the panels' first table
+  refused(with_panels("banana_nine", std::vector<std::pair<double, double>>(9, {0.03, 10.0})),
+          "[[screen.panels]]", "screen.panels: has 9 panels; allowed: 1 to 8");
 }
 
 }  // namespace
