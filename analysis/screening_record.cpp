@@ -124,7 +124,10 @@ std::vector<std::byte> ScreeningRecord::to_bytes() const {
 }
 
 void ScreeningRecord::merge_from(const std::vector<std::byte>& bytes, int ranks) {
-  const std::byte* in = bytes.data();
+  merge_from(bytes.data(), ranks);
+}
+
+const std::byte* ScreeningRecord::merge_from(const std::byte* in, int ranks) {
   for (int r = 0; r < ranks; ++r) {
     const auto events = take<std::uint64_t>(in);
     for (std::uint64_t k = 0; k < events; ++k) events_.push_back(take<RemovalEvent>(in));
@@ -138,6 +141,11 @@ void ScreeningRecord::merge_from(const std::vector<std::byte>& bytes, int ranks)
       });
     }
   }
+  sort_events();
+  return in;
+}
+
+void ScreeningRecord::sort_events() {
   std::stable_sort(events_.begin(), events_.end(),
                    [](const RemovalEvent& a, const RemovalEvent& b) {
                      return a.t != b.t ? a.t < b.t : a.id < b.id;

@@ -18,6 +18,7 @@ struct RemovalEvent {
   std::uint64_t id = 0;
   int size_class = 0;  // index into the layout's diameters; == classes for explicit particles
   ExitKind kind = ExitKind::escaped;
+  std::uint8_t deck = 0;   // a multi-deck screen: the deck it left (0 the top one)
   double x = 0.0;          // deck-frame x where it left (underflow: where it crossed z = 0), m
   double mass = 0.0;       // kg
   double residence = 0.0;  // s since it first crossed x = 0; NaN if it never did
@@ -59,6 +60,12 @@ class ScreeningRecord {
   std::vector<std::byte> to_bytes() const;
   // Reads the records of `ranks` ranks, concatenated, into this one (which must be empty).
   void merge_from(const std::vector<std::byte>& bytes, int ranks);
+  // The same from a pointer; returns where the bytes after them start (records of several decks
+  // one after the other).
+  const std::byte* merge_from(const std::byte* bytes, int ranks);
+
+  // Puts the events in (time, id) order, the order of a merge.
+  void sort_events();
 
   const ScreenLayout& layout() const { return layout_; }
   std::size_t classes() const { return layout_.diameters.size(); }

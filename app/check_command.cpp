@@ -10,6 +10,7 @@
 #include "app/commands.hpp"
 #include "app/scene_estimate.hpp"
 #include "app/scene_setup.hpp"
+#include "geometry/deck_stack.hpp"
 
 namespace screendem {
 
@@ -76,6 +77,39 @@ void print_deck_motion(const Scene& scene, const SceneEstimate& estimate) {
                 estimate.feed_per_second, estimate.expected_holdup);
 }
 
+// A multi-deck screen's decks below the top one: where each lies and the room above it.
+nlohmann::json lower_decks(const Scene& scene) {
+  nlohmann::json decks = nlohmann::json::array();
+  const std::vector<DeckPath> paths = deck_paths(*scene.screen, scene.lower_decks);
+  for (std::size_t k = 0; k < scene.lower_decks.size(); ++k) {
+    const ScreenSpec& d = scene.lower_decks[k];
+    const ScreenSpec& above = k == 0 ? *scene.screen : scene.lower_decks[k - 1];
+    const DeckGap gap = narrowest_gap(paths[k], above.depth() - above.top(), paths[k + 1], d.top());
+    decks.push_back({{"deck", k + 2},
+                     {"length_m", d.length},
+                     {"aperture_m", d.aperture},
+                     {"mesh", d.panel()                    ? "slotted"
+                              : d.mesh == MeshKind::square ? "square"
+                                                           : "slots"},
+                     {"inclination_deg", d.inclination_deg},
+                     {"spacing_m", d.spacing},
+                     {"narrowest_gap_m", gap.gap},
+                     {"narrowest_gap_at_x_m", gap.x}});
+  }
+  return decks;
+}
+
+void print_lower_decks(const Scene& scene) {
+  for (const auto& d : lower_decks(scene))
+    std::printf(
+        "deck %d:                %g m of %g mm openings (%s) at %g deg, %g m below deck %d; "
+        "narrowest gap above it %.4g m at x = %g m\n",
+        d["deck"].get<int>(), d["length_m"].get<double>(), 1e3 * d["aperture_m"].get<double>(),
+        d["mesh"].get<std::string>().c_str(), d["inclination_deg"].get<double>(),
+        d["spacing_m"].get<double>(), d["deck"].get<int>() - 1, d["narrowest_gap_m"].get<double>(),
+        d["narrowest_gap_at_x_m"].get<double>());
+}
+
 }  // namespace
 
 int check_command(const CheckOptions& options) {
@@ -130,6 +164,7 @@ int check_command(const CheckOptions& options) {
              {"frequency_hz", h.frequency},
              {"phase_deg", h.phase * 180.0 / std::numbers::pi},
              {"direction", {h.direction.x(), h.direction.y(), h.direction.z()}}});
+      if (!scene.lower_decks.empty()) j["decks"] = lower_decks(scene);
       j["feed_particles_per_second"] = feed_per_second;
       j["expected_holdup_particles"] = expected_holdup;
     }
@@ -166,6 +201,7 @@ int check_command(const CheckOptions& options) {
   std::printf("kernel variant:        %s\n", variant.name().c_str());
   std::printf("particles at start:    %zu\n", particle_count(scene));
   if (scene.screen) print_deck_motion(scene, estimate);
+  if (scene.screen) print_lower_decks(scene);
   for (const auto& shape : scene.shapes) {
     // dimensionless, so that they hold for every size class the shape is scaled to
     const MassProperties m = mass_properties(shape.members);

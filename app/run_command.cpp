@@ -18,6 +18,7 @@
 #include "app/scene_setup.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint_file.hpp"
+#include "io/deck_products.hpp"
 #include "io/results_h5.hpp"
 #include "io/results_output.hpp"
 #include "io/screen_mesh_writer.hpp"
@@ -176,7 +177,7 @@ int run_command(const RunOptions& options) {
       } else {
         write_atomically(out / "config.toml",
                          [&](std::ostream& s) { s << prepared->loaded.effective << "\n"; });
-        if (scene.screen) write_screen_mesh(out, *scene.screen);
+        if (scene.screen) write_screen_mesh(out, *scene.screen, scene.lower_decks);
       }
     } catch (const std::exception& e) {
       std::fprintf(stderr, "screendem: cannot write to %s: %s\n", out.c_str(), e.what());
@@ -348,7 +349,7 @@ int run_command(const RunOptions& options) {
   summary["restarted_from"] =
       options.restart.empty() ? nlohmann::json(nullptr) : nlohmann::json(options.restart);
   summary["snapshots"] = snapshots ? snapshots->snapshots() : 0;
-  const std::optional<ScreeningRecord> record = sim.global_record();
+  const std::vector<ScreeningRecord> records = sim.global_records();
   const std::vector<BalanceSample> balance = sim.global_balance_samples();
   if (!writer) return exit_code;
   try {
@@ -365,20 +366,34 @@ int run_command(const RunOptions& options) {
     } else if (scene.final_state) {
       write_final_state(out / "final_state.csv", all);
     }
-    if (record) {
-      const ScreeningResults results =
-          screening_results(*record, scene.analysis.steady_from, sim.time());
-      write_results(out / "results", *record, results, balance);
-      if (scene.screen->panels.size() > 1) {
-        std::vector<double> starts;
-        for (const PanelFrame& f : scene.screen->path().panels) starts.push_back(f.path_start);
-        write_panel_results(out / "results", *record, results, starts, scene.screen->length);
+    if (!records.empty()) {
+      // the top deck's results in results/, a lower deck's in results/deck_k/ (k from 1 at the
+      // top), the products of several decks in results/products.csv
+      std::vector<ScreeningResults> results;
+      for (std::size_t k = 0; k < records.size(); ++k) {
+        const ScreenSpec& deck = k == 0 ? *scene.screen : scene.lower_decks[k - 1];
+        const fs::path folder =
+            k == 0 ? out / "results" : out / "results" / fmt::format("deck_{}", k + 1);
+        results.push_back(screening_results(records[k], scene.analysis.steady_from, sim.time()));
+        write_results(folder, records[k], results.back(), k == 0 ? &balance : nullptr);
+        if (deck.panels.size() > 1) {
+          std::vector<double> starts;
+          for (const PanelFrame& f : deck.path().panels) starts.push_back(f.path_start);
+          write_panel_results(folder, records[k], results.back(), starts, deck.length);
+        }
       }
-      write_results_h5(out / "results.h5", *record, results);
-      add_results(summary, results);
+      write_results_h5(out / "results.h5", records.front(), results.front());
+      add_results(summary, results.front());
+      if (records.size() > 1) {
+        write_products(out / "results", records, results);
+        std::vector<std::int64_t> on_deck(records.size(), 0);
+        for (std::size_t i = 0; i < all.size(); ++i)
+          on_deck[all.deck_level[i]] += mass_units(all.mass[i]);
+        summary["decks"] = decks_summary(records, results, on_deck);
+      }
     }
     write_atomically(out / "summary.json", [&](std::ostream& s) { s << summary.dump(2) << "\n"; });
-    if (record && scene.analysis.fit && exit_code == 0) fit_after_run(out, options.quiet);
+    if (!records.empty() && scene.analysis.fit && exit_code == 0) fit_after_run(out, options.quiet);
     if (!options.quiet)
       std::fprintf(stderr, "screendem: %lld steps in %.2f s (%.3g PSPS); results in %s\n",
                    static_cast<long long>(sim.step()), wall,

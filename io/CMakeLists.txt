@@ -5,6 +5,7 @@ add_library(screendem_io
   state_output.cpp
   screen_config.cpp
   results_output.cpp
+  deck_products.cpp
   results_h5.cpp
   snapshot_writer.cpp
   screen_mesh_writer.cpp

@@ -25,7 +25,7 @@ std::string class_label(double diameter) {
 }
 
 void write_results(const fs::path& directory, const ScreeningRecord& record,
-                   const ScreeningResults& r, const std::vector<BalanceSample>& balance) {
+                   const ScreeningResults& r, const std::vector<BalanceSample>* balance) {
   fs::create_directories(directory);
   const std::size_t bins = r.bin_edges.size() - 1;
 
@@ -84,10 +84,11 @@ void write_results(const fs::path& directory, const ScreeningRecord& record,
         << number(e.residence) << "\n";
   });
 
+  if (!balance) return;
   write_atomically(directory / "mass_balance.csv", [&](std::ostream& s) {
     s << "t_s,fed,on_deck,underflow,overflow,escaped,fed_kg,on_deck_kg,underflow_kg,overflow_kg,"
          "escaped_kg\n";
-    for (const auto& b : balance)
+    for (const auto& b : *balance)
       s << number(b.t) << "," << b.balance.fed << "," << b.on_deck << "," << b.balance.underflow
         << "," << b.balance.overflow << "," << b.balance.escaped << ","
         << number(mass_kg(b.balance.fed_mass)) << "," << number(mass_kg(b.on_deck_mass)) << ","

@@ -13,8 +13,9 @@ namespace screendem {
 
 struct BalanceSample;
 
-// results/residual_mass_flow.csv, partition.csv, transport.csv, residence.csv, events.csv and
-// mass_balance.csv (the balance samples).
+// results/residual_mass_flow.csv, partition.csv, transport.csv, residence.csv, events.csv and,
+// given the balance samples, mass_balance.csv (a lower deck of a multi-deck screen has none: the
+// samples are the machine's).
 // A banana deck's panels.csv: per panel (from s to s + length along the deck) and size class, the
 // mass that passed through it in the steady-state window and its share of the class's feed.
 void write_panel_results(const std::filesystem::path& directory, const ScreeningRecord& record,
@@ -22,7 +23,7 @@ void write_panel_results(const std::filesystem::path& directory, const Screening
                          double deck_length);
 
 void write_results(const std::filesystem::path& directory, const ScreeningRecord& record,
-                   const ScreeningResults& results, const std::vector<BalanceSample>& balance);
+                   const ScreeningResults& results, const std::vector<BalanceSample>* balance);
 
 // The summary.json keys of the results: size_classes, steady_state_from_s, the window, the
 // partition curve's d50, imperfection and Ecart probable.

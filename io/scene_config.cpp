@@ -213,7 +213,8 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
   s.name = std::filesystem::path(path).stem().string();
   TomlReader top(root, "", path);
   top.refuse_unknown({"simulation", "materials", "contact", "domain", "particles", "lattices",
-                      "walls", "output", "screen", "feed", "shapes", "analysis", "parallel"});
+                      "walls", "output", "screen", "decks", "feed", "shapes", "analysis",
+                      "parallel"});
 
   {
     TomlReader r(top.table("simulation"), "simulation", path);
@@ -312,11 +313,12 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
       TomlReader feed(top.table("feed"), "feed", path);
       read_feed(feed, s);
     }
+    if (toml::array* decks = top.array_of_tables("decks")) read_lower_decks(top, *decks, s);
     TomlReader analysis(top.table("analysis"), "analysis", path);
     read_analysis(analysis, s);
     derive_screen_domain(s);
   } else {
-    for (const char* needs_screen : {"feed", "analysis"})
+    for (const char* needs_screen : {"feed", "analysis", "decks"})
       if (top.has(needs_screen)) top.fail(needs_screen, "needs a [screen] to feed and to analyse");
     {
       TomlReader r(top.table("domain"), "domain", path);

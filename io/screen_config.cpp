@@ -7,6 +7,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "geometry/deck_stack.hpp"
+
 namespace screendem {
 namespace {
 
@@ -124,20 +126,21 @@ void read_panel(TomlReader& r, ScreenSpec& d) {
 
 }  // namespace
 
-// [[screen.panels]]: a banana deck's panels, each with its length and inclination; the deck's
-// length is their sum and its frame the first one's.
+// [[screen.panels]] (or [[decks.panels]]): a banana deck's panels, each with its length and
+// inclination; the deck's length is their sum and its frame the first one's.
 void read_panels(TomlReader& r, toml::array& list, ScreenSpec& d) {
   constexpr std::size_t most = 8;
+  const std::string table = r.name() + ".panels";
   if (list.size() > most)
     r.fail("panels", fmt::format("has {} panels; allowed: 1 to {}", list.size(), most));
   for (const char* key : {"length", "inclination_deg"})
     if (r.has(key))
-      r.fail(key,
-             "is given by [[screen.panels]] (the sum of their lengths, the first one's "
-             "inclination); give the panels or the one flat deck");
+      r.fail(key, fmt::format("is given by [[{}]] (the sum of their lengths, the first one's "
+                              "inclination); give the panels or the one flat deck",
+                              table));
   d.length = 0.0;
   for (auto& node : list) {
-    TomlReader p(*node.as_table(), "screen.panels", r.file());
+    TomlReader p(*node.as_table(), table, r.file());
     PanelSpec panel;
     panel.length = p.number("length", std::nullopt, positive, "> 0 m (along the deck)");
     panel.inclination_deg = p.number(
@@ -156,8 +159,12 @@ void read_panels(TomlReader& r, toml::array& list, ScreenSpec& d) {
   d.inclination_deg = d.panels.front().inclination_deg;
 }
 
-void read_screen(TomlReader& r, Scene& s) {
-  ScreenSpec d;
+namespace {
+
+// A deck's own keys, in [screen] or a [[decks]] entry: its length or panels, its mesh and
+// openings, its inclination (by default default_inclination).
+void read_deck(TomlReader& r, ScreenSpec& d, double default_inclination) {
+  d.panels.clear();
   toml::array* panels = r.array_of_tables("panels");
   if (panels && !panels->empty())
     read_panels(r, *panels, d);
@@ -167,49 +174,61 @@ void read_screen(TomlReader& r, Scene& s) {
   d.mesh = meshes[r.choice("mesh", "square", {"square", "slots", "slotted"},
                            "(wires both ways, wires along the deck only, or a slotted panel)")];
   if (d.panel() && d.panels.size() > 1)
-    r.fail("mesh",
-           "\"slotted\" on a banana deck ([[screen.panels]]) is not supported yet; "
-           "allowed: a wire mesh on a banana deck, or one flat slotted panel");
+    r.fail("mesh", fmt::format("\"slotted\" on a banana deck ([[{}.panels]]) is not supported yet; "
+                               "allowed: a wire mesh on a banana deck, or one flat slotted panel",
+                               r.name()));
   if (d.panel())
     read_panel(r, d);
   else
     read_wires(r, d);
-  d.width = r.number("width", std::nullopt, positive, "> 0 m");
   if (d.panels.empty())
     d.inclination_deg = r.number(
-        "inclination_deg", 0.0, [](double a) { return a >= 0.0 && a < 60.0; },
+        "inclination_deg", default_inclination, [](double a) { return a >= 0.0 && a < 60.0; },
         "0 <= degrees < 60 (sloping down toward the discharge)");
-  d.periodic_width = r.boolean("periodic_width", true);
-  d.feed_length =
-      r.number("feed_length", 0.1, non_negative, ">= 0 m (solid plate before the mesh)");
-  // along x and across: the wires' pitch both ways, or the panel's two pitches
-  const double pitch = d.pitch_x(), pitch_y = d.pitch_y();
+  const double pitch = d.pitch_x();
   const std::string along = d.panel() ? "a slot and a bar along x" : "aperture + wire_diameter";
-  const std::string across = d.panel() ? "a slot and a bar across" : "aperture + wire_diameter";
   if (d.panels.empty() && d.length < pitch)
     r.fail("length",
            fmt::format("is {:g} m, shorter than one pitch ({} = {:g} m)", d.length, along, pitch));
   for (std::size_t k = 0; k < d.panels.size(); ++k)
     if (d.panels[k].length < pitch)
-      TomlReader(*panels->get(k)->as_table(), "screen.panels", r.file())
+      TomlReader(*panels->get(k)->as_table(), r.name() + ".panels", r.file())
           .fail("length", fmt::format("is {:g} m, shorter than one pitch ({} = {:g} m)",
                                       d.panels[k].length, along, pitch));
+}
+
+// The deck's openings across against the machine's width (named at key of r).
+void check_width(TomlReader& r, const char* key, const ScreenSpec& d) {
+  const double pitch_y = d.pitch_y();
+  const std::string across = d.panel() ? "a slot and a bar across" : "aperture + wire_diameter";
+  const std::string width = std::string(key) == "width" ? "is" : "the width is";
   if (d.periodic_width) {
     const double pitches = d.width / pitch_y;
     if (std::fabs(pitches - std::round(pitches)) > 1e-6 * std::max(1.0, pitches) ||
         std::round(pitches) < 1.0)
-      r.fail(
-          "width",
-          fmt::format("is {:g} m = {:.4g} pitches; a periodic width must be a whole number of "
-                      "pitches ({} = {:g} m), e.g. {:g} or {:g} m",
-                      d.width, pitches, across, pitch_y,
-                      std::max(1.0, std::floor(pitches)) * pitch_y, std::ceil(pitches) * pitch_y));
+      r.fail(key, fmt::format("{} {:g} m = {:.4g} pitches; a periodic width must be a whole "
+                              "number of pitches ({} = {:g} m), e.g. {:g} or {:g} m",
+                              width, d.width, pitches, across, pitch_y,
+                              std::max(1.0, std::floor(pitches)) * pitch_y,
+                              std::ceil(pitches) * pitch_y));
   }
   // with side walls at y = 0 and W, an opening wider than the deck has no wire along x inside it
   if (!d.periodic_width && d.width < pitch_y)
-    r.fail("width", fmt::format("is {:g} m, narrower than one pitch ({} = {:g} m) between the side "
-                                "walls; allowed: at least one pitch",
-                                d.width, across, pitch_y));
+    r.fail(key, fmt::format("{} {:g} m, narrower than one pitch ({} = {:g} m) between the side "
+                            "walls; allowed: at least one pitch",
+                            width, d.width, across, pitch_y));
+}
+
+}  // namespace
+
+void read_screen(TomlReader& r, Scene& s) {
+  ScreenSpec d;
+  read_deck(r, d, 0.0);
+  d.width = r.number("width", std::nullopt, positive, "> 0 m");
+  d.periodic_width = r.boolean("periodic_width", true);
+  d.feed_length =
+      r.number("feed_length", 0.1, non_negative, ">= 0 m (solid plate before the mesh)");
+  check_width(r, "width", d);
   d.height = r.number("height", 0.25, positive, "> 0 m (top of the domain above the deck)");
   {
     TomlReader v(r.table("vibration"), "screen.vibration", r.file());
@@ -281,6 +300,57 @@ void read_feed(TomlReader& r, Scene& s) {
   s.feed = f;
 }
 
+void read_lower_decks(TomlReader& top, toml::array& list, Scene& s) {
+  constexpr std::size_t most = 3;
+  if (list.empty()) return;
+  if (list.size() > most)
+    top.fail("decks", fmt::format("has {} decks; allowed: 1 to {} below the top one ([screen]'s), "
+                                  "2 to 4 decks in all",
+                                  list.size(), most));
+  if (s.feed)
+    for (const SizeClass& c : s.feed->classes)
+      if (c.shape >= 0)
+        top.fail("decks",
+                 "a multi-deck screen with clumps in the feed is not supported yet; allowed: a "
+                 "feed of spheres on several decks, or clumps on one deck");
+  double largest = 0.0;
+  if (s.feed)
+    for (const SizeClass& c : s.feed->classes) largest = std::max(largest, c.diameter);
+  const ScreenSpec& machine = *s.screen;
+  const double room = 2.0 * largest + 2.0 * machine.motion.reach();
+  std::vector<ScreenSpec> decks{machine};
+  for (auto& node : list) {
+    TomlReader r(*node.as_table(), "decks", top.file());
+    ScreenSpec d = machine;  // the width, the feed plate and the stroke are the machine's
+    d.spacing = r.number("spacing", std::nullopt, positive,
+                         "> 0 m (from the feed end of the deck above, normal to the top deck)");
+    read_deck(r, d, decks.back().inclination_deg);
+    check_width(r, d.panel() ? "slot_length" : "aperture", d);
+    r.finish();
+    decks.push_back(d);
+    const std::vector<DeckPath> paths =
+        deck_paths(machine, std::vector<ScreenSpec>(decks.begin() + 1, decks.end()));
+    const DeckPath &upper = paths[paths.size() - 2], &lower = paths.back();
+    const ScreenSpec& above = decks[decks.size() - 2];
+    const std::size_t k = decks.size();  // this deck's number, from 1 at the top
+    // what passes the deck above anywhere must land on this one
+    if (lower.x_end() < upper.x_end() - 1e-9)
+      r.fail("length", fmt::format("deck {} ends {:g} m along the top deck's frame, before deck {} "
+                                   "above it ({:g} m): what passes that deck near its end would "
+                                   "miss this one; allowed: at least as long along the deck",
+                                   k, lower.x_end(), k - 1, upper.x_end()));
+    const DeckGap gap = narrowest_gap(upper, above.depth() - above.top(), lower, d.top());
+    if (gap.gap < room)
+      r.fail("spacing",
+             fmt::format("leaves {:.4g} m between deck {} and deck {} at x = {:g} m (the decks "
+                         "intersect where it is below 0); allowed: at least two of the largest "
+                         "feed diameter and two stroke reaches, {:.4g} m (a particle on the lower "
+                         "deck and one thrown above it, with the deck's travel)",
+                         gap.gap, k - 1, k, gap.x, room));
+  }
+  s.lower_decks.assign(decks.begin() + 1, decks.end());
+}
+
 void read_analysis(TomlReader& r, Scene& s) {
   AnalysisSpec a;
   const std::int64_t bins = r.integer("bins", 0, 0);
@@ -304,10 +374,17 @@ void read_analysis(TomlReader& r, Scene& s) {
 void derive_screen_domain(Scene& s) {
   const ScreenSpec& d = *s.screen;
   const double margin = deck_margin(s);
-  // a banana deck's later panels rise (or fall) in the first one's frame
-  const DeckPath path = d.path();
-  s.domain_lower = {-d.feed_length - margin, 0.0, path.lowest_z() - d.depth() - margin};
-  s.domain_upper = {path.x_end() + margin, d.width, path.highest_z() + d.height};
+  // a banana deck's later panels rise (or fall) in the first one's frame; a multi-deck screen's
+  // lower decks lie below
+  const std::vector<DeckPath> paths = deck_paths(d, s.lower_decks);
+  double x_end = 0.0, lowest = 0.0;
+  for (std::size_t k = 0; k < paths.size(); ++k) {
+    const ScreenSpec& deck = k == 0 ? d : s.lower_decks[k - 1];
+    x_end = std::max(x_end, paths[k].x_end());
+    lowest = std::min(lowest, paths[k].lowest_z() - deck.depth());
+  }
+  s.domain_lower = {-d.feed_length - margin, 0.0, lowest - margin};
+  s.domain_upper = {x_end + margin, d.width, paths[0].highest_z() + d.height};
   s.periodic = {false, d.periodic_width, false};
 }
 

@@ -11,6 +11,9 @@ namespace screendem {
 void read_screen(TomlReader& screen, Scene& scene);
 // [feed] and its [[feed.size_classes]] into scene.feed (needs scene.screen and the materials).
 void read_feed(TomlReader& feed, Scene& scene);
+// [[decks]] into scene.lower_decks (needs scene.screen and scene.feed): a multi-deck screen's decks
+// below the top one, each checked against the one above (room between them, its length).
+void read_lower_decks(TomlReader& top, toml::array& decks, Scene& scene);
 // [analysis] into scene.analysis.
 void read_analysis(TomlReader& analysis, Scene& scene);
 // The box a screen scene runs in: the deck with room around it, periodic across when the width is.

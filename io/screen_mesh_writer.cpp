@@ -9,6 +9,7 @@
 #include <numbers>
 #include <vector>
 
+#include "geometry/deck_stack.hpp"
 #include "io/atomic_file.hpp"
 #include "io/hdf5_handle.hpp"
 #include "io/snapshot_writer.hpp"
@@ -58,19 +59,15 @@ struct Mesh {
   }
 };
 
-}  // namespace
-
-void write_screen_mesh(const std::filesystem::path& directory, const ScreenSpec& s) {
-  Mesh m;
-  m.frame = LabFrame::of_inclination(s.inclination());
-  const double p = s.pitch(), rw = s.top(), W = s.width, F = s.feed_length;
+// One deck's panels (its wires or bars, each panel in its own frame) and its feed plate, from x =
+// -plate to its start in its first panel's frame.
+void draw_deck(Mesh& m, const ScreenSpec& s, const DeckPath& path, double plate) {
+  const double p = s.pitch(), rw = s.top(), W = s.width;
   const bool square = s.wire_shape == WireShape::square;
   // a box of side d_w is a 4-sided prism of circumradius rw sqrt(2), turned 45 degrees
   const int sides = square ? 4 : 12;
   const double radius = square ? rw * std::numbers::sqrt2 : rw;
   const double turn = square ? std::numbers::pi / 4 : 0.0;
-  // each panel of the deck (one for a flat deck) in its own frame
-  const DeckPath path = s.path();
   for (const PanelFrame& panel : path.panels) {
     m.panel = panel;
     const double L = panel.length;
@@ -88,13 +85,32 @@ void write_screen_mesh(const std::filesystem::path& directory, const ScreenSpec&
           m.prism(1, i * p, 0.0, W, radius, sides, turn);
     }
   }
+  m.panel = path.panels.front();
+  if (plate > 0)  // the feed plate at the wires' top
+    m.quad(m.point(-plate, 0, rw), m.point(0, 0, rw), m.point(0, W, rw), m.point(-plate, W, rw));
   m.panel = PanelFrame{};
-  if (F > 0)  // the feed plate at the wires' top
-    m.quad(m.point(-F, 0, rw), m.point(0, 0, rw), m.point(0, W, rw), m.point(-F, W, rw));
+}
+
+}  // namespace
+
+void write_screen_mesh(const std::filesystem::path& directory, const ScreenSpec& s,
+                       const std::vector<ScreenSpec>& lower) {
+  Mesh m;
+  m.frame = LabFrame::of_inclination(s.inclination());
+  const double W = s.width, F = s.feed_length;
+  const std::vector<DeckPath> paths = deck_paths(s, lower);
+  double end = 0.0, low = 0.0;
+  for (std::size_t k = 0; k < paths.size(); ++k) {
+    const DeckPath& path = paths[k];
+    // a lower deck's plate reaches back to the back wall, whatever its turn
+    draw_deck(m, k == 0 ? s : lower[k - 1], path, k == 0 ? F : F / path.panels.front().cos_turn);
+    end = std::max(end, path.x_end()), low = std::min(low, path.lowest_z());
+  }
   const double h = 0.05;  // walls drawn 5 cm high
-  m.quad(m.point(-F, 0, 0), m.point(-F, W, 0), m.point(-F, W, h), m.point(-F, 0, h));
-  // the side walls from the back wall to the deck's end
-  const double end = path.x_end(), low = path.lowest_z(), high = path.highest_z() + h;
+  const double high = paths.front().highest_z() + h;
+  m.quad(m.point(-F, 0, paths.size() > 1 ? low : 0.0), m.point(-F, W, paths.size() > 1 ? low : 0.0),
+         m.point(-F, W, h), m.point(-F, 0, h));
+  // the side walls from the back wall to the decks' end
   if (!s.periodic_width)
     for (double y : {0.0, W})
       m.quad(m.point(-F, y, low), m.point(end, y, low), m.point(end, y, high),

@@ -16,6 +16,7 @@ add_library(screendem_solver
   time_step_plan.cpp
   simulation.cpp
   simulation_bodies.cpp
+  deck_levels.cpp
   particle_creation.cpp
   time_step.cpp
   neighbours_and_removals.cpp

@@ -90,7 +90,10 @@ void Simulation::restore(const CheckpointState& s) {
     balance_samples_.push_back(first ? BalanceSample::from(t, &s.balance_samples[k + 1])
                                      : BalanceSample{t, 0, 0, {}});
   }
-  if (first && record_ && !s.record.empty()) record_->merge_from(s.record, 1);
+  if (first && record_ && !s.record.empty()) {  // every deck's, top to bottom
+    const std::byte* next = s.record.data();
+    for (int k = 0; k < decks(); ++k) next = record_of_deck(k).merge_from(next, 1);
+  }
   if (s.counters.size() == 3) {
     rebuilds_ = s.counters[0];
     repartitions_ = s.counters[1];
@@ -148,7 +151,10 @@ CheckpointState Simulation::checkpoint() const {
     s.balance_samples.push_back(t);
     x.append_counts(s.balance_samples);
   }
-  if (const auto record = global_record()) s.record = record->to_bytes();
+  for (const ScreeningRecord& record : global_records()) {
+    const std::vector<std::byte> bytes = record.to_bytes();
+    s.record.insert(s.record.end(), bytes.begin(), bytes.end());
+  }
   s.counters = {rebuilds_, repartitions_, global_particle_steps()};
   return s;
 }

@@ -49,7 +49,7 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
     for (const RemovalEvent& e : removed_) {
       ++balance_.count(e.kind);
       balance_.mass(e.kind) += mass_units(e.mass);
-      if (record_) record_->removed(e);
+      if (record_) record_of_deck(e.deck).removed(e);
     }
     particles_.compact(*keep);  // a removed particle's springs find no entry and are dropped
   }
@@ -80,7 +80,10 @@ RemovalEvent Simulation::removal_of(std::uint32_t i) const {
   e.mass = p.mass[i];
   e.residence = e.t - p.entry_time[i];  // NaN when it never crossed x = 0
   e.x = p.x[i];
-  if (scene_.screen && !deck_path_.flat()) {  // x is the path length, z the height above a panel
+  if (!lower_decks_.empty()) {
+    classify_on_its_deck(i, deck_motion_.displacement(e.t), e);
+  } else if (scene_.screen && !deck_path_.flat()) {
+    // x is the path length, z the height above a panel
     const Eigen::Vector3d shift = deck_motion_.displacement(e.t);
     const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
     e.x = deck_path_.frame_below(xd).path(xd, zd);
@@ -130,7 +133,12 @@ void Simulation::update_neighbours(DriftCheck drift, const RemovalBox& removal) 
     keep_.resize(n - first_owned);
     for (std::size_t i = first_owned; i < n; ++i)
       keep_[i - first_owned] = inside_box(p.x[i], p.y[i], p.z[i], removal.lower, removal.upper);
-    if (scene_.screen && !deck_path_.flat()) {  // below a later panel of a banana deck: passed
+    if (!lower_decks_.empty()) {  // off the deck it is on: its discharge end, or the fines
+      const Eigen::Vector3d shift = deck_motion_.displacement(time());
+      for (std::size_t i = first_owned; i < n; ++i)
+        if (leaves_its_deck(i, shift)) keep_[i - first_owned] = 0;
+    } else if (scene_.screen && !deck_path_.flat()) {
+      // below a later panel of a banana deck: passed
       const Eigen::Vector3d shift = deck_motion_.displacement(time());
       for (std::size_t i = first_owned; i < n; ++i) {
         const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();

@@ -38,6 +38,7 @@ std::size_t Simulation::append_particle(const NewParticle& n) {
   p.size_class[i] = static_cast<std::uint16_t>(n.size_class);
   p.entry_time[i] = n.entry_time;
   p.cross_x[i] = not_a_number;
+  p.deck_level[i] = 0;
   p.body[i] = n.body;
   p.id[i] = n.id;
   p.refresh_view(i);

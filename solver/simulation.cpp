@@ -97,7 +97,14 @@ void Simulation::set_up_screen(double skin, double max_radius) {
     deck_wall({0, 0, 0}, {0, 1, 0});
     deck_wall({0, s.width, 0}, {0, -1, 0});
   }
-  deck_ = DeckConstants::of(s, variant_.friction ? DeckConstants::slots_for(s, max_radius) : 0);
+  // spring slots for the deck that needs most (a particle touches one deck at a time)
+  std::uint32_t slots = 0;
+  if (variant_.friction) {
+    slots = DeckConstants::slots_for(s, max_radius);
+    for (const ScreenSpec& lower : scene_.lower_decks)
+      slots = std::max(slots, DeckConstants::slots_for(lower, max_radius));
+  }
+  deck_ = DeckConstants::of(s, slots);
   particles_.deck_slots = deck_.slots;
   sink_depth_ = s.depth() + max_radius;
   ScreenLayout layout;
@@ -109,6 +116,7 @@ void Simulation::set_up_screen(double skin, double max_radius) {
                     : std::max(1, static_cast<int>(std::lround(s.length / s.pitch_x())));
   layout.block_duration = scene_.analysis.block_duration;
   record_.emplace(layout);
+  set_up_lower_decks(max_radius, layout);
   if (scene_.feed)
     feeder_.emplace(*scene_.feed, s, scene_.materials[scene_.feed->material].density, scene_.seed,
                     skin, scene_.shapes);
@@ -121,6 +129,7 @@ void Simulation::sample_screen() {
   for (std::size_t i = p.first_owned; i < p.size(); ++i) on_deck_mass += mass_units(p.mass[i]);
   balance_samples_.push_back({t, on_deck_count(), on_deck_mass, balance_});
   const std::size_t f = p.first_owned;
+  if (!lower_decks_.empty()) return sample_decks(t);
   if (!deck_path_.flat()) {  // a banana deck: where along the panels, and how fast along them
     const Eigen::Vector3d shift = deck_motion_.displacement(t);
     along_x_.resize(owned()), along_v_.resize(owned());
@@ -137,12 +146,6 @@ void Simulation::sample_screen() {
   record_->sample(t, p.x.data() + f, p.vx.data() + f, p.mass.data() + f, p.size_class.data() + f,
                   owned(), deck_motion_.displacement(t).x());
 }
-
-namespace {}  // namespace
-
-}  // namespace screendem
-
-namespace screendem {
 
 ParticleStore Simulation::gather_particles() const {
   ParticleStore all;
@@ -183,12 +186,26 @@ std::vector<BalanceSample> Simulation::global_balance_samples() const {
 
 std::optional<ScreeningRecord> Simulation::global_record() const {
   if (!record_) return std::nullopt;
-  if (!decomposition_) return record_;
-  const Communicator& comm = comm_;
-  const std::vector<std::byte> all = comm.gather(record_->to_bytes());
-  ScreeningRecord merged(record_->layout());
-  if (comm.rank() == 0) merged.merge_from(all, comm.size());
-  return merged;
+  return global_records().front();
+}
+
+std::vector<ScreeningRecord> Simulation::global_records() const {
+  std::vector<ScreeningRecord> all;
+  if (!record_) return all;
+  for (std::size_t k = 0; k <= lower_decks_.size(); ++k) {
+    const ScreeningRecord& mine = k == 0 ? *record_ : lower_decks_[k - 1].record;
+    if (!decomposition_) {
+      all.push_back(mine);
+      // (a lower deck's record has a step's passes before its removals: in (t, id) order as the
+      // merge of several ranks has them)
+      if (k > 0 || !lower_decks_.empty()) all.back().sort_events();
+      continue;
+    }
+    const std::vector<std::byte> bytes = comm_.gather(mine.to_bytes());
+    all.emplace_back(mine.layout());
+    if (comm_.rank() == 0) all.back().merge_from(bytes, comm_.size());
+  }
+  return all;
 }
 
 bool Simulation::broadcast_flag(bool flag) const {

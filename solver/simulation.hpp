@@ -116,6 +116,9 @@ class Simulation {
   MassBalance global_balance() const;
   std::vector<BalanceSample> global_balance_samples() const;
   std::optional<ScreeningRecord> global_record() const;
+  // Every deck's record, top to bottom (one for a one-deck screen; empty without a screen).
+  std::vector<ScreeningRecord> global_records() const;
+  int decks() const { return 1 + static_cast<int>(lower_decks_.size()); }
   std::int64_t global_particle_steps() const;
   // min, mean and max over the ranks of the time-loop seconds outside the exchanges
   std::array<double, 3> loop_seconds_per_rank() const;
@@ -189,6 +192,21 @@ class Simulation {
   void feed_particles();
   // Adds a balance sample and a statistics sample.
   void sample_screen();
+  // A multi-deck screen (solver/deck_levels.cpp): the decks below the top one; after the drift,
+  // each particle's passes through the deck it is on (recorded on both decks) and whether one
+  // leaves the scene; whether particle i leaves and how; each deck's statistics sample.
+  void set_up_lower_decks(double max_radius, const ScreenLayout& top_layout);
+  bool track_deck_levels(double t, const Eigen::Vector3d& shift);
+  bool leaves_its_deck(std::size_t i, const Eigen::Vector3d& shift) const;
+  void classify_on_its_deck(std::size_t i, const Eigen::Vector3d& shift, RemovalEvent& e) const;
+  void sample_decks(double t);
+  ScreeningRecord& record_of_deck(int k) { return k == 0 ? *record_ : lower_decks_[k - 1].record; }
+  const DeckPath& path_of_deck(int k) const {
+    return k == 0 ? deck_path_ : lower_decks_[k - 1].path;
+  }
+  double sink_depth_of_deck(int k) const {
+    return k == 0 ? sink_depth_ : lower_decks_[k - 1].sink_depth;
+  }
   // The time step's verbs, in the order advance_variant runs them.
   struct RemovalBox {  // particles outside it leave (the sinks move with the deck)
     double lower[3], upper[3];
@@ -256,6 +274,16 @@ class Simulation {
   double sink_depth_ = 0.0;  // a centre this far below the deck (z < -sink_depth) has passed
   std::optional<Feeder> feeder_;
   std::optional<ScreeningRecord> record_;
+  struct LowerDeck {
+    DeckConstants contacts;
+    DeckPath path;      // in the top deck's frame
+    double sink_depth;  // a centre this far below it has passed
+    ScreeningRecord record;
+  };
+  std::vector<LowerDeck> lower_decks_;
+  std::vector<RemovalEvent> passes_;  // one step's passes to a lower deck
+  std::vector<double> deck_sample_x_, deck_sample_v_, deck_sample_mass_;
+  std::vector<std::uint16_t> deck_sample_class_;
   std::vector<BalanceSample> balance_samples_;
   std::vector<std::array<double, 4>> near_inlet_;
   std::vector<FeedPlacement> placed_;

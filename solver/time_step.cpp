@@ -84,9 +84,24 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
   // per particle: the plane walls in order, then the deck
   wall_contacts<V::friction, V::rolling>(first, last, wall_state, p, wall, wall_overlap_.data(),
                                          sums);
-  if constexpr (V::screen)
-    for (std::uint32_t k = 0; k < n; ++k)
-      deck_contacts<V::friction, V::rolling>(first + k, deck_, deck, p, wall, sums[k]);
+  if constexpr (V::screen) {
+    if (lower_decks_.empty()) {
+      for (std::uint32_t k = 0; k < n; ++k) {
+        std::uint32_t used = 0;  // the deck slots that hold a contact of this step
+        deck_contacts<V::friction, V::rolling>(first + k, deck_, deck, p, wall, sums[k], used);
+        release_unused_deck_slots<V::friction>(first + k, deck_.slots, p, used);
+      }
+    } else {
+      for (std::uint32_t k = 0; k < n; ++k) {  // several decks: each one's, the same slots
+        std::uint32_t used = 0;
+        deck_contacts<V::friction, V::rolling>(first + k, deck_, deck, p, wall, sums[k], used);
+        for (const LowerDeck& lower : lower_decks_)
+          deck_contacts<V::friction, V::rolling>(first + k, lower.contacts, deck, p, wall, sums[k],
+                                                 used);
+        release_unused_deck_slots<V::friction>(first + k, deck_.slots, p, used);
+      }
+    }
+  }
   double* __restrict fx = p.fx.data() + first;
   double* __restrict fy = p.fy.data() + first;
   double* __restrict fz = p.fz.data() + first;
@@ -157,7 +172,15 @@ DriftCheck Simulation::integrate_first_half(RemovalBox& removal) {
     const Eigen::Vector3d shift = deck_motion_.displacement(time());
     removal.upper[0] = scene_.screen->length + shift.x();
     removal.lower[2] = -sink_depth_ + shift.z();
-    if (deck_path_.flat()) {
+    if (!lower_decks_.empty()) {
+      // a multi-deck screen: the box holds every deck; each particle's own deck decides
+      removal.upper[0] = deck_path_.x_end() + shift.x();
+      for (const LowerDeck& d : lower_decks_) {
+        removal.upper[0] = std::max(removal.upper[0], d.path.x_end() + shift.x());
+        removal.lower[2] = d.path.lowest_z() - 2.0 * d.sink_depth + shift.z();
+      }
+      below_a_panel = track_deck_levels(time(), shift);
+    } else if (deck_path_.flat()) {
       track_deck_crossings(p, time(), shift.x(), shift.z());
     } else {
       removal.upper[0] = deck_path_.x_end() + shift.x();

@@ -29,8 +29,12 @@ struct DeckConstants {
   // a slotted panel: bars along y at x = i pitch and along x at y = j pitch_y, of these half widths
   bool panel = false;
   double half_bar_x = 0.0, half_bar_y = 0.0;
-  // a banana deck's panels (count 1: the flat deck, the first panel's frame, nothing turned); each
-  // panel's mesh starts at its start, its wire keys offset by k key_stride
+  // a banana deck's panels, or a lower deck's (count 1 and framed false: the flat top deck, in its
+  // own frame, nothing turned); each panel's mesh starts at its start, its wire keys offset by
+  // k key_stride
+  bool framed = false;  // the lookup goes through the panels' frames
+  // the feed plate lies in the first panel's frame, which is not the particles' (a lower deck)
+  bool plate_framed = false;
   struct Banana {
     static constexpr int most = 8;
     int count = 1;
@@ -39,8 +43,16 @@ struct DeckConstants {
     std::int32_t key_stride = 0;
   } banana;
   std::uint32_t slots = 0;  // spring slots per particle
+  // a multi-deck screen: added to every key of this deck (0 on the top deck), and the keys it spans
+  std::int32_t key_offset = 0, key_span = 0;
 
+  // path: the deck's panels in the particles' frame (ScreenSpec::path, or deck_stack.hpp's for a
+  // lower deck); key_offset: above every key of the decks before
   static DeckConstants of(const ScreenSpec& s, std::uint32_t slots) {
+    return of(s, slots, s.path(), 0);
+  }
+  static DeckConstants of(const ScreenSpec& s, std::uint32_t slots, const DeckPath& path,
+                          std::int32_t key_offset) {
     DeckConstants d;
     d.pitch = s.pitch_x();
     d.pitch_y = s.pitch_y();
@@ -55,17 +67,25 @@ struct DeckConstants {
     d.panel = s.panel();
     d.half_bar_x = 0.5 * s.bar_x();
     d.half_bar_y = 0.5 * s.bar_y();
-    const DeckPath path = s.path();
-    if (!path.flat()) {
+    // above every key of one panel: 8 per opening of a slotted panel, 3 per wire
+    const std::int32_t stride = 8 * (d.last_cross_wire + 2) * (d.wires_across + 2);
+    d.framed = !path.in_own_frame();
+    if (d.framed) {
       d.banana.count = static_cast<int>(path.panels.size());
       for (int k = 0; k < d.banana.count; ++k) {
         d.banana.frames[k] = path.panels[k];
         d.banana.last_cross[k] =
             static_cast<int>(std::floor(path.panels[k].length / d.pitch * (1.0 + 1e-12)));
       }
-      // above every key of one panel: 8 per opening of a slotted panel, 3 per wire
-      d.banana.key_stride = 8 * (d.last_cross_wire + 2) * (d.wires_across + 2);
+      d.banana.key_stride = stride;
+      const PanelFrame& first = path.panels[0];
+      d.plate_framed = first.origin_z != 0.0 || first.sin_turn != 0.0;
+      // a lower deck's plate reaches back to the back wall (x = -feed_length), whatever its turn
+      if (d.plate_framed && d.feed_length > 0.0)
+        d.feed_length = d.feed_length / first.cos_turn + d.pitch;
     }
+    d.key_offset = key_offset;
+    d.key_span = stride * d.banana.count + 8;
     d.slots = slots;
     return d;
   }
@@ -126,16 +146,19 @@ inline void panel_contacts(const DeckConstants& d, double length, int last_cross
   if (d.periodic_width || j + 1 <= d.wires_across) touch(key + 3, 0.0, y - y1, dz);
 }
 
+// The contacts of particle i with one deck. used (bit q: slot q holds a contact of this step)
+// carries over the decks of a multi-deck screen; release_unused_deck_slots ends the particle's
+// step.
 template <bool Friction, bool Rolling>
 inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckState& deck,
-                          ParticleStore& p, const WallConstants& c, ContactSum& sum) {
+                          ParticleStore& p, const WallConstants& c, ContactSum& sum,
+                          std::uint32_t& used) {
   const double r = p.radius[i], rw = d.wire_radius, reach = r + rw;
   // position relative to the deck at rest
   const double deck_x = p.x[i] - deck.shift_x, y = p.y[i] - deck.shift_y,
                deck_z = p.z[i] - deck.shift_z;
   std::int32_t* keys = Friction ? &p.deck_key[i * d.slots] : nullptr;
   double* springs = Friction ? &p.deck_shear[3 * i * d.slots] : nullptr;
-  std::uint32_t used = 0;  // bit q: slot q holds a contact of this step
   // the panel of a banana deck being looked at (none: the first, whose frame is the deck's), and
   // the centre's height above it
   const PanelFrame* turned = nullptr;
@@ -144,6 +167,7 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
   // one candidate: dx, dy, dz from the body's core (wire axis, box or plate surface) to the centre,
   // in the frame of the panel looked at
   auto touch = [&](std::int32_t key, double dx, double dy, double dz, double core_radius) {
+    key += d.key_offset;
     const double distance2 = dx * dx + dy * dy + dz * dz;
     const double contact = r + core_radius;
     if (!(distance2 < contact * contact)) return;
@@ -229,17 +253,19 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
     }
   };
 
-  if (d.banana.count <= 1) {
-    mesh(deck_x, deck_z, d.length, d.last_cross_wire, false, 0);
+  if (!d.framed) {
+    // (well below it, on a lower deck, it touches none)
+    if (deck_z > -2.0 * reach) mesh(deck_x, deck_z, d.length, d.last_cross_wire, false, 0);
   } else {
     // the one panel the centre belongs to (DeckPath::panel_of), in its own frame; well above the
     // panel below it (twice the reach, panel_below) it touches none
     const auto count = static_cast<std::size_t>(d.banana.count);
     const std::size_t below = panel_below(d.banana.frames, count, deck_x);
-    if (d.banana.frames[below].height(deck_x, deck_z) < 2.0 * reach) {
+    const double above = d.banana.frames[below].height(deck_x, deck_z);
+    if (above < 2.0 * reach && above > -2.0 * reach) {
       const auto k = static_cast<int>(panel_of(d.banana.frames, count, below, deck_x, deck_z));
       const PanelFrame& f = d.banana.frames[k];
-      turned = k == 0 ? nullptr : &f;
+      turned = f.sin_turn == 0.0 ? nullptr : &f;
       height = f.height(deck_x, deck_z);
       mesh(f.path(deck_x, deck_z) - f.path_start, height, f.length, d.banana.last_cross[k],
            k + 1 < d.banana.count, k * d.banana.key_stride);
@@ -249,10 +275,30 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
   }
   // the feed plate: its top face at the deck's top, from x = -feed_length to 0 (a panel takes over
   // at x = 0, in the same plane)
-  if (deck_z < reach && d.feed_length > 0.0 && (d.panel ? deck_x <= 0.0 : deck_x < r))
-    touch(3, deck_x - std::clamp(deck_x, -d.feed_length, 0.0), 0.0, deck_z - rw, 0.0);
+  if (!d.plate_framed) {
+    if (deck_z < reach && d.feed_length > 0.0 && (d.panel ? deck_x <= 0.0 : deck_x < r))
+      touch(3, deck_x - std::clamp(deck_x, -d.feed_length, 0.0), 0.0, deck_z - rw, 0.0);
+  } else {  // a lower deck's, in its first panel's frame
+    const PanelFrame& f = d.banana.frames[0];
+    const double px = f.path(deck_x, deck_z), pz = f.height(deck_x, deck_z);
+    if (pz < reach && pz > -reach && d.feed_length > 0.0 && (d.panel ? px <= 0.0 : px < r)) {
+      turned = f.sin_turn == 0.0 ? nullptr : &f;
+      height = pz;
+      touch(3, px - std::clamp(px, -d.feed_length, 0.0), 0.0, pz - rw, 0.0);
+      turned = nullptr;
+      height = deck_z;
+    }
+  }
+}
+
+// After every deck's contacts of particle i: the springs of the contacts that ended are freed.
+template <bool Friction>
+inline void release_unused_deck_slots(std::uint32_t i, std::uint32_t slots, ParticleStore& p,
+                                      std::uint32_t used) {
   if constexpr (Friction) {
-    for (std::uint32_t q = 0; q < d.slots; ++q)
+    std::int32_t* keys = &p.deck_key[i * slots];
+    double* springs = &p.deck_shear[3 * i * slots];
+    for (std::uint32_t q = 0; q < slots; ++q)
       if (!(used >> q & 1u) && keys[q] != 0) {
         keys[q] = 0;
         springs[3 * q] = springs[3 * q + 1] = springs[3 * q + 2] = 0.0;

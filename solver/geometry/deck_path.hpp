@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 namespace screendem {
@@ -71,16 +72,22 @@ struct DeckPath {
   std::vector<PanelFrame> panels;
   PanelColumns columns;
 
-  // lengths and inclinations (rad, sloping down toward the discharge) of the panels in order
-  static DeckPath of(const std::vector<double>& lengths, const std::vector<double>& inclinations) {
+  // lengths and inclinations (rad, sloping down toward the discharge) of the panels in order, in
+  // the frame of a deck of frame_inclination whose start is at (0, origin_z): a multi-deck
+  // screen's lower deck in the top deck's frame (deck_stack.hpp); by default its own first panel's
+  static DeckPath of(const std::vector<double>& lengths, const std::vector<double>& inclinations,
+                     std::optional<double> frame_inclination = std::nullopt,
+                     double origin_z = 0.0) {
     DeckPath d;
-    double s = 0.0, x = 0.0, z = 0.0;
+    const double frame = frame_inclination.value_or(inclinations.front());
+    double s = 0.0, x = 0.0, z = origin_z;
     for (std::size_t k = 0; k < lengths.size(); ++k) {
       PanelFrame f;
-      const double turn = inclinations.front() - inclinations[k];
+      const double turn = frame - inclinations[k];
       f.path_start = s, f.length = lengths[k];
       f.origin_x = x, f.origin_z = z;
-      f.cos_turn = k == 0 ? 1.0 : std::cos(turn), f.sin_turn = k == 0 ? 0.0 : std::sin(turn);
+      f.cos_turn = turn == 0.0 ? 1.0 : std::cos(turn),
+      f.sin_turn = turn == 0.0 ? 0.0 : std::sin(turn);
       x += lengths[k] * f.cos_turn, z += lengths[k] * f.sin_turn, s += lengths[k];
       f.x_end = x;
       d.panels.push_back(f);
@@ -97,6 +104,11 @@ struct DeckPath {
     return d;
   }
   bool flat() const { return panels.size() <= 1; }
+  // the first panel is the frame's own (not turned, starting at the origin): the flat deck's
+  // lookup needs no frames
+  bool in_own_frame() const {
+    return flat() && (panels.empty() || (panels[0].sin_turn == 0.0 && panels[0].origin_z == 0.0));
+  }
   // The panel below a point by x (panel_below): the sinks' and the results' panel, where no
   // contact rule matters (contacts use panel_of).
   const PanelFrame& frame_below(double x) const {
@@ -107,14 +119,19 @@ struct DeckPath {
     return frame_below(x).height(x, z) < -sink_depth;
   }
   double x_end() const { return panels.empty() ? 0.0 : panels.back().x_end; }
+  // the frame z of the deck's plane at frame x (its panel below x, extended past the ends)
+  double surface_z(double x) const {
+    const PanelFrame& f = frame_below(x);
+    return f.origin_z + (x - f.origin_x) * f.sin_turn / f.cos_turn;
+  }
   // the deck's lowest and highest frame z (its panels' ends)
   double lowest_z() const {
-    double z = 0.0;
+    double z = panels.empty() ? 0.0 : panels[0].origin_z;
     for (const auto& p : panels) z = std::min(z, p.origin_z + p.length * p.sin_turn);
     return z;
   }
   double highest_z() const {
-    double z = 0.0;
+    double z = panels.empty() ? 0.0 : panels[0].origin_z;
     for (const auto& p : panels) z = std::max(z, p.origin_z + p.length * p.sin_turn);
     return z;
   }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,9 @@ struct ScreenSpec {
   // bars between slots end to end, the slots' length along the flow (x) or across it (y)
   double slot_length = 0.0, side_bar = 0.0, cross_bar = 0.0, thickness = 0.0;
   bool slots_along_flow = true;
+  // a lower deck of a multi-deck screen ([[decks]]): its feed end this far below the feed end of
+  // the deck above, normal to the top deck (0 for the top deck)
+  double spacing = 0.0;
 
   double pitch() const { return aperture + wire_diameter; }
   double wire_radius() const { return 0.5 * wire_diameter; }
@@ -78,15 +82,18 @@ struct ScreenSpec {
            std::max(0.0, (opening_y() - d) / pitch_y());
   }
   double inclination() const { return inclination_deg * std::numbers::pi / 180.0; }
-  // the panels in the first one's frame (deck_path.hpp); one for a flat deck
-  DeckPath path() const {
-    if (panels.size() <= 1) return DeckPath::of({length}, {inclination()});
+  // the panels in the first one's frame (deck_path.hpp); one for a flat deck. A lower deck of a
+  // multi-deck screen: in the frame of a deck of that inclination, starting at (0, origin_z).
+  DeckPath path(std::optional<double> frame_inclination = std::nullopt,
+                double origin_z = 0.0) const {
+    if (panels.size() <= 1)
+      return DeckPath::of({length}, {inclination()}, frame_inclination, origin_z);
     std::vector<double> lengths, inclinations;
     for (const PanelSpec& p : panels) {
       lengths.push_back(p.length);
       inclinations.push_back(p.inclination_deg * std::numbers::pi / 180.0);
     }
-    return DeckPath::of(lengths, inclinations);
+    return DeckPath::of(lengths, inclinations, frame_inclination, origin_z);
   }
   // Lab gravity (along -z of the lab) seen in the deck frame: g (sin alpha, 0, -cos alpha).
   Eigen::Vector3d deck_gravity(const Eigen::Vector3d& lab_gravity) const {

@@ -21,6 +21,7 @@ void for_each_array(Store& s, Fn&& fn) {
   fn(s.id);
   fn(s.material);
   fn(s.size_class);
+  fn(s.deck_level);
   fn(s.body);
   fn(s.view);
 }

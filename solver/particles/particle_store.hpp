@@ -53,6 +53,9 @@ struct ParticleStore {
   // while above)
   HotVector<std::uint16_t> size_class;
   HotVector<double> entry_time, cross_x;
+  // a multi-deck screen: the deck a particle is on (0 the top one; it moves down one when its
+  // centre passes through the deck it is on; time and x above are then that deck's)
+  HotVector<std::uint8_t> deck_level;
   // springs against the deck's wires: deck_slots per particle, key 0 = free (deck_contact.hpp)
   HotVector<std::int32_t> deck_key;
   HotVector<double> deck_shear;  // 3 per slot, m

@@ -101,6 +101,9 @@ struct Scene {
   std::vector<PlaneWall> walls;
   // [screen], [feed], [analysis]
   std::optional<ScreenSpec> screen;
+  // [[decks]]: a multi-deck screen's decks below the top one (screen), top to bottom; each has the
+  // machine's width, feed plate and stroke and its own mesh, panels, inclination and spacing
+  std::vector<ScreenSpec> lower_decks;
   std::optional<FeedSpec> feed;
   AnalysisSpec analysis;
   ParallelSpec parallel;

@@ -1,8 +1,8 @@
 // The same bits at any rank count (DESIGN.md §3): `mpiexec -n P screendem run` for P = 1..4 gives
 // the same state_digest, events and results/*.csv as one rank, with round and square wires,
-// periodic width and side walls, on a banana deck, with re-partitioning during the run, and with
-// clumps; migration keeps every particle once and carries its springs across slab faces; restarts
-// continue bit for bit on another rank count.
+// periodic width and side walls, on a banana deck and a double deck, with re-partitioning during
+// the run, and with clumps; migration keeps every particle once and carries its springs across slab
+// faces; restarts continue bit for bit on another rank count.
 
 #include <gtest/gtest.h>
 
@@ -65,6 +65,17 @@ TEST(Ranks, ABananaDeckGivesTheSameBitsOnTwoRanks) {
                  {"simulation.end_time=1.0", "output.snapshot_interval=0.0", "analysis.fit=false",
                   "analysis.steady_state=0.5", "analysis.block_duration=0.25"},
                  files);
+}
+
+// a double deck (validation/double_section.toml): the slabs cut both decks alike along x; the
+// passes from one deck to the next, each deck's results and the products are rank-independent
+TEST(Ranks, ADoubleDeckGivesTheSameBitsOnTwoRanks) {
+  std::vector<std::string> files = result_files;
+  for (const char* f : {"events", "partition", "residual_mass_flow", "transport", "residence"})
+    files.push_back(std::string("results/deck_2/") + f + ".csv");
+  files.push_back("results/products.csv");
+  expect_same_at({2}, "double_deck", "validation/double_section.toml",
+                 {"simulation.end_time=0.6", "analysis.steady_state=0.3"}, files);
 }
 
 TEST(Ranks, SquareWiresGiveTheSameBitsOnThreeRanks) {

@@ -4,10 +4,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -77,6 +79,25 @@ std::filesystem::path run_config(const std::string& name, const std::string& con
   const auto r = run_screendem(args);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return out;
+}
+
+void expect_refused_at(const std::string& config, const std::string& at,
+                       const std::string& message) {
+  const std::string t = file_text(config);
+  ASSERT_NE(t.find(at), std::string::npos) << at;
+  const auto line = 1 + std::count(t.begin(), t.begin() + static_cast<long>(t.find(at)), '\n');
+  const auto r = run_screendem({"check", config});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(
+      std::regex_search(r.output, std::regex(config + ":" + std::to_string(line) + ":[0-9]+: ")))
+      << "no " << config << ":" << line << ":column in: " << r.output;
+  EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+}
+
+std::string write_config(const std::string& name, const std::string& text) {
+  const auto path = fresh_output_dir("config_" + name) / "scene.toml";
+  std::ofstream(path) << text;
+  return path.string();
 }
 
 namespace {

@@ -33,6 +33,14 @@ std::filesystem::path fresh_output_dir(const std::string& name);
 std::filesystem::path run_config(const std::string& name, const std::string& config,
                                  const std::vector<std::string>& sets = {});
 
+// `screendem check CONFIG` refuses it with exit 2 and "CONFIG:line:column: ...message...", the
+// line the one holding the first `at` of the file.
+void expect_refused_at(const std::string& config, const std::string& at,
+                       const std::string& message);
+
+// A config file with this text in fresh_output_dir(name); its path.
+std::string write_config(const std::string& name, const std::string& text);
+
 // One column of a CSV file as text.
 std::vector<std::string> read_csv_text(const std::filesystem::path& path,
                                        const std::string& column);

@@ -3,9 +3,7 @@
 // keeps the exact mass balance at every step, passes through every panel and reports each one.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -30,9 +28,7 @@ std::string with_panels(const std::string& name,
   for (const auto& [length, inclination] : panels)
     config += "\n[[screen.panels]]\nlength = " + std::to_string(length) +
               "\ninclination_deg = " + std::to_string(inclination) + "\n";
-  const auto path = fresh_output_dir("config_" + name) / "scene.toml";
-  std::ofstream(path) << config;
-  return path.string();
+  return write_config(name, config);
 }
 
 std::string digest_of(const std::string& name, const std::string& config,
@@ -93,21 +89,7 @@ TEST(Banana, ThreePanelsKeepTheMassBalanceAndPassThroughEach) {
 // A later panel steeper than the one before (a ridge), a length beside the panels and a panel
 // shorter than a pitch are refused at their line (exit 2).
 TEST(Banana, PanelsThatDoNotMakeABananaDeckAreRefused) {
-  // exit 2 and "config:line:column: message", the line the one holding the first `at` of the file
-  auto refused = [](const std::string& config, const std::string& at, const std::string& message) {
-    std::ifstream in(config);
-    std::stringstream text;
-    text << in.rdbuf();
-    const std::string t = text.str();
-    ASSERT_NE(t.find(at), std::string::npos) << at;
-    const auto line = 1 + std::count(t.begin(), t.begin() + static_cast<long>(t.find(at)), '\n');
-    const auto r = run_screendem({"check", config});
-    EXPECT_EQ(r.exit_code, 2) << r.output;
-    EXPECT_TRUE(
-        std::regex_search(r.output, std::regex(config + ":" + std::to_string(line) + ":[0-9]+: ")))
-        << "no " << config << ":" << line << ":column in: " << r.output;
-    EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
-  };
+  const auto refused = expect_refused_at;
   refused(with_panels("banana_ridge", {{0.06, 20.0}, {0.06, 25.0}}), "inclination_deg = 25",
           "screen.panels.inclination_deg: is 25 deg, steeper than the panel before (20 deg)");
   refused(with_panels("banana_short", {{0.06, 20.0}, {0.005, 10.0}}), "length = 0.005",

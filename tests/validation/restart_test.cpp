@@ -22,9 +22,10 @@ const std::vector<std::string> compared{"results/events.csv", "results/partition
                                         "results/residual_mass_flow.csv",
                                         "results/mass_balance.csv", "results/residence.csv"};
 
-std::filesystem::path run(const std::string& name, std::vector<std::string> extra) {
+std::filesystem::path run(const std::string& name, std::vector<std::string> extra,
+                          const std::string& config = section) {
   const auto out = fresh_output_dir(name);
-  std::vector<std::string> args{"run", config_path(section), "--out", out.string(), "--quiet"};
+  std::vector<std::string> args{"run", config_path(config), "--out", out.string(), "--quiet"};
   args.insert(args.end(), extra.begin(), extra.end());
   const auto r = run_screendem(args);
   EXPECT_EQ(r.exit_code, 0) << r.output;
@@ -45,6 +46,21 @@ TEST(Restart, ContinuesBitForBit) {
   for (const auto& f : compared) EXPECT_EQ(file_text(second / f), file_text(whole / f)) << f;
   EXPECT_EQ(read_json(second / "summary.json")["steps"],
             read_json(whole / "summary.json")["steps"]);
+}
+
+// a double deck: each particle's deck and every deck's record are in the checkpoint
+TEST(Restart, ADoubleDeckContinuesBitForBit) {
+  const std::string config = "validation/double_section.toml";
+  const auto whole = run("restart_decks_whole", {"--end-time", "0.6"}, config);
+  const auto first = run("restart_decks_first", {"--end-time", "0.3"}, config);
+  const auto second =
+      run("restart_decks_second",
+          {"--end-time", "0.6", "--restart", (first / "checkpoint.h5").string()}, config);
+  EXPECT_EQ(digest(second), digest(whole));
+  for (const char* f :
+       {"results/events.csv", "results/deck_2/events.csv", "results/deck_2/partition.csv",
+        "results/deck_2/transport.csv", "results/products.csv"})
+    EXPECT_EQ(file_text(second / f), file_text(whole / f)) << f;
 }
 
 TEST(Restart, CheckpointsOnTheWayChangeNothing) {

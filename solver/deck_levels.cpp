@@ -1,0 +1,134 @@
+// A multi-deck screen ([[decks]]): the decks below the top one, and each particle's deck. A
+// particle starts on the top deck (level 0); when its centre goes below the deck it is on by that
+// deck's sink depth it has passed: the pass is that deck's underflow and the next deck's feed
+// (both records, the same time), and the particle goes on to the next deck, whose residence time
+// starts then. The last deck's passes are the fines product; each deck's overflow leaves past its
+// discharge end. The machine's balance counts what leaves the scene; each deck's is in its record.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "analysis/fixed_point.hpp"
+#include "geometry/deck_stack.hpp"
+#include "solver/simulation.hpp"
+
+namespace screendem {
+
+void Simulation::set_up_lower_decks(double max_radius, const ScreenLayout& top_layout) {
+  if (scene_.lower_decks.empty()) return;
+  const std::vector<DeckPath> paths = deck_paths(*scene_.screen, scene_.lower_decks);
+  std::int32_t key_offset = deck_.key_span;
+  for (std::size_t k = 0; k < scene_.lower_decks.size(); ++k) {
+    const ScreenSpec& d = scene_.lower_decks[k];
+    ScreenLayout layout = top_layout;
+    layout.length = d.length;
+    layout.bins = scene_.analysis.bins > 0
+                      ? scene_.analysis.bins
+                      : std::max(1, static_cast<int>(std::lround(d.length / d.pitch_x())));
+    LowerDeck lower{DeckConstants::of(d, deck_.slots, paths[k + 1], key_offset), paths[k + 1],
+                    d.depth() + max_radius, ScreeningRecord(layout)};
+    key_offset += lower.contacts.key_span;
+    lower_decks_.push_back(std::move(lower));
+  }
+}
+
+bool Simulation::track_deck_levels(double t, const Eigen::Vector3d& shift) {
+  auto& p = particles_;
+  const int last = decks() - 1;
+  bool leaves = false;
+  passes_.clear();
+  for (std::size_t i = p.first_owned; i < p.size(); ++i) {
+    const int level = p.deck_level[i];
+    const DeckPath& path = path_of_deck(level);
+    const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
+    const PanelFrame& f = path.frame_below(xd);
+    const double s = f.path(xd, zd), h = f.height(xd, zd);
+    // the top deck is entered at x = 0; a lower one when its particle arrives (below)
+    if (std::isnan(p.entry_time[i]) && level == 0 && xd >= 0.0) p.entry_time[i] = t;
+    p.cross_x[i] = h < 0.0 ? (std::isnan(p.cross_x[i]) ? s : p.cross_x[i]) : NAN;
+    if (xd > path.x_end()) {  // over this deck's discharge end
+      leaves = true;
+    } else if (h < -sink_depth_of_deck(level)) {
+      if (level == last) {
+        leaves = true;  // the fines
+        continue;
+      }
+      RemovalEvent e;
+      e.t = t;
+      e.id = p.id[i];
+      e.size_class = p.size_class[i];
+      e.kind = ExitKind::underflow;
+      e.deck = static_cast<std::uint8_t>(level);
+      e.x = std::isfinite(p.cross_x[i]) ? p.cross_x[i] : s;
+      e.mass = p.mass[i];
+      e.residence = t - p.entry_time[i];
+      passes_.push_back(e);
+      p.deck_level[i] = static_cast<std::uint8_t>(level + 1);
+      p.entry_time[i] = t;
+      p.cross_x[i] = NAN;
+    }
+  }
+  // in id order, as the removals: the records do not depend on the storage order
+  std::sort(passes_.begin(), passes_.end(),
+            [](const RemovalEvent& a, const RemovalEvent& b) { return a.id < b.id; });
+  for (const RemovalEvent& e : passes_) {
+    record_of_deck(e.deck).removed(e);
+    record_of_deck(e.deck + 1).fed(e.t, e.size_class, e.mass);
+  }
+  return leaves;
+}
+
+bool Simulation::leaves_its_deck(std::size_t i, const Eigen::Vector3d& shift) const {
+  const auto& p = particles_;
+  const int level = p.deck_level[i];
+  const DeckPath& path = path_of_deck(level);
+  const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
+  return xd > path.x_end() ||
+         (level == decks() - 1 && path.passed(xd, zd, sink_depth_of_deck(level)));
+}
+
+void Simulation::classify_on_its_deck(std::size_t i, const Eigen::Vector3d& shift,
+                                      RemovalEvent& e) const {
+  const auto& p = particles_;
+  const int level = p.deck_level[i];
+  const DeckPath& path = path_of_deck(level);
+  const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
+  e.deck = static_cast<std::uint8_t>(level);
+  e.x = path.frame_below(xd).path(xd, zd);
+  if (level == decks() - 1 && path.passed(xd, zd, sink_depth_of_deck(level))) {
+    e.kind = ExitKind::underflow;
+    if (std::isfinite(p.cross_x[i])) e.x = p.cross_x[i];
+  } else if (xd > path.x_end()) {
+    e.kind = ExitKind::overflow;
+  } else {
+    e.kind = ExitKind::escaped;
+  }
+}
+
+void Simulation::sample_decks(double t) {
+  const auto& p = particles_;
+  const Eigen::Vector3d shift = deck_motion_.displacement(t);
+  const std::size_t n = owned();
+  deck_sample_x_.resize(n), deck_sample_v_.resize(n), deck_sample_mass_.resize(n);
+  deck_sample_class_.resize(n);
+  for (int k = 0; k < decks(); ++k) {
+    // the particles on deck k: where along its panels, and how fast along them
+    const DeckPath& path = path_of_deck(k);
+    std::size_t count = 0;
+    for (std::size_t i = p.first_owned; i < p.size(); ++i) {
+      if (p.deck_level[i] != k) continue;
+      const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
+      const PanelFrame& panel = path.frame_below(xd);
+      deck_sample_x_[count] = panel.path(xd, zd);
+      deck_sample_v_[count] = panel.from_frame({p.vx[i], p.vy[i], p.vz[i]}).x();
+      deck_sample_mass_[count] = p.mass[i];
+      deck_sample_class_[count] = p.size_class[i];
+      ++count;
+    }
+    record_of_deck(k).sample(t, deck_sample_x_.data(), deck_sample_v_.data(),
+                             deck_sample_mass_.data(), deck_sample_class_.data(), count, 0.0);
+  }
+}
+
+}  // namespace screendem

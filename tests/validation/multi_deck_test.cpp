@@ -1,0 +1,131 @@
+// Multi-deck screens (issue 18): decks stacked on one vibrating body, the underflow of each falling
+// onto the next. Through the real program: a top deck more open than every particle passes
+// everything to the lower deck, which screens it; every deck keeps an exact mass balance and the
+// products add up to the feed; decks that intersect, are too close for the feed and the stroke,
+// end before the deck above, or are too many are refused at their line.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <string>
+
+#include "screendem_process.hpp"
+
+namespace screendem::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string double_section = "validation/double_section.toml";
+
+// One run of the double section (1 s: the lower deck fills and screens), shared by the tests.
+const fs::path& double_section_run() {
+  static const fs::path out =
+      run_config("double_section", double_section,
+                 {"simulation.end_time=1.0", "analysis.steady_state=0.5", "analysis.interval=1"});
+  return out;
+}
+
+std::int64_t units(const nlohmann::json& deck, const char* what) {
+  return deck["mass_units"][what].get<std::int64_t>();
+}
+
+TEST(MultiDeck, AnOpenTopDeckPassesEverythingToTheLowerDeck) {
+  const fs::path& out = double_section_run();
+  const auto decks = read_json(out / "summary.json")["decks"];
+  ASSERT_EQ(decks.size(), 2u);
+  EXPECT_EQ(units(decks[0], "overflow"), 0);  // nothing reaches the top deck's discharge
+  EXPECT_EQ(units(decks[0], "escaped"), 0);
+  EXPECT_GT(units(decks[0], "underflow"), 0);
+  EXPECT_EQ(units(decks[1], "fed"), units(decks[0], "underflow"));
+  // the lower deck screens what it gets: fines and an overflow, no 7.5 mm grain through 6 mm
+  EXPECT_GT(units(decks[1], "underflow"), 0);
+  EXPECT_GT(units(decks[1], "overflow"), 0);
+  const auto partition = read_csv(out / "results" / "deck_2" / "partition.csv");
+  ASSERT_EQ(partition.at("diameter_m").size(), 3u);
+  EXPECT_GT(partition.at("feed_kg")[2], 0.0);
+  EXPECT_EQ(partition.at("underflow_kg")[2], 0.0);
+  // every pass of the lower deck is on it, along its 0.15 m
+  const auto events = read_csv(out / "results" / "deck_2" / "events.csv");
+  const auto kinds = read_csv_text(out / "results" / "deck_2" / "events.csv", "kind");
+  for (std::size_t e = 0; e < kinds.size(); ++e)
+    if (kinds[e] == "underflow") {
+      EXPECT_GE(events.at("x_m")[e], 0.0);
+      EXPECT_LE(events.at("x_m")[e], 0.15 + 1e-9);
+    }
+}
+
+TEST(MultiDeck, EveryDeckKeepsAnExactMassBalanceAndTheProductsAddUpToTheFeed) {
+  const fs::path& out = double_section_run();
+  const auto summary = read_json(out / "summary.json");
+  const auto decks = summary["decks"];
+  ASSERT_EQ(decks.size(), 2u);
+  // per deck, exactly: fed = underflow + overflow + escaped + on deck; each deck's feed the
+  // underflow of the one above
+  for (const auto& d : decks)
+    EXPECT_EQ(units(d, "fed"), units(d, "underflow") + units(d, "overflow") + units(d, "escaped") +
+                                   units(d, "on_deck"))
+        << "deck " << d["deck"];
+  EXPECT_EQ(units(decks[1], "fed"), units(decks[0], "underflow"));
+  // the machine: its feed the top deck's, its underflow the last deck's, its overflow the decks'
+  EXPECT_EQ(summary["mass_fed_kg"].get<double>(), decks[0]["mass_fed_kg"].get<double>());
+  EXPECT_EQ(summary["mass_underflow_kg"].get<double>(),
+            decks[1]["mass_underflow_kg"].get<double>());
+  const double overflow =
+      decks[0]["mass_overflow_kg"].get<double>() + decks[1]["mass_overflow_kg"].get<double>();
+  EXPECT_NEAR(summary["mass_overflow_kg"].get<double>(), overflow, 1e-12);
+  // and the machine's balance at every step (analysis.interval = 1)
+  const auto b = read_csv(out / "results" / "mass_balance.csv");
+  ASSERT_GT(b.at("t_s").size(), 1000u);
+  for (std::size_t i = 0; i < b.at("t_s").size(); ++i)
+    ASSERT_EQ(b.at("fed")[i],
+              b.at("on_deck")[i] + b.at("underflow")[i] + b.at("overflow")[i] + b.at("escaped")[i])
+        << "step " << i + 1;
+  // the products: both overflows and the fines, which with what is on the decks make the feed
+  const auto products = read_csv(out / "results" / "products.csv");
+  const auto names = read_csv_text(out / "results" / "products.csv", "product");
+  ASSERT_EQ(names, (std::vector<std::string>{"overflow of deck 1", "overflow of deck 2", "fines"}));
+  const double on_decks =
+      decks[0]["mass_on_deck_kg"].get<double>() + decks[1]["mass_on_deck_kg"].get<double>();
+  EXPECT_NEAR(
+      products.at("mass_kg")[0] + products.at("mass_kg")[1] + products.at("mass_kg")[2] + on_decks,
+      summary["mass_fed_kg"].get<double>(), 1e-12);
+  EXPECT_NEAR(on_decks, summary["mass_on_deck_kg"].get<double>(), 1e-12);
+  // the fines hold only what passes 6 mm
+  EXPECT_EQ(products.at("fraction_7.5mm")[2], 0.0);
+}
+
+TEST(MultiDeck, DecksThatDoNotStackAreRefused) {
+  const std::string base = file_text(config_path(double_section));
+  auto with = [&](const std::string& name, const std::string& from, const std::string& to) {
+    std::string text = base;
+    EXPECT_NE(text.find(from), std::string::npos) << from;
+    return write_config(name, text.replace(text.find(from), from.size(), to));
+  };
+  // intersecting, and too close for two 7.5 mm grains and the 4 mm stroke
+  expect_refused_at(with("decks_intersect", "spacing = 0.04", "spacing = 0.001"), "spacing = 0.001",
+                    "decks.spacing: leaves -0.0005 m between deck 1 and deck 2");
+  expect_refused_at(with("decks_close", "spacing = 0.04", "spacing = 0.02"), "spacing = 0.02",
+                    "allowed: at least two of the largest feed diameter and two stroke reaches, "
+                    "0.023 m");
+  // ending before the deck above
+  expect_refused_at(
+      with("decks_short", "length = 0.15\naperture = 0.006", "length = 0.12\naperture = 0.006"),
+      "length = 0.12", "decks.length: deck 2 ends 0.12 m");
+  // a lower deck whose openings do not fit the periodic width
+  expect_refused_at(with("decks_width", "aperture = 0.006\n", "aperture = 0.0065\n"),
+                    "aperture = 0.0065", "decks.aperture: the width is 0.03 m");
+  // four decks below the top one
+  std::string five = base;
+  const std::string lower =
+      five.substr(five.find("[[decks]]"), five.find("[screen.vibration]") - five.find("[[decks]]"));
+  for (int k = 0; k < 3; ++k) five.insert(five.find("[screen.vibration]"), lower);
+  expect_refused_at(write_config("decks_five", five), "[[decks]]",
+                    "decks: has 4 decks; allowed: 1 to 3 below the top one");
+  // decks without a screen
+  expect_refused_at(write_config("decks_no_screen", file_text(config_path("validation/P1.toml")) +
+                                                        "\n[[decks]]\nspacing = 0.1\n"),
+                    "[[decks]]", "decks: needs a [screen]");
+}
+
+}  // namespace
+}  // namespace screendem::testing
