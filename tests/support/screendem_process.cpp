@@ -6,10 +6,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -88,9 +88,16 @@ void expect_refused_at(const std::string& config, const std::string& at,
   const auto line = 1 + std::count(t.begin(), t.begin() + static_cast<long>(t.find(at)), '\n');
   const auto r = run_screendem({"check", config});
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_TRUE(
-      std::regex_search(r.output, std::regex(config + ":" + std::to_string(line) + ":[0-9]+: ")))
-      << "no " << config << ":" << line << ":column in: " << r.output;
+  // config:line:column: (no std::regex here: GCC 12 warns inside it in the sanitizer build)
+  const std::string prefix = config + ":" + std::to_string(line) + ":";
+  bool located = false;
+  for (auto found = r.output.find(prefix); found != std::string::npos && !located;
+       found = r.output.find(prefix, found + 1)) {
+    auto end = found + prefix.size();
+    while (end < r.output.size() && std::isdigit(static_cast<unsigned char>(r.output[end]))) ++end;
+    located = end > found + prefix.size() && r.output.compare(end, 2, ": ") == 0;
+  }
+  EXPECT_TRUE(located) << "no " << config << ":" << line << ":column in: " << r.output;
   EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
 }
 
