@@ -85,21 +85,36 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
   wall_contacts<V::friction, V::rolling>(first, last, wall_state, p, wall, wall_overlap_.data(),
                                          sums);
   if constexpr (V::screen) {
-    if (lower_decks_.empty()) {
+    // one deck: a flat one in its own frame, or a banana deck through its panels' frames
+    auto one_deck = [&](auto framed) {
       for (std::uint32_t k = 0; k < n; ++k) {
         std::uint32_t used = 0;  // the deck slots that hold a contact of this step
-        deck_contacts<V::friction, V::rolling>(first + k, deck_, deck, p, wall, sums[k], used);
+        deck_contacts<V::friction, V::rolling, decltype(framed)::value>(first + k, deck_, deck, p,
+                                                                        wall, sums[k], used);
         release_unused_deck_slots<V::friction>(first + k, deck_.slots, p, used);
       }
-    } else {
-      for (std::uint32_t k = 0; k < n; ++k) {  // several decks: each one's, the same slots
+    };
+    if (!lower_decks_.empty()) {
+      // several decks: the particle's own and the one above it (which it may touch from below
+      // after a bounce; the others are farther than any reach), the same slots
+      for (std::uint32_t k = 0; k < n; ++k) {
         std::uint32_t used = 0;
-        deck_contacts<V::friction, V::rolling>(first + k, deck_, deck, p, wall, sums[k], used);
-        for (const LowerDeck& lower : lower_decks_)
-          deck_contacts<V::friction, V::rolling>(first + k, lower.contacts, deck, p, wall, sums[k],
-                                                 used);
+        const int level = p.deck_level[first + k];
+        for (int j = std::max(0, level - 1); j <= level; ++j) {
+          if (j == 0 && !deck_.framed)
+            deck_contacts<V::friction, V::rolling, false>(first + k, deck_, deck, p, wall, sums[k],
+                                                          used);
+          else
+            deck_contacts<V::friction, V::rolling, true>(
+                first + k, j == 0 ? deck_ : lower_decks_[j - 1].contacts, deck, p, wall, sums[k],
+                used);
+        }
         release_unused_deck_slots<V::friction>(first + k, deck_.slots, p, used);
       }
+    } else if (deck_.framed) {
+      one_deck(std::true_type{});
+    } else {
+      one_deck(std::false_type{});
     }
   }
   double* __restrict fx = p.fx.data() + first;

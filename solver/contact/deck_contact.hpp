@@ -40,6 +40,7 @@ struct DeckConstants {
     int count = 1;
     std::array<PanelFrame, most> frames{};
     std::array<int, most> last_cross{};
+    std::array<double, most> joint_margin{};  // per reach, see deck_contacts
     std::int32_t key_stride = 0;
   } banana;
   std::uint32_t slots = 0;  // spring slots per particle
@@ -76,6 +77,13 @@ struct DeckConstants {
         d.banana.frames[k] = path.panels[k];
         d.banana.last_cross[k] =
             static_cast<int>(std::floor(path.panels[k].length / d.pitch * (1.0 + 1e-12)));
+        const PanelFrame& f = path.panels[k];
+        const double to_next = k + 1 < d.banana.count
+                                   ? std::fabs(std::tan(std::atan2(path.panels[k + 1].sin_turn,
+                                                                   path.panels[k + 1].cos_turn) -
+                                                        std::atan2(f.sin_turn, f.cos_turn)))
+                                   : 0.0;
+        d.banana.joint_margin[k] = 2.0 * (std::fabs(f.sin_turn) + to_next) + 1.0;
       }
       d.banana.key_stride = stride;
       const PanelFrame& first = path.panels[0];
@@ -148,8 +156,10 @@ inline void panel_contacts(const DeckConstants& d, double length, int last_cross
 
 // The contacts of particle i with one deck. used (bit q: slot q holds a contact of this step)
 // carries over the decks of a multi-deck screen; release_unused_deck_slots ends the particle's
-// step.
-template <bool Friction, bool Rolling>
+// step. Framed: d.framed (the lookup through the panels' frames), a template argument so that
+// each kind of deck gets its own inlined lookup (both in one function made the banana deck's
+// lookup a call per candidate).
+template <bool Friction, bool Rolling, bool Framed>
 inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckState& deck,
                           ParticleStore& p, const WallConstants& c, ContactSum& sum,
                           std::uint32_t& used) {
@@ -253,7 +263,7 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
     }
   };
 
-  if (!d.framed) {
+  if constexpr (!Framed) {
     // (well below it, on a lower deck, it touches none)
     if (deck_z > -2.0 * reach) mesh(deck_x, deck_z, d.length, d.last_cross_wire, false, 0);
   } else {
@@ -261,9 +271,18 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
     // panel below it (twice the reach, panel_below) it touches none
     const auto count = static_cast<std::size_t>(d.banana.count);
     const std::size_t below = panel_below(d.banana.frames, count, deck_x);
-    const double above = d.banana.frames[below].height(deck_x, deck_z);
+    const PanelFrame& under = d.banana.frames[below];
+    const double above = under.height(deck_x, deck_z);
     if (above < 2.0 * reach && above > -2.0 * reach) {
-      const auto k = static_cast<int>(panel_of(d.banana.frames, count, below, deck_x, deck_z));
+      // within two reaches of the panel and away from its joints it is that panel's (panel_of's
+      // answer, found without a search): its start is behind the centre if x - origin_x >
+      // 2 reach |sin turn|, the next panel's ahead if x_end - x > 2 reach (|sin turn| +
+      // tan(turn between them)); a reach more for round-off
+      const double margin = d.banana.joint_margin[below] * reach;
+      const bool near_a_joint = (below > 0 && deck_x - under.origin_x < margin) ||
+                                (below + 1 < count && under.x_end - deck_x < margin);
+      const auto k = static_cast<int>(
+          near_a_joint ? panel_of(d.banana.frames, count, below, deck_x, deck_z) : below);
       const PanelFrame& f = d.banana.frames[k];
       turned = f.sin_turn == 0.0 ? nullptr : &f;
       height = f.height(deck_x, deck_z);

@@ -210,8 +210,9 @@ TEST(DeckContact, ARoundWireOfAMovingDeckPushesAlongTheLineOfCentres) {
   p.pvz = {-0.1};
   ContactSum s;
   std::uint32_t used = 0;
-  deck_contacts<false, false>(0, deck, DeckState::at(screen.motion, 0.0), p,
-                              WallConstants{ContactLaw{1e5, 0.5, 0.0, 0.0, 0.0}, 1e-6}, s, used);
+  deck_contacts<false, false, false>(0, deck, DeckState::at(screen.motion, 0.0), p,
+                                     WallConstants{ContactLaw{1e5, 0.5, 0.0, 0.0, 0.0}, 1e-6}, s,
+                                     used);
   const double ny = dy / distance, nz = dz / distance;
   const double u = 0.001 * 2.0 * M_PI * 10.0 * std::sqrt(0.5);  // the deck's velocity along x, z
   const double vn = (-0.1 - u) * nz;
