@@ -82,8 +82,7 @@ nlohmann::json lower_decks(const Scene& scene) {
   nlohmann::json decks = nlohmann::json::array();
   const std::vector<DeckPath> paths = deck_paths(*scene.screen, scene.lower_decks);
   for (std::size_t k = 0; k < scene.lower_decks.size(); ++k) {
-    const ScreenSpec& d = scene.lower_decks[k];
-    const ScreenSpec& above = k == 0 ? *scene.screen : scene.lower_decks[k - 1];
+    const ScreenSpec &d = scene.deck(k + 1), &above = scene.deck(k);
     const DeckGap gap = narrowest_gap(paths[k], above.depth() - above.top(), paths[k + 1], d.top());
     decks.push_back({{"deck", k + 2},
                      {"length_m", d.length},

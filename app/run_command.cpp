@@ -371,9 +371,8 @@ int run_command(const RunOptions& options) {
       // top), the products of several decks in results/products.csv
       std::vector<ScreeningResults> results;
       for (std::size_t k = 0; k < records.size(); ++k) {
-        const ScreenSpec& deck = k == 0 ? *scene.screen : scene.lower_decks[k - 1];
-        const fs::path folder =
-            k == 0 ? out / "results" : out / "results" / fmt::format("deck_{}", k + 1);
+        const ScreenSpec& deck = scene.deck(k);
+        const fs::path folder = out / deck_results_folder(k);
         results.push_back(screening_results(records[k], scene.analysis.steady_from, sim.time()));
         write_results(folder, records[k], results.back(), k == 0 ? &balance : nullptr);
         if (deck.panels.size() > 1) {

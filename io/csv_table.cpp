@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <fstream>
 
 #include "io/config_error.hpp"
@@ -43,6 +44,10 @@ const std::vector<double>& CsvTable::column(const std::string& name) const {
     throw ConfigError(fmt::format("{}:1: no column '{}'; it has: {}", path.string(), name,
                                   fmt::join(header, ", ")));
   return columns[static_cast<std::size_t>(it - header.begin())];
+}
+
+std::string csv_number(double v) {
+  return std::isfinite(v) ? fmt::format("{:.17g}", v) : "nan";
 }
 
 CsvTable read_csv_table(const std::filesystem::path& path) {

@@ -19,6 +19,10 @@ struct CsvTable {
   const std::vector<double>& column(const std::string& name) const;
 };
 
+// A number as the results' CSV files write it: 17 significant digits (it reads back to the same
+// double), "nan" where a value is undefined (an empty class or window).
+std::string csv_number(double v);
+
 // Throws ConfigError "path:line:column: what is wrong" (1-based) for a missing or empty file, a
 // row of another width than the header, or a field that is not a number.
 CsvTable read_csv_table(const std::filesystem::path& path);

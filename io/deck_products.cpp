@@ -7,14 +7,11 @@
 
 #include "analysis/fixed_point.hpp"
 #include "io/atomic_file.hpp"
+#include "io/csv_table.hpp"
 #include "io/results_output.hpp"
 
 namespace screendem {
 namespace {
-
-std::string number(double v) {
-  return std::isfinite(v) ? fmt::format("{:.17g}", v) : "nan";
-}
 
 // A record's sums over every block, in mass units: fed, underflow, overflow, escaped.
 std::array<std::int64_t, 4> totals(const ScreeningRecord& record) {
@@ -30,6 +27,10 @@ std::array<std::int64_t, 4> totals(const ScreeningRecord& record) {
 }
 
 }  // namespace
+
+std::string deck_results_folder(std::size_t k) {
+  return k == 0 ? "results" : fmt::format("results/deck_{}", k + 1);
+}
 
 void write_products(const std::filesystem::path& directory,
                     const std::vector<ScreeningRecord>& records,
@@ -59,11 +60,11 @@ void write_products(const std::filesystem::path& directory,
         const double span = r.window_to - r.window_from;
         s << (kind == ExitKind::overflow ? fmt::format("overflow of deck {}", k + 1)
                                          : std::string("fines"))
-          << "," << k + 1 << "," << exit_kind_name(kind) << "," << number(total) << ","
-          << number(r.window_from) << "," << number(r.window_to) << "," << number(window) << ","
-          << number(span > 0.0 ? window / span : std::nan(""));
+          << "," << k + 1 << "," << exit_kind_name(kind) << "," << csv_number(total) << ","
+          << csv_number(r.window_from) << "," << csv_number(r.window_to) << ","
+          << csv_number(window) << "," << csv_number(span > 0.0 ? window / span : std::nan(""));
         for (std::int64_t m : by_class)
-          s << "," << number(window > 0.0 ? mass_kg(m) / window : std::nan(""));
+          s << "," << csv_number(window > 0.0 ? mass_kg(m) / window : std::nan(""));
         s << "\n";
       }
     }
@@ -78,7 +79,7 @@ nlohmann::json decks_summary(const std::vector<ScreeningRecord>& records,
     const auto [fed, underflow, overflow, escaped] = totals(records[k]);
     nlohmann::json d;
     d["deck"] = k + 1;
-    d["results"] = k == 0 ? "results" : fmt::format("results/deck_{}", k + 1);
+    d["results"] = deck_results_folder(k);
     d["mass_fed_kg"] = mass_kg(fed);
     d["mass_underflow_kg"] = mass_kg(underflow);
     d["mass_overflow_kg"] = mass_kg(overflow);

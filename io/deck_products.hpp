@@ -7,12 +7,17 @@
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "analysis/screening_record.hpp"
 #include "analysis/screening_results.hpp"
 
 namespace screendem {
+
+// Where deck k's results go, under a run's output folder: "results" for the top deck (k = 0),
+// "results/deck_<k + 1>" for a lower one.
+std::string deck_results_folder(std::size_t k);
 
 // records and results: per deck, top to bottom (each deck's window is its own).
 void write_products(const std::filesystem::path& directory,

@@ -7,6 +7,7 @@
 
 #include "analysis/spatial_models.hpp"
 #include "io/atomic_file.hpp"
+#include "io/csv_table.hpp"
 #include "io/results_output.hpp"
 
 namespace screendem {
@@ -16,10 +17,6 @@ namespace fs = std::filesystem;
 
 nlohmann::json number_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
-std::string csv_number(double v) {
-  return std::isfinite(v) ? fmt::format("{:.17g}", v) : "nan";
 }
 
 nlohmann::json fit_entry(const ModelFit& f) {

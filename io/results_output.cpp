@@ -7,18 +7,10 @@
 #include "analysis/fixed_point.hpp"
 #include "analysis/mass_balance.hpp"
 #include "io/atomic_file.hpp"
+#include "io/csv_table.hpp"
 
 namespace screendem {
-namespace {
-
 namespace fs = std::filesystem;
-
-// 17 significant digits, "nan" where a value is undefined (an empty class or window)
-std::string number(double v) {
-  return std::isfinite(v) ? fmt::format("{:.17g}", v) : "nan";
-}
-
-}  // namespace
 
 std::string class_label(double diameter) {
   return fmt::format("{:g}mm", diameter * 1e3);
@@ -36,10 +28,10 @@ void write_results(const fs::path& directory, const ScreeningRecord& record,
     for (const auto& c : r.classes) s << ",spread_" << class_label(c.diameter);
     s << "\n";
     for (std::size_t b = 0; b <= bins; ++b) {
-      s << number(r.bin_edges[b]) << "," << number(r.retained_all[b]);
-      for (const auto& c : r.classes) s << "," << number(c.retained[b]);
-      s << "," << number(r.retained_all_spread[b]);
-      for (const auto& c : r.classes) s << "," << number(c.retained_spread[b]);
+      s << csv_number(r.bin_edges[b]) << "," << csv_number(r.retained_all[b]);
+      for (const auto& c : r.classes) s << "," << csv_number(c.retained[b]);
+      s << "," << csv_number(r.retained_all_spread[b]);
+      for (const auto& c : r.classes) s << "," << csv_number(c.retained_spread[b]);
       s << "\n";
     }
   });
@@ -47,9 +39,9 @@ void write_results(const fs::path& directory, const ScreeningRecord& record,
   write_atomically(directory / "partition.csv", [&](std::ostream& s) {
     s << "diameter_m,feed_kg,overflow_kg,underflow_kg,partition_number,spread\n";
     for (const auto& c : r.classes)
-      s << number(c.diameter) << "," << number(c.feed_kg) << "," << number(c.overflow_kg) << ","
-        << number(c.underflow_kg) << "," << number(c.partition) << "," << number(c.partition_spread)
-        << "\n";
+      s << csv_number(c.diameter) << "," << csv_number(c.feed_kg) << ","
+        << csv_number(c.overflow_kg) << "," << csv_number(c.underflow_kg) << ","
+        << csv_number(c.partition) << "," << csv_number(c.partition_spread) << "\n";
   });
 
   write_atomically(directory / "transport.csv", [&](std::ostream& s) {
@@ -57,9 +49,9 @@ void write_results(const fs::path& directory, const ScreeningRecord& record,
     for (const auto& c : r.classes) s << ",velocity_" << class_label(c.diameter) << "_m_s";
     s << "\n";
     for (std::size_t b = 0; b < bins; ++b) {
-      s << number(0.5 * (r.bin_edges[b] + r.bin_edges[b + 1])) << ","
-        << number(r.slice_velocity_all[b]);
-      for (const auto& c : r.classes) s << "," << number(c.slice_velocity[b]);
+      s << csv_number(0.5 * (r.bin_edges[b] + r.bin_edges[b + 1])) << ","
+        << csv_number(r.slice_velocity_all[b]);
+      for (const auto& c : r.classes) s << "," << csv_number(c.slice_velocity[b]);
       s << "\n";
     }
   });
@@ -69,19 +61,19 @@ void write_results(const fs::path& directory, const ScreeningRecord& record,
     for (const auto& c : r.classes)
       for (const auto* stats : {&c.underflow, &c.overflow})
         for (std::size_t b = 0; b < stats->histogram_kg.size(); ++b)
-          s << number(c.diameter) << "," << (stats == &c.underflow ? "underflow" : "overflow")
-            << "," << number(r.residence_bin_edges[b]) << ","
-            << number(r.residence_bin_edges[b + 1]) << "," << number(stats->histogram_kg[b]) << ","
-            << number(stats->histogram_kg[b] / stats->mass_kg) << "\n";
+          s << csv_number(c.diameter) << "," << (stats == &c.underflow ? "underflow" : "overflow")
+            << "," << csv_number(r.residence_bin_edges[b]) << ","
+            << csv_number(r.residence_bin_edges[b + 1]) << "," << csv_number(stats->histogram_kg[b])
+            << "," << csv_number(stats->histogram_kg[b] / stats->mass_kg) << "\n";
   });
 
   write_atomically(directory / "events.csv", [&](std::ostream& s) {
     s << "t_s,id,class,kind,x_m,mass_kg,residence_s\n";
     for (const auto& e : record.events())
-      s << number(e.t) << "," << e.id << ","
+      s << csv_number(e.t) << "," << e.id << ","
         << (e.size_class < static_cast<int>(record.classes()) ? e.size_class : -1) << ","
-        << exit_kind_name(e.kind) << "," << number(e.x) << "," << number(e.mass) << ","
-        << number(e.residence) << "\n";
+        << exit_kind_name(e.kind) << "," << csv_number(e.x) << "," << csv_number(e.mass) << ","
+        << csv_number(e.residence) << "\n";
   });
 
   if (!balance) return;
@@ -89,12 +81,12 @@ void write_results(const fs::path& directory, const ScreeningRecord& record,
     s << "t_s,fed,on_deck,underflow,overflow,escaped,fed_kg,on_deck_kg,underflow_kg,overflow_kg,"
          "escaped_kg\n";
     for (const auto& b : *balance)
-      s << number(b.t) << "," << b.balance.fed << "," << b.on_deck << "," << b.balance.underflow
+      s << csv_number(b.t) << "," << b.balance.fed << "," << b.on_deck << "," << b.balance.underflow
         << "," << b.balance.overflow << "," << b.balance.escaped << ","
-        << number(mass_kg(b.balance.fed_mass)) << "," << number(mass_kg(b.on_deck_mass)) << ","
-        << number(mass_kg(b.balance.underflow_mass)) << ","
-        << number(mass_kg(b.balance.overflow_mass)) << ","
-        << number(mass_kg(b.balance.escaped_mass)) << "\n";
+        << csv_number(mass_kg(b.balance.fed_mass)) << "," << csv_number(mass_kg(b.on_deck_mass))
+        << "," << csv_number(mass_kg(b.balance.underflow_mass)) << ","
+        << csv_number(mass_kg(b.balance.overflow_mass)) << ","
+        << csv_number(mass_kg(b.balance.escaped_mass)) << "\n";
   });
 }
 
@@ -115,10 +107,10 @@ void write_panel_results(const fs::path& directory, const ScreeningRecord& recor
     for (std::size_t k = 0; k < panels; ++k)
       for (std::size_t c = 0; c < classes; ++c) {
         const double kg = passed[k * classes + c], feed = r.classes[c].feed_kg;
-        s << k << "," << number(starts[k]) << ","
-          << number(k + 1 < panels ? starts[k + 1] : deck_length) << ","
-          << number(r.classes[c].diameter) << "," << number(kg) << ","
-          << number(feed > 0.0 ? kg / feed : std::nan("")) << "\n";
+        s << k << "," << csv_number(starts[k]) << ","
+          << csv_number(k + 1 < panels ? starts[k + 1] : deck_length) << ","
+          << csv_number(r.classes[c].diameter) << "," << csv_number(kg) << ","
+          << csv_number(feed > 0.0 ? kg / feed : std::nan("")) << "\n";
       }
   });
 }

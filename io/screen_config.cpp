@@ -379,9 +379,8 @@ void derive_screen_domain(Scene& s) {
   const std::vector<DeckPath> paths = deck_paths(d, s.lower_decks);
   double x_end = 0.0, lowest = 0.0;
   for (std::size_t k = 0; k < paths.size(); ++k) {
-    const ScreenSpec& deck = k == 0 ? d : s.lower_decks[k - 1];
     x_end = std::max(x_end, paths[k].x_end());
-    lowest = std::min(lowest, paths[k].lowest_z() - deck.depth());
+    lowest = std::min(lowest, paths[k].lowest_z() - s.deck(k).depth());
   }
   s.domain_lower = {-d.feed_length - margin, 0.0, lowest - margin};
   s.domain_upper = {x_end + margin, d.width, paths[0].highest_z() + d.height};

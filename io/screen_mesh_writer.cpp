@@ -102,8 +102,7 @@ void write_screen_mesh(const std::filesystem::path& directory, const ScreenSpec&
   double end = 0.0, low = 0.0;
   for (std::size_t k = 0; k < paths.size(); ++k) {
     const DeckPath& path = paths[k];
-    // a lower deck's plate reaches back to the back wall, whatever its turn
-    draw_deck(m, k == 0 ? s : lower[k - 1], path, k == 0 ? F : F / path.panels.front().cos_turn);
+    draw_deck(m, k == 0 ? s : lower[k - 1], path, path.plate_length(F));
     end = std::max(end, path.x_end()), low = std::min(low, path.lowest_z());
   }
   const double h = 0.05;  // walls drawn 5 cm high

@@ -4,6 +4,8 @@
 // (both records, the same time), and the particle goes on to the next deck, whose residence time
 // starts then. The last deck's passes are the fines product; each deck's overflow leaves past its
 // discharge end. The machine's balance counts what leaves the scene; each deck's is in its record.
+// How a particle leaves and the statistics samples along the panels are this file's rule for every
+// screen (a one-deck screen's particles all stay on deck 0).
 
 #include <algorithm>
 #include <cmath>

@@ -80,29 +80,8 @@ RemovalEvent Simulation::removal_of(std::uint32_t i) const {
   e.mass = p.mass[i];
   e.residence = e.t - p.entry_time[i];  // NaN when it never crossed x = 0
   e.x = p.x[i];
-  if (!lower_decks_.empty()) {
-    classify_on_its_deck(i, deck_motion_.displacement(e.t), e);
-  } else if (scene_.screen && !deck_path_.flat()) {
-    // x is the path length, z the height above a panel
-    const Eigen::Vector3d shift = deck_motion_.displacement(e.t);
-    const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
-    e.x = deck_path_.frame_below(xd).path(xd, zd);
-    if (deck_path_.passed(xd, zd, sink_depth_)) {
-      e.kind = ExitKind::underflow;
-      if (std::isfinite(p.cross_x[i])) e.x = p.cross_x[i];
-    } else if (xd > deck_path_.x_end()) {
-      e.kind = ExitKind::overflow;
-    }
-  } else if (scene_.screen) {
-    const Eigen::Vector3d shift = deck_motion_.displacement(e.t);
-    e.x = p.x[i] - shift.x();
-    if (p.z[i] - shift.z() < -sink_depth_) {
-      e.kind = ExitKind::underflow;
-      if (std::isfinite(p.cross_x[i])) e.x = p.cross_x[i];
-    } else if (e.x > scene_.screen->length) {
-      e.kind = ExitKind::overflow;
-    }
-  }
+  // a screen: underflow, overflow or escaped from the deck it is on, x along that deck
+  if (scene_.screen) classify_on_its_deck(i, deck_motion_.displacement(e.t), e);
   return e;
 }
 
@@ -133,17 +112,12 @@ void Simulation::update_neighbours(DriftCheck drift, const RemovalBox& removal) 
     keep_.resize(n - first_owned);
     for (std::size_t i = first_owned; i < n; ++i)
       keep_[i - first_owned] = inside_box(p.x[i], p.y[i], p.z[i], removal.lower, removal.upper);
-    if (!lower_decks_.empty()) {  // off the deck it is on: its discharge end, or the fines
+    if (scene_.screen && (!deck_path_.flat() || !lower_decks_.empty())) {
+      // off the deck it is on where the box cannot see it: below a later panel of a banana deck,
+      // past a lower deck's end, the fines under the last deck
       const Eigen::Vector3d shift = deck_motion_.displacement(time());
       for (std::size_t i = first_owned; i < n; ++i)
         if (leaves_its_deck(i, shift)) keep_[i - first_owned] = 0;
-    } else if (scene_.screen && !deck_path_.flat()) {
-      // below a later panel of a banana deck: passed
-      const Eigen::Vector3d shift = deck_motion_.displacement(time());
-      for (std::size_t i = first_owned; i < n; ++i) {
-        const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
-        if (deck_path_.passed(xd, zd, sink_depth_)) keep_[i - first_owned] = 0;
-      }
     }
     // a clump with one member out goes out whole (its event is the first member out)
     for (const ClumpBody& b : bodies_) {

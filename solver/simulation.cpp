@@ -129,20 +129,8 @@ void Simulation::sample_screen() {
   for (std::size_t i = p.first_owned; i < p.size(); ++i) on_deck_mass += mass_units(p.mass[i]);
   balance_samples_.push_back({t, on_deck_count(), on_deck_mass, balance_});
   const std::size_t f = p.first_owned;
-  if (!lower_decks_.empty()) return sample_decks(t);
-  if (!deck_path_.flat()) {  // a banana deck: where along the panels, and how fast along them
-    const Eigen::Vector3d shift = deck_motion_.displacement(t);
-    along_x_.resize(owned()), along_v_.resize(owned());
-    for (std::size_t i = f; i < p.size(); ++i) {
-      const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
-      const PanelFrame& panel = deck_path_.frame_below(xd);
-      along_x_[i - f] = panel.path(xd, zd);
-      along_v_[i - f] = panel.from_frame({p.vx[i], p.vy[i], p.vz[i]}).x();
-    }
-    record_->sample(t, along_x_.data(), along_v_.data(), p.mass.data() + f, p.size_class.data() + f,
-                    owned(), 0.0);
-    return;
-  }
+  // a banana deck or several decks: where along the panels, and how fast along them
+  if (!deck_path_.flat() || !lower_decks_.empty()) return sample_decks(t);
   record_->sample(t, p.x.data() + f, p.vx.data() + f, p.mass.data() + f, p.size_class.data() + f,
                   owned(), deck_motion_.displacement(t).x());
 }
@@ -184,21 +172,16 @@ std::vector<BalanceSample> Simulation::global_balance_samples() const {
   return all;
 }
 
-std::optional<ScreeningRecord> Simulation::global_record() const {
-  if (!record_) return std::nullopt;
-  return global_records().front();
-}
-
 std::vector<ScreeningRecord> Simulation::global_records() const {
   std::vector<ScreeningRecord> all;
   if (!record_) return all;
   for (std::size_t k = 0; k <= lower_decks_.size(); ++k) {
-    const ScreeningRecord& mine = k == 0 ? *record_ : lower_decks_[k - 1].record;
+    const ScreeningRecord& mine = record_of_deck(static_cast<int>(k));
     if (!decomposition_) {
       all.push_back(mine);
-      // (a lower deck's record has a step's passes before its removals: in (t, id) order as the
+      // (several decks: a step's passes come before its removals; in (t, id) order as the
       // merge of several ranks has them)
-      if (k > 0 || !lower_decks_.empty()) all.back().sort_events();
+      if (!lower_decks_.empty()) all.back().sort_events();
       continue;
     }
     const std::vector<std::byte> bytes = comm_.gather(mine.to_bytes());

@@ -115,7 +115,6 @@ class Simulation {
   // The balance, its samples and the screening record summed over the ranks, on rank 0.
   MassBalance global_balance() const;
   std::vector<BalanceSample> global_balance_samples() const;
-  std::optional<ScreeningRecord> global_record() const;
   // Every deck's record, top to bottom (one for a one-deck screen; empty without a screen).
   std::vector<ScreeningRecord> global_records() const;
   int decks() const { return 1 + static_cast<int>(lower_decks_.size()); }
@@ -192,15 +191,23 @@ class Simulation {
   void feed_particles();
   // Adds a balance sample and a statistics sample.
   void sample_screen();
-  // A multi-deck screen (solver/deck_levels.cpp): the decks below the top one; after the drift,
-  // each particle's passes through the deck it is on (recorded on both decks) and whether one
-  // leaves the scene; whether particle i leaves and how; each deck's statistics sample.
+  // The deck each particle is on (solver/deck_levels.cpp). A multi-deck screen: the decks below
+  // the top one; after the drift, each particle's passes through the deck it is on (recorded on
+  // both decks) and whether one leaves the scene. Every screen: how particle i leaves (and, off a
+  // banana deck or several, whether it does where the removal box cannot see it); each deck's
+  // statistics sample along its panels (banana and multi-deck screens).
   void set_up_lower_decks(double max_radius, const ScreenLayout& top_layout);
   bool track_deck_levels(double t, const Eigen::Vector3d& shift);
   bool leaves_its_deck(std::size_t i, const Eigen::Vector3d& shift) const;
   void classify_on_its_deck(std::size_t i, const Eigen::Vector3d& shift, RemovalEvent& e) const;
   void sample_decks(double t);
   ScreeningRecord& record_of_deck(int k) { return k == 0 ? *record_ : lower_decks_[k - 1].record; }
+  const ScreeningRecord& record_of_deck(int k) const {
+    return k == 0 ? *record_ : lower_decks_[k - 1].record;
+  }
+  const DeckConstants& contacts_of_deck(int k) const {
+    return k == 0 ? deck_ : lower_decks_[k - 1].contacts;
+  }
   const DeckPath& path_of_deck(int k) const {
     return k == 0 ? deck_path_ : lower_decks_[k - 1].path;
   }
@@ -268,10 +275,9 @@ class Simulation {
   Eigen::Vector3d gravity_{0, 0, 0};  // in the frame the particles move in
   // screen scenes
   DeckConstants deck_;
-  HarmonicMotion deck_motion_;             // the stroke every surface of the deck moves with
-  DeckPath deck_path_;                     // its panels (one for a flat deck)
-  std::vector<double> along_x_, along_v_;  // a banana deck's samples: path length, speed along it
-  double sink_depth_ = 0.0;  // a centre this far below the deck (z < -sink_depth) has passed
+  HarmonicMotion deck_motion_;  // the stroke every surface of the deck moves with
+  DeckPath deck_path_;          // its panels (one for a flat deck)
+  double sink_depth_ = 0.0;     // a centre this far below the deck (z < -sink_depth) has passed
   std::optional<Feeder> feeder_;
   std::optional<ScreeningRecord> record_;
   struct LowerDeck {

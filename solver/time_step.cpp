@@ -85,12 +85,17 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
   wall_contacts<V::friction, V::rolling>(first, last, wall_state, p, wall, wall_overlap_.data(),
                                          sums);
   if constexpr (V::screen) {
-    // one deck: a flat one in its own frame, or a banana deck through its panels' frames
+    // a flat deck's lookup, or one through the panels' frames (banana, lower deck), each inlined
+    auto contacts_with = [&](const DeckConstants& d, auto framed, std::uint32_t k,
+                             std::uint32_t& used) {
+      deck_contacts<V::friction, V::rolling, decltype(framed)::value>(first + k, d, deck, p, wall,
+                                                                      sums[k], used);
+    };
+    // one deck: its kind chosen once per block
     auto one_deck = [&](auto framed) {
       for (std::uint32_t k = 0; k < n; ++k) {
         std::uint32_t used = 0;  // the deck slots that hold a contact of this step
-        deck_contacts<V::friction, V::rolling, decltype(framed)::value>(first + k, deck_, deck, p,
-                                                                        wall, sums[k], used);
+        contacts_with(deck_, framed, k, used);
         release_unused_deck_slots<V::friction>(first + k, deck_.slots, p, used);
       }
     };
@@ -101,13 +106,11 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
         std::uint32_t used = 0;
         const int level = p.deck_level[first + k];
         for (int j = std::max(0, level - 1); j <= level; ++j) {
-          if (j == 0 && !deck_.framed)
-            deck_contacts<V::friction, V::rolling, false>(first + k, deck_, deck, p, wall, sums[k],
-                                                          used);
+          const DeckConstants& d = contacts_of_deck(j);
+          if (d.framed)
+            contacts_with(d, std::true_type{}, k, used);
           else
-            deck_contacts<V::friction, V::rolling, true>(
-                first + k, j == 0 ? deck_ : lower_decks_[j - 1].contacts, deck, p, wall, sums[k],
-                used);
+            contacts_with(d, std::false_type{}, k, used);
         }
         release_unused_deck_slots<V::friction>(first + k, deck_.slots, p, used);
       }
@@ -188,12 +191,11 @@ DriftCheck Simulation::integrate_first_half(RemovalBox& removal) {
     removal.upper[0] = scene_.screen->length + shift.x();
     removal.lower[2] = -sink_depth_ + shift.z();
     if (!lower_decks_.empty()) {
-      // a multi-deck screen: the box holds every deck; each particle's own deck decides
-      removal.upper[0] = deck_path_.x_end() + shift.x();
-      for (const LowerDeck& d : lower_decks_) {
-        removal.upper[0] = std::max(removal.upper[0], d.path.x_end() + shift.x());
-        removal.lower[2] = d.path.lowest_z() - 2.0 * d.sink_depth + shift.z();
-      }
+      // a multi-deck screen: the box holds every deck, whose last one reaches farthest and lies
+      // lowest (read_lower_decks); each particle's own deck decides (track_deck_levels)
+      const LowerDeck& bottom = lower_decks_.back();
+      removal.upper[0] = bottom.path.x_end() + shift.x();
+      removal.lower[2] = bottom.path.lowest_z() - 2.0 * bottom.sink_depth + shift.z();
       below_a_panel = track_deck_levels(time(), shift);
     } else if (deck_path_.flat()) {
       track_deck_crossings(p, time(), shift.x(), shift.z());

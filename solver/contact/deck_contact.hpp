@@ -22,7 +22,9 @@ namespace screendem {
 struct DeckConstants {
   // the openings' lattice: pitch along x, pitch_y along y (the same for wires); wire_radius: the
   // deck's top (a panel's half thickness)
-  double pitch = 0.0, pitch_y = 0.0, wire_radius = 0.0, length = 0.0, feed_length = 0.0;
+  // plate_length: the feed plate's, behind the deck's start (the config's feed_length on the top
+  // deck, longer on a lower one: it reaches back to the back wall)
+  double pitch = 0.0, pitch_y = 0.0, wire_radius = 0.0, length = 0.0, plate_length = 0.0;
   int wires_across = 0;     // wires along x per period of the width (periodic) or the last index
   int last_cross_wire = 0;  // wires along y at x = i p, i = 0 .. last_cross_wire
   bool periodic_width = true, square_wires = false, cross_wires = true;
@@ -41,6 +43,9 @@ struct DeckConstants {
     std::array<PanelFrame, most> frames{};
     std::array<int, most> last_cross{};
     std::array<double, most> joint_margin{};  // per reach, see deck_contacts
+    // the joint at its end has no cross wire of its own (its length is not a whole number of
+    // pitches): the next panel's first one stands there
+    std::array<bool, most> joint_wire{};
     std::int32_t key_stride = 0;
   } banana;
   std::uint32_t slots = 0;  // spring slots per particle
@@ -59,7 +64,7 @@ struct DeckConstants {
     d.pitch_y = s.pitch_y();
     d.wire_radius = s.top();
     d.length = s.length;
-    d.feed_length = s.feed_length;
+    d.plate_length = s.feed_length;
     d.wires_across = static_cast<int>(std::lround(s.width / d.pitch_y));
     d.last_cross_wire = static_cast<int>(std::floor(s.length / d.pitch * (1.0 + 1e-12)));
     d.periodic_width = s.periodic_width;
@@ -77,20 +82,19 @@ struct DeckConstants {
         d.banana.frames[k] = path.panels[k];
         d.banana.last_cross[k] =
             static_cast<int>(std::floor(path.panels[k].length / d.pitch * (1.0 + 1e-12)));
+        // tan of the turn to the next panel: sin(b - a) / cos(b - a) from both panels' turns
         const PanelFrame& f = path.panels[k];
-        const double to_next = k + 1 < d.banana.count
-                                   ? std::fabs(std::tan(std::atan2(path.panels[k + 1].sin_turn,
-                                                                   path.panels[k + 1].cos_turn) -
-                                                        std::atan2(f.sin_turn, f.cos_turn)))
-                                   : 0.0;
-        d.banana.joint_margin[k] = 2.0 * (std::fabs(f.sin_turn) + to_next) + 1.0;
+        const PanelFrame& g = k + 1 < d.banana.count ? path.panels[k + 1] : f;
+        const double to_next = (g.sin_turn * f.cos_turn - g.cos_turn * f.sin_turn) /
+                               (g.cos_turn * f.cos_turn + g.sin_turn * f.sin_turn);
+        d.banana.joint_margin[k] = 2.0 * (std::fabs(f.sin_turn) + std::fabs(to_next)) + 1.0;
+        d.banana.joint_wire[k] = d.cross_wires && k + 1 < d.banana.count &&
+                                 f.length - d.banana.last_cross[k] * d.pitch > 1e-9 * d.pitch;
       }
       d.banana.key_stride = stride;
       const PanelFrame& first = path.panels[0];
       d.plate_framed = first.origin_z != 0.0 || first.sin_turn != 0.0;
-      // a lower deck's plate reaches back to the back wall (x = -feed_length), whatever its turn
-      if (d.plate_framed && d.feed_length > 0.0)
-        d.feed_length = d.feed_length / first.cos_turn + d.pitch;
+      if (d.plate_framed) d.plate_length = path.plate_length(s.feed_length);
     }
     d.key_offset = key_offset;
     d.key_span = stride * d.banana.count + 8;
@@ -217,7 +221,7 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
 
   // the mesh of one panel: x along it from its start, z above it; its keys offset by `keyed`
   // inlined: a call per particle here cost the flat deck 6-10 % (bench_screen)
-  auto mesh = [&](double x, double z, double length, int last_cross, bool joined,
+  auto mesh = [&](double x, double z, double length, int last_cross, bool joined, bool joint_wire,
                   std::int32_t keyed) __attribute__((always_inline)) {
     if (d.panel) {
       if (z < reach && z > -reach)
@@ -250,22 +254,25 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
     }
     // wires along y at x = i p
     if (d.cross_wires) {
-      const int i_first = std::max(0, static_cast<int>(std::ceil((x - reach) / pitch)));
-      const int i_last = std::min(last_cross, static_cast<int>(std::floor((x + reach) / pitch)));
-      for (int k = i_first; k <= i_last; ++k) {
-        const double wx = k * pitch;
-        const std::int32_t key = 3 * k + 2 + keyed;
+      auto cross_wire = [&](double wx, std::int32_t key) {
         if (d.square_wires)
           touch(key, x - std::clamp(x, wx - rw, wx + rw), 0.0, z - std::clamp(z, -rw, rw), 0.0);
         else
           touch(key, x - wx, 0.0, z, rw);
-      }
+      };
+      const int i_first = std::max(0, static_cast<int>(std::ceil((x - reach) / pitch)));
+      const int i_last = std::min(last_cross, static_cast<int>(std::floor((x + reach) / pitch)));
+      for (int k = i_first; k <= i_last; ++k) cross_wire(k * pitch, 3 * k + 2 + keyed);
+      // a banana panel that is not a whole number of pitches: the next panel's first cross wire,
+      // at the joint, is within reach of a centre that still belongs to this panel (its key the
+      // next panel's, so that the contact goes on across the switch)
+      if (joint_wire && x + reach > length) cross_wire(length, 2 + keyed + d.banana.key_stride);
     }
   };
 
   if constexpr (!Framed) {
     // (well below it, on a lower deck, it touches none)
-    if (deck_z > -2.0 * reach) mesh(deck_x, deck_z, d.length, d.last_cross_wire, false, 0);
+    if (deck_z > -2.0 * reach) mesh(deck_x, deck_z, d.length, d.last_cross_wire, false, false, 0);
   } else {
     // the one panel the centre belongs to (DeckPath::panel_of), in its own frame; well above the
     // panel below it (twice the reach, panel_below) it touches none
@@ -287,23 +294,23 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
       turned = f.sin_turn == 0.0 ? nullptr : &f;
       height = f.height(deck_x, deck_z);
       mesh(f.path(deck_x, deck_z) - f.path_start, height, f.length, d.banana.last_cross[k],
-           k + 1 < d.banana.count, k * d.banana.key_stride);
+           k + 1 < d.banana.count, d.banana.joint_wire[k], k * d.banana.key_stride);
       turned = nullptr;
       height = deck_z;
     }
   }
-  // the feed plate: its top face at the deck's top, from x = -feed_length to 0 (a panel takes over
+  // the feed plate: its top face at the deck's top, from x = -plate_length to 0 (a panel takes over
   // at x = 0, in the same plane)
   if (!d.plate_framed) {
-    if (deck_z < reach && d.feed_length > 0.0 && (d.panel ? deck_x <= 0.0 : deck_x < r))
-      touch(3, deck_x - std::clamp(deck_x, -d.feed_length, 0.0), 0.0, deck_z - rw, 0.0);
+    if (deck_z < reach && d.plate_length > 0.0 && (d.panel ? deck_x <= 0.0 : deck_x < r))
+      touch(3, deck_x - std::clamp(deck_x, -d.plate_length, 0.0), 0.0, deck_z - rw, 0.0);
   } else {  // a lower deck's, in its first panel's frame
     const PanelFrame& f = d.banana.frames[0];
     const double px = f.path(deck_x, deck_z), pz = f.height(deck_x, deck_z);
-    if (pz < reach && pz > -reach && d.feed_length > 0.0 && (d.panel ? px <= 0.0 : px < r)) {
+    if (pz < reach && pz > -reach && d.plate_length > 0.0 && (d.panel ? px <= 0.0 : px < r)) {
       turned = f.sin_turn == 0.0 ? nullptr : &f;
       height = pz;
-      touch(3, px - std::clamp(px, -d.feed_length, 0.0), 0.0, pz - rw, 0.0);
+      touch(3, px - std::clamp(px, -d.plate_length, 0.0), 0.0, pz - rw, 0.0);
       turned = nullptr;
       height = deck_z;
     }

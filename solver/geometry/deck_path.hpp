@@ -119,6 +119,9 @@ struct DeckPath {
     return frame_below(x).height(x, z) < -sink_depth;
   }
   double x_end() const { return panels.empty() ? 0.0 : panels.back().x_end; }
+  // a feed plate behind the deck's start, along its first panel, back to the back wall at
+  // x = -feed_length (a lower deck's is longer when it is turned; the top deck's is feed_length)
+  double plate_length(double feed_length) const { return feed_length / panels.front().cos_turn; }
   // the frame z of the deck's plane at frame x (its panel below x, extended past the ends)
   double surface_z(double x) const {
     const PanelFrame& f = frame_below(x);

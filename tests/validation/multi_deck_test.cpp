@@ -1,8 +1,9 @@
 // Multi-deck screens (issue 18): decks stacked on one vibrating body, the underflow of each falling
 // onto the next. Through the real program: a top deck more open than every particle passes
 // everything to the lower deck, which screens it; every deck keeps an exact mass balance and the
-// products add up to the feed; decks that intersect, are too close for the feed and the stroke,
-// end before the deck above, or are too many are refused at their line.
+// products add up to the feed; a lower banana deck passes through each panel; decks that
+// intersect, are too close for the feed and the stroke, end before the deck above, do not fit the
+// width, are too many, carry clumps or give a length beside their panels are refused at their line.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -29,6 +30,28 @@ std::int64_t units(const nlohmann::json& deck, const char* what) {
   return deck["mass_units"][what].get<std::int64_t>();
 }
 
+// Per deck, exactly: fed = underflow + overflow + escaped + on deck; each deck's feed the
+// underflow of the one above.
+void expect_exact_balances(const nlohmann::json& decks) {
+  for (const auto& d : decks)
+    EXPECT_EQ(units(d, "fed"), units(d, "underflow") + units(d, "overflow") + units(d, "escaped") +
+                                   units(d, "on_deck"))
+        << "deck " << d["deck"];
+  for (std::size_t k = 1; k < decks.size(); ++k)
+    EXPECT_EQ(units(decks[k], "fed"), units(decks[k - 1], "underflow")) << "deck " << k + 1;
+}
+
+// Every pass through a deck (its results folder's events.csv) lies on its path, 0 to length.
+void expect_passes_along(const fs::path& folder, double length) {
+  const auto events = read_csv(folder / "events.csv");
+  const auto kinds = read_csv_text(folder / "events.csv", "kind");
+  for (std::size_t e = 0; e < kinds.size(); ++e)
+    if (kinds[e] == "underflow") {
+      EXPECT_GE(events.at("x_m")[e], 0.0);
+      EXPECT_LE(events.at("x_m")[e], length + 1e-9);
+    }
+}
+
 TEST(MultiDeck, AnOpenTopDeckPassesEverythingToTheLowerDeck) {
   const fs::path& out = double_section_run();
   const auto decks = read_json(out / "summary.json")["decks"];
@@ -45,13 +68,7 @@ TEST(MultiDeck, AnOpenTopDeckPassesEverythingToTheLowerDeck) {
   EXPECT_GT(partition.at("feed_kg")[2], 0.0);
   EXPECT_EQ(partition.at("underflow_kg")[2], 0.0);
   // every pass of the lower deck is on it, along its 0.15 m
-  const auto events = read_csv(out / "results" / "deck_2" / "events.csv");
-  const auto kinds = read_csv_text(out / "results" / "deck_2" / "events.csv", "kind");
-  for (std::size_t e = 0; e < kinds.size(); ++e)
-    if (kinds[e] == "underflow") {
-      EXPECT_GE(events.at("x_m")[e], 0.0);
-      EXPECT_LE(events.at("x_m")[e], 0.15 + 1e-9);
-    }
+  expect_passes_along(out / "results" / "deck_2", 0.15);
 }
 
 TEST(MultiDeck, EveryDeckKeepsAnExactMassBalanceAndTheProductsAddUpToTheFeed) {
@@ -59,13 +76,7 @@ TEST(MultiDeck, EveryDeckKeepsAnExactMassBalanceAndTheProductsAddUpToTheFeed) {
   const auto summary = read_json(out / "summary.json");
   const auto decks = summary["decks"];
   ASSERT_EQ(decks.size(), 2u);
-  // per deck, exactly: fed = underflow + overflow + escaped + on deck; each deck's feed the
-  // underflow of the one above
-  for (const auto& d : decks)
-    EXPECT_EQ(units(d, "fed"), units(d, "underflow") + units(d, "overflow") + units(d, "escaped") +
-                                   units(d, "on_deck"))
-        << "deck " << d["deck"];
-  EXPECT_EQ(units(decks[1], "fed"), units(decks[0], "underflow"));
+  expect_exact_balances(decks);
   // the machine: its feed the top deck's, its underflow the last deck's, its overflow the decks'
   EXPECT_EQ(summary["mass_fed_kg"].get<double>(), decks[0]["mass_fed_kg"].get<double>());
   EXPECT_EQ(summary["mass_underflow_kg"].get<double>(),
@@ -92,6 +103,43 @@ TEST(MultiDeck, EveryDeckKeepsAnExactMassBalanceAndTheProductsAddUpToTheFeed) {
   EXPECT_NEAR(on_decks, summary["mass_on_deck_kg"].get<double>(), 1e-12);
   // the fines hold only what passes 6 mm
   EXPECT_EQ(products.at("fraction_7.5mm")[2], 0.0);
+}
+
+// The double section with its lower deck as a banana deck of two 8 cm panels at 10 and 5 deg.
+std::string with_banana_lower_deck(const std::string& name, bool keep_length) {
+  std::string text = file_text(config_path(double_section));
+  const std::string lower = "length = 0.15\naperture = 0.006";
+  EXPECT_NE(text.find(lower), std::string::npos);
+  if (!keep_length) text.replace(text.find(lower), lower.size(), "aperture = 0.006");
+  const std::string at = "[screen.vibration]";
+  text.insert(text.find(at),
+              "[[decks.panels]]\nlength = 0.08\ninclination_deg = 10.0\n"
+              "[[decks.panels]]\nlength = 0.08\ninclination_deg = 5.0\n\n");
+  return write_config(name, text);
+}
+
+TEST(MultiDeck, ALowerBananaDeckPassesThroughEachPanelAndKeepsItsBalance) {
+  const auto out = fresh_output_dir("double_banana");
+  const auto r = run_screendem({"run", with_banana_lower_deck("double_banana", false), "--out",
+                                out.string(), "--quiet", "--set", "simulation.end_time=1.0",
+                                "--set", "analysis.steady_state=0.5"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto decks = read_json(out / "summary.json")["decks"];
+  ASSERT_EQ(decks.size(), 2u);
+  expect_exact_balances(decks);
+  // both panels of the lower deck pass, and share its window's underflow
+  const auto panels = read_csv(out / "results" / "deck_2" / "panels.csv");
+  double passed[2] = {0, 0}, all = 0.0;
+  for (std::size_t row = 0; row < panels.at("panel").size(); ++row) {
+    passed[static_cast<int>(panels.at("panel")[row])] += panels.at("passed_kg")[row];
+    all += panels.at("passed_kg")[row];
+  }
+  for (double kg : passed) EXPECT_GT(kg, 0.0);
+  double underflow = 0.0;
+  for (const auto& c : decks[1]["size_classes"]) underflow += c["underflow_kg"].get<double>();
+  EXPECT_NEAR(all, underflow, 1e-9 * underflow);
+  // every pass of the lower deck lies on its 0.16 m path
+  expect_passes_along(out / "results" / "deck_2", 0.16);
 }
 
 TEST(MultiDeck, DecksThatDoNotStackAreRefused) {
@@ -121,6 +169,14 @@ TEST(MultiDeck, DecksThatDoNotStackAreRefused) {
   for (int k = 0; k < 3; ++k) five.insert(five.find("[screen.vibration]"), lower);
   expect_refused_at(write_config("decks_five", five), "[[decks]]",
                     "decks: has 4 decks; allowed: 1 to 3 below the top one");
+  // a lower deck's length beside its panels
+  expect_refused_at(with_banana_lower_deck("decks_both", true), "length = 0.15\naperture = 0.006",
+                    "decks.length: is given by [[decks.panels]]");
+  // clumps in the feed of several decks (not supported yet)
+  expect_refused_at(
+      write_config("decks_clumps", file_text(config_path("validation/screen_clumps.toml")) +
+                                       "\n[[decks]]\nspacing = 0.1\nlength = 0.2\n"),
+      "[[decks]]", "decks: a multi-deck screen with clumps in the feed is not supported yet");
   // decks without a screen
   expect_refused_at(write_config("decks_no_screen", file_text(config_path("validation/P1.toml")) +
                                                         "\n[[decks]]\nspacing = 0.1\n"),
