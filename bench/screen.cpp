@@ -61,6 +61,9 @@ int main(int argc, char** argv) {
       100 * neighbour / phases, 100 * contacts / phases, 100 * integration / phases,
       100 * screen / phases);
   std::printf("PSPS %.0f\n", static_cast<double>(sim.particle_steps() - particle_steps) / wall);
+  // (for cycles per particle-step: perf stat of this run minus one with periods = 0)
+  std::printf("particle-steps %lld\n",
+              static_cast<long long>(sim.particle_steps() - particle_steps));
 
   const double walls = after.wall_contacts - before.wall_contacts, pairs = contacts - walls;
   std::printf(

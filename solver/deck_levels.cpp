@@ -17,6 +17,40 @@
 
 namespace screendem {
 
+namespace {
+
+// After the drift, the particles on one deck (level == deck) among all, in one pass that
+// vectorises: entry onto the top deck and where the centre last went below its deck, as
+// track_panel_crossings; true when one of them is past the deck's end or has passed through it.
+template <int Panels>
+bool track_on_deck(ParticleStore& p, const PanelColumns& columns, int deck, double x_end,
+                   double sink_depth, double t, double shift_x, double shift_z) {
+  const PanelColumns c = columns;  // a local copy: no store in the loop can change it
+  const std::size_t first = p.first_owned, n = p.size();
+  const double* __restrict x = p.x.data(), * __restrict z = p.z.data();
+  const std::uint8_t* __restrict level = p.deck_level.data();
+  double* __restrict entry = p.entry_time.data(), * __restrict cross = p.cross_x.data();
+  const bool top = deck == 0;
+  int off = 0;
+#pragma omp simd reduction(| : off)
+  for (std::size_t i = first; i < n; ++i) {
+    const double xd = x[i] - shift_x;
+    int panel;
+    double s, h;
+    locate_on_panels<Panels>(c, xd, z[i] - shift_z, panel, s, h);
+    // (& and | rather than && and ||: no branch, so that the loop vectorises)
+    const bool mine = level[i] == deck;
+    // the top deck is entered at x = 0; a lower one when its particle arrives (track_deck_levels)
+    entry[i] = top & mine & (entry[i] != entry[i]) & (xd >= 0.0) ? t : entry[i];
+    const double below = h < 0.0 ? (cross[i] != cross[i] ? s : cross[i]) : NAN;
+    cross[i] = mine ? below : cross[i];
+    off |= mine & ((xd > x_end) | (h < -sink_depth));
+  }
+  return off != 0;
+}
+
+}  // namespace
+
 void Simulation::set_up_lower_decks(double max_radius, const ScreenLayout& top_layout) {
   if (scene_.lower_decks.empty()) return;
   const std::vector<DeckPath> paths = deck_paths(*scene_.screen, scene_.lower_decks);
@@ -38,17 +72,23 @@ void Simulation::set_up_lower_decks(double max_radius, const ScreenLayout& top_l
 bool Simulation::track_deck_levels(double t, const Eigen::Vector3d& shift) {
   auto& p = particles_;
   const int last = decks() - 1;
-  bool leaves = false;
   passes_.clear();
+  bool off = false;  // some particle is past its deck's end or through it
+  for (int k = 0; k <= last; ++k) {
+    const DeckPath& path = path_of_deck(k);
+    off |= with_panel_count(path.columns.count, [&](auto panels) {
+      return track_on_deck<decltype(panels)::value>(p, path.columns, k, path.x_end(),
+                                                    sink_depth_of_deck(k), t, shift.x(), shift.z());
+    });
+  }
+  if (!off) return false;
+  bool leaves = false;
   for (std::size_t i = p.first_owned; i < p.size(); ++i) {
     const int level = p.deck_level[i];
     const DeckPath& path = path_of_deck(level);
     const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
     const PanelFrame& f = path.frame_below(xd);
     const double s = f.path(xd, zd), h = f.height(xd, zd);
-    // the top deck is entered at x = 0; a lower one when its particle arrives (below)
-    if (std::isnan(p.entry_time[i]) && level == 0 && xd >= 0.0) p.entry_time[i] = t;
-    p.cross_x[i] = h < 0.0 ? (std::isnan(p.cross_x[i]) ? s : p.cross_x[i]) : NAN;
     if (xd > path.x_end()) {  // over this deck's discharge end
       leaves = true;
     } else if (h < -sink_depth_of_deck(level)) {

@@ -330,6 +330,9 @@ class Simulation {
   static constexpr std::uint32_t pair_block = 1024;
   std::vector<ContactSum> block_sums_ = std::vector<ContactSum>(pair_block);
   std::vector<double> wall_overlap_ = std::vector<double>(pair_block);
+  // a block's panel and height over each framed deck (locate_over_deck), per deck of at most four
+  std::vector<std::int32_t> over_panel_ = std::vector<std::int32_t>(4 * pair_block);
+  std::vector<double> over_height_ = std::vector<double>(4 * pair_block);
 };
 
 }  // namespace screendem

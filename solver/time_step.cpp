@@ -85,17 +85,23 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
   wall_contacts<V::friction, V::rolling>(first, last, wall_state, p, wall, wall_overlap_.data(),
                                          sums);
   if constexpr (V::screen) {
-    // a flat deck's lookup, or one through the panels' frames (banana, lower deck), each inlined
-    auto contacts_with = [&](const DeckConstants& d, auto framed, std::uint32_t k,
+    // where the block is over each framed deck (banana, lower decks), all at once
+    for (int j = 0; j < decks(); ++j)
+      if (contacts_of_deck(j).framed)
+        locate_over_deck(contacts_of_deck(j), deck, p, first, n, &over_panel_[j * pair_block],
+                         &over_height_[j * pair_block]);
+    // a flat deck's lookup, or one through the panels' frames, each inlined; j: the deck's level
+    auto contacts_with = [&](const DeckConstants& d, auto framed, std::uint32_t k, int j,
                              std::uint32_t& used) {
-      deck_contacts<V::friction, V::rolling, decltype(framed)::value>(first + k, d, deck, p, wall,
-                                                                      sums[k], used);
+      const std::size_t at = j * pair_block + k;
+      deck_contacts<V::friction, V::rolling, decltype(framed)::value>(
+          first + k, d, deck, p, wall, sums[k], used, over_panel_[at], over_height_[at]);
     };
     // one deck: its kind chosen once per block
     auto one_deck = [&](auto framed) {
       for (std::uint32_t k = 0; k < n; ++k) {
         std::uint32_t used = 0;  // the deck slots that hold a contact of this step
-        contacts_with(deck_, framed, k, used);
+        contacts_with(deck_, framed, k, 0, used);
         release_unused_deck_slots<V::friction>(first + k, deck_.slots, p, used);
       }
     };
@@ -108,9 +114,9 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
         for (int j = std::max(0, level - 1); j <= level; ++j) {
           const DeckConstants& d = contacts_of_deck(j);
           if (d.framed)
-            contacts_with(d, std::true_type{}, k, used);
+            contacts_with(d, std::true_type{}, k, j, used);
           else
-            contacts_with(d, std::false_type{}, k, used);
+            contacts_with(d, std::false_type{}, k, j, used);
         }
         release_unused_deck_slots<V::friction>(first + k, deck_.slots, p, used);
       }

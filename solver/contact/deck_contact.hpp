@@ -41,6 +41,7 @@ struct DeckConstants {
     static constexpr int most = 8;
     int count = 1;
     std::array<PanelFrame, most> frames{};
+    PanelColumns columns;  // the same, for locate_over_deck
     std::array<int, most> last_cross{};
     std::array<double, most> joint_margin{};  // per reach, see deck_contacts
     // the joint at its end has no cross wire of its own (its length is not a whole number of
@@ -91,6 +92,7 @@ struct DeckConstants {
         d.banana.joint_wire[k] = d.cross_wires && k + 1 < d.banana.count &&
                                  f.length - d.banana.last_cross[k] * d.pitch > 1e-9 * d.pitch;
       }
+      d.banana.columns = path.columns;
       d.banana.key_stride = stride;
       const PanelFrame& first = path.panels[0];
       d.plate_framed = first.origin_z != 0.0 || first.sin_turn != 0.0;
@@ -158,19 +160,55 @@ inline void panel_contacts(const DeckConstants& d, double length, int last_cross
   if (d.periodic_width || j + 1 <= d.wires_across) touch(key + 3, 0.0, y - y1, dz);
 }
 
+// Where particles first .. first + n are over a framed deck (d.framed): the panel below each
+// centre by x and the centre's height above it (locate_on_panels), in one vectorised pass before
+// their contacts. Looked up inside the contacts, the answer came late for the branches that wait
+// on it: the banana deck's contacts took 40 % longer than the flat deck's.
+template <int Panels>
+inline void locate_over_panels(const PanelColumns& columns, const double* __restrict x,
+                               const double* __restrict z, double shift_x, double shift_z,
+                               std::uint32_t n, std::int32_t* __restrict panel,
+                               double* __restrict height) {
+  const PanelColumns c = columns;  // a local copy: no store in the loop can change it
+#pragma omp simd
+  for (std::uint32_t k = 0; k < n; ++k) {
+    int below;
+    double path;
+    locate_on_panels<Panels>(c, x[k] - shift_x, z[k] - shift_z, below, path, height[k]);
+    panel[k] = below;
+  }
+}
+
+inline void locate_over_deck(const DeckConstants& d, const DeckState& deck, const ParticleStore& p,
+                             std::uint32_t first, std::uint32_t n, std::int32_t* panel,
+                             double* height) {
+  with_panel_count(d.banana.columns.count, [&](auto panels) {
+    locate_over_panels<decltype(panels)::value>(d.banana.columns, p.x.data() + first,
+                                                p.z.data() + first, deck.shift_x, deck.shift_z, n,
+                                                panel, height);
+  });
+}
+
 // The contacts of particle i with one deck. used (bit q: slot q holds a contact of this step)
 // carries over the decks of a multi-deck screen; release_unused_deck_slots ends the particle's
 // step. Framed: d.framed (the lookup through the panels' frames), a template argument so that
 // each kind of deck gets its own inlined lookup (both in one function made the banana deck's
-// lookup a call per candidate).
+// lookup a call per candidate); below and above: the particle's panel and height over it from
+// locate_over_deck (Framed only).
 template <bool Friction, bool Rolling, bool Framed>
 inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckState& deck,
                           ParticleStore& p, const WallConstants& c, ContactSum& sum,
-                          std::uint32_t& used) {
+                          std::uint32_t& used, std::size_t below = 0, double above = 0.0) {
   const double r = p.radius[i], rw = d.wire_radius, reach = r + rw;
   // position relative to the deck at rest
   const double deck_x = p.x[i] - deck.shift_x, y = p.y[i] - deck.shift_y,
                deck_z = p.z[i] - deck.shift_z;
+  // out of reach of the mesh (below) and of an unframed feed plate (within a reach of z = 0):
+  // nothing to touch, so none of the lookup's set-up either (most of a bed is above its bottom
+  // layer; the set-up cost as much as the lookup)
+  const bool near_plane = deck_z < reach && deck_z > -2.0 * reach;
+  const bool near_mesh = Framed ? above < 2.0 * reach && above > -2.0 * reach : near_plane;
+  if (!near_mesh && !near_plane && !d.plate_framed) return;
   std::int32_t* keys = Friction ? &p.deck_key[i * d.slots] : nullptr;
   double* springs = Friction ? &p.deck_shear[3 * i * d.slots] : nullptr;
   // the panel of a banana deck being looked at (none: the first, whose frame is the deck's), and
@@ -272,15 +310,13 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
 
   if constexpr (!Framed) {
     // (well below it, on a lower deck, it touches none)
-    if (deck_z > -2.0 * reach) mesh(deck_x, deck_z, d.length, d.last_cross_wire, false, false, 0);
+    if (near_mesh) mesh(deck_x, deck_z, d.length, d.last_cross_wire, false, false, 0);
   } else {
     // the one panel the centre belongs to (DeckPath::panel_of), in its own frame; well above the
     // panel below it (twice the reach, panel_below) it touches none
     const auto count = static_cast<std::size_t>(d.banana.count);
-    const std::size_t below = panel_below(d.banana.frames, count, deck_x);
     const PanelFrame& under = d.banana.frames[below];
-    const double above = under.height(deck_x, deck_z);
-    if (above < 2.0 * reach && above > -2.0 * reach) {
+    if (near_mesh) {
       // within two reaches of the panel and away from its joints it is that panel's (panel_of's
       // answer, found without a search): its start is behind the centre if x - origin_x >
       // 2 reach |sin turn|, the next panel's ahead if x_end - x > 2 reach (|sin turn| +

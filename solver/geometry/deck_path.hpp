@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 namespace screendem {
@@ -45,8 +46,10 @@ struct PanelFrame {
 // this one's times the cosine of the turn between them (at least half: turns are below 60 deg).
 template <class Frames>
 std::size_t panel_below(const Frames& frames, std::size_t count, double x) {
+  // the count of panel ends behind x (they increase): no branch on x, which the contacts of a
+  // bed across a joint would mispredict
   std::size_t k = 0;
-  while (k + 1 < count && x > frames[k].x_end) ++k;
+  for (std::size_t j = 0; j + 1 < count; ++j) k += x > frames[j].x_end;
   return k;
 }
 
@@ -67,6 +70,53 @@ struct PanelColumns {
   int count = 0;
   std::array<double, most> x_end{}, origin_x{}, origin_z{}, cos_turn{}, sin_turn{}, path_start{};
 };
+
+// The panel below frame x (panel_below: the count of panel ends behind x) and a point's path
+// length and height above it, as Panels - 1 blends of broadcast values: no search and no gather,
+// so that a loop over many particles vectorises. Panels: the deck's count (with_panel_count).
+template <int Panels>
+inline void locate_on_panels(const PanelColumns& c, double x, double z, int& panel, double& path,
+                             double& height) {
+  double k = 0.0;  // (a double: blends of one width vectorise, an int among doubles did not)
+  double origin_x = c.origin_x[0], origin_z = c.origin_z[0], cos_turn = c.cos_turn[0],
+         sin_turn = c.sin_turn[0], path_start = c.path_start[0];
+  for (int j = 1; j < Panels; ++j) {
+    const bool past = x > c.x_end[j - 1];
+    k = past ? j : k;
+    origin_x = past ? c.origin_x[j] : origin_x, origin_z = past ? c.origin_z[j] : origin_z;
+    cos_turn = past ? c.cos_turn[j] : cos_turn, sin_turn = past ? c.sin_turn[j] : sin_turn;
+    path_start = past ? c.path_start[j] : path_start;
+  }
+  // PanelFrame::path and height, term by term
+  const double dx = x - origin_x, dz = z - origin_z;
+  panel = static_cast<int>(k);
+  path = path_start + dx * cos_turn + dz * sin_turn;
+  height = dz * cos_turn - dx * sin_turn;
+}
+
+// f(std::integral_constant<int, count>{}) for a count of 1 .. PanelColumns::most panels.
+template <class F>
+decltype(auto) with_panel_count(int count, F&& f) {
+  static_assert(PanelColumns::most == 8);
+  switch (count) {
+    case 1:
+      return f(std::integral_constant<int, 1>{});
+    case 2:
+      return f(std::integral_constant<int, 2>{});
+    case 3:
+      return f(std::integral_constant<int, 3>{});
+    case 4:
+      return f(std::integral_constant<int, 4>{});
+    case 5:
+      return f(std::integral_constant<int, 5>{});
+    case 6:
+      return f(std::integral_constant<int, 6>{});
+    case 7:
+      return f(std::integral_constant<int, 7>{});
+    default:
+      return f(std::integral_constant<int, 8>{});
+  }
+}
 
 struct DeckPath {
   std::vector<PanelFrame> panels;
