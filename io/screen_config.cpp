@@ -301,12 +301,12 @@ void read_feed(TomlReader& r, Scene& s) {
 }
 
 void read_lower_decks(TomlReader& top, toml::array& list, Scene& s) {
-  constexpr std::size_t most = 3;
+  constexpr std::size_t most = Scene::most_lower_decks;
   if (list.empty()) return;
   if (list.size() > most)
     top.fail("decks", fmt::format("has {} decks; allowed: 1 to {} below the top one ([screen]'s), "
-                                  "2 to 4 decks in all",
-                                  list.size(), most));
+                                  "2 to {} decks in all",
+                                  list.size(), most, most + 1));
   if (s.feed)
     for (const SizeClass& c : s.feed->classes)
       if (c.shape >= 0)

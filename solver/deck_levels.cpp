@@ -4,8 +4,9 @@
 // (both records, the same time), and the particle goes on to the next deck, whose residence time
 // starts then. The last deck's passes are the fines product; each deck's overflow leaves past its
 // discharge end. The machine's balance counts what leaves the scene; each deck's is in its record.
-// How a particle leaves and the statistics samples along the panels are this file's rule for every
-// screen (a one-deck screen's particles all stay on deck 0).
+// How a particle leaves is this file's rule for every screen; the passes after the drift and the
+// statistics samples along the panels are for banana and multi-deck screens (a one-deck screen's
+// particles all stay on deck 0; a flat one keeps integrator.hpp's track_deck_crossings).
 
 #include <algorithm>
 #include <cmath>
@@ -20,9 +21,12 @@ namespace screendem {
 namespace {
 
 // After the drift, the particles on one deck (level == deck) among all, in one pass that
-// vectorises: entry onto the top deck and where the centre last went below its deck, as
-// track_panel_crossings; true when one of them is past the deck's end or has passed through it.
-template <int Panels>
+// vectorises: entry onto the top deck and where the centre last went below its deck (the path
+// length along the panel below it), as track_deck_crossings does for a flat deck; true when one
+// of them is past the deck's end or has passed through it. OnlyDeck: a one-deck (banana) screen,
+// whose particles are all on it: the deck bytes are not read (among doubles they made the loop
+// twice as slow).
+template <int Panels, bool OnlyDeck>
 bool track_on_deck(ParticleStore& p, const PanelColumns& columns, int deck, double x_end,
                    double sink_depth, double t, double shift_x, double shift_z) {
   const PanelColumns c = columns;  // a local copy: no store in the loop can change it
@@ -39,7 +43,7 @@ bool track_on_deck(ParticleStore& p, const PanelColumns& columns, int deck, doub
     double s, h;
     locate_on_panels<Panels>(c, xd, z[i] - shift_z, panel, s, h);
     // (& and | rather than && and ||: no branch, so that the loop vectorises)
-    const bool mine = level[i] == deck;
+    const bool mine = OnlyDeck || level[i] == deck;
     // the top deck is entered at x = 0; a lower one when its particle arrives (track_deck_levels)
     entry[i] = top & mine & (entry[i] != entry[i]) & (xd >= 0.0) ? t : entry[i];
     const double below = h < 0.0 ? (cross[i] != cross[i] ? s : cross[i]) : NAN;
@@ -77,8 +81,12 @@ bool Simulation::track_deck_levels(double t, const Eigen::Vector3d& shift) {
   for (int k = 0; k <= last; ++k) {
     const DeckPath& path = path_of_deck(k);
     off |= with_panel_count(path.columns.count, [&](auto panels) {
-      return track_on_deck<decltype(panels)::value>(p, path.columns, k, path.x_end(),
-                                                    sink_depth_of_deck(k), t, shift.x(), shift.z());
+      constexpr int count = decltype(panels)::value;
+      return last == 0
+                 ? track_on_deck<count, true>(p, path.columns, k, path.x_end(),
+                                              sink_depth_of_deck(k), t, shift.x(), shift.z())
+                 : track_on_deck<count, false>(p, path.columns, k, path.x_end(),
+                                               sink_depth_of_deck(k), t, shift.x(), shift.z());
     });
   }
   if (!off) return false;

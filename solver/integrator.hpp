@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstddef>
 
-#include "geometry/deck_path.hpp"
 #include "particles/particle_store.hpp"
 
 namespace screendem {
@@ -96,38 +95,6 @@ inline DriftCheck check_drift(const ParticleStore& p, double rebuild_distance2,
     not_finite |= !(std::fabs(x[i] + y[i] + z[i]) < INFINITY);
   }
   return {moved_far != 0, outside != 0, not_finite != 0};
-}
-
-// A banana deck's version of track_deck_crossings: the path length s along the panel below the
-// centre (by x, DeckPath::passed) for x, the height above it for z; true when a centre is below it
-// by more than sink_depth (it has passed: the removal box only knows the lowest panel).
-template <int Panels>
-inline bool track_panel_crossings(ParticleStore& p, const PanelColumns& columns, double t,
-                                  double shift_x, double shift_z, double sink_depth) {
-  const PanelColumns c = columns;  // a local copy: no store in the loop can change it
-  const std::size_t first = p.first_owned, n = p.size();
-  const double* __restrict x = p.x.data(), * __restrict z = p.z.data();
-  double* __restrict entry = p.entry_time.data(), * __restrict cross = p.cross_x.data();
-  int below = 0;
-#pragma omp simd reduction(| : below)
-  for (std::size_t i = first; i < n; ++i) {
-    const double xd = x[i] - shift_x;
-    int panel;
-    double s, h;
-    locate_on_panels<Panels>(c, xd, z[i] - shift_z, panel, s, h);
-    // the first panel starts at x = 0: s >= 0 there is x >= 0, as on a flat deck
-    entry[i] = entry[i] != entry[i] && xd >= 0.0 ? t : entry[i];
-    cross[i] = h < 0.0 ? (cross[i] != cross[i] ? s : cross[i]) : NAN;
-    below |= h < -sink_depth;
-  }
-  return below != 0;
-}
-
-inline bool track_panel_crossings(ParticleStore& p, const DeckPath& path, double t, double shift_x,
-                                  double shift_z, double sink_depth) {
-  return with_panel_count(path.columns.count, [&](auto panels) {
-    return track_panel_crossings<panels()>(p, path.columns, t, shift_x, shift_z, sink_depth);
-  });
 }
 
 // Screen scenes, after the drift: the time a particle first crosses x = 0 (its entry onto the mesh)

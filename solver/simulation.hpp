@@ -192,10 +192,10 @@ class Simulation {
   // Adds a balance sample and a statistics sample.
   void sample_screen();
   // The deck each particle is on (solver/deck_levels.cpp). A multi-deck screen: the decks below
-  // the top one; after the drift, each particle's passes through the deck it is on (recorded on
-  // both decks) and whether one leaves the scene. Every screen: how particle i leaves (and, off a
-  // banana deck or several, whether it does where the removal box cannot see it); each deck's
-  // statistics sample along its panels (banana and multi-deck screens).
+  // the top one. A banana or multi-deck screen: after the drift, each particle's crossings of the
+  // deck it is on and its passes through it (recorded on both decks), true when one is off its
+  // deck; each deck's statistics sample along its panels. Every screen: how particle i leaves
+  // (and, off a banana deck or several, whether it does where the removal box cannot see it).
   void set_up_lower_decks(double max_radius, const ScreenLayout& top_layout);
   bool track_deck_levels(double t, const Eigen::Vector3d& shift);
   bool leaves_its_deck(std::size_t i, const Eigen::Vector3d& shift) const;
@@ -330,9 +330,10 @@ class Simulation {
   static constexpr std::uint32_t pair_block = 1024;
   std::vector<ContactSum> block_sums_ = std::vector<ContactSum>(pair_block);
   std::vector<double> wall_overlap_ = std::vector<double>(pair_block);
-  // a block's panel and height over each framed deck (locate_over_deck), per deck of at most four
-  std::vector<std::int32_t> over_panel_ = std::vector<std::int32_t>(4 * pair_block);
-  std::vector<double> over_height_ = std::vector<double>(4 * pair_block);
+  // a block's panel and height over each framed deck (locate_over_deck), pair_block per deck
+  static constexpr std::size_t most_decks = 1 + Scene::most_lower_decks;
+  std::vector<std::int32_t> over_panel_ = std::vector<std::int32_t>(most_decks * pair_block);
+  std::vector<double> over_height_ = std::vector<double>(most_decks * pair_block);
 };
 
 }  // namespace screendem

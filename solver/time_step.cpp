@@ -190,32 +190,28 @@ DriftCheck Simulation::integrate_first_half(RemovalBox& removal) {
   kick_drift(p, dt_, gx, gy, gz);
   if (!bodies_.empty()) bodies_first_half(gx, gy, gz);  // members follow their bodies
   ++step_;
-  bool below_a_panel = false;  // of a banana deck, whose later panels the box cannot follow
+  bool off_its_deck = false;  // a particle off its deck where the box cannot see it
   if constexpr (V::screen) {
     // the sinks move with the deck: overflow past x = L, underflow below the deck
     const Eigen::Vector3d shift = deck_motion_.displacement(time());
     removal.upper[0] = scene_.screen->length + shift.x();
     removal.lower[2] = -sink_depth_ + shift.z();
-    if (!lower_decks_.empty()) {
-      // a multi-deck screen: the box holds every deck, whose last one reaches farthest and lies
-      // lowest (read_lower_decks); each particle's own deck decides (track_deck_levels)
-      const LowerDeck& bottom = lower_decks_.back();
-      removal.upper[0] = bottom.path.x_end() + shift.x();
-      removal.lower[2] = bottom.path.lowest_z() - 2.0 * bottom.sink_depth + shift.z();
-      below_a_panel = track_deck_levels(time(), shift);
-    } else if (deck_path_.flat()) {
+    if (deck_path_.flat() && lower_decks_.empty()) {
       track_deck_crossings(p, time(), shift.x(), shift.z());
     } else {
-      removal.upper[0] = deck_path_.x_end() + shift.x();
-      // below every point not yet passed (a later panel's height is at most its z over cos 60)
-      removal.lower[2] = deck_path_.lowest_z() - 2.0 * sink_depth_ + shift.z();
-      below_a_panel =
-          track_panel_crossings(p, deck_path_, time(), shift.x(), shift.z(), sink_depth_);
+      // a banana deck or several decks: the box holds every deck, whose last one reaches
+      // farthest and lies lowest (read_lower_decks; a later panel's height is at most its z over
+      // cos 60); each particle's own deck and panel decide (track_deck_levels)
+      const int bottom = decks() - 1;
+      removal.upper[0] = path_of_deck(bottom).x_end() + shift.x();
+      removal.lower[2] =
+          path_of_deck(bottom).lowest_z() - 2.0 * sink_depth_of_deck(bottom) + shift.z();
+      off_its_deck = track_deck_levels(time(), shift);
     }
   }
   const double rebuild_distance2 = 0.25 * search_.skin() * search_.skin();
   DriftCheck drift = check_drift(p, rebuild_distance2, removal.lower, removal.upper);
-  drift.outside |= below_a_panel;
+  drift.outside |= off_its_deck;
   particle_steps_ += static_cast<std::int64_t>(n - first_owned);
   if (drift.not_finite)
     for (std::size_t i = first_owned; i < n; ++i)

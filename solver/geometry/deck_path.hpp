@@ -36,11 +36,6 @@ struct PanelFrame {
   }
 };
 
-// The one panel of frames[0 .. count) a point belongs to: the last one whose start it is past,
-// along that panel (before the deck the first). Above a joint of panels that get flatter (a
-// valley) the wedge between the two panels' normals goes to the earlier one, whose end is then its
-// nearest point; at the switch both panels' nearest point is the joint, so a contact moves over
-// continuously. (Steeper later panels, a ridge, are refused: there the rule would be wrong.)
 // The panel whose frame-x range holds x (the first before the deck, the last after it). Above a
 // valley joint the panel a point belongs to is this one or a neighbour, whose height is at least
 // this one's times the cosine of the turn between them (at least half: turns are below 60 deg).
@@ -53,6 +48,11 @@ std::size_t panel_below(const Frames& frames, std::size_t count, double x) {
   return k;
 }
 
+// The one panel of frames[0 .. count) a point belongs to: the last one whose start it is past,
+// along that panel (before the deck the first). Above a joint of panels that get flatter (a
+// valley) the wedge between the two panels' normals goes to the earlier one, whose end is then its
+// nearest point; at the switch both panels' nearest point is the joint, so a contact moves over
+// continuously. (Steeper later panels, a ridge, are refused: there the rule would be wrong.)
 // below: panel_below(frames, count, x), which the caller has already.
 template <class Frames>
 std::size_t panel_of(const Frames& frames, std::size_t count, std::size_t below, double x,

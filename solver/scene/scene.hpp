@@ -104,6 +104,7 @@ struct Scene {
   // [[decks]]: a multi-deck screen's decks below the top one (screen), top to bottom; each has the
   // machine's width, feed plate and stroke and its own mesh, panels, inclination and spacing
   std::vector<ScreenSpec> lower_decks;
+  static constexpr std::size_t most_lower_decks = 3;  // 2 to 4 decks in all
   // a screen's decks, top to bottom: deck(0) is screen, deck(k) lower_decks[k - 1]
   std::size_t decks() const { return screen ? 1 + lower_decks.size() : 0; }
   const ScreenSpec& deck(std::size_t k) const { return k == 0 ? *screen : lower_decks[k - 1]; }
