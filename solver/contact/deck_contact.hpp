@@ -44,8 +44,7 @@ struct DeckConstants {
     PanelColumns columns;  // the same, for locate_over_deck
     std::array<int, most> last_cross{};
     std::array<double, most> joint_margin{};  // per reach, see deck_contacts
-    // the joint at its end has no cross wire of its own (its length is not a whole number of
-    // pitches): the next panel's first one stands there
+    // the cross wire at the joint with the next panel is that panel's first (DeckConstants::of)
     std::array<bool, most> joint_wire{};
     std::int32_t key_stride = 0;
   } banana;
@@ -81,16 +80,21 @@ struct DeckConstants {
       d.banana.count = static_cast<int>(path.panels.size());
       for (int k = 0; k < d.banana.count; ++k) {
         d.banana.frames[k] = path.panels[k];
-        d.banana.last_cross[k] =
-            static_cast<int>(std::floor(path.panels[k].length / d.pitch * (1.0 + 1e-12)));
-        // tan of the turn to the next panel: sin(b - a) / cos(b - a) from both panels' turns
+        // a joined panel's cross wire at its end (a whole number of pitches) is the next
+        // panel's first: seen from either panel under that one's key, so that a contact with it
+        // keeps its spring across the switch (joint_wire; a slotted panel keeps its end bar)
         const PanelFrame& f = path.panels[k];
-        const PanelFrame& g = k + 1 < d.banana.count ? path.panels[k + 1] : f;
+        const bool joined = k + 1 < d.banana.count;
+        int last_cross = static_cast<int>(std::floor(f.length / d.pitch * (1.0 + 1e-12)));
+        d.banana.joint_wire[k] = joined && d.cross_wires && !d.panel;
+        if (d.banana.joint_wire[k] && f.length - last_cross * d.pitch <= 1e-9 * d.pitch)
+          --last_cross;
+        d.banana.last_cross[k] = last_cross;
+        // tan of the turn to the next panel: sin(b - a) / cos(b - a) from both panels' turns
+        const PanelFrame& g = joined ? path.panels[k + 1] : f;
         const double to_next = (g.sin_turn * f.cos_turn - g.cos_turn * f.sin_turn) /
                                (g.cos_turn * f.cos_turn + g.sin_turn * f.sin_turn);
         d.banana.joint_margin[k] = 2.0 * (std::fabs(f.sin_turn) + std::fabs(to_next)) + 1.0;
-        d.banana.joint_wire[k] = d.cross_wires && k + 1 < d.banana.count &&
-                                 f.length - d.banana.last_cross[k] * d.pitch > 1e-9 * d.pitch;
       }
       d.banana.columns = path.columns;
       d.banana.key_stride = stride;
@@ -301,9 +305,9 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
       const int i_first = std::max(0, static_cast<int>(std::ceil((x - reach) / pitch)));
       const int i_last = std::min(last_cross, static_cast<int>(std::floor((x + reach) / pitch)));
       for (int k = i_first; k <= i_last; ++k) cross_wire(k * pitch, 3 * k + 2 + keyed);
-      // a banana panel that is not a whole number of pitches: the next panel's first cross wire,
-      // at the joint, is within reach of a centre that still belongs to this panel (its key the
-      // next panel's, so that the contact goes on across the switch)
+      // a banana panel's joint: the next panel's first cross wire, within reach of a centre that
+      // still belongs to this panel (its key the next panel's, so that the contact goes on
+      // across the switch)
       if (joint_wire && x + reach > length) cross_wire(length, 2 + keyed + d.banana.key_stride);
     }
   };

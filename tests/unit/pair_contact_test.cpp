@@ -222,5 +222,54 @@ TEST(DeckContact, ARoundWireOfAMovingDeckPushesAlongTheLineOfCentres) {
   EXPECT_NEAR(s.fz, fn * nz, 1e-12);
 }
 
+// A banana deck's joint (two 12 cm panels, ten pitches each, at 20 and 10 deg): a sphere on the
+// cross wire where they meet touches it under one key whether its centre belongs to the panel
+// before the joint or the one after, so that the contact keeps its friction spring across the
+// switch of panels. The switch is on the bisector of the panels' normals (DeckPath::panel_of).
+TEST(DeckContact, TheWireAtABananaJointIsOneContactFromEitherPanel) {
+  ScreenSpec screen;
+  screen.aperture = 0.01, screen.wire_diameter = 0.002, screen.width = 0.12;
+  screen.length = 0.24;
+  screen.inclination_deg = 20.0;
+  screen.panels = {{0.12, 20.0}, {0.12, 10.0}};
+  const DeckPath path = screen.path();
+  const double r = 0.004, rw = screen.wire_radius();
+  const std::uint32_t slots = DeckConstants::slots_for(screen, r);
+  const DeckConstants deck = DeckConstants::of(screen, slots, path, 0);
+  const PanelFrame& after = path.panels[1];
+  const double half_turn = 0.5 * std::atan2(after.sin_turn, after.cos_turn);
+  // along the bisector's normal from the joint, d; along the bisector, e (the switch at e*)
+  const double d = r + rw - 1e-4, switch_at = -d * std::tan(half_turn);
+  std::vector<std::int32_t> keys[2];
+  std::size_t belongs[2] = {9, 9};
+  for (int side = 0; side < 2; ++side) {
+    const double e = switch_at + (side == 0 ? -1e-5 : 1e-5);
+    ParticleStore p;
+    p.deck_slots = slots;
+    p.resize(1);
+    p.x = {after.origin_x - d * std::sin(half_turn) + e * std::cos(half_turn)};
+    p.y = {0.5 * screen.pitch_y()};  // halfway between two wires along x: out of their reach
+    p.z = {after.origin_z + d * std::cos(half_turn) + e * std::sin(half_turn)};
+    p.radius = {r};
+    belongs[side] = panel_of(path.panels, 2, panel_below(path.panels, 2, p.x[0]), p.x[0], p.z[0]);
+    ContactSum s;
+    std::uint32_t used = 0;
+    const DeckState at_rest = DeckState::at(screen.motion, 0.0);
+    std::int32_t panel = -1;
+    double height = 0.0;
+    locate_over_deck(deck, at_rest, p, 0, 1, &panel, &height);
+    deck_contacts<true, false, true>(0, deck, at_rest, p,
+                                     WallConstants{ContactLaw{1e5, 0.5, 2e4, 0.5, 0.0}, 1e-6}, s,
+                                     used, panel, height);
+    for (std::uint32_t q = 0; q < slots; ++q)
+      if (p.deck_key[q] != 0) keys[side].push_back(p.deck_key[q]);
+    EXPECT_GT(s.fz, 0.0) << "side " << side;
+  }
+  EXPECT_EQ(belongs[0], 0u);  // before the switch, on the first panel
+  EXPECT_EQ(belongs[1], 1u);
+  ASSERT_EQ(keys[0].size(), 1u);
+  EXPECT_EQ(keys[0], keys[1]);
+}
+
 }  // namespace
 }  // namespace screendem
