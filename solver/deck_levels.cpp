@@ -9,6 +9,7 @@
 // particles all stay on deck 0; a flat one keeps integrator.hpp's track_deck_crossings).
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -20,35 +21,54 @@ namespace screendem {
 
 namespace {
 
-// After the drift, the particles on one deck (level == deck) among all, in one pass that
-// vectorises: entry onto the top deck and where the centre last went below its deck (the path
-// length along the panel below it), as track_deck_crossings does for a flat deck; true when one
-// of them is past the deck's end or has passed through it. OnlyDeck: a one-deck (banana) screen,
-// whose particles are all on it: the deck bytes are not read (among doubles they made the loop
-// twice as slow).
-template <int Panels, bool OnlyDeck>
-bool track_on_deck(ParticleStore& p, const PanelColumns& columns, int deck, double x_end,
-                   double sink_depth, double t, double shift_x, double shift_z) {
-  const PanelColumns c = columns;  // a local copy: no store in the loop can change it
+// Every deck's panels, end and sink depth, for one pass over the particles of all decks. level[d]
+// is d, but read at run time: with the levels as constants the compiler turned the choice between
+// two decks' values into an indexed load, and the loop did not vectorise.
+struct DeckStackColumns {
+  static constexpr int most = Scene::most_lower_decks + 1;
+  std::array<PanelColumns, most> decks{};
+  std::array<double, most> x_end{}, sink_depth{};
+  std::array<int, most> level{};
+};
+
+// After the drift, every particle on its own deck in one pass that vectorises: entry onto the
+// top deck and where the centre last went below its deck (the path length along the panel below
+// it), as track_deck_crossings does for a flat deck; true when one of them is past its deck's end
+// or has passed through it. Each deck's locate_on_panels is computed for every particle and the
+// particle's own is kept (cheaper than a pass per deck). Decks: the screen's count (1: a banana
+// screen, whose particles are all on the top deck: the deck bytes are not read); Panels: the
+// most of any deck (a deck with fewer has x_end = +inf past its last, so nothing is past those).
+template <int Decks, int Panels>
+bool track_on_decks(ParticleStore& p, const DeckStackColumns& columns, double t, double shift_x,
+                    double shift_z) {
+  const DeckStackColumns c = columns;  // a local copy: no store in the loop can change it
+  int level_of_deck[Decks];
+  for (int d = 0; d < Decks; ++d) level_of_deck[d] = c.level[d];
   const std::size_t first = p.first_owned, n = p.size();
   const double* __restrict x = p.x.data(), * __restrict z = p.z.data();
-  const std::uint8_t* __restrict level = p.deck_level.data();
+  const std::uint8_t* __restrict level_of = p.deck_level.data();
   double* __restrict entry = p.entry_time.data(), * __restrict cross = p.cross_x.data();
-  const bool top = deck == 0;
   int off = 0;
 #pragma omp simd reduction(| : off)
   for (std::size_t i = first; i < n; ++i) {
-    const double xd = x[i] - shift_x;
-    int panel;
-    double s, h;
-    locate_on_panels<Panels>(c, xd, z[i] - shift_z, panel, s, h);
-    // (& and | rather than && and ||: no branch, so that the loop vectorises)
-    const bool mine = OnlyDeck || level[i] == deck;
+    const int level = Decks == 1 ? 0 : level_of[i];
+    const double xd = x[i] - shift_x, zd = z[i] - shift_z;
+    double s = 0.0, h = 0.0;
+    bool out = false;  // past its deck's end or through it
+    for (int d = 0; d < Decks; ++d) {
+      int panel;
+      double s_d, h_d;
+      locate_on_panels<Panels>(c.decks[d], xd, zd, panel, s_d, h_d);
+      // (& and | rather than && and ||: no branch, so that the loop vectorises)
+      const bool mine = Decks == 1 || level == level_of_deck[d];
+      s = mine ? s_d : s;
+      h = mine ? h_d : h;
+      out |= mine & ((xd > c.x_end[d]) | (h_d < -c.sink_depth[d]));
+    }
     // the top deck is entered at x = 0; a lower one when its particle arrives (track_deck_levels)
-    entry[i] = top & mine & (entry[i] != entry[i]) & (xd >= 0.0) ? t : entry[i];
-    const double below = h < 0.0 ? (cross[i] != cross[i] ? s : cross[i]) : NAN;
-    cross[i] = mine ? below : cross[i];
-    off |= mine & ((xd > x_end) | (h < -sink_depth));
+    entry[i] = (level == level_of_deck[0]) & (entry[i] != entry[i]) & (xd >= 0.0) ? t : entry[i];
+    cross[i] = h < 0.0 ? (cross[i] != cross[i] ? s : cross[i]) : NAN;
+    off |= out;
   }
   return off != 0;
 }
@@ -77,18 +97,34 @@ bool Simulation::track_deck_levels(double t, const Eigen::Vector3d& shift) {
   auto& p = particles_;
   const int last = decks() - 1;
   passes_.clear();
-  bool off = false;  // some particle is past its deck's end or through it
+  DeckStackColumns columns;
+  int panels = 1;
   for (int k = 0; k <= last; ++k) {
     const DeckPath& path = path_of_deck(k);
-    off |= with_panel_count(path.columns.count, [&](auto panels) {
-      constexpr int count = decltype(panels)::value;
-      return last == 0
-                 ? track_on_deck<count, true>(p, path.columns, k, path.x_end(),
-                                              sink_depth_of_deck(k), t, shift.x(), shift.z())
-                 : track_on_deck<count, false>(p, path.columns, k, path.x_end(),
-                                               sink_depth_of_deck(k), t, shift.x(), shift.z());
-    });
+    PanelColumns& c = columns.decks[k];
+    c = path.columns;
+    for (int j = c.count - 1; j < PanelColumns::most; ++j)
+      c.x_end[j] = std::numeric_limits<double>::infinity();
+    columns.x_end[k] = path.x_end();
+    columns.sink_depth[k] = sink_depth_of_deck(k);
+    columns.level[k] = k;
+    panels = std::max(panels, c.count);
   }
+  // some particle is past its deck's end or through it
+  const bool off = with_panel_count(panels, [&](auto most_panels) {
+    constexpr int count = decltype(most_panels)::value;
+    switch (last) {
+      case 0:
+        return track_on_decks<1, count>(p, columns, t, shift.x(), shift.z());
+      case 1:
+        return track_on_decks<2, count>(p, columns, t, shift.x(), shift.z());
+      case 2:
+        return track_on_decks<3, count>(p, columns, t, shift.x(), shift.z());
+      default:
+        static_assert(DeckStackColumns::most == 4);
+        return track_on_decks<4, count>(p, columns, t, shift.x(), shift.z());
+    }
+  });
   if (!off) return false;
   bool leaves = false;
   for (std::size_t i = p.first_owned; i < p.size(); ++i) {

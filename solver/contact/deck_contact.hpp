@@ -211,8 +211,13 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
   // nothing to touch, so none of the lookup's set-up either (most of a bed is above its bottom
   // layer; the set-up cost as much as the lookup)
   const bool near_plane = deck_z < reach && deck_z > -2.0 * reach;
-  const bool near_mesh = Framed ? above < 2.0 * reach && above > -2.0 * reach : near_plane;
-  if (!near_mesh && !near_plane && !d.plate_framed) return;
+  // (over a banana deck a centre within two reaches of its panel may touch the next panel's wires
+  // at a joint; a deck of one panel has no joint, and a centre a reach above it touches nothing)
+  const double up = d.banana.count > 1 ? 2.0 * reach : reach;
+  const bool near_mesh = Framed ? above < up && above > -2.0 * reach : near_plane;
+  // a lower deck's plate lies in its first panel's plane: over that panel, out of the mesh's
+  // reach is out of the plate's
+  if (!near_mesh && (d.plate_framed ? below == 0 : !near_plane)) return;
   std::int32_t* keys = Friction ? &p.deck_key[i * d.slots] : nullptr;
   double* springs = Friction ? &p.deck_shear[3 * i * d.slots] : nullptr;
   // the panel of a banana deck being looked at (none: the first, whose frame is the deck's), and
