@@ -28,6 +28,7 @@ struct FitOptions {
   bool json = false;
   std::optional<double> deck_length;  // predict for a deck of this length, m
   std::optional<double> fit_length;   // fit the spatial models on x <= this only, m
+  int deck = 1;                       // which deck of a multi-deck screen, from 1 at the top
 };
 
 // How a study's runs are run: `study` and `accuracy` (whose sweep is a study) share these options.
@@ -70,10 +71,10 @@ int run_command(const RunOptions& options);
 int study_command(const StudyOptions& options);
 // Exit code 0, or 2 on bad input (a message on stderr).
 int fit_command(const FitOptions& options);
-// analysis.fit = true: fits the finished run in `out` (fit.json, fit/*.csv) and says in one line
-// which models came first (unless quiet), or why there was nothing to fit (the run itself has
-// succeeded).
-void fit_after_run(const std::string& out, bool quiet);
+// analysis.fit = true: fits every deck of the finished run in `out` (fit.json, fit/*.csv; a lower
+// deck's in its results folder) and says in one line per deck which models came first (unless
+// quiet), or why there was nothing to fit (the run itself has succeeded).
+void fit_after_run(const std::string& out, bool quiet, std::size_t decks);
 int check_command(const CheckOptions& options);
 // The accuracy sweep run as a study (its exit codes), then accuracy.csv and the table.
 int accuracy_command(const AccuracyOptions& options);

@@ -65,6 +65,9 @@ int main(int argc, char** argv) {
                       "predict R_i and the partition numbers for a deck of this length, m");
   fit_cmd->add_option("--fit-length", fit.fit_length,
                       "fit the spatial models on x <= this only, m (default: the whole deck)");
+  fit_cmd->add_option("--deck", fit.deck,
+                      "the deck of a multi-deck screen, from 1 at the top (default 1); a lower "
+                      "deck's fit goes into its results folder, results/deck_K");
 
   StudyOptions study;
   auto* study_cmd = app.add_subcommand(

@@ -392,7 +392,8 @@ int run_command(const RunOptions& options) {
       }
     }
     write_atomically(out / "summary.json", [&](std::ostream& s) { s << summary.dump(2) << "\n"; });
-    if (!records.empty() && scene.analysis.fit && exit_code == 0) fit_after_run(out, options.quiet);
+    if (!records.empty() && scene.analysis.fit && exit_code == 0)
+      fit_after_run(out, options.quiet, records.size());
     if (!options.quiet)
       std::fprintf(stderr, "screendem: %lld steps in %.2f s (%.3g PSPS); results in %s\n",
                    static_cast<long long>(sim.step()), wall,

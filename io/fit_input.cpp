@@ -7,6 +7,7 @@
 
 #include "io/config_error.hpp"
 #include "io/csv_table.hpp"
+#include "io/deck_products.hpp"
 #include "io/results_output.hpp"
 
 namespace screendem {
@@ -14,7 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-double number_at(const toml::table& config, const fs::path& file, const char* key) {
+double number_at(const toml::table& config, const fs::path& file, const std::string& key) {
   const auto node = config.at_path(key);
   if (const auto value = node.value<double>()) return *value;
   throw ConfigError(
@@ -23,7 +24,7 @@ double number_at(const toml::table& config, const fs::path& file, const char* ke
                   file.string(), key));
 }
 
-void read_config(const fs::path& file, ScreenClasses& screen) {
+toml::table read_config(const fs::path& file) {
   if (!fs::is_regular_file(file))
     throw ConfigError(
         fmt::format("{}: no such file: `screendem fit` needs the config.toml the run "
@@ -39,56 +40,102 @@ void read_config(const fs::path& file, ScreenClasses& screen) {
   if (!config["screen"].is_table())
     throw ConfigError(
         fmt::format("{}: no [screen]: `screendem fit` needs a screen run", file.string()));
-  if (config.at_path("screen.mesh").value<std::string>() == "slotted") {
+  return config;
+}
+
+// One deck's openings and length from its table: "screen" for the top deck, "decks[k]" for a
+// lower one (the same keys, README, Multi-deck screens).
+void read_deck(const toml::table& config, const fs::path& file, const std::string& deck,
+               ScreenClasses& screen) {
+  auto number = [&](const std::string& key) { return number_at(config, file, deck + "." + key); };
+  if (config.at_path(deck + ".mesh").value<std::string>() == "slotted") {
     // the slot's width against the side bar beside it, its length against the cross bar (either
     // way the slots run)
-    screen.aperture = number_at(config, file, "screen.aperture");
-    screen.slot_length = number_at(config, file, "screen.slot_length");
-    screen.wire_diameter = number_at(config, file, "screen.side_bar");
-    screen.slot_pitch = screen.slot_length + number_at(config, file, "screen.cross_bar");
+    screen.aperture = number("aperture");
+    screen.slot_length = number("slot_length");
+    screen.wire_diameter = number("side_bar");
+    screen.slot_pitch = screen.slot_length + number("cross_bar");
   } else {
-    screen.wire_diameter = number_at(config, file, "screen.wire_diameter");
-    screen.aperture = config.at_path("screen.aperture").is_number()
-                          ? number_at(config, file, "screen.aperture")
-                          : number_at(config, file, "screen.pitch") - screen.wire_diameter;
+    screen.wire_diameter = number("wire_diameter");
+    screen.aperture = config.at_path(deck + ".aperture").is_number()
+                          ? number("aperture")
+                          : number("pitch") - screen.wire_diameter;
   }
-  if (const toml::array* panels = config.at_path("screen.panels").as_array()) {
+  if (const toml::array* panels = config.at_path(deck + ".panels").as_array()) {
     screen.deck_length = 0.0;  // a banana deck: its path length
     for (std::size_t k = 0; k < panels->size(); ++k)
-      screen.deck_length +=
-          number_at(config, file, fmt::format("screen.panels[{}].length", k).c_str());
+      screen.deck_length += number(fmt::format("panels[{}].length", k));
   } else {
-    screen.deck_length = number_at(config, file, "screen.length");
+    screen.deck_length = number("length");
   }
+}
+
+std::vector<double> feed_fractions(const toml::table& config, const fs::path& file) {
   const toml::array* classes = config.at_path("feed.size_classes").as_array();
   if (!classes)
     throw ConfigError(
         fmt::format("{}: no [[feed.size_classes]]: `screendem fit` needs a fed "
                     "screen run",
                     file.string()));
+  std::vector<double> fractions;
   for (const auto& c : *classes) {
     const auto* table = c.as_table();
     const auto fraction = table ? (*table)["mass_fraction"].value<double>() : std::nullopt;
     if (!fraction)
       throw ConfigError(
           fmt::format("{}: a [[feed.size_classes]] without a mass_fraction", file.string()));
-    screen.feed_fractions.push_back(*fraction);
+    fractions.push_back(*fraction);
   }
+  return fractions;
+}
+
+// A lower deck is fed what the deck above passed: its classes' shares of the mass it received.
+std::vector<double> fed_fractions(const CsvTable& partition, std::size_t deck) {
+  const auto& fed = partition.column("feed_kg");
+  double total = 0.0;
+  for (double m : fed) total += m;
+  if (!(total > 0.0))
+    throw ConfigError(fmt::format("{}: deck {} received nothing in its window: nothing to fit",
+                                  partition.path.string(), deck + 1));
+  std::vector<double> fractions;
+  for (double m : fed) fractions.push_back(m / total);
+  return fractions;
 }
 
 }  // namespace
 
-ScreeningData read_fit_input(const fs::path& directory) {
+std::size_t decks_of_run(const fs::path& directory) {
+  const fs::path file = directory / "config.toml";
+  const toml::table config = read_config(file);
+  const toml::array* lower = config["decks"].as_array();
+  return 1 + (lower ? lower->size() : 0);
+}
+
+fs::path fit_directory(const fs::path& directory, std::size_t deck) {
+  return deck == 0 ? directory : directory / deck_results_folder(deck);
+}
+
+ScreeningData read_fit_input(const fs::path& directory, std::size_t deck) {
   ScreeningData data;
-  read_config(directory / "config.toml", data.screen);
-  const CsvTable partition = read_csv_table(directory / "results" / "partition.csv");
-  const CsvTable residual = read_csv_table(directory / "results" / "residual_mass_flow.csv");
+  const fs::path file = directory / "config.toml";
+  const toml::table config = read_config(file);
+  const std::size_t decks = decks_of_run(directory);
+  if (deck >= decks)
+    throw ConfigError(
+        fmt::format("{}: --deck {}: the run has {} deck{}; allowed: 1 (the top) to {}",
+                    file.string(), deck + 1, decks, decks == 1 ? "" : "s", decks));
+  read_deck(config, file, deck == 0 ? "screen" : fmt::format("decks[{}]", deck - 1), data.screen);
+  data.screen.feed_fractions = feed_fractions(config, file);
+  const fs::path results = directory / deck_results_folder(deck);
+  const CsvTable partition = read_csv_table(results / "partition.csv");
+  const CsvTable residual = read_csv_table(results / "residual_mass_flow.csv");
   const auto& diameters = partition.column("diameter_m");
   const auto& numbers = partition.column("partition_number");
   if (diameters.size() != data.screen.feed_fractions.size())
     throw ConfigError(fmt::format("{}: {} size classes, but config.toml feeds {}",
                                   partition.path.string(), diameters.size(),
                                   data.screen.feed_fractions.size()));
+  if (deck > 0) data.screen.feed_fractions = fed_fractions(partition, deck);
   data.screen.diameters = diameters;
   const auto& x = residual.column("x_m");
   for (std::size_t c = 0; c < diameters.size(); ++c) {

@@ -33,25 +33,19 @@ SyntheticRun five_classes() {
   return run;
 }
 
-fs::path write_run(const std::string& name, const SyntheticRun& run, const std::string& key,
-                   const std::vector<double>& truth) {
-  const fs::path dir = fresh_output_dir(name);
-  fs::create_directories(dir / "results");
+// One deck's residual_mass_flow.csv and partition.csv in its results folder: R_i(x) from the
+// given spatial model (NaN for a class the deck received none of), T_i = R_i(L)
+void write_results(const fs::path& folder, const SyntheticRun& run, const std::string& key,
+                   const std::vector<double>& truth, const std::vector<double>& feed_kg) {
+  fs::create_directories(folder);
   const ScreenClasses& s = run.screen;
-  {
-    std::ofstream c(dir / "config.toml");
-    c << "[screen]\nlength = " << s.deck_length << "\naperture = " << s.aperture
-      << "\nwire_diameter = " << s.wire_diameter << "\n";
-    for (std::size_t k = 0; k < s.classes(); ++k)
-      c << "[[feed.size_classes]]\ndiameter = " << s.diameters[k]
-        << "\nmass_fraction = " << s.feed_fractions[k] << "\n";
-  }
   const ProcessModel model = spatial_model(key, s, {});
   const Eigen::VectorXd p = Eigen::Map<const Eigen::VectorXd>(truth.data(), truth.size());
   auto retained = [&](std::size_t c, double x) {
+    if (feed_kg[c] == 0.0) return std::nan("");
     return x == 0.0 ? 1.0 : model.value(p, {static_cast<int>(c), x});
   };
-  std::ofstream r(dir / "results" / "residual_mass_flow.csv");
+  std::ofstream r(folder / "residual_mass_flow.csv");
   r << "x_m,retained_all";
   for (double d : s.diameters) r << ",retained_" << class_label(d);
   r << "\n";
@@ -61,11 +55,32 @@ fs::path write_run(const std::string& name, const SyntheticRun& run, const std::
     for (std::size_t c = 0; c < s.classes(); ++c) r << "," << retained(c, x);
     r << "\n";
   }
-  std::ofstream t(dir / "results" / "partition.csv");
+  std::ofstream t(folder / "partition.csv");
   t.precision(17);
   t << "diameter_m,feed_kg,overflow_kg,underflow_kg,partition_number,spread\n";
   for (std::size_t c = 0; c < s.classes(); ++c)
-    t << s.diameters[c] << ",1,0,0," << retained(c, s.deck_length) << ",nan\n";
+    t << s.diameters[c] << "," << feed_kg[c] << ",0,0," << retained(c, s.deck_length) << ",nan\n";
+}
+
+// A run's folder: its config.toml (the top deck's keys, a lower deck's as [[decks]] if given) and
+// the top deck's results
+fs::path write_run(const std::string& name, const SyntheticRun& run, const std::string& key,
+                   const std::vector<double>& truth, const ScreenClasses* lower = nullptr) {
+  const fs::path dir = fresh_output_dir(name);
+  const ScreenClasses& s = run.screen;
+  {
+    std::ofstream c(dir / "config.toml");
+    c << "[screen]\nlength = " << s.deck_length << "\naperture = " << s.aperture
+      << "\nwire_diameter = " << s.wire_diameter << "\n";
+    if (lower)
+      c << "[[decks]]\nspacing = 0.08\nlength = " << lower->deck_length
+        << "\naperture = " << lower->aperture << "\nwire_diameter = " << lower->wire_diameter
+        << "\n";
+    for (std::size_t k = 0; k < s.classes(); ++k)
+      c << "[[feed.size_classes]]\ndiameter = " << s.diameters[k]
+        << "\nmass_fraction = " << s.feed_fractions[k] << "\n";
+  }
+  write_results(dir / "results", run, key, truth, std::vector<double>(s.classes(), 1.0));
   return dir;
 }
 
@@ -153,6 +168,51 @@ TEST(FitCommand, BadInputsGiveTheFileWhatIsWrongAndExit2) {
   // a length that is not one
   dir = write_run("fit_bad_length", run, "K1", {30, 20, 12, 6, 2});
   expect_refused(dir, {"--deck-length"}, {"--deck-length", "-1"});
+}
+
+// A lower deck of a multi-deck screen (issue 18): `fit --deck 2` fits that deck's results with its
+// own openings and length ([[decks]]) and the feed it received (the shares of its partition.csv's
+// feed_kg, not the machine's feed), and writes beside them; the top deck's fit is untouched.
+TEST(FitCommand, FitsALowerDeckWithItsOwnOpeningsLengthAndFeed) {
+  const SyntheticRun top = five_classes();
+  SyntheticRun lower = five_classes();
+  lower.screen.aperture = 0.0055;
+  lower.screen.wire_diameter = 0.0015;
+  lower.screen.deck_length = 0.4;
+  lower.x.clear();
+  for (int k = 0; k <= 20; ++k) lower.x.push_back(0.4 * k / 20);
+  const std::vector<double> fed_kg{3.0, 2.0, 1.0, 0.0, 0.0};  // the coarse stayed on the top deck
+  lower.screen.feed_fractions = {0.5, 1.0 / 3.0, 1.0 / 6.0, 0.0, 0.0};
+  const std::vector<double> lower_truth{25, 2.0, 0.6};  // k0, a, n of K2s
+  const fs::path dir = write_run("fit_lower_deck", top, "K2s", k2s_truth, &lower.screen);
+  write_results(dir / "results" / "deck_2", lower, "K2s", lower_truth, fed_kg);
+
+  const auto r = run_screendem({"fit", dir.string(), "--deck", "2", "--json", "--fit-length", "0.2",
+                                "--deck-length", "0.4"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "fit.json"));
+  const auto j = read_json(dir / "results" / "deck_2" / "fit.json");
+  EXPECT_TRUE(fs::exists(dir / "results" / "deck_2" / "fit" / "K2s.csv"));
+  // its feed: what it received
+  ASSERT_EQ(j["classes"].size(), 5u);
+  for (std::size_t c = 0; c < 5; ++c)
+    EXPECT_NEAR(j["classes"][c]["feed_fraction"].get<double>(), lower.screen.feed_fractions[c],
+                1e-12);
+  // its law at its aperture predicts its unseen half exactly (the top deck's aperture or results
+  // would not); the classes it never received are not predicted
+  bool checked = false;
+  for (const auto& m : j["prediction"]["models"]) {
+    if (m["key"] != "K2s") continue;
+    const auto& d = m["difference_from_simulated"];
+    ASSERT_EQ(d.size(), 5u);
+    for (std::size_t c = 0; c < 3; ++c) EXPECT_LT(std::abs(d[c].get<double>()), 1e-6) << c;
+    checked = true;
+  }
+  EXPECT_TRUE(checked);
+  // a deck the run does not have
+  expect_refused(dir, {"--deck 3", "the run has 2 decks", "allowed: 1 (the top) to 2"},
+                 {"--deck", "3"});
+  expect_refused(dir, {"--deck 0", "from 1 (the top)"}, {"--deck", "0"});
 }
 
 #ifdef SCREENDEM_QUICKSTART_OUTPUT

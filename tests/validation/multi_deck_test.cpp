@@ -20,9 +20,9 @@ const std::string double_section = "validation/double_section.toml";
 
 // One run of the double section (1 s: the lower deck fills and screens), shared by the tests.
 const fs::path& double_section_run() {
-  static const fs::path out =
-      run_config("double_section", double_section,
-                 {"simulation.end_time=1.0", "analysis.steady_state=0.5", "analysis.interval=1"});
+  static const fs::path out = run_config("double_section", double_section,
+                                         {"simulation.end_time=1.0", "analysis.steady_state=0.5",
+                                          "analysis.interval=1", "analysis.fit=true"});
   return out;
 }
 
@@ -69,6 +69,26 @@ TEST(MultiDeck, AnOpenTopDeckPassesEverythingToTheLowerDeck) {
   EXPECT_EQ(partition.at("underflow_kg")[2], 0.0);
   // every pass of the lower deck is on it, along its 0.15 m
   expect_passes_along(out / "results" / "deck_2", 0.15);
+}
+
+// analysis.fit = true fits every deck: the lower deck's fit lies beside its results, with the feed
+// that deck received; `screendem fit --deck 2` prints its table with its own aperture.
+TEST(MultiDeck, AFitRunFitsEveryDeckWithTheFeedEachReceived) {
+  const fs::path& out = double_section_run();
+  const fs::path lower = out / "results" / "deck_2";
+  ASSERT_TRUE(fs::exists(lower / "fit.json"));
+  const auto fit = read_json(lower / "fit.json");
+  const auto fed = read_csv(lower / "partition.csv").at("feed_kg");
+  const double total = fed[0] + fed[1] + fed[2];
+  ASSERT_GT(total, 0.0);
+  ASSERT_EQ(fit["classes"].size(), 3u);
+  for (std::size_t c = 0; c < 3; ++c)
+    EXPECT_NEAR(fit["classes"][c]["feed_fraction"].get<double>(), fed[c] / total, 1e-12);
+  const auto r = run_screendem({"fit", out.string(), "--deck", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("deck_2: 3 size classes"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("aperture 6 mm, wire 1.5 mm, deck 0.15 m"), std::string::npos)
+      << r.output;
 }
 
 TEST(MultiDeck, EveryDeckKeepsAnExactMassBalanceAndTheProductsAddUpToTheFeed) {
