@@ -307,15 +307,15 @@ void read_lower_decks(TomlReader& top, toml::array& list, Scene& s) {
     top.fail("decks", fmt::format("has {} decks; allowed: 1 to {} below the top one ([screen]'s), "
                                   "2 to {} decks in all",
                                   list.size(), most, most + 1));
-  if (s.feed)
-    for (const SizeClass& c : s.feed->classes)
-      if (c.shape >= 0)
-        top.fail("decks",
-                 "a multi-deck screen with clumps in the feed is not supported yet; allowed: a "
-                 "feed of spheres on several decks, or clumps on one deck");
+  // the largest feed particle's size: a sphere's diameter, a clump's twice its reach
   double largest = 0.0;
   if (s.feed)
-    for (const SizeClass& c : s.feed->classes) largest = std::max(largest, c.diameter);
+    for (const SizeClass& c : s.feed->classes) {
+      largest = std::max(largest, c.diameter);
+      if (c.shape >= 0)
+        for (const MemberSphere& m : scaled_to(s.shapes[c.shape], c.diameter).members)
+          largest = std::max(largest, 2.0 * (m.centre.norm() + m.radius));
+    }
   const ScreenSpec& machine = *s.screen;
   const double room = 2.0 * largest + 2.0 * machine.motion.reach();
   std::vector<ScreenSpec> decks{machine};
@@ -342,11 +342,12 @@ void read_lower_decks(TomlReader& top, toml::array& list, Scene& s) {
     const DeckGap gap = narrowest_gap(upper, above.depth() - above.top(), lower, d.top());
     if (gap.gap < room)
       r.fail("spacing",
-             fmt::format("leaves {:.4g} m between deck {} and deck {} at x = {:g} m (the decks "
-                         "intersect where it is below 0); allowed: at least two of the largest "
-                         "feed diameter and two stroke reaches, {:.4g} m (a particle on the lower "
-                         "deck and one thrown above it, with the deck's travel)",
-                         gap.gap, k - 1, k, gap.x, room));
+             fmt::format(
+                 "leaves {:.4g} m between deck {} and deck {} at x = {:g} m (the decks "
+                 "intersect where it is below 0); allowed: at least two of the largest "
+                 "feed particle's size and two stroke reaches, {:.4g} m (a particle on the lower "
+                 "deck and one thrown above it, with the deck's travel)",
+                 gap.gap, k - 1, k, gap.x, room));
   }
   s.lower_decks.assign(decks.begin() + 1, decks.end());
 }

@@ -127,33 +127,63 @@ bool Simulation::track_deck_levels(double t, const Eigen::Vector3d& shift) {
   });
   if (!off) return false;
   bool leaves = false;
-  for (std::size_t i = p.first_owned; i < p.size(); ++i) {
+  // where particle i is past its deck: its end (overflow, or the fines through the last deck) or
+  // through it (x: the path length where it went through)
+  auto through = [&](std::size_t i, double& x) {
     const int level = p.deck_level[i];
     const DeckPath& path = path_of_deck(level);
     const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
     const PanelFrame& f = path.frame_below(xd);
-    const double s = f.path(xd, zd), h = f.height(xd, zd);
     if (xd > path.x_end()) {  // over this deck's discharge end
       leaves = true;
-    } else if (h < -sink_depth_of_deck(level)) {
-      if (level == last) {
-        leaves = true;  // the fines
-        continue;
-      }
-      RemovalEvent e;
-      e.t = t;
-      e.id = p.id[i];
-      e.size_class = p.size_class[i];
-      e.kind = ExitKind::underflow;
-      e.deck = static_cast<std::uint8_t>(level);
-      e.x = std::isfinite(p.cross_x[i]) ? p.cross_x[i] : s;
-      e.mass = p.mass[i];
-      e.residence = t - p.entry_time[i];
-      passes_.push_back(e);
-      p.deck_level[i] = static_cast<std::uint8_t>(level + 1);
-      p.entry_time[i] = t;
-      p.cross_x[i] = NAN;
+      return false;
     }
+    if (!(f.height(xd, zd) < -sink_depth_of_deck(level))) return false;
+    if (level == last) {
+      leaves = true;  // the fines
+      return false;
+    }
+    x = std::isfinite(p.cross_x[i]) ? p.cross_x[i] : f.path(xd, zd);
+    return true;
+  };
+  // the particle (or clump) of member i goes on to the next deck
+  auto onto_next_deck = [&](std::size_t i) {
+    p.deck_level[i] = static_cast<std::uint8_t>(p.deck_level[i] + 1);
+    p.entry_time[i] = t;
+    p.cross_x[i] = NAN;
+  };
+  for (std::size_t i = p.first_owned; i < p.size(); ++i) {
+    double x = 0.0;
+    if (!through(i, x)) continue;
+    RemovalEvent e;
+    e.t = t;
+    e.id = p.id[i];
+    e.size_class = p.size_class[i];
+    e.kind = ExitKind::underflow;
+    e.deck = p.deck_level[i];
+    e.x = x;
+    e.mass = p.mass[i];
+    e.residence = t - p.entry_time[i];
+    if (const std::int32_t body = p.body[i]; body != 0) {
+      // a clump passes whole when one of its members is through (as it leaves a deck whole,
+      // neighbours_and_removals.cpp): its id (its first member's) and mass, where and when the
+      // first member through in id order went through and arrived (its other members, on the
+      // next deck from now on, are not through that one)
+      const ClumpBody& b = bodies_[body - 1];
+      for (GlobalId id : b.members) {
+        const std::uint32_t m = index_of_id_[id];
+        if (through(m, x)) {
+          e.x = x, e.residence = t - p.entry_time[m];
+          break;
+        }
+      }
+      e.id = b.members.front();
+      e.mass = b.mass;
+      for (GlobalId id : b.members) onto_next_deck(index_of_id_[id]);
+    } else {
+      onto_next_deck(i);
+    }
+    passes_.push_back(e);
   }
   // in id order, as the removals: the records do not depend on the storage order
   std::sort(passes_.begin(), passes_.end(),

@@ -78,6 +78,16 @@ TEST(Ranks, ADoubleDeckGivesTheSameBitsOnTwoRanks) {
                  {"simulation.end_time=0.6", "analysis.steady_state=0.3"}, files);
 }
 
+// clumps passing from deck to deck whole, their members on both sides of slab faces
+TEST(Ranks, ClumpsOnADoubleDeckGiveTheSameBitsOnTwoRanks) {
+  std::vector<std::string> files = result_files;
+  for (const char* f : {"events", "partition", "residual_mass_flow"})
+    files.push_back(std::string("results/deck_2/") + f + ".csv");
+  files.push_back("results/products.csv");
+  expect_same_at({2}, "double_clumps", "validation/double_clumps.toml",
+                 {"simulation.end_time=0.6", "analysis.steady_state=0.3"}, files);
+}
+
 TEST(Ranks, SquareWiresGiveTheSameBitsOnThreeRanks) {
   expect_same_at({3}, "square", section,
                  {"simulation.end_time=0.6", "screen.wire_shape=\"square\""}, result_files);

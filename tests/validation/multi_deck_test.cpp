@@ -3,10 +3,13 @@
 // everything to the lower deck, which screens it; every deck keeps an exact mass balance and the
 // products add up to the feed; a lower banana deck passes through each panel; decks that
 // intersect, are too close for the feed and the stroke, end before the deck above, do not fit the
-// width, are too many, carry clumps or give a length beside their panels are refused at their line.
+// width, are too many or give a length beside their panels are refused at their line. Clumps pass
+// from deck to deck whole.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <string>
 
 #include "screendem_process.hpp"
@@ -91,6 +94,41 @@ TEST(MultiDeck, AFitRunFitsEveryDeckWithTheFeedEachReceived) {
       << r.output;
 }
 
+// Clumps on a double deck: each passes the top deck whole (one event with the whole clump's mass,
+// not one per member), the lower deck screens them (no cube8, larger than the 6 mm aperture
+// whichever way it turns, through it), and every deck keeps its exact balance.
+TEST(MultiDeck, ClumpsPassFromDeckToDeckWholeAndEveryDeckKeepsItsBalance) {
+  const fs::path out = run_config("double_clumps", "validation/double_clumps.toml",
+                                  {"simulation.end_time=1.0", "analysis.steady_state=0.5"});
+  const auto decks = read_json(out / "summary.json")["decks"];
+  ASSERT_EQ(decks.size(), 2u);
+  expect_exact_balances(decks);
+  EXPECT_EQ(units(decks[0], "overflow"), 0);
+  // the top deck's passes: each the mass of one whole particle of its class (volume-equivalent
+  // diameters 4, 5, 5.5 and 7.5 mm, glass)
+  const fs::path top = out / "results" / "events.csv";
+  const auto events = read_csv(top);
+  const auto kinds = read_csv_text(top, "kind");
+  const double diameters[4] = {0.004, 0.005, 0.0055, 0.0075};
+  int passes[4] = {0, 0, 0, 0};
+  for (std::size_t e = 0; e < kinds.size(); ++e) {
+    if (kinds[e] != "underflow") continue;
+    const auto c = static_cast<std::size_t>(events.at("class")[e]);
+    ASSERT_LT(c, 4u);
+    const double whole = 2500.0 * std::numbers::pi / 6.0 * std::pow(diameters[c], 3);
+    // (the members' union volume comes from a numerical integration, within 1e-4 of the
+    // volume-equivalent sphere's; a member's share would be half the clump's or less)
+    EXPECT_NEAR(events.at("mass_kg")[e], whole, 1e-3 * whole) << "class " << c;
+    ++passes[c];
+  }
+  for (int c = 0; c < 4; ++c) EXPECT_GT(passes[c], 0) << "class " << c;
+  const auto partition = read_csv(out / "results" / "deck_2" / "partition.csv");
+  EXPECT_GT(partition.at("feed_kg")[3], 0.0);
+  EXPECT_EQ(partition.at("underflow_kg")[3], 0.0);
+  EXPECT_GT(partition.at("underflow_kg")[0], 0.0);
+  expect_passes_along(out / "results" / "deck_2", 0.15);
+}
+
 TEST(MultiDeck, EveryDeckKeepsAnExactMassBalanceAndTheProductsAddUpToTheFeed) {
   const fs::path& out = double_section_run();
   const auto summary = read_json(out / "summary.json");
@@ -172,9 +210,10 @@ TEST(MultiDeck, DecksThatDoNotStackAreRefused) {
   // intersecting, and too close for two 7.5 mm grains and the 4 mm stroke
   expect_refused_at(with("decks_intersect", "spacing = 0.04", "spacing = 0.001"), "spacing = 0.001",
                     "decks.spacing: leaves -0.0005 m between deck 1 and deck 2");
-  expect_refused_at(with("decks_close", "spacing = 0.04", "spacing = 0.02"), "spacing = 0.02",
-                    "allowed: at least two of the largest feed diameter and two stroke reaches, "
-                    "0.023 m");
+  expect_refused_at(
+      with("decks_close", "spacing = 0.04", "spacing = 0.02"), "spacing = 0.02",
+      "allowed: at least two of the largest feed particle's size and two stroke reaches, "
+      "0.023 m");
   // ending before the deck above
   expect_refused_at(
       with("decks_short", "length = 0.15\naperture = 0.006", "length = 0.12\naperture = 0.006"),
@@ -192,11 +231,6 @@ TEST(MultiDeck, DecksThatDoNotStackAreRefused) {
   // a lower deck's length beside its panels
   expect_refused_at(with_banana_lower_deck("decks_both", true), "length = 0.15\naperture = 0.006",
                     "decks.length: is given by [[decks.panels]]");
-  // clumps in the feed of several decks (not supported yet)
-  expect_refused_at(
-      write_config("decks_clumps", file_text(config_path("validation/screen_clumps.toml")) +
-                                       "\n[[decks]]\nspacing = 0.1\nlength = 0.2\n"),
-      "[[decks]]", "decks: a multi-deck screen with clumps in the feed is not supported yet");
   // decks without a screen
   expect_refused_at(write_config("decks_no_screen", file_text(config_path("validation/P1.toml")) +
                                                         "\n[[decks]]\nspacing = 0.1\n"),

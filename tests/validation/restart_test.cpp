@@ -49,18 +49,26 @@ TEST(Restart, ContinuesBitForBit) {
 }
 
 // a double deck: each particle's deck and every deck's record are in the checkpoint
-TEST(Restart, ADoubleDeckContinuesBitForBit) {
-  const std::string config = "validation/double_section.toml";
-  const auto whole = run("restart_decks_whole", {"--end-time", "0.6"}, config);
-  const auto first = run("restart_decks_first", {"--end-time", "0.3"}, config);
+void expect_double_deck_restart(const std::string& name, const std::string& config) {
+  const auto whole = run(name + "_whole", {"--end-time", "0.6"}, config);
+  const auto first = run(name + "_first", {"--end-time", "0.3"}, config);
   const auto second =
-      run("restart_decks_second",
-          {"--end-time", "0.6", "--restart", (first / "checkpoint.h5").string()}, config);
+      run(name + "_second", {"--end-time", "0.6", "--restart", (first / "checkpoint.h5").string()},
+          config);
   EXPECT_EQ(digest(second), digest(whole));
   for (const char* f :
        {"results/events.csv", "results/deck_2/events.csv", "results/deck_2/partition.csv",
         "results/deck_2/transport.csv", "results/products.csv"})
     EXPECT_EQ(file_text(second / f), file_text(whole / f)) << f;
+}
+
+TEST(Restart, ADoubleDeckContinuesBitForBit) {
+  expect_double_deck_restart("restart_decks", "validation/double_section.toml");
+}
+
+// clumps on both decks: their members' decks come back with them
+TEST(Restart, ClumpsOnADoubleDeckContinueBitForBit) {
+  expect_double_deck_restart("restart_decks_clumps", "validation/double_clumps.toml");
 }
 
 TEST(Restart, CheckpointsOnTheWayChangeNothing) {
