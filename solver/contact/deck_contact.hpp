@@ -211,9 +211,21 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
   // nothing to touch, so none of the lookup's set-up either (most of a bed is above its bottom
   // layer; the set-up cost as much as the lookup)
   const bool near_plane = deck_z < reach && deck_z > -2.0 * reach;
-  // (over a banana deck a centre within two reaches of its panel may touch the next panel's wires
-  // at a joint; a deck of one panel has no joint, and a centre a reach above it touches nothing)
-  const double up = d.banana.count > 1 ? 2.0 * reach : reach;
+  // over a banana deck a centre within two reaches of its panel may touch the next panel's wires
+  // near a joint; away from the joints (and on a deck of one panel) what is a reach above its
+  // panel touches nothing. Away from them it is its panel's (panel_of's answer, found without a
+  // search): its start is behind the centre if x - origin_x > 2 reach |sin turn|, the next
+  // panel's ahead if x_end - x > 2 reach (|sin turn| + tan(turn between them)); a reach more for
+  // round-off
+  bool near_a_joint = false;
+  if constexpr (Framed) {
+    const PanelFrame& under = d.banana.frames[below];
+    const double margin = d.banana.joint_margin[below] * reach;
+    near_a_joint =
+        (below > 0 && deck_x - under.origin_x < margin) ||
+        (below + 1 < static_cast<std::size_t>(d.banana.count) && under.x_end - deck_x < margin);
+  }
+  const double up = near_a_joint ? 2.0 * reach : reach;
   const bool near_mesh = Framed ? above < up && above > -2.0 * reach : near_plane;
   // a lower deck's plate lies in its first panel's plane: over that panel, out of the mesh's
   // reach is out of the plate's
@@ -324,15 +336,7 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
     // the one panel the centre belongs to (DeckPath::panel_of), in its own frame; well above the
     // panel below it (twice the reach, panel_below) it touches none
     const auto count = static_cast<std::size_t>(d.banana.count);
-    const PanelFrame& under = d.banana.frames[below];
     if (near_mesh) {
-      // within two reaches of the panel and away from its joints it is that panel's (panel_of's
-      // answer, found without a search): its start is behind the centre if x - origin_x >
-      // 2 reach |sin turn|, the next panel's ahead if x_end - x > 2 reach (|sin turn| +
-      // tan(turn between them)); a reach more for round-off
-      const double margin = d.banana.joint_margin[below] * reach;
-      const bool near_a_joint = (below > 0 && deck_x - under.origin_x < margin) ||
-                                (below + 1 < count && under.x_end - deck_x < margin);
       const auto k = static_cast<int>(
           near_a_joint ? panel_of(d.banana.frames, count, below, deck_x, deck_z) : below);
       const PanelFrame& f = d.banana.frames[k];
