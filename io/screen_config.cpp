@@ -173,10 +173,6 @@ void read_deck(TomlReader& r, ScreenSpec& d, double default_inclination) {
   constexpr std::array meshes{MeshKind::square, MeshKind::slots, MeshKind::slotted};
   d.mesh = meshes[r.choice("mesh", "square", {"square", "slots", "slotted"},
                            "(wires both ways, wires along the deck only, or a slotted panel)")];
-  if (d.panel() && d.panels.size() > 1)
-    r.fail("mesh", fmt::format("\"slotted\" on a banana deck ([[{}.panels]]) is not supported yet; "
-                               "allowed: a wire mesh on a banana deck, or one flat slotted panel",
-                               r.name()));
   if (d.panel())
     read_panel(r, d);
   else

@@ -1,6 +1,7 @@
 // Banana decks (issue 18): panels of falling inclination joined without steps, x the path length
 // along them. Through the real program: one panel is the flat deck to the bit, a three-panel deck
-// keeps the exact mass balance at every step, passes through every panel and reports each one.
+// (wire mesh or slotted panels) keeps the exact mass balance at every step, passes through every
+// panel and reports each one.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -14,21 +15,34 @@ namespace {
 
 const std::string section = "validation/screen_section.toml";
 
-// A config (screen_section.toml) with its flat deck's length line replaced by [[screen.panels]]
-// (length, inclination_deg each).
+// A config (screen_section.toml's text, or another's) with its flat deck's length line replaced by
+// [[screen.panels]] (length, inclination_deg each).
 std::string with_panels(const std::string& name,
                         const std::vector<std::pair<double, double>>& panels,
-                        const std::string& base = section,
+                        const std::string& text = file_text(config_path(section)),
                         const std::string& flat = "length = 0.15\n") {
-  std::ifstream in(config_path(base));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string config = text.str();
+  std::string config = text;
   config.erase(config.find(flat), flat.size());
   for (const auto& [length, inclination] : panels)
     config += "\n[[screen.panels]]\nlength = " + std::to_string(length) +
               "\ninclination_deg = " + std::to_string(inclination) + "\n";
   return write_config(name, config);
+}
+
+// screen_section.toml with a slotted panel for its wire mesh: 6 x 20 mm slots along the flow
+// between 1.5 mm side bars and 3 mm cross bars, 3 mm thick (23 mm along, 7.5 mm across: four
+// across the periodic 30 mm)
+std::string slotted_section() {
+  std::string text = file_text(config_path(section));
+  auto replace = [&](const std::string& from, const std::string& to) {
+    text.replace(text.find(from), from.size(), to);
+  };
+  replace("aperture = 0.006\n",
+          "mesh = \"slotted\"\naperture = 0.006\nslot_length = 0.02\nside_bar = 0.0015\n"
+          "cross_bar = 0.003\nthickness = 0.003\n");
+  replace("wire_diameter = 0.0015\n", "");
+  replace("wire_shape = \"round\"\n", "");
+  return text;
 }
 
 std::string digest_of(const std::string& name, const std::string& config,
@@ -43,17 +57,24 @@ std::string digest_of(const std::string& name, const std::string& config,
 
 TEST(Banana, OnePanelIsTheFlatDeckToTheBit) {
   const std::vector<std::string> sets{"simulation.end_time=0.3"};
+  const std::vector<std::string> flat{"simulation.end_time=0.3", "screen.inclination_deg=12.0"};
   EXPECT_EQ(digest_of("banana_one", with_panels("banana_one", {{0.15, 12.0}}), sets),
-            digest_of("banana_flat", config_path(section),
-                      {"simulation.end_time=0.3", "screen.inclination_deg=12.0"}));
+            digest_of("banana_flat", config_path(section), flat));
+  // a slotted panel too
+  EXPECT_EQ(
+      digest_of("banana_one_slotted",
+                with_panels("banana_one_slotted", {{0.15, 12.0}}, slotted_section()), sets),
+      digest_of("banana_flat_slotted", write_config("flat_slotted", slotted_section()), flat));
 }
 
-TEST(Banana, ThreePanelsKeepTheMassBalanceAndPassThroughEach) {
-  // three 4-pitch panels at 20, 15 and 10 deg, fed over the plate and the first panel
-  const auto out = fresh_output_dir("banana_balance");
+// A banana deck run over the plate and its first panel: the exact mass balance at every step,
+// every underflow along the path (0 to path_length), every panel passing some, and panels.csv
+// sharing the window's underflow, none of the largest class through.
+void expect_balanced_and_passing_through_each(const std::string& name, const std::string& config,
+                                              double path_length) {
+  const auto out = fresh_output_dir(name);
   const auto r = run_screendem(
-      {"run", with_panels("banana_balance", {{0.03, 20.0}, {0.03, 15.0}, {0.03, 10.0}}), "--out",
-       out.string(), "--quiet", "--set", "simulation.end_time=0.8", "--set",
+      {"run", config, "--out", out.string(), "--quiet", "--set", "simulation.end_time=0.8", "--set",
        "feed.inlet_length=0.09", "--set", "analysis.interval=1", "--set",
        "analysis.steady_state=0.2", "--set", "analysis.block_duration=0.2"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -65,13 +86,12 @@ TEST(Banana, ThreePanelsKeepTheMassBalanceAndPassThroughEach) {
   EXPECT_GT(b.at("underflow").back(), 0);
   EXPECT_GT(b.at("overflow").back(), 0);
   EXPECT_EQ(b.at("escaped").back(), 0);
-  // every underflow passed somewhere along the 0.09 m path, and every panel passed some
   const auto events = read_csv(out / "results" / "events.csv");
   const auto kinds = read_csv_text(out / "results" / "events.csv", "kind");
   for (std::size_t e = 0; e < kinds.size(); ++e)
     if (kinds[e] == "underflow") {
       EXPECT_GE(events.at("x_m")[e], 0.0);
-      EXPECT_LE(events.at("x_m")[e], 0.09 + 1e-9);
+      EXPECT_LE(events.at("x_m")[e], path_length + 1e-9);
     }
   const auto panels = read_csv(out / "results" / "panels.csv");
   const auto summary = read_json(out / "summary.json");
@@ -84,6 +104,25 @@ TEST(Banana, ThreePanelsKeepTheMassBalanceAndPassThroughEach) {
   double underflow = 0.0;
   for (const auto& c : summary["size_classes"]) underflow += c["underflow_kg"].get<double>();
   EXPECT_NEAR(all, underflow, 1e-9 * underflow);  // the panels share the window's underflow
+  // no 7.5 mm grain through the 6 mm openings, at the joints neither
+  EXPECT_EQ(summary["size_classes"][2]["diameter_m"].get<double>(), 0.0075);
+  EXPECT_EQ(summary["size_classes"][2]["underflow_kg"].get<double>(), 0.0);
+}
+
+TEST(Banana, ThreePanelsKeepTheMassBalanceAndPassThroughEach) {
+  // three 4-pitch panels at 20, 15 and 10 deg, fed over the plate and the first panel
+  expect_balanced_and_passing_through_each(
+      "banana_balance", with_panels("banana_balance", {{0.03, 20.0}, {0.03, 15.0}, {0.03, 10.0}}),
+      0.09);
+}
+
+// slotted panels (two slots along each) joined at their end bars
+TEST(Banana, ThreeSlottedPanelsKeepTheMassBalanceAndPassThroughEach) {
+  expect_balanced_and_passing_through_each(
+      "banana_slotted",
+      with_panels("banana_slotted", {{0.046, 20.0}, {0.046, 15.0}, {0.046, 10.0}},
+                  slotted_section()),
+      0.138);
 }
 
 // A later panel steeper than the one before (a ridge), a length beside the panels and a panel
@@ -103,9 +142,6 @@ TEST(Banana, PanelsThatDoNotMakeABananaDeckAreRefused) {
         << std::string(text.str()).replace(text.str().find("width"), 5, "length = 0.06\nwidth");
   }
   refused(both, "length = 0.06\nwidth", "screen.length: is given by [[screen.panels]]");
-  refused(with_panels("banana_slotted", {{0.06, 20.0}, {0.06, 10.0}}, "validation/G_slotted.toml",
-                      "length = 0.408              # 17 pitches along\n"),
-          "mesh = \"slotted\"", "screen.mesh: \"slotted\" on a banana deck");
   // more than 8 panels: at the panels' first table
   refused(with_panels("banana_nine", std::vector<std::pair<double, double>>(9, {0.03, 10.0})),
           "[[screen.panels]]", "screen.panels: has 9 panels; allowed: 1 to 8");
