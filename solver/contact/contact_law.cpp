@@ -24,7 +24,13 @@ double contact_duration(const ContactLaw& law, double reduced_mass) {
 double stability_limit(const ContactLaw& law, double reduced_mass) {
   const double zeta = damping_ratio(law.restitution);
   const double omega0 = std::sqrt(law.normal_stiffness / reduced_mass);
-  double limit = 2.0 / omega0 * (std::sqrt(1.0 + zeta * zeta) - zeta);
+  // One step of d'' = -w0^2 d - 2 zeta w0 d' as integrator.hpp takes it (the dashpot sees
+  // v_half + a dt/2) has the characteristic polynomial, h = w0 dt,
+  //   l^3 - 2 l^2 + l + h^2 l^2 + h zeta (3 l^2 - 4 l + 1) = 0,
+  // whose root l = -1 leaves the unit circle at h = 2 (sqrt(1 + 4 zeta^2) - 2 zeta). (The textbook
+  // 2 (sqrt(1 + zeta^2) - zeta), for a dashpot fed the exact velocity, lets a bed resting at e =
+  // 0.6 grow without bound between 0.86 and 1 of it; scripts/dashpot_predictor prints both.)
+  double limit = 2.0 / omega0 * (std::sqrt(1.0 + 4.0 * zeta * zeta) - 2.0 * zeta);
   if (law.tangential_stiffness > 0.0 && law.friction > 0.0) {
     // rolling couples translation and rotation of a solid sphere: omega_t^2 = (7/2) k_t / m
     const double omega_t = std::sqrt(3.5 * law.tangential_stiffness / reduced_mass);

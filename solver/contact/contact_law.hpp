@@ -18,8 +18,10 @@ double damping_ratio(double restitution);
 double damping_per_sqrt_mass(const ContactLaw& law);
 // T_c = pi / sqrt(k/m* - (gamma/2m*)^2), s
 double contact_duration(const ContactLaw& law, double reduced_mass);
-// Largest stable velocity-Verlet step of the normal mode, (2/omega0)(sqrt(1+zeta^2) - zeta), and of
-// the tangential mode of a solid sphere, 2/sqrt((7/2) k_t/m); the smaller of the two, s.
+// Largest stable step of the normal mode as the time step integrates it (velocity Verlet, the
+// dashpot fed the velocity predicted at the end of the step), (2/omega0)(sqrt(1+4 zeta^2) - 2
+// zeta), and of the tangential mode of a solid sphere, 2/sqrt((7/2) k_t/m); the smaller of the two,
+// s.
 double stability_limit(const ContactLaw& law, double reduced_mass);
 
 }  // namespace screendem

@@ -26,10 +26,12 @@ TEST(ContactLaw, DampingAndContactDurationMatchTheN3Table) {
 TEST(ContactLaw, StabilityLimitIsTwoOverOmegaWithoutDamping) {
   ContactLaw law{1e6, 1.0, 2.0 / 7.0 * 1e6, 0.0, 0.0};
   EXPECT_NEAR(stability_limit(law, mass), 2.0 * std::sqrt(mass / 1e6), 1e-12);  // 3.236e-5 s (X1)
+  // with damping, the limit of the scheme the time step runs (the dashpot fed the predicted
+  // velocity): 2 zeta where the textbook formula for an exact-velocity dashpot has zeta
   law.restitution = 0.6;
   const double zeta = damping_ratio(0.6);
   EXPECT_NEAR(stability_limit(law, mass),
-              2.0 * std::sqrt(mass / 1e6) * (std::sqrt(1 + zeta * zeta) - zeta), 1e-12);
+              2.0 * std::sqrt(mass / 1e6) * (std::sqrt(1 + 4 * zeta * zeta) - 2 * zeta), 1e-12);
 }
 
 TEST(ContactLaw, StifferTangentialSpringLowersTheLimitWithFriction) {

@@ -55,6 +55,30 @@ TEST(Stress, TimeStepJustBelowTheStabilityLimitRunsAndJustAboveIsRefused) {
   EXPECT_FALSE(fs::exists(above / "final_state.csv"));
 }
 
+// The limit is the time step's own: a sphere set down on a plane (P1's, e = 0.5, no friction) at
+// 0.99 of it comes to rest at its static overlap m g / k_n. At 0.99 of the textbook limit
+// (2/w0)(sqrt(1 + zeta^2) - zeta), 23 % higher, which check gave before, it bounced for ever
+// (still 0.7 mm/s after 0.2 s): the dashpot fed the predicted velocity (v_half + a dt/2) is
+// unstable above (2/w0)(sqrt(1 + 4 zeta^2) - 2 zeta) (contact_law.cpp).
+TEST(Stress, AtTheStabilityLimitAContactComesToRest) {
+  const std::vector<std::string> resting{"contact.friction=0.0", "particles.0.velocity=[0, 0, 0]",
+                                         "particles.0.position=[0, 0, 0.005]"};
+  const double limit = check_number("validation/P1.toml", resting, "stability_limit_s");
+  const double m = 2500.0 * 4.0 / 3.0 * std::numbers::pi * std::pow(0.005, 3), k = 1e5;
+  const double zeta =
+      -std::log(0.5) / std::sqrt(std::pow(std::numbers::pi, 2) + std::pow(std::log(0.5), 2));
+  EXPECT_NEAR(limit, 2.0 / std::sqrt(k / m) * (std::sqrt(1.0 + 4.0 * zeta * zeta) - 2.0 * zeta),
+              1e-12 * limit);
+  const auto out = fresh_output_dir("stress_dt_resting");
+  std::vector<std::string> sets = resting;
+  sets.push_back(fmt::format("simulation.time_step={:.17g}", 0.99 * limit));
+  const ProcessResult r = run_with("validation/P1.toml", out, sets);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto s = read_csv(out / "final_state.csv");
+  EXPECT_LT(std::fabs(s.at("vz")[0]), 1e-9);
+  EXPECT_NEAR(s.at("z")[0], 0.005 - m * 9.81 / k, 1e-10);
+}
+
 TEST(Stress, RestitutionFromAlmostZeroToOne) {
   for (double e : {0.01, 0.1, 0.9, 1.0}) {
     const auto out = fresh_output_dir(fmt::format("stress_e_{}", e));
