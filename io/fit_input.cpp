@@ -102,13 +102,15 @@ std::vector<double> fed_fractions(const CsvTable& partition, std::size_t deck) {
   return fractions;
 }
 
+std::size_t decks_in(const toml::table& config) {
+  const toml::array* lower = config["decks"].as_array();
+  return 1 + (lower ? lower->size() : 0);
+}
+
 }  // namespace
 
 std::size_t decks_of_run(const fs::path& directory) {
-  const fs::path file = directory / "config.toml";
-  const toml::table config = read_config(file);
-  const toml::array* lower = config["decks"].as_array();
-  return 1 + (lower ? lower->size() : 0);
+  return decks_in(read_config(directory / "config.toml"));
 }
 
 fs::path fit_directory(const fs::path& directory, std::size_t deck) {
@@ -119,7 +121,7 @@ ScreeningData read_fit_input(const fs::path& directory, std::size_t deck) {
   ScreeningData data;
   const fs::path file = directory / "config.toml";
   const toml::table config = read_config(file);
-  const std::size_t decks = decks_of_run(directory);
+  const std::size_t decks = decks_in(config);
   if (deck >= decks)
     throw ConfigError(
         fmt::format("{}: --deck {}: the run has {} deck{}; allowed: 1 (the top) to {}",

@@ -333,8 +333,8 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
     // (well below it, on a lower deck, it touches none)
     if (near_mesh) mesh(deck_x, deck_z, d.length, d.last_cross_wire, false, false, 0);
   } else {
-    // the one panel the centre belongs to (DeckPath::panel_of), in its own frame; well above the
-    // panel below it (twice the reach, panel_below) it touches none
+    // the one panel the centre belongs to (DeckPath::panel_of), in its own frame; out of the band
+    // above the panel below it (near_mesh) it touches none
     const auto count = static_cast<std::size_t>(d.banana.count);
     if (near_mesh) {
       const auto k = static_cast<int>(
