@@ -16,11 +16,12 @@ TEST(X1, TimeStepAboveTheStabilityLimitIsRefusedBeforeTheFirstStep) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("stability limit 3.23604e-05 s"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));
-  // with damping the limit is lower still, and check refuses too
+  // with damping (e = 0.6) the limit is lower still, the scheme's (2/w0)(sqrt(1 + 4 zeta^2) -
+  // 2 zeta) = 0.7293 of the undamped one (contact_law.cpp), and check refuses too
   const auto c = run_screendem(
       {"check", config_path("validation/N3.toml"), "--set", "simulation.time_step=3.0e-5"});
   EXPECT_EQ(c.exit_code, 2) << c.output;
-  EXPECT_NE(c.output.find("stability limit 2.75809e-05 s"), std::string::npos) << c.output;
+  EXPECT_NE(c.output.find("stability limit 2.35994e-05 s"), std::string::npos) << c.output;
 }
 
 TEST(X1, TimeStepAboveATenthOfTheContactDurationWarns) {
