@@ -109,10 +109,6 @@ std::size_t decks_in(const toml::table& config) {
 
 }  // namespace
 
-std::size_t decks_of_run(const fs::path& directory) {
-  return decks_in(read_config(directory / "config.toml"));
-}
-
 fs::path fit_directory(const fs::path& directory, std::size_t deck) {
   return deck == 0 ? directory : directory / deck_results_folder(deck);
 }
@@ -127,17 +123,16 @@ ScreeningData read_fit_input(const fs::path& directory, std::size_t deck) {
         fmt::format("{}: --deck {}: the run has {} deck{}; allowed: 1 (the top) to {}",
                     file.string(), deck + 1, decks, decks == 1 ? "" : "s", decks));
   read_deck(config, file, deck == 0 ? "screen" : fmt::format("decks[{}]", deck - 1), data.screen);
-  data.screen.feed_fractions = feed_fractions(config, file);
+  const std::vector<double> fed = feed_fractions(config, file);
   const fs::path results = directory / deck_results_folder(deck);
   const CsvTable partition = read_csv_table(results / "partition.csv");
   const CsvTable residual = read_csv_table(results / "residual_mass_flow.csv");
   const auto& diameters = partition.column("diameter_m");
   const auto& numbers = partition.column("partition_number");
-  if (diameters.size() != data.screen.feed_fractions.size())
+  if (diameters.size() != fed.size())
     throw ConfigError(fmt::format("{}: {} size classes, but config.toml feeds {}",
-                                  partition.path.string(), diameters.size(),
-                                  data.screen.feed_fractions.size()));
-  if (deck > 0) data.screen.feed_fractions = fed_fractions(partition, deck);
+                                  partition.path.string(), diameters.size(), fed.size()));
+  data.screen.feed_fractions = deck == 0 ? fed : fed_fractions(partition, deck);
   data.screen.diameters = diameters;
   const auto& x = residual.column("x_m");
   for (std::size_t c = 0; c < diameters.size(); ++c) {

@@ -16,9 +16,6 @@ namespace screendem {
 // deck: 0 the top deck ([screen]), k the k-th of [[decks]].
 ScreeningData read_fit_input(const std::filesystem::path& results_directory, std::size_t deck = 0);
 
-// The number of decks of the run in results_directory (1 + its [[decks]]).
-std::size_t decks_of_run(const std::filesystem::path& results_directory);
-
 // Where a deck's fit.json and fit/*.csv go: the run's folder for the top deck, a lower deck's
 // results folder (results/deck_<k + 1>) for the others, beside the results they fit.
 std::filesystem::path fit_directory(const std::filesystem::path& results_directory,

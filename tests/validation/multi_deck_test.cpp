@@ -214,6 +214,18 @@ TEST(MultiDeck, DecksThatDoNotStackAreRefused) {
       with("decks_close", "spacing = 0.04", "spacing = 0.02"), "spacing = 0.02",
       "allowed: at least two of the largest feed particle's size and two stroke reaches, "
       "0.023 m");
+  // the room counts a clump's size (twice its reach): 0.026 m leaves room for the spheres'
+  // 7.5 mm, not for the 7.5 mm cube8s of double_clumps.toml, 9.0 mm across
+  const std::string clumps = file_text(config_path("validation/double_clumps.toml"));
+  auto spaced = [](std::string text) {
+    return text.replace(text.find("spacing = 0.04"), 14, "spacing = 0.026");
+  };
+  const auto fine = run_screendem({"check", write_config("decks_room_spheres", spaced(base))});
+  EXPECT_EQ(fine.exit_code, 0) << fine.output;
+  expect_refused_at(write_config("decks_room_clumps", spaced(clumps)), "spacing = 0.026",
+                    "decks.spacing: leaves 0.0245 m between deck 1 and deck 2 at x = 0 m (the "
+                    "decks intersect where it is below 0); allowed: at least two of the largest "
+                    "feed particle's size and two stroke reaches, 0.02605 m");
   // ending before the deck above
   expect_refused_at(
       with("decks_short", "length = 0.15\naperture = 0.006", "length = 0.12\naperture = 0.006"),
