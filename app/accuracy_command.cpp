@@ -42,6 +42,8 @@ SweepBasis sweep_basis(const std::string& config, const std::vector<std::string>
   basis.time_step_fraction =
       step.automatic ? scene.time_step_fraction : step.time_step / step.shortest_contact_duration;
   basis.normal_stiffness = scene.particle_law.normal_stiffness;
+  if (scene.particle_law.hertz())
+    for (const Material& m : scene.materials) basis.youngs_moduli.push_back(m.youngs_modulus);
   const toml::table raw = parse_config_file(config);
   if (node_at(raw, "contact.wall.normal_stiffness"))
     basis.wall_stiffness = scene.wall_law.normal_stiffness;

@@ -75,6 +75,22 @@ void print_deck_motion(const Scene& scene, const SceneEstimate& estimate) {
   if (scene.feed)
     std::printf("feed:                  %.0f particles/s, about %.0f on the deck at steady state\n",
                 estimate.feed_per_second, estimate.expected_holdup);
+  if (scene.feed && scene.feed->distribution) {
+    const auto& classes = scene.feed->classes;
+    std::printf(
+        "size bins:             %zu, %g to %g mm (each: its geometric mean, its share of the "
+        "feed)\n",
+        classes.size(), classes.front().smallest * 1e3, classes.back().largest * 1e3);
+    std::string line = "                      ";
+    for (const auto& c : classes) {
+      const std::string item =
+          fmt::format(" {:g} mm {:.1f} %,", c.diameter * 1e3, 100 * c.mass_fraction);
+      if (line.size() + item.size() > 100) std::printf("%s\n", line.c_str()), line.resize(22);
+      line += item;
+    }
+    line.pop_back();  // the last comma
+    std::printf("%s\n", line.c_str());
+  }
 }
 
 // A multi-deck screen's decks below the top one: where each lies and the room above it.
@@ -139,6 +155,10 @@ int check_command(const CheckOptions& options) {
     j["time_step_capped"] = plan.capped;
     j["stability_limit_s"] = plan.stability_limit;
     j["shortest_contact_duration_s"] = plan.shortest_contact_duration;
+    if (scene.particle_law.hertz()) {
+      j["impact_speed_m_s"] = plan.impact_speed;
+      j["rayleigh_time_s"] = plan.rayleigh_time;
+    }
     j["steps"] = steps;
     j["particle_steps"] = estimate.particle_steps;
     j["memory_bytes"] = estimate.memory_bytes;
@@ -216,6 +236,11 @@ int check_command(const CheckOptions& options) {
   for (const auto& d : plan.durations)
     std::printf("  %-40s m* = %.6g kg, T_c = %.6g s, stable dt < %.6g s\n", d.pair.c_str(),
                 d.reduced_mass, d.contact_duration, d.stability_limit);
+  if (scene.particle_law.hertz())
+    std::printf(
+        "Hertz-Mindlin:         contacts at the largest impact speed %.4g m/s; Rayleigh "
+        "time %.6g s (smallest sphere)\n",
+        plan.impact_speed, plan.rayleigh_time);
   std::printf("shortest contact:      %.6g s\n", plan.shortest_contact_duration);
   std::printf("critical time step:    %.6g s\n", plan.stability_limit);
   std::printf("chosen time step:      %.6g s (%s)\n", plan.time_step,

@@ -27,7 +27,8 @@ SceneEstimate estimate_scene(const Scene& scene, const TimeStepReport& plan) {
       for (const auto& k : scene.feed->classes) {
         // a clump's mass is that of its members' union, as the feeder counts it
         const double volume =
-            k.shape < 0
+            k.is_bin() ? bin_mean_particle_volume(k.smallest, k.largest)
+            : k.shape < 0
                 ? std::numbers::pi / 6.0 * std::pow(k.diameter, 3)
                 : mass_properties(scaled_to(scene.shapes[k.shape], k.diameter).members).volume;
         e.feed_per_second += scene.feed->mass_flow_rate * k.mass_fraction / (density * volume);

@@ -1,13 +1,12 @@
 // bench_variants: what each piece of physics costs, and that a scene pays only for what it uses
 // (issue 15 §4). The resting bed of bed_scene.hpp (4 layers, 8,100 spheres), settled, in variants
 // that each add or drop one thing - friction, rolling resistance, a vibrating floor, the clump path
-// (every sphere a clump of one), the canonical order - timed alternately in chunks in one run, so
-// that the ratios to the base (spheres, friction, static floor, one rank) are measured on the same
-// machine minute. The kernel a variant gets is chosen by one dispatch at start-up (KernelVariant):
-// what a scene does not have is not compiled into its loop.
-// Usage: bench_variants [timed_steps=1000] [rounds=4] [settle_seconds=0.05]
-// Prints one line per variant: name, kernel variant, PSPS (median of the rounds), ratio to the
-// base.
+// (every sphere a clump of one), the canonical order, the Hertz-Mindlin law - timed alternately in
+// chunks in one run, so that the ratios to the base (spheres, friction, static floor, one rank) are
+// measured on the same machine minute. The kernel a variant gets is chosen by one dispatch at
+// start-up (KernelVariant): what a scene does not have is not compiled into its loop. Usage:
+// bench_variants [timed_steps=1000] [rounds=4] [settle_seconds=0.05] Prints one line per variant:
+// name, kernel variant, PSPS (median of the rounds), ratio to the base.
 
 #include <algorithm>
 #include <chrono>
@@ -81,6 +80,17 @@ int main(int argc, char** argv) {
     Scene s = base;
     s.canonical_order = false;
     variants.push_back({"each pair once (not canonical)", s});
+  }
+  {
+    // Hertz-Mindlin with E* = 3e8 Pa: the bottom layer's static overlap about the linear law's
+    Scene s = base;
+    const double youngs = 5.6e8, poisson = 0.25;
+    for (ContactLaw* law : {&s.particle_law, &s.wall_law}) {
+      law->model = ContactModel::hertz_mindlin;
+      law->effective_modulus = effective_modulus(youngs, poisson, youngs, poisson);
+      law->effective_shear_modulus = effective_shear_modulus(youngs, poisson, youngs, poisson);
+    }
+    variants.push_back({"Hertz-Mindlin", s});
   }
 
   std::vector<Simulation> sims;

@@ -73,10 +73,10 @@ void read_deck(const toml::table& config, const fs::path& file, const std::strin
 std::vector<double> feed_fractions(const toml::table& config, const fs::path& file) {
   const toml::array* classes = config.at_path("feed.size_classes").as_array();
   if (!classes)
-    throw ConfigError(
-        fmt::format("{}: no [[feed.size_classes]]: `screendem fit` needs a fed "
-                    "screen run",
-                    file.string()));
+    throw ConfigError(fmt::format(
+        "{}: no [[feed.size_classes]] or [feed.distribution]: `screendem fit` needs a fed "
+        "screen run",
+        file.string()));
   std::vector<double> fractions;
   for (const auto& c : *classes) {
     const auto* table = c.as_table();
@@ -123,16 +123,20 @@ ScreeningData read_fit_input(const fs::path& directory, std::size_t deck) {
         fmt::format("{}: --deck {}: the run has {} deck{}; allowed: 1 (the top) to {}",
                     file.string(), deck + 1, decks, decks == 1 ? "" : "s", decks));
   read_deck(config, file, deck == 0 ? "screen" : fmt::format("decks[{}]", deck - 1), data.screen);
-  const std::vector<double> fed = feed_fractions(config, file);
+  // a distribution's bins are fed as the shares of the mass fed in the window (within one
+  // particle of the distribution's), as a lower deck's classes are
+  const bool distribution = config.at_path("feed.distribution").is_table();
+  const std::vector<double> fed =
+      distribution ? std::vector<double>{} : feed_fractions(config, file);
   const fs::path results = directory / deck_results_folder(deck);
   const CsvTable partition = read_csv_table(results / "partition.csv");
   const CsvTable residual = read_csv_table(results / "residual_mass_flow.csv");
   const auto& diameters = partition.column("diameter_m");
   const auto& numbers = partition.column("partition_number");
-  if (diameters.size() != fed.size())
+  if (!distribution && diameters.size() != fed.size())
     throw ConfigError(fmt::format("{}: {} size classes, but config.toml feeds {}",
                                   partition.path.string(), diameters.size(), fed.size()));
-  data.screen.feed_fractions = deck == 0 ? fed : fed_fractions(partition, deck);
+  data.screen.feed_fractions = deck == 0 && !distribution ? fed : fed_fractions(partition, deck);
   data.screen.diameters = diameters;
   const auto& x = residual.column("x_m");
   for (std::size_t c = 0; c < diameters.size(); ++c) {

@@ -23,12 +23,36 @@ const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
 const auto non_negative = [](double v) { return v >= 0.0 && std::isfinite(v); };
 const auto finite = [](double v) { return std::isfinite(v); };
 
+// [contact] or [contact.wall] (base: [contact], whose values are the defaults and whose law it
+// takes). The Hertz-Mindlin law's moduli come from the materials later (hertz_moduli).
 ContactLaw read_law(TomlReader& r, const ContactLaw* base) {
   ContactLaw law;
   auto from_base = [&](double ContactLaw::*field) -> std::optional<double> {
     if (base) return (*base).*field;
     return std::nullopt;
   };
+  if (base)
+    law.model = base->model;
+  else if (r.choice("law", "linear", {"linear", "hertz_mindlin"},
+                    "(the linear spring-dashpot from k_n, or Hertz-Mindlin from the materials' "
+                    "youngs_modulus and poisson_ratio)") == 1)
+    law.model = ContactModel::hertz_mindlin;
+  if (law.hertz()) {
+    for (const char* linear : {"normal_stiffness", "tangential_stiffness_ratio"})
+      if (r.has(linear))
+        r.fail(linear,
+               "belongs to the linear law; Hertz-Mindlin's stiffnesses follow from the "
+               "materials' youngs_modulus and poisson_ratio and the overlap");
+    law.restitution = r.number(
+        "restitution", from_base(&ContactLaw::restitution),
+        [](double e) { return e > 0.0 && e <= 1.0; }, "0 < e <= 1");
+    law.friction = r.number("friction", base ? std::optional(base->friction) : std::optional(0.0),
+                            non_negative, ">= 0");
+    law.rolling_friction = r.number(
+        "rolling_friction", base ? std::optional(base->rolling_friction) : std::optional(0.0),
+        non_negative, ">= 0");
+    return law;
+  }
   law.normal_stiffness =
       r.number("normal_stiffness", from_base(&ContactLaw::normal_stiffness), positive, "> 0 N/m");
   law.restitution = r.number(
@@ -62,6 +86,39 @@ void check_inside(const Scene& s, TomlReader& r, const std::string& key, const E
     if (!s.periodic[a] && (x[a] < s.domain_lower[a] || x[a] > s.domain_upper[a]))
       r.fail(key, fmt::format("[{:g}, {:g}, {:g}] is outside the domain [{:g}, {:g}] along {}",
                               x.x(), x.y(), x.z(), s.domain_lower[a], s.domain_upper[a], "xyz"[a]));
+}
+
+// The Hertz-Mindlin law's E* and G*, between particles of their one material and against the
+// walls and deck of wall_material; at: where the law was chosen.
+void hertz_moduli(Scene& s, int wall_material, const std::string& at) {
+  std::vector<int> used;
+  for (const auto& p : s.particles) used.push_back(p.material);
+  for (const auto& l : s.lattices) used.push_back(l.material);
+  if (s.feed) used.push_back(s.feed->material);
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  if (used.size() > 1)
+    throw ConfigError(at + fmt::format("contact.law: hertz_mindlin between particles of {} "
+                                       "materials needs a law per material pair, which is still "
+                                       "to come; allowed: particles of one material",
+                                       used.size()));
+  const int particle_material = used.empty() ? 0 : used.front();
+  for (const int m : {particle_material, wall_material}) {
+    const Material& k = s.materials[m];
+    if (!(k.youngs_modulus > 0.0) || !std::isfinite(k.poisson_ratio))
+      throw ConfigError(at + fmt::format("contact.law: hertz_mindlin needs youngs_modulus and "
+                                         "poisson_ratio of material \"{}\" ([[materials]])",
+                                         k.name));
+  }
+  const Material &a = s.materials[particle_material], &w = s.materials[wall_material];
+  auto moduli = [](ContactLaw& law, const Material& one, const Material& other) {
+    law.effective_modulus = effective_modulus(one.youngs_modulus, one.poisson_ratio,
+                                              other.youngs_modulus, other.poisson_ratio);
+    law.effective_shear_modulus = effective_shear_modulus(
+        one.youngs_modulus, one.poisson_ratio, other.youngs_modulus, other.poisson_ratio);
+  };
+  moduli(s.particle_law, a, a);
+  moduli(s.wall_law, a, w);
 }
 
 }  // namespace
@@ -237,6 +294,13 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
       Material m;
       m.name = r.string("name", std::nullopt);
       m.density = r.number("density", std::nullopt, positive, "> 0 kg/m^3");
+      if (r.has("youngs_modulus"))
+        m.youngs_modulus = r.number("youngs_modulus", std::nullopt, positive,
+                                    "> 0 Pa (the Hertz-Mindlin law's E)");
+      if (r.has("poisson_ratio"))
+        m.poisson_ratio = r.number(
+            "poisson_ratio", std::nullopt, [](double v) { return v > -1.0 && v < 0.5; },
+            "-1 < nu < 0.5");
       for (const auto& other : s.materials)
         if (other.name == m.name) r.fail("name", fmt::format("\"{}\" is defined twice", m.name));
       s.materials.push_back(m);
@@ -293,14 +357,18 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
     }
   }
 
+  std::string hertz_law_at;  // where [contact] law = "hertz_mindlin" is, for its messages
+  int wall_material = 0;     // the Hertz-Mindlin law's walls and deck: [contact.wall] material
   {
     TomlReader r(top.table("contact"), "contact", path);
     toml::table* wall_table = nullptr;
     s.particle_law = read_law(r, nullptr);
+    if (s.particle_law.hertz()) hertz_law_at = r.where("law");
     wall_table = &r.table("wall");
     r.finish();
     TomlReader w(*wall_table, "contact.wall", path);
     s.wall_law = read_law(w, &s.particle_law);
+    if (s.particle_law.hertz()) wall_material = material_index(s, w);
     w.finish();
   }
 
@@ -438,6 +506,7 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
 
   top.finish();
   if (!std::isfinite(s.end_time)) top.fail("simulation", "end_time must be finite");
+  if (s.particle_law.hertz()) hertz_moduli(s, wall_material, hertz_law_at);
   return loaded;
 }
 

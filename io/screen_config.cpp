@@ -13,13 +13,14 @@ namespace screendem {
 namespace {
 
 const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+constexpr std::int64_t max_size_bins = 200;
 const auto non_negative = [](double v) { return v >= 0.0 && std::isfinite(v); };
 
 // Room around the deck: thrown or falling particles stay inside the cells' box.
 double deck_margin(const Scene& s) {
   double largest = 0.0;
   if (s.feed)
-    for (const auto& c : s.feed->classes) largest = std::max(largest, c.diameter);
+    for (const auto& c : s.feed->classes) largest = std::max(largest, c.largest);
   return std::max(0.05, 2.0 * (largest + s.screen->motion.reach()));
 }
 
@@ -235,6 +236,117 @@ void read_screen(TomlReader& r, Scene& s) {
   s.screen = d;
 }
 
+namespace {
+
+// [[feed.size_classes]]: discrete classes, each one diameter.
+std::vector<SizeClass> read_size_classes(TomlReader& r, Scene& s) {
+  toml::array* classes = r.array_of_tables("size_classes");
+  if (!classes || classes->empty())
+    r.fail("size_classes",
+           "at least one [[feed.size_classes]] (diameter, mass_fraction) or a "
+           "[feed.distribution] is required");
+  std::vector<SizeClass> list;
+  double total = 0.0;
+  toml::table* last_class = nullptr;
+  for (auto& node : *classes) {
+    last_class = node.as_table();
+    TomlReader c(*node.as_table(), "feed.size_classes", r.file());
+    SizeClass k;
+    k.diameter = c.number("diameter", std::nullopt, positive,
+                          "> 0 m (a clump's volume-equivalent diameter)");
+    k.smallest = k.largest = k.diameter;
+    k.mass_fraction = c.number(
+        "mass_fraction", std::nullopt, [](double v) { return v > 0.0 && v <= 1.0; }, "0 < f <= 1");
+    if (c.has("shape")) k.shape = shape_index(s, c);
+    for (const auto& other : list)
+      if (other.diameter == k.diameter)
+        c.fail("diameter", fmt::format("{:g} m is given twice", k.diameter));
+    total += k.mass_fraction;
+    list.push_back(k);
+    c.finish();
+  }
+  if (std::fabs(total - 1.0) > 1e-6)
+    TomlReader(*last_class, "feed.size_classes", r.file())
+        .fail("mass_fraction",
+              fmt::format("the mass fractions sum to {:.6g}; they must sum to 1", total));
+  return list;
+}
+
+// [feed.distribution]: a sieve table, Rosin-Rammler or log-normal by mass, truncated.
+SizeDistribution read_distribution(TomlReader& r) {
+  using Kind = SizeDistribution::Kind;
+  SizeDistribution d;
+  d.kind = static_cast<Kind>(r.choice("kind", std::nullopt,
+                                      {"sieve_table", "rosin_rammler", "log_normal"},
+                                      "(a measured sieve analysis, or a law by mass)"));
+  if (d.kind == Kind::sieve_table) {
+    toml::array* rows = r.table_array_of_arrays("table");
+    const std::string what =
+        "each row is [opening m, cumulative mass fraction passing 0..1], openings increasing, "
+        "passing not decreasing from 0 (the smallest particle) to 1 (the largest)";
+    for (auto& row : *rows) {
+      auto fail_row = [&](const std::string& message) {
+        throw ConfigError(r.where(row) + "feed.distribution.table: " + message + "; " + what);
+      };
+      const auto* a = row.as_array();
+      if (!a || a->size() != 2) fail_row("a row is not two numbers");
+      const auto size = a->get(0)->value<double>(), passing = a->get(1)->value<double>();
+      if (!size || !passing || !std::isfinite(*size) || !std::isfinite(*passing))
+        fail_row("a row is not two numbers");
+      if (!(*size > 0.0)) fail_row(fmt::format("opening {:g} m is not > 0", *size));
+      if (*passing < 0.0 || *passing > 1.0)
+        fail_row(fmt::format("passing {:g} is not a fraction 0..1", *passing));
+      if (!d.table.empty() && !(*size > d.table.back()[0]))
+        fail_row(
+            fmt::format("opening {:g} m does not follow {:g} m upward", *size, d.table.back()[0]));
+      if (!d.table.empty() && *passing < d.table.back()[1])
+        fail_row(
+            fmt::format("passing {:g} at {:g} m is below {:g} at the smaller {:g} m: not "
+                        "monotone",
+                        *passing, *size, d.table.back()[1], d.table.back()[0]));
+      if (d.table.empty() && *passing != 0.0)
+        fail_row(fmt::format("the first row passes {:g}; the smallest opening passes 0", *passing));
+      d.table.push_back({*size, *passing});
+    }
+    if (d.table.size() < 2) r.fail("table", "needs at least two rows; " + what);
+    if (std::fabs(d.table.back()[1] - 1.0) > 1e-9)
+      throw ConfigError(r.where(rows->back()) +
+                        fmt::format("feed.distribution.table: the last row passes {:g}; the table "
+                                    "must reach 1 (100 % passing at the largest opening)",
+                                    d.table.back()[1]));
+    d.table.back()[1] = 1.0;
+    d.smallest = d.table.front()[0], d.largest = d.table.back()[0];
+    return d;
+  }
+  if (d.kind == Kind::rosin_rammler) {
+    d.size = r.number("d63", std::nullopt, positive, "> 0 m (63.2 % passing)");
+    d.spread = r.number("uniformity", std::nullopt, positive, "> 0 (the exponent n)");
+  } else {
+    d.size = r.number("d50", std::nullopt, positive, "> 0 m (the median by mass)");
+    d.spread = r.number("sigma", std::nullopt, positive, "> 0 (the standard deviation of ln d)");
+  }
+  d.smallest = r.number("smallest", std::nullopt, positive, "> 0 m (no particle below it)");
+  d.largest = r.number(
+      "largest", std::nullopt, [&](double v) { return v > d.smallest && std::isfinite(v); },
+      fmt::format("> smallest = {:g} m (no particle above it)", d.smallest));
+  return d;
+}
+
+}  // namespace
+
+// The classes a distribution is fed in: one per size bin.
+std::vector<SizeClass> bin_classes(const SizeDistribution& distribution, int count) {
+  std::vector<SizeClass> classes;
+  for (const SizeBin& b : size_bins(distribution, count)) {
+    SizeClass k;
+    k.diameter = bin_diameter(b.smallest, b.largest);
+    k.mass_fraction = b.mass_fraction;
+    k.smallest = b.smallest, k.largest = b.largest;
+    classes.push_back(k);
+  }
+  return classes;
+}
+
 void read_feed(TomlReader& r, Scene& s) {
   const ScreenSpec& d = *s.screen;
   FeedSpec f;
@@ -248,43 +360,30 @@ void read_feed(TomlReader& r, Scene& s) {
   if (!f.inlet_velocity.allFinite()) r.fail("inlet_velocity", "must be finite");
   f.random_velocity = r.number("random_velocity", 0.01, non_negative, ">= 0 m/s");
   f.material = material_index(s, r);
-  toml::array* classes = r.array_of_tables("size_classes");
-  if (!classes || classes->empty())
-    r.fail("size_classes",
-           "at least one [[feed.size_classes]] (diameter, mass_fraction) is "
-           "required");
-  double total = 0.0, largest = 0.0;
-  toml::table* last_class = nullptr;
-  for (auto& node : *classes) {
-    last_class = node.as_table();
-    TomlReader c(*node.as_table(), "feed.size_classes", r.file());
-    SizeClass k;
-    k.diameter = c.number("diameter", std::nullopt, positive,
-                          "> 0 m (a clump's volume-equivalent diameter)");
-    k.mass_fraction = c.number(
-        "mass_fraction", std::nullopt, [](double v) { return v > 0.0 && v <= 1.0; }, "0 < f <= 1");
-    if (c.has("shape")) k.shape = shape_index(s, c);
-    for (const auto& other : f.classes)
-      if (other.diameter == k.diameter)
-        c.fail("diameter", fmt::format("{:g} m is given twice", k.diameter));
-    total += k.mass_fraction;
-    largest = std::max(largest, k.diameter);
-    f.classes.push_back(k);
-    c.finish();
+  if (r.has("distribution")) {
+    if (r.has("size_classes"))
+      r.fail("distribution",
+             "and [[feed.size_classes]] both given; allowed: one of them (a size distribution, or "
+             "discrete classes)");
+    TomlReader t(r.table("distribution"), "feed.distribution", r.file());
+    f.distribution = read_distribution(t);
+    t.finish();
+    f.classes = bin_classes(*f.distribution, 0);
+  } else {
+    f.classes = read_size_classes(r, s);
   }
-  if (std::fabs(total - 1.0) > 1e-6)
-    TomlReader(*last_class, "feed.size_classes", r.file())
-        .fail("mass_fraction",
-              fmt::format("the mass fractions sum to {:.6g}; they must sum to 1", total));
+  double largest = 0.0;
+  for (const SizeClass& c : f.classes) largest = std::max(largest, c.largest);
   std::sort(f.classes.begin(), f.classes.end(),
             [](const SizeClass& a, const SizeClass& b) { return a.diameter < b.diameter; });
   if (f.inlet_length < largest)
     r.fail("inlet_length", fmt::format("is {:g} m, shorter than the largest diameter {:g} m",
                                        f.inlet_length, largest));
   if (d.periodic_width ? d.width < largest : d.width < 1.01 * largest)
-    r.fail("size_classes", fmt::format("the largest diameter {:g} m does not fit in the width "
-                                       "{:g} m",
-                                       largest, d.width));
+    r.fail(f.distribution ? "distribution" : "size_classes",
+           fmt::format("the largest diameter {:g} m does not fit in the width "
+                       "{:g} m",
+                       largest, d.width));
   const double lowest = 0.5 * largest + d.top() + d.motion.reach();
   if (f.drop_height <= lowest || f.drop_height + 1.5 * largest >= d.height)
     r.fail("drop_height",
@@ -307,7 +406,7 @@ void read_lower_decks(TomlReader& top, toml::array& list, Scene& s) {
   double largest = 0.0;
   if (s.feed)
     for (const SizeClass& c : s.feed->classes) {
-      largest = std::max(largest, c.diameter);
+      largest = std::max(largest, c.largest);
       if (c.shape >= 0)
         for (const MemberSphere& m : scaled_to(s.shapes[c.shape], c.diameter).members)
           largest = std::max(largest, 2.0 * (m.centre.norm() + m.radius));
@@ -364,6 +463,17 @@ void read_analysis(TomlReader& r, Scene& s) {
                        *a.steady_from, s.end_time));
   a.block_duration = r.number("block_duration", 1.0, positive, "> 0 s");
   a.fit = r.boolean("fit", false);
+  if (r.has("size_bins")) {
+    if (!s.feed || !s.feed->distribution)
+      r.fail("size_bins",
+             "bins a [feed.distribution]; this feed has discrete [[feed.size_classes]], which are "
+             "its classes");
+    const std::int64_t size_bins = r.integer("size_bins", 0, 1);
+    if (size_bins > max_size_bins)
+      r.fail("size_bins", fmt::format("is {}; allowed: 1 to {} bins", size_bins, max_size_bins));
+    a.size_bins = static_cast<int>(size_bins);
+    s.feed->classes = bin_classes(*s.feed->distribution, a.size_bins);
+  }
   r.finish();
   s.analysis = a;
 }

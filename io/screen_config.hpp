@@ -11,6 +11,8 @@ namespace screendem {
 void read_screen(TomlReader& screen, Scene& scene);
 // [feed] and its [[feed.size_classes]] into scene.feed (needs scene.screen and the materials).
 void read_feed(TomlReader& feed, Scene& scene);
+// The feed classes of a distribution: one per size bin (size_bins' count: 0 is its own default).
+std::vector<SizeClass> bin_classes(const SizeDistribution& distribution, int count);
 // [[decks]] into scene.lower_decks (needs scene.screen and scene.feed): a multi-deck screen's decks
 // below the top one, each checked against the one above (room between them, its length).
 void read_lower_decks(TomlReader& top, toml::array& decks, Scene& scene);

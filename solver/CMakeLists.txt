@@ -6,6 +6,7 @@ add_library(screendem_core
   contact/contact_history.cpp
   geometry/throw_theory.cpp
   scene/feeder.cpp
+  scene/size_distribution.cpp
   bodies/clump_shape.cpp)
 target_include_directories(screendem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
 target_link_libraries(screendem_core PUBLIC Eigen3::Eigen fmt::fmt)

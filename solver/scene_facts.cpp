@@ -26,7 +26,13 @@ std::vector<std::pair<double, double>> sphere_kinds(const Scene& scene) {
   }
   for (const auto& l : scene.lattices)
     kinds.emplace_back(l.radius, sphere_mass(l.radius, scene.materials[l.material].density));
-  if (scene.feed)
+  if (scene.feed && scene.feed->distribution) {
+    // a distribution's spheres: the two ends of its range bound the contacts of every size between
+    const auto& classes = scene.feed->classes;
+    const double density = scene.materials[scene.feed->material].density;
+    for (const double d : {classes.front().smallest, classes.back().largest})
+      kinds.emplace_back(0.5 * d, sphere_mass(0.5 * d, density));
+  } else if (scene.feed) {
     for (const auto& c : scene.feed->classes) {
       const double density = scene.materials[scene.feed->material].density;
       if (c.shape < 0) {
@@ -37,6 +43,7 @@ std::vector<std::pair<double, double>> sphere_kinds(const Scene& scene) {
       const double mass = density * mass_properties(t.members).volume;
       for (const auto& m : t.members) kinds.emplace_back(m.radius, mass);
     }
+  }
   std::sort(kinds.begin(), kinds.end());
   kinds.erase(std::unique(kinds.begin(), kinds.end()), kinds.end());
   return kinds;
@@ -72,6 +79,7 @@ KernelVariant choose_variant(const Scene& scene) {
   v.moving_walls = std::any_of(scene.walls.begin(), scene.walls.end(),
                                [](const PlaneWall& w) { return w.motion.moves(); });
   v.canonical = scene.canonical_order;
+  v.hertz = scene.particle_law.hertz();
   v.screen = scene.screen.has_value();
   v.moving_walls |= v.screen && scene.screen->motion.moves();
   return v;

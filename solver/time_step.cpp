@@ -16,10 +16,10 @@ namespace screendem {
 
 namespace {
 
-template <bool Friction, bool Rolling, bool MovingWalls, bool Canonical, bool Screen>
+template <bool Friction, bool Rolling, bool MovingWalls, bool Canonical, bool Screen, bool Hertz>
 struct Variant {
   static constexpr bool friction = Friction, rolling = Rolling, moving_walls = MovingWalls,
-                        canonical = Canonical, screen = Screen;
+                        canonical = Canonical, screen = Screen, hertz = Hertz;
 };
 
 // One dispatch per call: each combination of the scene's physics is its own instantiation.
@@ -27,7 +27,7 @@ template <bool... Chosen>
 struct VariantDispatch {
   template <class Run>
   static void run(const bool* flags, Run&& run_variant) {
-    if constexpr (sizeof...(Chosen) == 5) {
+    if constexpr (sizeof...(Chosen) == 6) {
       run_variant(Variant<Chosen...>{});
     } else if (*flags) {
       VariantDispatch<Chosen..., true>::run(flags + 1, run_variant);
@@ -40,8 +40,8 @@ struct VariantDispatch {
 }  // namespace
 
 void Simulation::advance(std::int64_t steps) {
-  const bool flags[5] = {variant_.friction, variant_.rolling, variant_.moving_walls,
-                         variant_.canonical, variant_.screen};
+  const bool flags[6] = {variant_.friction,  variant_.rolling, variant_.moving_walls,
+                         variant_.canonical, variant_.screen,  variant_.hertz};
   VariantDispatch<>::run(flags, [&](auto v) { advance_variant<decltype(v)>(steps); });
 }
 
@@ -82,8 +82,8 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
   auto& p = particles_;
   const std::uint32_t n = last - first;
   // per particle: the plane walls in order, then the deck
-  wall_contacts<V::friction, V::rolling>(first, last, wall_state, p, wall, wall_overlap_.data(),
-                                         sums);
+  wall_contacts<V::friction, V::rolling, V::hertz>(first, last, wall_state, p, wall,
+                                                   wall_overlap_.data(), sums);
   if constexpr (V::screen) {
     // where the block is over each framed deck (banana, lower decks), all at once
     for (int j = 0; j < decks(); ++j)
@@ -94,7 +94,7 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
     auto contacts_with = [&](const DeckConstants& d, auto framed, std::uint32_t k, int j,
                              std::uint32_t& used) {
       const std::size_t at = j * pair_block + k;
-      deck_contacts<V::friction, V::rolling, decltype(framed)::value>(
+      deck_contacts<V::friction, V::rolling, decltype(framed)::value, V::hertz>(
           first + k, d, deck, p, wall, sums[k], used, over_panel_[at], over_height_[at]);
     };
     // one deck: its kind chosen once per block
@@ -242,8 +242,8 @@ void Simulation::compute_forces(const PairConstants& pair, const WallConstants& 
     try {
       for (auto first = static_cast<std::uint32_t>(p.first_owned); first < n; first += block) {
         const std::uint32_t last = std::min(n, first + block);
-        pair_contacts_block<V::friction, V::rolling>(first, last, p, list_, pair, pair_scratch_,
-                                                     block_sums_.data());
+        pair_contacts_block<V::friction, V::rolling, true, V::hertz>(
+            first, last, p, list_, pair, pair_scratch_, block_sums_.data());
         const auto walls_start = std::chrono::steady_clock::now();
         finish_block<V>(first, last, wall_state_, deck, wall, block_sums_.data());
         walls += std::chrono::steady_clock::now() - walls_start;
@@ -266,8 +266,8 @@ void Simulation::compute_forces(const PairConstants& pair, const WallConstants& 
                         p.tz.data(), p.ex.data(), p.ey.data(), p.ez.data()};
     bool runaway = false;
     for (std::uint32_t first = 0; first < n; first += block)
-      runaway |= pair_contacts_scatter<V::friction, V::rolling>(first, std::min(n, first + block),
-                                                                p, list_, pair, pair_scratch_, f);
+      runaway |= pair_contacts_scatter<V::friction, V::rolling, V::hertz>(
+          first, std::min(n, first + block), p, list_, pair, pair_scratch_, f);
     const auto walls_start = std::chrono::steady_clock::now();
     for (std::uint32_t first = 0; first < n; first += block) {
       const std::uint32_t last = std::min(n, first + block);

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -14,26 +15,60 @@
 
 namespace screendem {
 
+double impact_speed(const Scene& scene) {
+  // the fastest a particle can be: as it starts or is fed, plus a fall through the whole box, plus
+  // the deck's or a wall's peak speed; two such particles meet at twice that
+  double start = 0.0, surface = 0.0;
+  for (const auto& p : scene.particles) start = std::max(start, p.velocity.norm());
+  for (const auto& l : scene.lattices)
+    start = std::max(start, l.velocity.norm() + std::sqrt(3.0) * l.random_speed);
+  if (scene.feed)
+    start = std::max(
+        start, scene.feed->inlet_velocity.norm() + std::sqrt(3.0) * scene.feed->random_velocity);
+  if (scene.screen) surface = scene.screen->motion.peak_speed();
+  for (const auto& w : scene.walls) surface = std::max(surface, w.motion.peak_speed());
+  const double height = scene.domain_upper.z() - scene.domain_lower.z();
+  const double fall = std::sqrt(2.0 * scene.gravity.norm() * std::max(height, 0.0));
+  return 2.0 * (start + fall + surface);
+}
+
 TimeStepReport plan_time_step(const Scene& scene) {
   TimeStepReport report;
   // the masses and radii that can meet
   const auto kinds = sphere_kinds(scene);
   const std::size_t count = particle_count(scene) + (scene.feed ? 2 : 0);
+  if (scene.particle_law.hertz()) report.impact_speed = impact_speed(scene);
 
-  auto add = [&](std::string pair, const ContactLaw& law, double reduced_mass) {
-    report.durations.push_back({std::move(pair), reduced_mass, contact_duration(law, reduced_mass),
-                                stability_limit(law, reduced_mass)});
+  auto add = [&](std::string pair, const ContactLaw& law, double reduced_mass,
+                 double reduced_radius) {
+    const Meeting meeting{reduced_mass, reduced_radius, report.impact_speed};
+    report.durations.push_back({std::move(pair), reduced_mass, contact_duration(law, meeting),
+                                stability_limit(law, meeting)});
   };
   if (count >= 2)
     for (std::size_t a = 0; a < kinds.size(); ++a)
       for (std::size_t b = a; b < kinds.size(); ++b) {
         const double ma = kinds[a].second, mb = kinds[b].second;
-        add(fmt::format("particle-particle r={:g}+{:g} m", kinds[a].first, kinds[b].first),
-            scene.particle_law, ma * mb / (ma + mb));
+        const double ra = kinds[a].first, rb = kinds[b].first;
+        add(fmt::format("particle-particle r={:g}+{:g} m", ra, rb), scene.particle_law,
+            ma * mb / (ma + mb), ra * rb / (ra + rb));
       }
   if (!scene.walls.empty() || scene.screen)
     for (const auto& [radius, mass] : kinds)
-      add(fmt::format("particle-wall r={:g} m", radius), scene.wall_law, mass);
+      add(fmt::format("particle-wall r={:g} m", radius), scene.wall_law, mass, radius);
+  if (scene.particle_law.hertz()) {
+    // of the particles' material (one, with this law: io/scene_config.cpp) and smallest sphere
+    const int material = scene.feed                 ? scene.feed->material
+                         : !scene.lattices.empty()  ? scene.lattices.front().material
+                         : !scene.particles.empty() ? scene.particles.front().material
+                                                    : 0;
+    const Material& m = scene.materials[material];
+    report.rayleigh_time = std::numeric_limits<double>::infinity();
+    for (const auto& kind : kinds)
+      report.rayleigh_time =
+          std::min(report.rayleigh_time,
+                   rayleigh_time(kind.first, m.density, m.youngs_modulus, m.poisson_ratio));
+  }
 
   report.shortest_contact_duration = std::numeric_limits<double>::infinity();
   report.stability_limit = std::numeric_limits<double>::infinity();

@@ -24,9 +24,16 @@ struct TimeStepReport {
   // is capped at stable_share of the limit (`check` and `run` say so)
   bool capped = false;
   static constexpr double stable_share = 0.9;
+  // the Hertz-Mindlin law: the speed its contact durations and limits are taken at (impact_speed),
+  // and the Rayleigh time of the smallest sphere, s
+  double impact_speed = 0.0, rayleigh_time = 0.0;
 };
 
 TimeStepReport plan_time_step(const Scene& scene);
+// The largest normal speed two bodies of the scene can meet at, m/s: twice the fastest a particle
+// can start or be fed, plus a fall through the domain's height, plus the deck's or a wall's peak
+// speed (the Hertz law's contact is shorter and stiffer the faster it is).
+double impact_speed(const Scene& scene);
 // Throws std::invalid_argument naming the limit when the time step is above it.
 void require_stable(const TimeStepReport& plan);
 

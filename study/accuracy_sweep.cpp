@@ -58,6 +58,7 @@ nlohmann::json sweep_json(const SweepBasis& basis, const std::vector<AccuracyCas
   j["normal_stiffness"] = basis.normal_stiffness;
   j["wall_normal_stiffness"] =
       basis.wall_stiffness ? nlohmann::json(*basis.wall_stiffness) : nlohmann::json();
+  j["youngs_moduli"] = basis.youngs_moduli;
   j["skin"] = basis.skin;
   j["overrides"] = basis.overrides;
   j["replicates"] = basis.replicates;
@@ -77,6 +78,7 @@ void read_sweep_json(const nlohmann::json& j, SweepBasis& basis, std::vector<Acc
     basis.wall_stiffness.reset();
     if (!j.at("wall_normal_stiffness").is_null())
       basis.wall_stiffness = j.at("wall_normal_stiffness").get<double>();
+    basis.youngs_moduli = j.value("youngs_moduli", std::vector<double>{});
     basis.skin = j.at("skin").get<double>();
     basis.overrides = j.at("overrides").get<std::vector<std::string>>();
     basis.replicates = j.at("replicates").get<int>();
@@ -92,7 +94,8 @@ void read_sweep_json(const nlohmann::json& j, SweepBasis& basis, std::vector<Acc
 
 bool same_settings(const SweepBasis& a, const SweepBasis& b) {
   return a.time_step_fraction == b.time_step_fraction && a.normal_stiffness == b.normal_stiffness &&
-         a.wall_stiffness == b.wall_stiffness && a.skin == b.skin;
+         a.wall_stiffness == b.wall_stiffness && a.youngs_moduli == b.youngs_moduli &&
+         a.skin == b.skin;
 }
 
 void apply_settings(toml::table& config, const SweepBasis& basis,
@@ -102,6 +105,14 @@ void apply_settings(toml::table& config, const SweepBasis& basis,
   assign_value(config, "simulation.time_step_fraction",
                toml::value<double>(settings.time_step_fraction), origin);
   assign_value(config, "simulation.skin", toml::value<double>(settings.skin), origin);
+  if (!basis.youngs_moduli.empty()) {  // Hertz-Mindlin: the materials' moduli
+    for (std::size_t m = 0; m < basis.youngs_moduli.size(); ++m)
+      if (basis.youngs_moduli[m] > 0.0)
+        assign_value(config, fmt::format("materials.{}.youngs_modulus", m),
+                     toml::value<double>(basis.youngs_moduli[m] * settings.stiffness_factor),
+                     origin);
+    return;
+  }
   assign_value(config, "contact.normal_stiffness",
                toml::value<double>(basis.normal_stiffness * settings.stiffness_factor), origin);
   if (basis.wall_stiffness)

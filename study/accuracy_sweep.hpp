@@ -20,16 +20,19 @@ struct SweepBasis {
   double time_step_fraction = 0.0;       // as configured (or dt / T_c for a fixed time step)
   double normal_stiffness = 0.0;         // contact.normal_stiffness, N/m
   std::optional<double> wall_stiffness;  // contact.wall.normal_stiffness where the config sets it
-  double skin = 0.0;                     // the skin as run (auto: half the smallest radius), m
-  std::optional<double> end_time;        // --end-time: replaces simulation.end_time
-  std::vector<std::string> overrides;    // --set KEY=VALUE: in every run of the sweep
-  int replicates = 3;                    // seeds 1..R
+  // the Hertz-Mindlin law: every material's youngs_modulus (0: none given), softened instead of k_n
+  std::vector<double> youngs_moduli;
+  double skin = 0.0;                   // the skin as run (auto: half the smallest radius), m
+  std::optional<double> end_time;      // --end-time: replaces simulation.end_time
+  std::vector<std::string> overrides;  // --set KEY=VALUE: in every run of the sweep
+  int replicates = 3;                  // seeds 1..R
 };
 
 // The numerical settings of one case.
 struct NumericalSettings {
   double time_step_fraction = 0.0;  // dt = fraction x the shortest contact duration
-  double stiffness_factor = 1.0;    // k_n (and a wall k_n of its own) x this, restitution kept
+  double stiffness_factor = 1.0;    // k_n (and a wall k_n of its own; Hertz: every E) x this,
+                                    // restitution kept
   double skin = 0.0;                // m
 };
 

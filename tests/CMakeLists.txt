@@ -23,7 +23,8 @@ add_executable(unit_tests
   unit/partition_test.cpp
   unit/clump_test.cpp
   unit/process_model_test.cpp
-  unit/study_plan_test.cpp)
+  unit/study_plan_test.cpp
+  unit/size_distribution_test.cpp)
 target_link_libraries(unit_tests PRIVATE screendem_io screendem_study screendem_test_support
                       GTest::gtest_main)
 gtest_discover_tests(unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
@@ -41,7 +42,9 @@ add_executable(validation_tests
   validation/multi_deck_test.cpp
   validation/restart_test.cpp
   validation/clump_test.cpp
-  validation/tangential_test.cpp)
+  validation/tangential_test.cpp
+  validation/size_distribution_test.cpp
+  validation/hertz_test.cpp)
 target_link_libraries(validation_tests PRIVATE screendem_test_support GTest::gtest_main)
 gtest_discover_tests(validation_tests TEST_PREFIX "validation." DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS validation)

@@ -199,7 +199,7 @@ inline void locate_over_deck(const DeckConstants& d, const DeckState& deck, cons
 // each kind of deck gets its own inlined lookup (both in one function made the banana deck's
 // lookup a call per candidate); below and above: the particle's panel and height over it from
 // locate_over_deck (Framed only).
-template <bool Friction, bool Rolling, bool Framed>
+template <bool Friction, bool Rolling, bool Framed, bool Hertz = false>
 inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckState& deck,
                           ParticleStore& p, const WallConstants& c, ContactSum& sum,
                           std::uint32_t& used, std::size_t below = 0, double above = 0.0) {
@@ -274,8 +274,8 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
         spring = &springs[3 * q];
       }
     }
-    surface_contact<Friction, Rolling>(i, nx, ny, nz, overlap, deck.velocity_x, deck.velocity_y,
-                                       deck.velocity_z, spring, p, c, sum);
+    surface_contact<Friction, Rolling, Hertz>(i, nx, ny, nz, overlap, deck.velocity_x,
+                                              deck.velocity_y, deck.velocity_z, spring, p, c, sum);
   };
 
   // the mesh of one panel: x along it from its start, z above it; its keys offset by `keyed`

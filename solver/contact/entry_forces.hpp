@@ -31,7 +31,7 @@ struct EntryForceArrays {
 };
 
 // Entries entry[k], begin <= k < count.
-template <bool Friction, bool Rolling, bool WithPartner>
+template <bool Friction, bool Rolling, bool WithPartner, bool Hertz = false>
 inline void entry_forces_portable(const PartnerView* __restrict view,
                                   const std::uint32_t* __restrict owner,
                                   const std::uint32_t* __restrict partner,
@@ -51,8 +51,8 @@ inline void entry_forces_portable(const PartnerView* __restrict view,
     const std::uint32_t e = entry[k];
     double sx = 0.0, sy = 0.0, sz = 0.0;
     if constexpr (Friction) sx = shear_x[e], sy = shear_y[e], sz = shear_z[e];
-    const PairResult<double> r =
-        pair_force<Friction, Rolling>(view[owner[e]], view[partner[e]], damping[e], sx, sy, sz, c);
+    const PairResult<double> r = pair_force<Friction, Rolling, Hertz>(
+        view[owner[e]], view[partner[e]], damping[e], sx, sy, sz, c);
     fx[k] = r.fx, fy[k] = r.fy, fz[k] = r.fz;
     tx[k] = r.tx, ty[k] = r.ty, tz[k] = r.tz;
     ex[k] = r.ex, ey[k] = r.ey, ez[k] = r.ez;
@@ -84,7 +84,7 @@ template <int W>
 }
 
 // W entries at a time (W = 4 with AVX2, 8 with AVX-512), the rest four at a time and one by one.
-template <int W, bool Friction, bool Rolling, bool WithPartner>
+template <int W, bool Friction, bool Rolling, bool WithPartner, bool Hertz = false>
 inline void entry_forces_lanes(const PartnerView* __restrict view,
                                const std::uint32_t* __restrict owner,
                                const std::uint32_t* __restrict partner,
@@ -103,7 +103,7 @@ inline void entry_forces_lanes(const PartnerView* __restrict view,
       sx = gather_lanes<W>(a.shear_x, e), sy = gather_lanes<W>(a.shear_y, e),
       sz = gather_lanes<W>(a.shear_z, e);
     const PairResult<Lane> r =
-        pair_force<Friction, Rolling>(pi, pj, gather_lanes<W>(a.damping, e), sx, sy, sz, c);
+        pair_force<Friction, Rolling, Hertz>(pi, pj, gather_lanes<W>(a.damping, e), sx, sy, sz, c);
     store_lanes(a.fx + k, r.fx), store_lanes(a.fy + k, r.fy), store_lanes(a.fz + k, r.fz);
     store_lanes(a.tx + k, r.tx), store_lanes(a.ty + k, r.ty), store_lanes(a.tz + k, r.tz);
     store_lanes(a.ex + k, r.ex), store_lanes(a.ey + k, r.ey), store_lanes(a.ez + k, r.ez);
@@ -114,26 +114,28 @@ inline void entry_forces_lanes(const PartnerView* __restrict view,
       store_lanes(a.sx + k, sx), store_lanes(a.sy + k, sy), store_lanes(a.sz + k, sz);
   }
   if constexpr (W > 4) {
-    entry_forces_lanes<4, Friction, Rolling, WithPartner>(view, owner, partner, entry + k,
-                                                          count - k, c, a.from(k));
+    entry_forces_lanes<4, Friction, Rolling, WithPartner, Hertz>(view, owner, partner, entry + k,
+                                                                 count - k, c, a.from(k));
   } else {
-    entry_forces_portable<Friction, Rolling, WithPartner>(view, owner, partner, entry, k, count, c,
-                                                          a);
+    entry_forces_portable<Friction, Rolling, WithPartner, Hertz>(view, owner, partner, entry, k,
+                                                                 count, c, a);
   }
 }
 #endif
 
-template <bool Friction, bool Rolling, bool WithPartner>
+template <bool Friction, bool Rolling, bool WithPartner, bool Hertz = false>
 inline void entry_forces(const PartnerView* view, const std::uint32_t* owner,
                          const std::uint32_t* partner, const std::uint32_t* entry,
                          std::uint32_t count, const PairConstants& c, const EntryForceArrays& a) {
 #if defined(__AVX512F__)
-  entry_forces_lanes<8, Friction, Rolling, WithPartner>(view, owner, partner, entry, count, c, a);
+  entry_forces_lanes<8, Friction, Rolling, WithPartner, Hertz>(view, owner, partner, entry, count,
+                                                               c, a);
 #elif defined(__AVX2__)
-  entry_forces_lanes<4, Friction, Rolling, WithPartner>(view, owner, partner, entry, count, c, a);
+  entry_forces_lanes<4, Friction, Rolling, WithPartner, Hertz>(view, owner, partner, entry, count,
+                                                               c, a);
 #else
-  entry_forces_portable<Friction, Rolling, WithPartner>(view, owner, partner, entry, 0, count, c,
-                                                        a);
+  entry_forces_portable<Friction, Rolling, WithPartner, Hertz>(view, owner, partner, entry, 0,
+                                                               count, c, a);
 #endif
 }
 

@@ -8,6 +8,7 @@
 // T (double, or four lanes: see lanes.hpp), so it vectorises inside the callers' loops.
 
 #include "contact/contact_edges.hpp"
+#include "contact/contact_law.hpp"
 #include "contact/lanes.hpp"
 
 namespace screendem {
@@ -36,6 +37,23 @@ template <class T>
   return NormalForce<T, decltype(at_edge)>{spring, force, at_edge, share, edge};
 }
 
+// A law's normal force with the stiffnesses the tangential spring needs: dF_n/d(overlap) and
+// k_t. K: double for a law whose stiffnesses are constants, T where they change with the overlap.
+template <class T, class Mask, class K>
+struct LawNormal {
+  NormalForce<T, Mask> normal;
+  K stiffness, tangential_stiffness;
+};
+
+// The linear law's: its constants.
+template <class T>
+[[gnu::always_inline]] inline auto linear_normal(T overlap, T vn, T damping, const ContactLaw& law,
+                                                 double dt) {
+  const auto normal = normal_spring_dashpot(overlap, vn, damping, law.normal_stiffness, dt);
+  return LawNormal<T, decltype(normal.at_edge), double>{normal, law.normal_stiffness,
+                                                        law.tangential_stiffness};
+}
+
 // Tangential spring, staggered by half a step so that it is second order in dt. The history s is
 // the spring half a step behind the force's time, s(t - dt/2): turned into the tangent plane of n
 // keeping its length, the spring at t is s + v_t dt/2, i.e. the spring of the step before plus the
@@ -49,12 +67,14 @@ template <class T>
 // mu |F_n|, whose spring part falls to zero. Without that, the cap mu |F_n| of the unclamped normal
 // force (mu gamma v_n at separation) was charged for a whole step whatever the phase: a first-order
 // error. fn: the normal force; spring: its spring part k overlap (kn: k); share: see
-// contact_edge_share.
-template <class T, class Mask>
+// contact_edge_share. kt, kn: constants (double) or per contact (T; the Hertz law's k_t and
+// dF_n/d(overlap)); w: how the law's forces grow at the edges (contact_edges.hpp).
+template <class T, class Mask, class K>
 [[gnu::always_inline]] inline void tangential_spring(T& sx, T& sy, T& sz, T nx, T ny, T nz, T vtx,
-                                                     T vty, T vtz, double kt, double mu, double kn,
-                                                     T fn, T spring, Mask edge, T share, T vn,
-                                                     double dt, T& fx, T& fy, T& fz) {
+                                                     T vty, T vtz, K kt, double mu, K kn, T fn,
+                                                     T spring, Mask edge, T share, T vn, double dt,
+                                                     T& fx, T& fy, T& fz,
+                                                     const EdgeWeights& w = linear_edges) {
   const T tiny = splat<T>(1e-300), one = splat<T>(1.0);
   const double half = 0.5 * dt;
   const T along = sx * nx + sy * ny + sz * nz;
@@ -83,8 +103,9 @@ template <class T, class Mask>
   sx = ux * scale + vtx * half, sy = uy * scale + vty * half, sz = uz * scale + vtz * half;
   // the force, at an edge for its part of the step
   const T f = select(edge, share, one);
-  const T held = select(vn < 0.0, 0.5 + 0.5 * f, 0.5 + f);
-  const T following = (mu * inverse) * (0.5 * abs_of(fn) + f * abs_of(fn - 0.5 * spring));
+  const T held = select(vn < 0.0, 0.5 + w.start * f, 0.5 + w.end * f);
+  const T following =
+      (mu * inverse) * (0.5 * abs_of(fn) + (w.following * f) * abs_of(fn - 0.5 * spring));
   const T factor = -kt * select(edge, select(capped, following, held), scale);
   fx = factor * ux, fy = factor * uy, fz = factor * uz;
 }

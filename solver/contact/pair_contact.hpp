@@ -114,7 +114,7 @@ struct ComputedEntries {
 // 2. compute the selected touching entries of the whole block (entry_forces); unless the
 //    selection is every, the partner's torque too. The results are in o, in the order of o.entry
 //    (ComputedEntries).
-template <bool Friction, bool Rolling, PairSelection Select>
+template <bool Friction, bool Rolling, PairSelection Select, bool Hertz = false>
 inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32_t last,
                                                 const ParticleStore& p, NeighbourList& list,
                                                 const PairConstants& c, PairBlockScratch& o) {
@@ -168,8 +168,8 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
 
   // pass 2
   const EntryForceArrays arrays = o.arrays(list);
-  entry_forces<Friction, Rolling, with_partner>(view, owner, partner, touching_entry,
-                                                touching_count, c, arrays);
+  entry_forces<Friction, Rolling, with_partner, Hertz>(view, owner, partner, touching_entry,
+                                                       touching_count, c, arrays);
   if constexpr (Friction) {
     // the springs back into the list: plain stores (a vector scatter costs more on some machines)
     double *__restrict shear_x = list.shear_x.data(), *__restrict shear_y = list.shear_y.data(),
@@ -190,13 +190,13 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
 // odd-symmetric (pair_force.hpp), so the sums do not depend on which side computed a pair. Pairs
 // that leave the block are computed by both sides. Once = false computes every entry (single
 // calls). Then 3. add each particle's results one by one in list order.
-template <bool Friction, bool Rolling, bool Once = true>
+template <bool Friction, bool Rolling, bool Once = true, bool Hertz = false>
 inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const ParticleStore& p,
                                 NeighbourList& list, const PairConstants& c, PairBlockScratch& o,
                                 ContactSum* sums) {
   constexpr PairSelection select = Once ? PairSelection::once_in_block : PairSelection::every;
   const ComputedEntries computed =
-      compute_touching_entries<Friction, Rolling, select>(first, last, p, list, c, o);
+      compute_touching_entries<Friction, Rolling, select, Hertz>(first, last, p, list, c, o);
   const std::uint32_t entries_begin = list.offset[first];
   const std::uint32_t* __restrict entry = o.entry.data();
   double* __restrict ofx = o.fx.data(), * __restrict ofy = o.fy.data(), * __restrict ofz = o.fz.data();
@@ -290,13 +290,13 @@ struct ForceArrays {
 // is computed once and added to both sides in list order (Newton's third law). Faster, but the sums
 // then run in storage order, so results depend on the rank count. Returns whether any overlap ran
 // away.
-template <bool Friction, bool Rolling>
+template <bool Friction, bool Rolling, bool Hertz = false>
 inline bool pair_contacts_scatter(std::uint32_t first, std::uint32_t last, const ParticleStore& p,
                                   NeighbourList& list, const PairConstants& c, PairBlockScratch& o,
                                   const ForceArrays& f) {
   const std::uint32_t touching_count =
-      compute_touching_entries<Friction, Rolling, PairSelection::later_partner>(first, last, p,
-                                                                                list, c, o)
+      compute_touching_entries<Friction, Rolling, PairSelection::later_partner, Hertz>(
+          first, last, p, list, c, o)
           .total;
   bool runaway = false;
   for (std::uint32_t k = 0; k < touching_count; ++k) {
@@ -316,12 +316,12 @@ inline bool pair_contacts_scatter(std::uint32_t first, std::uint32_t last, const
 }
 
 // One particle's contact sums added to sum (tests and single calls; the time loop uses blocks).
-template <bool Friction, bool Rolling>
+template <bool Friction, bool Rolling, bool Hertz = false>
 inline void pair_contacts(std::uint32_t i, const ParticleStore& p, NeighbourList& list,
                           const PairConstants& c, ContactSum& sum) {
   thread_local PairBlockScratch scratch;
   ContactSum one;
-  pair_contacts_block<Friction, Rolling, false>(i, i + 1, p, list, c, scratch, &one);
+  pair_contacts_block<Friction, Rolling, false, Hertz>(i, i + 1, p, list, c, scratch, &one);
   sum.fx += one.fx, sum.fy += one.fy, sum.fz += one.fz;
   sum.tx += one.tx, sum.ty += one.ty, sum.tz += one.tz;
   sum.ex += one.ex, sum.ey += one.ey, sum.ez += one.ez;

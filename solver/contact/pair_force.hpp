@@ -12,6 +12,7 @@
 
 #include "contact/contact_edges.hpp"
 #include "contact/contact_law.hpp"
+#include "contact/hertz_mindlin.hpp"
 #include "contact/lanes.hpp"
 #include "contact/linear_spring_dashpot.hpp"
 #include "contact/touch_test.hpp"
@@ -40,13 +41,13 @@ struct PairResult {
   T excess;         // overlap minus half the smaller radius (> 0: runaway), -1 if not touching
 };
 
-// The contact of i with j; the spring (sx, sy, sz), kept from the step before, is updated (and
-// released where they do not touch).
-template <bool Friction, bool Rolling, class T, class Side>
+// The contact of i with j by the linear law, or Hertz-Mindlin's (Hertz); the spring (sx, sy, sz),
+// kept from the step before, is updated (and released where they do not touch).
+template <bool Friction, bool Rolling, bool Hertz = false, class T, class Side>
 [[gnu::always_inline]] inline PairResult<T> pair_force(const Side& pi, const Side& pj, T damping,
                                                        T& sx, T& sy, T& sz,
                                                        const PairConstants& c) {
-  const double kn = c.law.normal_stiffness, kt = c.law.tangential_stiffness, mu = c.law.friction;
+  const double mu = c.law.friction;
   const double mu_roll = c.law.rolling_friction, dt = c.dt;
   const T zero = splat<T>(0.0);
   T dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
@@ -65,15 +66,22 @@ template <bool Friction, bool Rolling, class T, class Side>
   const T ry = (pi.vy - pj.vy) - (ai * (wzi * nx - wxi * nz) + aj * (wzj * nx - wxj * nz));
   const T rz = (pi.vz - pj.vz) - (ai * (wxi * ny - wyi * nx) + aj * (wxj * ny - wyj * nx));
   const T vn = rx * nx + ry * ny + rz * nz;
-  const auto normal = normal_spring_dashpot(overlap, vn, damping, kn, dt);
+  const auto law = [&] {
+    if constexpr (Hertz)  // R* = r_i r_j / (r_i + r_j), symmetric in i and j
+      return hertz_normal(overlap, vn, damping, ri * rj / (ri + rj), c.law, dt);
+    else
+      return linear_normal(overlap, vn, damping, c.law, dt);
+  }();
+  const auto& normal = law.normal;
   const T spring = normal.spring, fn = normal.force, share = normal.share, edge = normal.edge;
   const auto at_edge = normal.at_edge;
   T cx = fn * nx, cy = fn * ny, cz = fn * nz;
   T mx = zero, my = zero, mz = zero, pmx = zero, pmy = zero, pmz = zero;
   if constexpr (Friction) {
     T ftx, fty, ftz;
-    tangential_spring(sx, sy, sz, nx, ny, nz, rx - vn * nx, ry - vn * ny, rz - vn * nz, kt, mu, kn,
-                      fn, spring, at_edge, share, vn, dt, ftx, fty, ftz);
+    tangential_spring(sx, sy, sz, nx, ny, nz, rx - vn * nx, ry - vn * ny, rz - vn * nz,
+                      law.tangential_stiffness, mu, law.stiffness, fn, spring, at_edge, share, vn,
+                      dt, ftx, fty, ftz, Hertz ? hertz_edges : linear_edges);
     sx = select(touching, sx, zero), sy = select(touching, sy, zero);
     sz = select(touching, sz, zero);
     cx += ftx, cy += fty, cz += ftz;

@@ -11,6 +11,7 @@
 #include "contact/contact_edges.hpp"
 #include "contact/contact_law.hpp"
 #include "contact/contact_sum.hpp"
+#include "contact/hertz_mindlin.hpp"
 #include "contact/linear_spring_dashpot.hpp"
 #include "geometry/plane_wall.hpp"
 #include "particles/particle_store.hpp"
@@ -38,7 +39,7 @@ struct WallState {
 // The contact of particle i with an infinite-mass surface moving at u, once its geometry is known:
 // unit normal n from the surface toward the particle's centre, overlap > 0, and the particle's
 // tangential spring against this surface in shear[0..2].
-template <bool Friction, bool Rolling>
+template <bool Friction, bool Rolling, bool Hertz = false>
 inline void surface_contact(std::uint32_t i, double nx, double ny, double nz, double overlap,
                             double ux, double uy, double uz, double* shear, const ParticleStore& p,
                             const WallConstants& c, ContactSum& sum) {
@@ -49,8 +50,14 @@ inline void surface_contact(std::uint32_t i, double nx, double ny, double nz, do
   const double ry = (p.pvy[i] - uy) - a * (wz * nx - wx * nz);
   const double rz = (p.pvz[i] - uz) - a * (wx * ny - wy * nx);
   const double vn = rx * nx + ry * ny + rz * nz;
-  const auto normal =
-      normal_spring_dashpot(overlap, vn, p.wall_damping[i], c.law.normal_stiffness, c.dt);
+  // Hertz: R* = r, the surface flat or, for a wire, taken as flat (as DEM codes treat mesh walls)
+  const auto law = [&] {
+    if constexpr (Hertz)
+      return hertz_normal(overlap, vn, p.wall_damping[i], ri, c.law, c.dt);
+    else
+      return linear_normal(overlap, vn, p.wall_damping[i], c.law, c.dt);
+  }();
+  const auto& normal = law.normal;
   const double spring = normal.spring, fn = normal.force, share = normal.share, edge = normal.edge;
   const bool at_edge = normal.at_edge;
   sum.fx += fn * nx, sum.fy += fn * ny, sum.fz += fn * nz;
@@ -59,8 +66,9 @@ inline void surface_contact(std::uint32_t i, double nx, double ny, double nz, do
   if constexpr (Friction) {
     double ftx, fty, ftz;
     tangential_spring(shear[0], shear[1], shear[2], nx, ny, nz, rx - vn * nx, ry - vn * ny,
-                      rz - vn * nz, c.law.tangential_stiffness, c.law.friction,
-                      c.law.normal_stiffness, fn, spring, at_edge, share, vn, c.dt, ftx, fty, ftz);
+                      rz - vn * nz, law.tangential_stiffness, c.law.friction, law.stiffness, fn,
+                      spring, at_edge, share, vn, c.dt, ftx, fty, ftz,
+                      Hertz ? hertz_edges : linear_edges);
     sum.fx += ftx, sum.fy += fty, sum.fz += ftz;
     sum.tx += -(a * (ny * ftz - nz * fty));
     sum.ty += -(a * (nz * ftx - nx * ftz));
@@ -76,7 +84,7 @@ inline void surface_contact(std::uint32_t i, double nx, double ny, double nz, do
 // each wall's overlaps for the whole block in one loop that vectorises, then the few that touch
 // one by one, adding into sums[k] for particle first + k (walls in order). A wall that no longer
 // touches forgets the particle's spring. overlap: scratch for last - first values.
-template <bool Friction, bool Rolling>
+template <bool Friction, bool Rolling, bool Hertz = false>
 inline void wall_contacts(std::uint32_t first, std::uint32_t last,
                           const std::vector<WallState>& walls, ParticleStore& p,
                           const WallConstants& c, double* __restrict overlap, ContactSum* sums) {
@@ -93,8 +101,8 @@ inline void wall_contacts(std::uint32_t first, std::uint32_t last,
     for (std::uint32_t k = 0; k < n; ++k) {
       double* shear = Friction ? &p.wall_shear[3 * ((first + k) * p.walls + w)] : nullptr;
       if (overlap[k] > 0.0) {
-        surface_contact<Friction, Rolling>(first + k, s.nx, s.ny, s.nz, overlap[k], s.ux, s.uy,
-                                           s.uz, shear, p, c, sums[k]);
+        surface_contact<Friction, Rolling, Hertz>(first + k, s.nx, s.ny, s.nz, overlap[k], s.ux,
+                                                  s.uy, s.uz, shear, p, c, sums[k]);
       } else if constexpr (Friction) {
         shear[0] = shear[1] = shear[2] = 0.0;
       }

@@ -5,20 +5,32 @@
 #include <numbers>
 
 #include "scene/counter_random.hpp"
+#include "scene/size_distribution.hpp"
 
 namespace screendem {
 namespace {
 
-// the feed's streams of the counter generator, apart from the lattice's (0..5)
+// the feed's streams of the counter generator, apart from the lattice's (0..5); a size bin's
+// diameters from bin_stream + its index
 constexpr std::uint64_t feed_stream = 16;
+constexpr std::uint64_t bin_stream = 1u << 20;
 constexpr int attempts_per_particle = 8;
 
 }  // namespace
 
 Feeder::Feeder(const FeedSpec& feed, const ScreenSpec& screen, double density, std::uint64_t seed,
                double skin, const std::vector<ClumpTemplate>& shapes)
-    : feed_(feed), screen_(screen), seed_(seed), skin_(skin) {
+    : feed_(feed), screen_(screen), seed_(seed), skin_(skin), density_(density) {
   for (const auto& c : feed.classes) {
+    if (c.is_bin()) {  // spheres of a distribution's bin
+      ClassState k;
+      k.rate = feed.mass_flow_rate * c.mass_fraction, k.bin = true, k.smallest = c.smallest,
+      k.largest = c.largest;
+      classes_.push_back(std::move(k));
+      next_of_bin(static_cast<int>(classes_.size()) - 1);
+      largest_radius_ = std::max(largest_radius_, 0.5 * c.largest);
+      continue;
+    }
     double r = 0.5 * c.diameter;
     double mass = sphere_mass(r, density);
     ClumpTemplate shape;
@@ -37,14 +49,55 @@ Feeder::Feeder(const FeedSpec& feed, const ScreenSpec& screen, double density, s
   }
 }
 
+double Feeder::bin_radius(int c, std::int64_t n) const {
+  const ClassState& k = classes_[c];
+  const double u = counter_uniform(seed_, static_cast<std::uint64_t>(n), bin_stream + c);
+  return 0.5 * bin_particle_diameter(k.smallest, k.largest, u);
+}
+
+void Feeder::next_of_bin(int c) {
+  ClassState& k = classes_[c];
+  k.radius = bin_radius(c, k.inserted);
+  k.mass = sphere_mass(k.radius, density_);
+}
+
+void Feeder::restore(std::uint64_t attempts, const std::vector<std::int64_t>& inserted) {
+  attempts_ = attempts;
+  for (std::size_t c = 0; c < classes_.size() && c < inserted.size(); ++c) {
+    ClassState& k = classes_[c];
+    k.inserted = inserted[c];
+    if (!k.bin) continue;
+    // the same sum, in the same order, as the run before the checkpoint added up
+    k.fed_mass = 0.0;
+    for (std::int64_t n = 0; n < k.inserted; ++n)
+      k.fed_mass += sphere_mass(bin_radius(static_cast<int>(c), n), density_);
+    next_of_bin(static_cast<int>(c));
+  }
+}
+
 std::int64_t Feeder::due_count(const ClassState& c, double t) const {
-  // the small relative slack makes a count that is whole up to round-off come out whole
-  return static_cast<std::int64_t>(std::floor(c.rate * t / c.mass * (1.0 + 1e-12)));
+  if (!c.bin)  // the small relative slack makes a count that is whole up to round-off come out
+               // whole
+    return static_cast<std::int64_t>(std::floor(c.rate * t / c.mass * (1.0 + 1e-12)));
+  // a bin: its next particle is due when its mass fits; those after it are counted only by
+  // backlog()
+  return c.inserted + (c.fed_mass + c.mass <= due_mass(c, t) ? 1 : 0);
 }
 
 std::int64_t Feeder::backlog(double t) const {
   std::int64_t n = 0;
-  for (const auto& c : classes_) n += due_count(c, t) - c.inserted;
+  for (std::size_t c = 0; c < classes_.size(); ++c) {
+    const ClassState& k = classes_[c];
+    if (!k.bin) {
+      n += due_count(k, t) - k.inserted;
+      continue;
+    }
+    double fed = k.fed_mass;
+    for (std::int64_t next = k.inserted;; ++next, ++n) {
+      fed += sphere_mass(bin_radius(static_cast<int>(c), next), density_);
+      if (fed > due_mass(k, t)) break;
+    }
+  }
   return n;
 }
 
@@ -76,13 +129,17 @@ void Feeder::place(double t, const Eigen::Vector3d& shift, const Eigen::Vector3d
       if (!gap_ok(placed[k].x, placed[k].y, placed[k].z, placed[k].radius)) return false;
     return true;
   };
-  // the class furthest behind goes next; when it finds no room the inlet waits for the next step,
-  // so a crowded inlet delays every class alike and the feed keeps its composition
+  // the class furthest behind goes next (in particles owed; a bin: in its next particle's mass);
+  // when it finds no room the inlet waits for the next step, so a crowded inlet delays every class
+  // alike and the feed keeps its composition
   for (;;) {
     int next = -1;
-    std::int64_t most_behind = 0;
+    double most_behind = 0.0;
     for (std::size_t c = 0; c < classes_.size(); ++c) {
-      const std::int64_t behind = due_count(classes_[c], t) - classes_[c].inserted;
+      const ClassState& k = classes_[c];
+      if (due_count(k, t) == k.inserted) continue;
+      const double behind = k.bin ? (due_mass(k, t) - k.fed_mass) / k.mass
+                                  : static_cast<double>(due_count(k, t) - k.inserted);
       if (behind > most_behind) most_behind = behind, next = static_cast<int>(c);
     }
     if (next < 0) return;
@@ -110,6 +167,7 @@ void Feeder::place(double t, const Eigen::Vector3d& shift, const Eigen::Vector3d
                         next,
                         k.shape.members.empty() ? Eigen::Quaterniond::Identity() : orientation});
       ++k.inserted;
+      if (k.bin) k.fed_mass += k.mass, next_of_bin(next);
       placed_one = true;
     }
     if (!placed_one) return;

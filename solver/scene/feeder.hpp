@@ -1,6 +1,9 @@
 #pragma once
 // The feed of PHYSICS.md §3: each size class enters at its constant mass rate (the count due by
-// time t is floor(rate t / particle mass)), at drop_height above the deck over the inlet stretch,
+// time t is floor(rate t / particle mass); a distribution's size bin, whose particles differ, lets
+// its next particle in once the mass fed plus its mass is due by t: the diameters follow from
+// (seed, bin, particle number) by scene/size_distribution.hpp's rule, so the order they come in
+// does not depend on ranks or restarts), at drop_height above the deck over the inlet stretch,
 // with the deck's velocity plus the inlet velocity plus a small random part. Centres enter between
 // drop_height and drop_height plus the largest diameter, which spreads them over a layer. Positions
 // come from a counter-based generator keyed by (seed, attempt number), so they do not depend on
@@ -52,27 +55,36 @@ class Feeder {
   const Eigen::Vector3d& class_moments(int c) const { return classes_[c].moments; }
   std::int64_t inserted(int c) const { return classes_[c].inserted; }
   std::uint64_t attempts() const { return attempts_; }
-  // A checkpoint's counters back in place.
-  void restore(std::uint64_t attempts, const std::vector<std::int64_t>& inserted) {
-    attempts_ = attempts;
-    for (std::size_t c = 0; c < classes_.size() && c < inserted.size(); ++c)
-      classes_[c].inserted = inserted[c];
-  }
+  // A checkpoint's counters back in place (a bin's mass fed and next particle follow from them).
+  void restore(std::uint64_t attempts, const std::vector<std::int64_t>& inserted);
   std::size_t classes() const { return classes_.size(); }
 
  private:
   struct ClassState {
-    double radius, mass, rate;  // rate in kg/s; radius: a clump's reach about its centre
+    // the next particle's (a discrete class's every particle's); radius: a clump's reach about
+    // its centre
+    double radius = 0.0, mass = 0.0, rate = 0.0;  // rate in kg/s
     std::int64_t inserted = 0;
     ClumpTemplate shape;  // empty for spheres
     Eigen::Vector3d moments{0, 0, 0};
+    // a size bin: its edges and the mass fed so far
+    bool bin = false;
+    double smallest = 0.0, largest = 0.0, fed_mass = 0.0;
   };
   std::int64_t due_count(const ClassState& c, double t) const;
+  // A bin's particle number n: its diameter's radius.
+  double bin_radius(int c, std::int64_t n) const;
+  // A bin's next particle after `inserted`.
+  void next_of_bin(int c);
+  // The mass a class may have fed by t (with a little slack: a due amount that is whole up to
+  // round-off comes out whole).
+  static double due_mass(const ClassState& c, double t) { return c.rate * t * (1.0 + 1e-12); }
 
   FeedSpec feed_;
   ScreenSpec screen_;
   std::uint64_t seed_;
   double skin_;
+  double density_;
   double largest_radius_ = 0.0;
   std::vector<ClassState> classes_;
   std::uint64_t attempts_ = 0;  // the generator's counter

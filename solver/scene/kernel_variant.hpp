@@ -13,9 +13,11 @@ struct KernelVariant {
   bool canonical = true;       // sums in partner-id order (false: each pair once, scattered)
   bool screen = false;         // a wire deck, a feed and sinks
   bool several_ranks = false;  // slabs, ghosts and reductions (else no MPI call in the loop)
+  bool hertz = false;          // the Hertz-Mindlin law (else the linear spring-dashpot)
 
   std::string name() const {
     std::string n = "spheres";
+    if (hertz) n += "+hertz_mindlin";
     if (screen) n += "+screen";
     n += friction ? "+friction" : "+frictionless";
     if (rolling) n += "+rolling";

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,12 +13,15 @@
 #include "contact/contact_law.hpp"
 #include "geometry/plane_wall.hpp"
 #include "geometry/screen_deck.hpp"
+#include "scene/size_distribution.hpp"
 
 namespace screendem {
 
 struct Material {
   std::string name;
-  double density = 0.0;  // kg/m^3
+  double density = 0.0;         // kg/m^3
+  double youngs_modulus = 0.0;  // E, Pa (the Hertz-Mindlin law's; 0: not given)
+  double poisson_ratio = std::numeric_limits<double>::quiet_NaN();  // nu (NaN: not given)
 };
 
 struct ParticleSpec {
@@ -44,11 +48,15 @@ struct LatticeSpec {
   double random_speed = 0.0;  // each velocity component plus uniform(-random_speed, random_speed)
 };
 
-// [feed]: a constant mass flow of spheres in discrete size classes (PHYSICS.md §3).
+// [feed]: a constant mass flow of spheres in discrete size classes (PHYSICS.md §3), or in the
+// size bins of a distribution (scene/size_distribution.hpp), each a class.
 struct SizeClass {
-  double diameter = 0.0;       // m (a clump's volume-equivalent diameter)
+  double diameter = 0.0;       // m (a clump's volume-equivalent diameter; a bin's bin_diameter)
   double mass_fraction = 0.0;  // of the feed's mass flow
   int shape = -1;              // index into Scene::shapes; -1: spheres
+  // the diameters its spheres have: a bin's edges, or both the class's one diameter
+  double smallest = 0.0, largest = 0.0;
+  bool is_bin() const { return smallest < largest; }
 };
 
 struct FeedSpec {
@@ -59,12 +67,14 @@ struct FeedSpec {
   double random_velocity = 0.0;             // each component plus uniform(-this, this), m/s
   int material = 0;
   std::vector<SizeClass> classes;
+  std::optional<SizeDistribution> distribution;  // given: classes are its size bins
 };
 
 // [analysis]: the screening results of PHYSICS.md §4.
 struct AnalysisSpec {
-  int bins = 0;                       // along the mesh; 0 = one per pitch
-  int interval = 100;                 // steps between samples of hold-up and velocities
+  int bins = 0;        // along the mesh; 0 = one per pitch
+  int size_bins = 0;   // a feed distribution's size bins; 0: a sieve table's intervals, or 10
+  int interval = 100;  // steps between samples of hold-up and velocities
   std::optional<double> steady_from;  // empty: "auto"
   double block_duration = 1.0;        // s, for steady-state detection and the spread
   bool fit = false;                   // fit the process models at the end (screendem fit)

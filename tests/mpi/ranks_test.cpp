@@ -88,6 +88,17 @@ TEST(Ranks, ClumpsOnADoubleDeckGiveTheSameBitsOnTwoRanks) {
                  {"simulation.end_time=0.6", "analysis.steady_state=0.3"}, files);
 }
 
+TEST(Ranks, ASieveTableFeedGivesTheSameBitsOnTwoRanks) {
+  // each bin's next diameter follows from (seed, bin, particle number), not from who draws it
+  expect_same_at({2}, "sieve_table", "validation/sieve_table.toml",
+                 {"simulation.end_time=0.4", "analysis.size_bins=8"}, result_files);
+}
+
+TEST(Ranks, TheHertzLawGivesTheSameBitsOnThreeRanks) {
+  expect_same_at({3}, "hertz_section", "validation/hertz_section.toml",
+                 {"simulation.end_time=0.4", "analysis.steady_state=0.2"}, result_files);
+}
+
 TEST(Ranks, SquareWiresGiveTheSameBitsOnThreeRanks) {
   expect_same_at({3}, "square", section,
                  {"simulation.end_time=0.6", "screen.wire_shape=\"square\""}, result_files);

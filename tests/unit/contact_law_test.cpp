@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 namespace screendem {
 namespace {
@@ -37,6 +38,35 @@ TEST(ContactLaw, StabilityLimitIsTwoOverOmegaWithoutDamping) {
 TEST(ContactLaw, StifferTangentialSpringLowersTheLimitWithFriction) {
   ContactLaw law{1e6, 1.0, 1e6, 0.5, 0.0};  // k_t = k_n: (7/2) k_t / m dominates
   EXPECT_NEAR(stability_limit(law, mass), 2.0 / std::sqrt(3.5e6 / mass), 1e-12);
+}
+
+TEST(ContactLaw, HertzModuliOfTwoEqualMaterials) {
+  // E* = E / (2 (1 - nu^2)), G* = G / (2 (2 - nu)) with G = E / (2 (1 + nu))
+  EXPECT_NEAR(effective_modulus(4.8e10, 0.2, 4.8e10, 0.2), 2.5e10, 1.0);
+  EXPECT_NEAR(effective_shear_modulus(4.8e10, 0.2, 4.8e10, 0.2), 2e10 / 3.6, 1.0);
+}
+
+TEST(ContactLaw, HertzDurationAndLimitAtTheImpactSpeed) {
+  ContactLaw law;
+  law.model = ContactModel::hertz_mindlin;
+  law.effective_modulus = 2.5e10, law.effective_shear_modulus = 2e10 / 3.6;
+  law.restitution = 1.0;
+  const Meeting glass{0.5 * 2800.0 * 4.0 / 3.0 * std::numbers::pi * 1e-6, 0.005, 10.0};
+  const double overlap = hertz_max_overlap(law, glass);
+  EXPECT_NEAR(overlap, 1.57436e-4, 1e-9);
+  EXPECT_NEAR(contact_duration(law, glass), 2.9432 * overlap / 10.0, 1e-4 * 2.9432 * overlap / 10);
+  // twice as fast: a contact 2^(-1/5) as long
+  Meeting faster = glass;
+  faster.speed = 20.0;
+  EXPECT_NEAR(contact_duration(law, faster) / contact_duration(law, glass), std::pow(2.0, -0.2),
+              1e-12);
+  // undamped, frictionless: 2 / omega with the stiffness 2 E* sqrt(R* overlap_max)
+  const double stiffness = 2.0 * 2.5e10 * std::sqrt(0.005 * overlap);
+  EXPECT_NEAR(stability_limit(law, glass), 2.0 * std::sqrt(glass.reduced_mass / stiffness), 1e-15);
+  // the damping coefficient per sqrt(m*) sqrt(a): 2 sqrt(5/6) zeta sqrt(2 E*)
+  law.restitution = 0.5;
+  EXPECT_NEAR(damping_per_sqrt_mass(law),
+              2.0 * std::sqrt(5.0 / 6.0) * damping_ratio(0.5) * std::sqrt(5e10), 1e-6);
 }
 
 }  // namespace
