@@ -36,7 +36,9 @@ nlohmann::json summary_of(const Simulation& sim, const ParticleStore& all, doubl
   const PhaseTimes& t = sim.phase_times();
   const MassBalance b = sim.global_balance();
   const std::array<double, 3> loop = sim.loop_seconds_per_rank();
-  const std::int64_t particle_steps = sim.global_particle_steps();
+  // this process's particle-steps over its loop time (a restart's steps before the checkpoint
+  // are not in the loop time)
+  const std::int64_t particle_steps = sim.global_particle_steps_since_start();
   const double loop_seconds = t.neighbour + t.contacts + t.integration + t.screen;
   std::int64_t mass = 0;
   for (double m : all.mass) mass += mass_units(m);
@@ -50,6 +52,7 @@ nlohmann::json summary_of(const Simulation& sim, const ParticleStore& all, doubl
   j["wall_time_s"] = wall_seconds;
 
   // (every rank's loop takes as long as the slowest, which it waits for in the exchanges)
+  j["particle_steps"] = particle_steps;
   j["particle_steps_per_second"] =
       loop_seconds > 0.0 ? static_cast<double>(particle_steps) / loop_seconds : 0.0;
   j["particles_final"] = all.size();
@@ -263,6 +266,7 @@ int run_command(const RunOptions& options) {
   };
 
   const auto start = std::chrono::steady_clock::now();
+  const std::int64_t first_step = sim.step();  // a restart's: its rates count from here
   auto last_progress = start;
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -290,15 +294,17 @@ int run_command(const RunOptions& options) {
         last_progress = now;
         const MassBalance b = sim.global_balance();
         const std::int64_t on_deck = b.fed - b.underflow - b.overflow - b.escaped;
-        const std::int64_t particle_steps = sim.global_particle_steps();
+        const std::int64_t particle_steps = sim.global_particle_steps_since_start();
         const double wall = elapsed();
-        const double done = static_cast<double>(sim.step()) / static_cast<double>(total_steps);
+        const double done = static_cast<double>(sim.step() - first_step) /
+                            static_cast<double>(total_steps - first_step);
         if (writer)
           std::fprintf(stderr,
                        "t = %.4f s of %.4f s, %.0f steps/s, %.3g PSPS, %lld particles on deck, "
                        "fed %lld = on deck + underflow %lld + overflow %lld + escaped %lld, "
                        "ETA %.0f s\n",
-                       sim.time(), scene.end_time, static_cast<double>(sim.step()) / wall,
+                       sim.time(), scene.end_time,
+                       static_cast<double>(sim.step() - first_step) / wall,
                        static_cast<double>(particle_steps) / wall, static_cast<long long>(on_deck),
                        static_cast<long long>(b.fed), static_cast<long long>(b.underflow),
                        static_cast<long long>(b.overflow), static_cast<long long>(b.escaped),

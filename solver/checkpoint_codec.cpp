@@ -97,7 +97,7 @@ void Simulation::restore(const CheckpointState& s) {
   if (s.counters.size() == 3) {
     rebuilds_ = s.counters[0];
     repartitions_ = s.counters[1];
-    if (first) particle_steps_ = s.counters[2];
+    if (first) particle_steps_ = restored_particle_steps_ = s.counters[2];
   }
   // the list from the restored positions, without wrapping them or moving the reference positions
   // of the skin test: the run goes on exactly as it would have

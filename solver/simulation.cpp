@@ -206,6 +206,11 @@ std::int64_t Simulation::global_particle_steps() const {
   return decomposition_ ? comm_.sum(particle_steps_) : particle_steps_;
 }
 
+std::int64_t Simulation::global_particle_steps_since_start() const {
+  const std::int64_t own = particle_steps_ - restored_particle_steps_;
+  return decomposition_ ? comm_.sum(own) : own;
+}
+
 std::array<double, 3> Simulation::loop_seconds_per_rank() const {
   // the work of the loop, without the time spent in the exchanges (where a rank waits for the
   // slower one)

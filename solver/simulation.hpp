@@ -119,6 +119,8 @@ class Simulation {
   std::vector<ScreeningRecord> global_records() const;
   int decks() const { return 1 + static_cast<int>(lower_decks_.size()); }
   std::int64_t global_particle_steps() const;
+  // Those of this process's steps (without a checkpoint's before them): what its loop time ran.
+  std::int64_t global_particle_steps_since_start() const;
   // min, mean and max over the ranks of the time-loop seconds outside the exchanges
   std::array<double, 3> loop_seconds_per_rank() const;
   std::int64_t repartitions() const { return repartitions_; }
@@ -271,6 +273,7 @@ class Simulation {
   double wall_damping_per_sqrt_mass_ = 0.0;  // gamma_n per sqrt(m) against walls
   PhaseTimes times_;
   std::int64_t rebuilds_ = 0, particle_steps_ = 0;
+  std::int64_t restored_particle_steps_ = 0;  // particle_steps_ as a checkpoint left it
   MassBalance balance_;
   Eigen::Vector3d gravity_{0, 0, 0};  // in the frame the particles move in
   // screen scenes

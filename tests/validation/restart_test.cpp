@@ -46,6 +46,10 @@ TEST(Restart, ContinuesBitForBit) {
   for (const auto& f : compared) EXPECT_EQ(file_text(second / f), file_text(whole / f)) << f;
   EXPECT_EQ(read_json(second / "summary.json")["steps"],
             read_json(whole / "summary.json")["steps"]);
+  // a run's particle-steps (and so its PSPS) are its own, not the checkpoint's before them
+  EXPECT_EQ(read_json(first / "summary.json")["particle_steps"].get<std::int64_t>() +
+                read_json(second / "summary.json")["particle_steps"].get<std::int64_t>(),
+            read_json(whole / "summary.json")["particle_steps"].get<std::int64_t>());
 }
 
 // a double deck: each particle's deck and every deck's record are in the checkpoint
