@@ -76,9 +76,8 @@ void Feeder::restore(std::uint64_t attempts, const std::vector<std::int64_t>& in
 }
 
 std::int64_t Feeder::due_count(const ClassState& c, double t) const {
-  if (!c.bin)  // the small relative slack makes a count that is whole up to round-off come out
-               // whole
-    return static_cast<std::int64_t>(std::floor(c.rate * t / c.mass * (1.0 + 1e-12)));
+  // the small relative slack makes a count that is whole up to round-off come out whole
+  if (!c.bin) return static_cast<std::int64_t>(std::floor(c.rate * t / c.mass * (1.0 + 1e-12)));
   // a bin: its next particle is due when its mass fits; those after it are counted only by
   // backlog()
   return c.inserted + (c.fed_mass + c.mass <= due_mass(c, t) ? 1 : 0);
