@@ -29,7 +29,8 @@ double impact_speed(const Scene& scene) {
   for (const auto& w : scene.walls) surface = std::max(surface, w.motion.peak_speed());
   const double height = scene.domain_upper.z() - scene.domain_lower.z();
   const double fall = std::sqrt(2.0 * scene.gravity.norm() * std::max(height, 0.0));
-  return 2.0 * (start + fall + surface);
+  // at least 0.1 m/s: a scene at rest without gravity still has contacts that settle
+  return std::max(2.0 * (start + fall + surface), 0.1);
 }
 
 TimeStepReport plan_time_step(const Scene& scene) {

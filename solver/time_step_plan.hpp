@@ -32,7 +32,7 @@ struct TimeStepReport {
 TimeStepReport plan_time_step(const Scene& scene);
 // The largest normal speed two bodies of the scene can meet at, m/s: twice the fastest a particle
 // can start or be fed, plus a fall through the domain's height, plus the deck's or a wall's peak
-// speed (the Hertz law's contact is shorter and stiffer the faster it is).
+// speed, at least 0.1 m/s (the Hertz law's contact is shorter and stiffer the faster it is).
 double impact_speed(const Scene& scene);
 // Throws std::invalid_argument naming the limit when the time step is above it.
 void require_stable(const TimeStepReport& plan);
