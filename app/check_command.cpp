@@ -10,7 +10,7 @@
 #include "app/commands.hpp"
 #include "app/scene_estimate.hpp"
 #include "app/scene_setup.hpp"
-#include "geometry/deck_stack.hpp"
+#include "solver/geometry/deck_stack.hpp"
 #include "solver/scene_facts.hpp"
 
 namespace screendem {

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "geometry/throw_theory.hpp"
+#include "solver/geometry/throw_theory.hpp"
 #include "solver/simulation.hpp"
 
 namespace screendem {

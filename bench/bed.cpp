@@ -20,6 +20,7 @@
 
 #include "bed_scene.hpp"
 #include "io/checkpoint_file.hpp"
+#include "memory_report.hpp"
 #include "solver/simulation.hpp"
 
 namespace {
@@ -121,5 +122,6 @@ int main(int argc, char** argv) {
               100 * neighbour / phases, 100 * contacts / phases, 100 * integration / phases);
   std::printf("PSPS %.0f\n", static_cast<double>(sim.particles().size()) *
                                  static_cast<double>(timed_steps) / wall);
+  bench::print_memory(sim);
   return 0;
 }

@@ -3,7 +3,7 @@
 // 45 x 45 x 10 simple-cubic lattice of spacing 4.4 mm, periodic in x and y over 0.198 m, a bottom
 // plane, k_n = 1e4 N/m, e = 0.5, k_t = 2/7 k_n, mu = 0.5 (walls the same), skin 1 mm, dt = 1e-5 s.
 
-#include "scene/scene.hpp"
+#include "solver/scene/scene.hpp"
 
 namespace screendem::bench {
 

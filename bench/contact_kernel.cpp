@@ -5,7 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include "bed_scene.hpp"
-#include "contact/pair_contact.hpp"
+#include "solver/contact/pair_contact.hpp"
 #include "solver/simulation.hpp"
 
 namespace {

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "io/scene_config.hpp"
+#include "memory_report.hpp"
 #include "solver/simulation.hpp"
 
 namespace {
@@ -70,5 +71,6 @@ int main(int argc, char** argv) {
       "contacts per step: particle-particle %.3g s, particle-deck and walls %.3g s: the "
       "wires cost %.3f of the pairs\n",
       pairs / static_cast<double>(steps), walls / static_cast<double>(steps), walls / pairs);
+  bench::print_memory(sim);
   return 0;
 }

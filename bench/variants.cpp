@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "bed_scene.hpp"
-#include "bodies/clump_shape.hpp"
+#include "solver/bodies/clump_shape.hpp"
 #include "solver/simulation.hpp"
 
 namespace {

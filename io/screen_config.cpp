@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "geometry/deck_stack.hpp"
+#include "solver/geometry/deck_stack.hpp"
 
 namespace screendem {
 namespace {

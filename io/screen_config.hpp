@@ -3,7 +3,7 @@
 // as the rest of the config; a screen scene derives its domain from the deck.
 
 #include "io/toml_reader.hpp"
-#include "scene/scene.hpp"
+#include "solver/scene/scene.hpp"
 
 namespace screendem {
 

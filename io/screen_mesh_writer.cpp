@@ -9,10 +9,10 @@
 #include <numbers>
 #include <vector>
 
-#include "geometry/deck_stack.hpp"
 #include "io/atomic_file.hpp"
 #include "io/hdf5_handle.hpp"
 #include "io/snapshot_writer.hpp"
+#include "solver/geometry/deck_stack.hpp"
 
 namespace screendem {
 namespace {

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "geometry/screen_deck.hpp"
+#include "solver/geometry/screen_deck.hpp"
 
 namespace screendem {
 

@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "particles/particle_store.hpp"
+#include "solver/particles/particle_store.hpp"
 
 namespace screendem {
 

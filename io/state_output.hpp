@@ -6,7 +6,7 @@
 #include <ostream>
 #include <string>
 
-#include "particles/particle_store.hpp"
+#include "solver/particles/particle_store.hpp"
 
 namespace screendem {
 

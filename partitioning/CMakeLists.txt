@@ -6,5 +6,5 @@ target_link_libraries(screendem_metis INTERFACE ${METIS_LIBRARY})
 
 add_library(screendem_partitioning communicator.cpp slab_partition.cpp decomposition.cpp)
 target_include_directories(screendem_partitioning PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(screendem_partitioning PUBLIC screendem_core PRIVATE MPI::MPI_CXX
+target_link_libraries(screendem_partitioning PUBLIC screendem_contact PRIVATE MPI::MPI_CXX
                       screendem_metis fmt::fmt)

@@ -10,7 +10,7 @@
 #include <cstring>
 #include <vector>
 
-#include "particles/bytes.hpp"  // the messages' format
+#include "solver/particles/bytes.hpp"  // the messages' format
 
 namespace screendem {
 

@@ -9,10 +9,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "contact/contact_history.hpp"
-#include "particles/particle_store.hpp"
 #include "partitioning/communicator.hpp"
 #include "partitioning/slab_partition.hpp"
+#include "solver/contact/contact_history.hpp"
+#include "solver/particles/particle_store.hpp"
 
 namespace screendem {
 

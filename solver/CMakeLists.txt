@@ -1,17 +1,11 @@
-# the particle data and the physics kernels; partitioning/ builds on these
-add_library(screendem_core
-  particles/particle_store.cpp
-  particles/neighbour_list.cpp
-  contact/contact_law.cpp
-  contact/contact_history.cpp
-  geometry/throw_theory.cpp
-  scene/feeder.cpp
-  scene/size_distribution.cpp
-  bodies/clump_shape.cpp)
-target_include_directories(screendem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
-target_link_libraries(screendem_core PUBLIC Eigen3::Eigen fmt::fmt)
+# one library per folder, each above the ones it links (particles at the bottom)
+add_subdirectory(particles)
+add_subdirectory(geometry)
+add_subdirectory(bodies)
+add_subdirectory(contact)
+add_subdirectory(scene)
 
-# the time loop, over the core, the decomposition and the screening analysis
+# the time loop, over the physics folders, the decomposition and the screening analysis
 add_library(screendem_solver
   scene_facts.cpp
   time_step_plan.cpp
@@ -22,6 +16,8 @@ add_library(screendem_solver
   time_step.cpp
   neighbours_and_removals.cpp
   load_balance.cpp
-  checkpoint_codec.cpp)
-target_link_libraries(screendem_solver PUBLIC screendem_core screendem_analysis
-                      screendem_partitioning)
+  checkpoint_codec.cpp
+  memory_use.cpp)
+target_include_directories(screendem_solver PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(screendem_solver PUBLIC screendem_scene screendem_analysis
+                      screendem_partitioning fmt::fmt)

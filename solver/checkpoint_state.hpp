@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "contact/contact_history.hpp"
+#include "solver/contact/contact_history.hpp"
 
 namespace screendem {
 

@@ -14,7 +14,7 @@
 #include <limits>
 
 #include "analysis/fixed_point.hpp"
-#include "geometry/deck_stack.hpp"
+#include "solver/geometry/deck_stack.hpp"
 #include "solver/simulation.hpp"
 
 namespace screendem {

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstddef>
 
-#include "particles/particle_store.hpp"
+#include "solver/particles/particle_store.hpp"
 
 namespace screendem {
 

@@ -72,7 +72,6 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
 
 void Simulation::build_list() {
   search_.build(particles_, list_, particle_damping_);
-  if (scene_.cohesion.bridges()) list_.bridged.assign(list_.entries(), 0);
   if (keeps_history()) import_history(particles_, history_, list_);
 }
 

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <limits>
 
-#include "scene/counter_random.hpp"
+#include "solver/scene/counter_random.hpp"
 #include "solver/scene_facts.hpp"
 #include "solver/simulation.hpp"
 

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <numbers>
 
-#include "bodies/clump_shape.hpp"
+#include "solver/bodies/clump_shape.hpp"
 
 namespace screendem {
 

@@ -5,8 +5,8 @@
 #include <utility>
 #include <vector>
 
-#include "scene/kernel_variant.hpp"
-#include "scene/scene.hpp"
+#include "solver/scene/kernel_variant.hpp"
+#include "solver/scene/scene.hpp"
 
 namespace screendem {
 

@@ -8,10 +8,10 @@
 #include <limits>
 #include <numbers>
 
-#include "contact/pair_contact.hpp"
-#include "contact/wall_contact.hpp"
-#include "scene/counter_random.hpp"
+#include "solver/contact/pair_contact.hpp"
+#include "solver/contact/wall_contact.hpp"
 #include "solver/integrator.hpp"
+#include "solver/scene/counter_random.hpp"
 
 namespace screendem {
 
@@ -28,6 +28,8 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart, Commu
   dt_ = plan.time_step;
 
   variant_ = choose_variant(scene);
+  // the history the laws keep per pair: springs where one has friction, bridges where they form
+  list_.kept = {variant_.friction, scene.cohesion.bridges()};
   particle_damping_ = damping_per_sqrt_mass(scene.particle_law);
   wall_damping_per_sqrt_mass_ = damping_per_sqrt_mass(scene.wall_law);
   cohesion_ = CohesionConstants(scene.cohesion);

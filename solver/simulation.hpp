@@ -14,23 +14,24 @@
 #include "analysis/fixed_point.hpp"
 #include "analysis/mass_balance.hpp"
 #include "analysis/screening_record.hpp"
-#include "bodies/free_rotation.hpp"
-#include "contact/cohesion_contacts.hpp"
-#include "contact/contact_history.hpp"
-#include "contact/contact_law.hpp"
-#include "contact/deck_contact.hpp"
-#include "contact/pair_contact.hpp"
-#include "contact/wall_contact.hpp"
-#include "geometry/plane_wall.hpp"
-#include "particles/neighbour_list.hpp"
-#include "particles/particle_store.hpp"
 #include "partitioning/decomposition.hpp"
-#include "scene/feeder.hpp"
-#include "scene/kernel_variant.hpp"
-#include "scene/scene.hpp"
+#include "solver/bodies/free_rotation.hpp"
 #include "solver/checkpoint_state.hpp"
+#include "solver/contact/cohesion_contacts.hpp"
+#include "solver/contact/contact_history.hpp"
+#include "solver/contact/contact_law.hpp"
+#include "solver/contact/deck_contact.hpp"
+#include "solver/contact/pair_contact.hpp"
+#include "solver/contact/wall_contact.hpp"
+#include "solver/geometry/plane_wall.hpp"
 #include "solver/integrator.hpp"
+#include "solver/memory_use.hpp"
+#include "solver/particles/neighbour_list.hpp"
+#include "solver/particles/particle_store.hpp"
 #include "solver/phase_times.hpp"
+#include "solver/scene/feeder.hpp"
+#include "solver/scene/kernel_variant.hpp"
+#include "solver/scene/scene.hpp"
 #include "solver/scene_facts.hpp"
 #include "solver/time_step_plan.hpp"
 
@@ -143,6 +144,8 @@ class Simulation {
 
   const ParticleStore& particles() const { return particles_; }
   const NeighbourList& neighbours() const { return list_; }
+  // this rank's arrays by name, in bytes allocated (solver/memory_use.cpp)
+  std::vector<ArrayBytes> memory_use() const;
 
  private:
   void create_particles(const Scene& scene);
@@ -260,7 +263,7 @@ class Simulation {
     return variant_.canonical ? SpringHolders::every_entry : SpringHolders::later_partner;
   }
   // what the list carries across rebuilds (contact_history.hpp): springs, liquid bridges
-  bool keeps_history() const { return variant_.friction || scene_.cohesion.bridges(); }
+  bool keeps_history() const { return list_.kept.any(); }
   // The list of the owned particles (the ghosts present) with its history.
   void build_list();
 

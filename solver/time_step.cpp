@@ -6,8 +6,8 @@
 #include <cmath>
 #include <limits>
 
-#include "contact/pair_contact.hpp"
-#include "contact/wall_contact.hpp"
+#include "solver/contact/pair_contact.hpp"
+#include "solver/contact/wall_contact.hpp"
 #include "solver/integrator.hpp"
 #include "solver/phase_times.hpp"
 #include "solver/simulation.hpp"

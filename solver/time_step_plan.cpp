@@ -10,7 +10,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "contact/contact_law.hpp"
+#include "solver/contact/contact_law.hpp"
 #include "solver/scene_facts.hpp"
 
 namespace screendem {

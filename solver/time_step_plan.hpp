@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "scene/scene.hpp"
+#include "solver/scene/scene.hpp"
 
 namespace screendem {
 

@@ -1,4 +1,4 @@
-#include "bodies/clump_shape.hpp"
+#include "solver/bodies/clump_shape.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

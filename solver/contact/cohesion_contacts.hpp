@@ -10,12 +10,12 @@
 #include <cstdint>
 #include <vector>
 
-#include "contact/cohesion.hpp"
-#include "contact/contact_sum.hpp"
-#include "contact/pair_contact.hpp"
-#include "contact/touch_test.hpp"
-#include "particles/neighbour_list.hpp"
-#include "particles/particle_store.hpp"
+#include "solver/contact/cohesion.hpp"
+#include "solver/contact/contact_sum.hpp"
+#include "solver/contact/pair_contact.hpp"
+#include "solver/contact/touch_test.hpp"
+#include "solver/particles/neighbour_list.hpp"
+#include "solver/particles/particle_store.hpp"
 
 namespace screendem {
 

@@ -13,7 +13,7 @@
 // half-kick only (impulse dt/2 times it), which makes the rebound error second order. The
 // tangential force is corrected at the same edges (linear_spring_dashpot.hpp, tangential_spring).
 
-#include "contact/lanes.hpp"
+#include "solver/contact/lanes.hpp"
 
 namespace screendem {
 

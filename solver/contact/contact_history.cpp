@@ -1,10 +1,19 @@
-#include "contact/contact_history.hpp"
+#include "solver/contact/contact_history.hpp"
 
 #include <algorithm>
+#include <array>
 
-#include "particles/bytes.hpp"
+#include "solver/particles/bytes.hpp"
+#include "solver/particles/capacity.hpp"
 
 namespace screendem {
+
+void ContactHistory::reserve(std::size_t rows) {
+  reserve_with_slack(owner, rows);
+  reserve_with_slack(partner, rows);
+  for (auto* v : {&shear_x, &shear_y, &shear_z}) reserve_with_slack(*v, rows);
+  reserve_with_slack(bridged, rows);
+}
 
 void ContactHistory::clear() {
   owner.clear();
@@ -70,15 +79,31 @@ void export_history(const ParticleStore& particles, const NeighbourList& list,
                     ContactHistory& history, SpringHolders holders) {
   history.clear();
   if (list.offset.size() != particles.size() + 1) return;  // no list yet
+  // the history the list keeps (list.kept): the other parts are zero in every row
+  const bool springs = list.shear_x.size() == list.entries();
   const bool bridges = list.bridged.size() == list.entries();
   const auto bridge_of = [&](std::uint32_t e) -> std::uint8_t {
     return bridges ? list.bridged[e] : 0;
   };
+  const auto spring_of = [&](std::uint32_t e) -> std::array<double, 3> {
+    if (!springs) return {0.0, 0.0, 0.0};
+    return {list.shear_x[e], list.shear_y[e], list.shear_z[e]};
+  };
   const auto holds_history = [&](std::uint32_t e) {
-    return list.shear_x[e] != 0.0 || list.shear_y[e] != 0.0 || list.shear_z[e] != 0.0 ||
-           bridge_of(e) != 0;
+    const std::array<double, 3> s = spring_of(e);
+    return s[0] != 0.0 || s[1] != 0.0 || s[2] != 0.0 || bridge_of(e) != 0;
   };
   const auto owners = static_cast<std::uint32_t>(list.offset.size() - 1);
+  // the rows first counted, so that the history holds no more than an eighth of slack
+  const bool one_side = holders == SpringHolders::later_partner;
+  std::size_t rows_held = 0;
+  for (std::uint32_t e = 0; e < list.entries(); ++e)
+    if (!one_side) {
+      rows_held += holds_history(e);
+    } else if (list.partner[e] > list.owner[e] && holds_history(e)) {
+      rows_held += 2;  // both orientations from this side
+    }
+  history.reserve(rows_held);
   if (holders == SpringHolders::every_entry) {
     // a particle's entries run in partner-id order already: the particles in id order give the
     // rows sorted (a sort of the particles, not of the rows)
@@ -92,10 +117,11 @@ void export_history(const ParticleStore& particles, const NeighbourList& list,
       for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
         if (!holds_history(e)) continue;
         history.owner.push_back(particles.id[i]);
-        history.partner.push_back(list.partner_id[e]);
-        history.shear_x.push_back(list.shear_x[e]);
-        history.shear_y.push_back(list.shear_y[e]);
-        history.shear_z.push_back(list.shear_z[e]);
+        history.partner.push_back(particles.id[list.partner[e]]);
+        const std::array<double, 3> s = spring_of(e);
+        history.shear_x.push_back(s[0]);
+        history.shear_y.push_back(s[1]);
+        history.shear_z.push_back(s[2]);
         history.bridged.push_back(bridge_of(e));
       }
     return;
@@ -107,19 +133,21 @@ void export_history(const ParticleStore& particles, const NeighbourList& list,
     double x, y, z;
     std::uint8_t bridged;
   };
-  thread_local std::vector<Spring> springs;
-  springs.clear();
+  thread_local std::vector<Spring> rows;
+  rows.clear();
+  reserve_with_slack(rows, rows_held);
   for (std::uint32_t e = 0; e < list.entries(); ++e) {
     if (list.partner[e] < list.owner[e] || !holds_history(e)) continue;
-    const GlobalId owner = particles.id[list.owner[e]], partner = list.partner_id[e];
+    const GlobalId owner = particles.id[list.owner[e]], partner = particles.id[list.partner[e]];
     const std::uint8_t b = bridge_of(e);
-    springs.push_back({owner, partner, list.shear_x[e], list.shear_y[e], list.shear_z[e], b});
-    springs.push_back({partner, owner, -list.shear_x[e], -list.shear_y[e], -list.shear_z[e], b});
+    const std::array<double, 3> s = spring_of(e);
+    rows.push_back({owner, partner, s[0], s[1], s[2], b});
+    rows.push_back({partner, owner, -s[0], -s[1], -s[2], b});
   }
-  std::sort(springs.begin(), springs.end(), [](const Spring& a, const Spring& b) {
+  std::sort(rows.begin(), rows.end(), [](const Spring& a, const Spring& b) {
     return a.owner != b.owner ? a.owner < b.owner : a.partner < b.partner;
   });
-  for (const Spring& s : springs) {
+  for (const Spring& s : rows) {
     history.owner.push_back(s.owner);
     history.partner.push_back(s.partner);
     history.shear_x.push_back(s.x);
@@ -134,6 +162,7 @@ void import_history(const ParticleStore& particles, const ContactHistory& histor
   std::fill(list.shear_x.begin(), list.shear_x.end(), 0.0);
   std::fill(list.shear_y.begin(), list.shear_y.end(), 0.0);
   std::fill(list.shear_z.begin(), list.shear_z.end(), 0.0);
+  const bool springs = list.shear_x.size() == list.entries();
   const bool bridges = list.bridged.size() == list.entries();
   if (bridges) std::fill(list.bridged.begin(), list.bridged.end(), std::uint8_t{0});
   if (history.size() == 0) return;
@@ -144,14 +173,17 @@ void import_history(const ParticleStore& particles, const ContactHistory& histor
     // both the particle's entries and its history run in ascending partner id: merge them
     for (std::uint32_t e = list.offset[i];
          e < list.offset[i + 1] && h < history.size() && history.owner[h] == me;) {
-      if (history.partner[h] < list.partner_id[e]) {
+      const GlobalId partner = particles.id[list.partner[e]];
+      if (history.partner[h] < partner) {
         ++h;  // the pair drifted out of range: its spring was already zero when it separated
-      } else if (history.partner[h] > list.partner_id[e]) {
+      } else if (history.partner[h] > partner) {
         ++e;
       } else {
-        list.shear_x[e] = history.shear_x[h];
-        list.shear_y[e] = history.shear_y[h];
-        list.shear_z[e] = history.shear_z[h];
+        if (springs) {
+          list.shear_x[e] = history.shear_x[h];
+          list.shear_y[e] = history.shear_y[h];
+          list.shear_z[e] = history.shear_z[h];
+        }
         if (bridges) list.bridged[e] = history.bridged[h];
         ++e;
         ++h;

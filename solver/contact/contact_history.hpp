@@ -9,7 +9,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "particles/neighbour_list.hpp"
+#include "solver/particles/capacity.hpp"
+#include "solver/particles/neighbour_list.hpp"
 
 namespace screendem {
 
@@ -20,7 +21,11 @@ struct ContactHistory {
   std::vector<double> shear_x, shear_y, shear_z;
   std::vector<std::uint8_t> bridged;  // 1: the pair holds a liquid bridge
   std::size_t size() const { return owner.size(); }
+  std::size_t allocated_bytes() const {
+    return screendem::allocated_bytes(owner, partner, shear_x, shear_y, shear_z, bridged);
+  }
   void clear();
+  void reserve(std::size_t rows);  // with slack (capacity.hpp)
   // Row k as bytes (owner, partner, spring, bridge: what migration sends and a checkpoint
   // gathers); the row read back is appended.
   void pack_row(std::size_t k, std::vector<std::byte>& out) const;

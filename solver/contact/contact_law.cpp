@@ -1,4 +1,4 @@
-#include "contact/contact_law.hpp"
+#include "solver/contact/contact_law.hpp"
 
 #include <algorithm>
 #include <cmath>

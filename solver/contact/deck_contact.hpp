@@ -13,9 +13,9 @@
 #include <cmath>
 #include <cstdint>
 
-#include "contact/wall_contact.hpp"
-#include "geometry/deck_path.hpp"
-#include "geometry/screen_deck.hpp"
+#include "solver/contact/wall_contact.hpp"
+#include "solver/geometry/deck_path.hpp"
+#include "solver/geometry/screen_deck.hpp"
 
 namespace screendem {
 

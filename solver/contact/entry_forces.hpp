@@ -12,8 +12,8 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "contact/pair_force.hpp"
-#include "particles/particle_store.hpp"
+#include "solver/contact/pair_force.hpp"
+#include "solver/particles/particle_store.hpp"
 
 namespace screendem {
 

@@ -11,10 +11,10 @@
 // tangential displacement) is capped at mu |F_n| as for the linear law; rolling resistance is the
 // same. A contact's damping per sqrt(m*) sqrt(a) comes from the list (damping_per_sqrt_mass).
 
-#include "contact/contact_edges.hpp"
-#include "contact/contact_law.hpp"
-#include "contact/lanes.hpp"
-#include "contact/linear_spring_dashpot.hpp"
+#include "solver/contact/contact_edges.hpp"
+#include "solver/contact/contact_law.hpp"
+#include "solver/contact/lanes.hpp"
+#include "solver/contact/linear_spring_dashpot.hpp"
 
 namespace screendem {
 

@@ -7,9 +7,9 @@
 // contact duration, stability limit) are contact_law.hpp. Plain inline arithmetic over a lane type
 // T (double, or four lanes: see lanes.hpp), so it vectorises inside the callers' loops.
 
-#include "contact/contact_edges.hpp"
-#include "contact/contact_law.hpp"
-#include "contact/lanes.hpp"
+#include "solver/contact/contact_edges.hpp"
+#include "solver/contact/contact_law.hpp"
+#include "solver/contact/lanes.hpp"
 
 namespace screendem {
 

@@ -15,12 +15,13 @@
 #include <immintrin.h>
 #endif
 
-#include "contact/contact_sum.hpp"
-#include "contact/entry_forces.hpp"
-#include "contact/pair_force.hpp"
-#include "contact/touch_test.hpp"
-#include "particles/neighbour_list.hpp"
-#include "particles/particle_store.hpp"
+#include "solver/contact/contact_sum.hpp"
+#include "solver/contact/entry_forces.hpp"
+#include "solver/contact/pair_force.hpp"
+#include "solver/contact/touch_test.hpp"
+#include "solver/particles/capacity.hpp"
+#include "solver/particles/neighbour_list.hpp"
+#include "solver/particles/particle_store.hpp"
 
 namespace screendem {
 
@@ -54,6 +55,11 @@ struct PairBlockScratch {
     double x, y, z;
   };
   std::vector<EdgeTerm> edges;
+  std::size_t allocated_bytes() const {
+    return screendem::allocated_bytes(entry, all_touching, touches, in_block, crossing, slot, fx,
+                                      fy, fz, tx, ty, tz, ex, ey, ez, excess, sx, sy, sz,
+                                      partner_tx, partner_ty, partner_tz, rare, rare_entry, edges);
+  }
   void reserve(std::size_t n) {
     if (entry.size() >= n + 16) return;
     // room for a whole vector of entries past the last (the compaction)
@@ -133,9 +139,15 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
   const std::uint32_t* __restrict block_owner = owner + entries_begin;
   const std::uint32_t* __restrict block_partner = partner + entries_begin;
   const std::uint32_t block_entries = entries_end - entries_begin;
-  touch_test<Friction>(view, block_owner, block_partner, block_entries, c.box, touches,
-                       list.shear_x.data() + entries_begin, list.shear_y.data() + entries_begin,
-                       list.shear_z.data() + entries_begin);
+  // the springs of the block's entries (none kept without friction)
+  double* block_sx = nullptr;
+  double* block_sy = nullptr;
+  double* block_sz = nullptr;
+  if constexpr (Friction)
+    block_sx = list.shear_x.data() + entries_begin, block_sy = list.shear_y.data() + entries_begin,
+    block_sz = list.shear_z.data() + entries_begin;
+  touch_test<Friction>(view, block_owner, block_partner, block_entries, c.box, touches, block_sx,
+                       block_sy, block_sz);
   if constexpr (Select == PairSelection::once_in_block) {
 #pragma omp simd
     for (std::uint32_t k = 0; k < block_entries; ++k) {

@@ -10,12 +10,12 @@
 // result independent of which rank owns which particle, and lets one side of a pair compute it for
 // both. There is no data-dependent branch.
 
-#include "contact/contact_edges.hpp"
-#include "contact/contact_law.hpp"
-#include "contact/hertz_mindlin.hpp"
-#include "contact/lanes.hpp"
-#include "contact/linear_spring_dashpot.hpp"
-#include "contact/touch_test.hpp"
+#include "solver/contact/contact_edges.hpp"
+#include "solver/contact/contact_law.hpp"
+#include "solver/contact/hertz_mindlin.hpp"
+#include "solver/contact/lanes.hpp"
+#include "solver/contact/linear_spring_dashpot.hpp"
+#include "solver/contact/touch_test.hpp"
 
 namespace screendem {
 

@@ -18,8 +18,8 @@
 #include <immintrin.h>
 #endif
 
-#include "contact/lanes.hpp"
-#include "particles/particle_store.hpp"
+#include "solver/contact/lanes.hpp"
+#include "solver/particles/particle_store.hpp"
 
 namespace screendem {
 
@@ -103,12 +103,14 @@ inline void touch_test_lanes(const PartnerView* __restrict view,
         store_lanes(s + k, reinterpret_cast<Lane>(released));
       }
   }
+  // without friction the list keeps no springs (null: no offset taken)
+  if constexpr (Friction) sx += k, sy += k, sz += k;
   if constexpr (W > 4)
-    touch_test_lanes<4, Friction>(view, owner + k, partner + k, count - k, b, touches + k, sx + k,
-                                  sy + k, sz + k);
+    touch_test_lanes<4, Friction>(view, owner + k, partner + k, count - k, b, touches + k, sx, sy,
+                                  sz);
   else
-    touch_test_portable<Friction>(view, owner + k, partner + k, count - k, b, touches + k, sx + k,
-                                  sy + k, sz + k);
+    touch_test_portable<Friction>(view, owner + k, partner + k, count - k, b, touches + k, sx, sy,
+                                  sz);
 }
 #endif
 

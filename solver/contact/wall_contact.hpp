@@ -8,13 +8,13 @@
 #include <cstdint>
 #include <vector>
 
-#include "contact/contact_edges.hpp"
-#include "contact/contact_law.hpp"
-#include "contact/contact_sum.hpp"
-#include "contact/hertz_mindlin.hpp"
-#include "contact/linear_spring_dashpot.hpp"
-#include "geometry/plane_wall.hpp"
-#include "particles/particle_store.hpp"
+#include "solver/contact/contact_edges.hpp"
+#include "solver/contact/contact_law.hpp"
+#include "solver/contact/contact_sum.hpp"
+#include "solver/contact/hertz_mindlin.hpp"
+#include "solver/contact/linear_spring_dashpot.hpp"
+#include "solver/geometry/plane_wall.hpp"
+#include "solver/particles/particle_store.hpp"
 
 namespace screendem {
 

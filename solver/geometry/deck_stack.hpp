@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <vector>
 
-#include "geometry/deck_path.hpp"
-#include "geometry/screen_deck.hpp"
+#include "solver/geometry/deck_path.hpp"
+#include "solver/geometry/screen_deck.hpp"
 
 namespace screendem {
 

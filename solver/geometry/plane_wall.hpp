@@ -4,7 +4,7 @@
 
 #include <Eigen/Core>
 
-#include "geometry/harmonic_motion.hpp"
+#include "solver/geometry/harmonic_motion.hpp"
 
 namespace screendem {
 

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "geometry/deck_path.hpp"
-#include "geometry/harmonic_motion.hpp"
+#include "solver/geometry/deck_path.hpp"
+#include "solver/geometry/harmonic_motion.hpp"
 
 namespace screendem {
 

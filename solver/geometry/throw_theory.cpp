@@ -1,4 +1,4 @@
-#include "geometry/throw_theory.hpp"
+#include "solver/geometry/throw_theory.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,8 +7,8 @@
 #include <Eigen/Core>
 #include <optional>
 
-#include "geometry/harmonic_motion.hpp"
-#include "geometry/screen_deck.hpp"
+#include "solver/geometry/harmonic_motion.hpp"
+#include "solver/geometry/screen_deck.hpp"
 
 namespace screendem {
 

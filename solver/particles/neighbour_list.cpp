@@ -1,4 +1,4 @@
-#include "particles/neighbour_list.hpp"
+#include "solver/particles/neighbour_list.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -112,7 +112,6 @@ void NeighbourSearch::build(ParticleStore& p, NeighbourList& list, double dampin
   list.offset.assign(n + 1, 0u);
   list.owner.clear();
   list.partner.clear();
-  list.partner_id.clear();
   list.damping.clear();
   const double il[3] = {inv_length_[0], inv_length_[1], inv_length_[2]};
   const double len[3] = {box_.length(0), box_.length(1), box_.length(2)};
@@ -141,10 +140,12 @@ void NeighbourSearch::build(ParticleStore& p, NeighbourList& list, double dampin
     }
     std::sort(candidates_.begin(), candidates_.end(),
               [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
+    const std::size_t needed = list.partner.size() + candidates_.size();
+    for (auto* v : {&list.owner, &list.partner}) reserve_with_slack(*v, needed);
+    reserve_with_slack(list.damping, needed);
     for (std::uint32_t j : candidates_) {
       list.owner.push_back(i);
       list.partner.push_back(j);
-      list.partner_id.push_back(p.id[j]);
       // a clump's members meet others with the whole clump's mass (0: not set, a free sphere's own)
       const double mi = p.contact_mass[i] > 0 ? p.contact_mass[i] : p.mass[i];
       const double mj = p.contact_mass[j] > 0 ? p.contact_mass[j] : p.mass[j];
@@ -154,24 +155,31 @@ void NeighbourSearch::build(ParticleStore& p, NeighbourList& list, double dampin
     list.offset[i + 1] = static_cast<std::uint32_t>(list.partner.size());
   }
   // the mirrors: the partner's list runs in ascending id too, so a binary search finds i in it
+  reserve_with_slack(list.mirror, list.entries());
   list.mirror.resize(list.entries());
+  const std::uint32_t* partner = list.partner.data();
   for (auto i = static_cast<std::uint32_t>(p.first_owned); i < n; ++i)
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
-      const std::uint32_t j = list.partner[e];
+      const std::uint32_t j = partner[e];
       if (j < p.first_owned) {
         list.mirror[e] = NeighbourList::no_mirror;
         continue;
       }
-      const auto begin = list.partner_id.begin() + list.offset[j],
-                 end = list.partner_id.begin() + list.offset[j + 1];
-      const auto found = std::lower_bound(begin, end, p.id[i]);
-      if (found == end || *found != p.id[i])
+      const std::uint32_t* begin = partner + list.offset[j];
+      const std::uint32_t* end = partner + list.offset[j + 1];
+      const std::uint32_t* found = std::lower_bound(
+          begin, end, p.id[i], [&p](std::uint32_t k, GlobalId id) { return p.id[k] < id; });
+      if (found == end || *found != i)
         throw std::logic_error("neighbour list: a pair is listed on one side only");
-      list.mirror[e] = static_cast<std::uint32_t>(found - list.partner_id.begin());
+      list.mirror[e] = static_cast<std::uint32_t>(found - partner);
     }
-  list.shear_x.resize(list.entries());
-  list.shear_y.resize(list.entries());
-  list.shear_z.resize(list.entries());
+  const std::size_t springs = list.kept.springs ? list.entries() : 0;
+  for (auto* v : {&list.shear_x, &list.shear_y, &list.shear_z}) {
+    reserve_with_slack(*v, springs);
+    v->resize(springs);
+  }
+  reserve_with_slack(list.bridged, list.kept.bridges ? list.entries() : 0);
+  list.bridged.assign(list.kept.bridges ? list.entries() : 0, 0);
 }
 
 }  // namespace screendem

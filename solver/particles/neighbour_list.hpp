@@ -11,8 +11,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "particles/particle_store.hpp"
-#include "particles/staggered_allocator.hpp"
+#include "solver/particles/capacity.hpp"
+#include "solver/particles/particle_store.hpp"
+#include "solver/particles/staggered_allocator.hpp"
 
 namespace screendem {
 
@@ -23,18 +24,28 @@ struct CellBox {
   double length(int axis) const { return upper[axis] - lower[axis]; }
 };
 
+// What a pair keeps from step to step, chosen by the scene's laws: the tangential spring where a
+// law has friction, the bridge flag where the cohesion law makes liquid bridges.
+struct PairHistoryKept {
+  bool springs = true;
+  bool bridges = false;
+  bool any() const { return springs || bridges; }
+};
+
 struct NeighbourList {
+  PairHistoryKept kept;  // set once by the owner; build sizes the history arrays by it
+
   // CSR: partners of particle i are entries offset[i] .. offset[i+1]-1.
   HotVector<std::uint32_t> offset;
   HotVector<std::uint32_t> owner;    // storage index of the particle the entry belongs to
-  HotVector<std::uint32_t> partner;  // storage index of the partner
-  HotVector<GlobalId> partner_id;    // its global id (the sort key, and the history key)
+  HotVector<std::uint32_t> partner;  // storage index of the partner (sorted by its id, the key)
   // the partner's entry for the same pair, or no_mirror when the partner is a ghost (no list)
   HotVector<std::uint32_t> mirror;
   static constexpr std::uint32_t no_mirror = 0xffffffffu;
-  HotVector<double> damping;                    // gamma_n of the pair, N s/m
-  HotVector<double> shear_x, shear_y, shear_z;  // tangential spring displacement, m (history)
-  // 1 where the pair holds a liquid bridge (history; sized only in scenes with liquid bridges)
+  HotVector<double> damping;  // gamma_n of the pair, N s/m
+  // tangential spring displacement, m (history; sized only where kept.springs)
+  HotVector<double> shear_x, shear_y, shear_z;
+  // 1 where the pair holds a liquid bridge (history; sized only where kept.bridges)
   HotVector<std::uint8_t> bridged;
 
   std::size_t entries() const { return partner.size(); }
@@ -47,7 +58,8 @@ class NeighbourSearch {
   // Wraps periodic coordinates into the box (this changes their bits, so the rebuild steps are part
   // of the state: a restart must rebuild exactly where the uninterrupted run did), sorts the
   // particles by cell and rebuilds the list
-  // (history not carried: see contact_history.hpp). gamma_n of a pair is
+  // (history not carried: see contact_history.hpp; the arrays list.kept asks for are sized, the
+  // bridges cleared). gamma_n of a pair is
   // damping_per_sqrt_mass * sqrt(m*), m* the pair's effective mass.
   void rebuild(ParticleStore& particles, NeighbourList& list, double damping_per_sqrt_mass);
   // The two halves of rebuild, for several ranks (ghosts arrive in between): wrap, sort by cell and
@@ -59,6 +71,10 @@ class NeighbourSearch {
   void build(ParticleStore& particles, NeighbourList& list, double damping_per_sqrt_mass);
 
   double skin() const { return skin_; }
+  std::size_t allocated_bytes() const {
+    return screendem::allocated_bytes(cell_start_, cell_of_particle_, order_, stencil_, candidates_,
+                                      members_);
+  }
   const CellBox& box() const { return box_; }
   // 1/L on periodic axes and 0 on the others: d -= L * round(d * inv_length) is the minimum image.
   const std::array<double, 3>& inv_length() const { return inv_length_; }

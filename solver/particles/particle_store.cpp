@@ -1,4 +1,4 @@
-#include "particles/particle_store.hpp"
+#include "solver/particles/particle_store.hpp"
 
 #include <type_traits>
 

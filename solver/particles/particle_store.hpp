@@ -7,7 +7,7 @@
 #include <cstring>
 #include <vector>
 
-#include "particles/staggered_allocator.hpp"
+#include "solver/particles/staggered_allocator.hpp"
 
 namespace screendem {
 

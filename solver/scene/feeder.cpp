@@ -1,11 +1,11 @@
-#include "scene/feeder.hpp"
+#include "solver/scene/feeder.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "scene/counter_random.hpp"
-#include "scene/size_distribution.hpp"
+#include "solver/scene/counter_random.hpp"
+#include "solver/scene/size_distribution.hpp"
 
 namespace screendem {
 namespace {

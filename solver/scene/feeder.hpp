@@ -15,9 +15,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "bodies/clump_shape.hpp"
-#include "geometry/screen_deck.hpp"
-#include "scene/scene.hpp"
+#include "solver/bodies/clump_shape.hpp"
+#include "solver/geometry/screen_deck.hpp"
+#include "solver/scene/scene.hpp"
 
 namespace screendem {
 

@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "bodies/clump_shape.hpp"
-#include "contact/cohesion.hpp"
-#include "contact/contact_law.hpp"
-#include "geometry/plane_wall.hpp"
-#include "geometry/screen_deck.hpp"
-#include "scene/size_distribution.hpp"
+#include "solver/bodies/clump_shape.hpp"
+#include "solver/contact/cohesion.hpp"
+#include "solver/contact/contact_law.hpp"
+#include "solver/geometry/plane_wall.hpp"
+#include "solver/geometry/screen_deck.hpp"
+#include "solver/scene/size_distribution.hpp"
 
 namespace screendem {
 

@@ -1,4 +1,4 @@
-#include "scene/size_distribution.hpp"
+#include "solver/scene/size_distribution.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -14,9 +14,9 @@
 #include <set>
 #include <vector>
 
-#include "contact/contact_history.hpp"
-#include "particles/particle_store.hpp"
 #include "partitioning/mpi_communicator.hpp"
+#include "solver/contact/contact_history.hpp"
+#include "solver/particles/particle_store.hpp"
 
 namespace screendem {
 namespace {

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "bodies/clump_shape.hpp"
-#include "bodies/free_rotation.hpp"
+#include "solver/bodies/clump_shape.hpp"
+#include "solver/bodies/free_rotation.hpp"
 
 namespace screendem {
 namespace {

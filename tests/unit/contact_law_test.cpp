@@ -1,6 +1,6 @@
 // Derived quantities of the contact law against the N3 table (VALIDATION.md).
 
-#include "contact/contact_law.hpp"
+#include "solver/contact/contact_law.hpp"
 
 #include <gtest/gtest.h>
 

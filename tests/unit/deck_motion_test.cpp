@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "geometry/harmonic_motion.hpp"
-#include "geometry/throw_theory.hpp"
+#include "solver/geometry/harmonic_motion.hpp"
+#include "solver/geometry/throw_theory.hpp"
 
 namespace screendem {
 namespace {

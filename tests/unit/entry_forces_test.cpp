@@ -1,7 +1,7 @@
 // Pass 2 of the pair kernel in four and eight lanes gives the portable loop's results bit for bit
 // (the time loop runs the widest the machine has; this compares all of them on one machine).
 
-#include "contact/entry_forces.hpp"
+#include "solver/contact/entry_forces.hpp"
 
 #include <gtest/gtest.h>
 

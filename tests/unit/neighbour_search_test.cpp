@@ -7,8 +7,8 @@
 #include <set>
 #include <utility>
 
-#include "contact/contact_history.hpp"
-#include "particles/neighbour_list.hpp"
+#include "solver/contact/contact_history.hpp"
+#include "solver/particles/neighbour_list.hpp"
 
 namespace screendem {
 namespace {
@@ -55,11 +55,10 @@ void expect_same_as_brute_force(ParticleStore p, const CellBox& box, double skin
   PairSet found;
   for (std::uint32_t i = 0; i < p.size(); ++i) {
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
-      EXPECT_EQ(list.partner_id[e], p.id[list.partner[e]]);
       if (e > list.offset[i]) {
-        EXPECT_LT(list.partner_id[e - 1], list.partner_id[e]) << "not in id order";
+        EXPECT_LT(p.id[list.partner[e - 1]], p.id[list.partner[e]]) << "not in id order";
       }
-      found.insert({p.id[i], list.partner_id[e]});
+      found.insert({p.id[i], p.id[list.partner[e]]});
     }
   }
   EXPECT_EQ(found, expected);
@@ -108,7 +107,7 @@ void expect_history_survives_reorder(bool only_one_side) {
       // other side's is stale and must not be exported
       list.shear_x[e] = only_one_side && list.partner[e] < i
                             ? 12345.0
-                            : encoded_spring(p.id[i], list.partner_id[e]);
+                            : encoded_spring(p.id[i], p.id[list.partner[e]]);
   ContactHistory history;
   export_history(p, list, history,
                  only_one_side ? SpringHolders::later_partner : SpringHolders::every_entry);
@@ -122,7 +121,7 @@ void expect_history_survives_reorder(bool only_one_side) {
   std::size_t checked = 0;
   for (std::uint32_t i = 0; i < p.size(); ++i)
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e, ++checked)
-      ASSERT_EQ(list.shear_x[e], encoded_spring(p.id[i], list.partner_id[e]));
+      ASSERT_EQ(list.shear_x[e], encoded_spring(p.id[i], p.id[list.partner[e]]));
   EXPECT_GT(checked, 100u);
 }
 
@@ -132,6 +131,38 @@ TEST(NeighbourSearch, HistorySurvivesARebuildThatReordersParticles) {
 
 TEST(NeighbourSearch, HistoryHeldByOneSideReachesBothAfterARebuild) {
   expect_history_survives_reorder(true);
+}
+
+TEST(NeighbourSearch, KeepsOnlyTheHistoryTheLawsAskFor) {
+  CellBox box{{0, 0, 0}, {0.02, 0.02, 0.02}, {false, false, false}};
+  ParticleStore p = random_particles(400, box, 0.0008, 0.0012, 5);
+  NeighbourSearch search(box, 0.0005, 0.0012);
+  NeighbourList list;
+  search.rebuild(p, list, 1.0);  // by default a list keeps springs and no bridges
+  EXPECT_EQ(list.shear_x.size(), list.entries());
+  EXPECT_TRUE(list.bridged.empty());
+
+  // frictionless liquid bridges: no springs at all, and the bridges survive a reordering rebuild
+  list.kept = {false, true};
+  search.rebuild(p, list, 1.0);
+  ASSERT_GT(list.entries(), 100u);
+  EXPECT_TRUE(list.shear_x.empty() && list.shear_y.empty() && list.shear_z.empty());
+  ASSERT_EQ(list.bridged.size(), list.entries());
+  for (std::uint32_t e = 0; e < list.entries(); ++e)
+    list.bridged[e] = (p.id[list.owner[e]] + p.id[list.partner[e]]) % 3 == 0;
+  ContactHistory history;
+  export_history(p, list, history, SpringHolders::every_entry);
+  ASSERT_GT(history.size(), 0u);
+  for (std::size_t h = 0; h < history.size(); ++h) ASSERT_EQ(history.shear_x[h], 0.0);
+  std::vector<std::uint32_t> order(p.size());
+  for (std::uint32_t k = 0; k < order.size(); ++k)
+    order[k] = (k * 37) % static_cast<std::uint32_t>(order.size());
+  p.permute(order);
+  search.rebuild(p, list, 1.0);
+  for (std::uint32_t e = 0; e < list.entries(); ++e) ASSERT_EQ(list.bridged[e], 0);
+  import_history(p, history, list);
+  for (std::uint32_t e = 0; e < list.entries(); ++e)
+    ASSERT_EQ(list.bridged[e], (p.id[list.owner[e]] + p.id[list.partner[e]]) % 3 == 0 ? 1 : 0);
 }
 
 }  // namespace

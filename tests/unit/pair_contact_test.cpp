@@ -2,15 +2,15 @@
 // configurations with hand-computed forces, and the exact antisymmetry that makes results
 // independent of which side computes a pair.
 
-#include "contact/pair_contact.hpp"
+#include "solver/contact/pair_contact.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "contact/deck_contact.hpp"
-#include "contact/wall_contact.hpp"
+#include "solver/contact/deck_contact.hpp"
+#include "solver/contact/wall_contact.hpp"
 
 namespace screendem {
 namespace {
@@ -26,7 +26,6 @@ struct Pair {
     list.offset = {0, 1, 2};
     list.owner = {0, 1};
     list.partner = {1, 0};
-    list.partner_id = {20, 10};
     list.damping = {damping, damping};
     list.shear_x = list.shear_y = list.shear_z = {0.0, 0.0};
     constants.law = ContactLaw{kn, 1.0, kt, mu, 0.0};

@@ -6,8 +6,8 @@
 
 #include <vector>
 
-#include "contact/pair_contact.hpp"
 #include "random_packing.hpp"
+#include "solver/contact/pair_contact.hpp"
 
 namespace screendem {
 namespace {

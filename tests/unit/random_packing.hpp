@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "contact/pair_contact.hpp"
+#include "solver/contact/pair_contact.hpp"
 
 namespace screendem::test_support {
 

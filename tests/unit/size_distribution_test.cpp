@@ -1,6 +1,6 @@
 // A feed's size distribution (scene/size_distribution.hpp): the laws' passing, the bins and their
 // mass fractions, and the diameter rule within a bin.
-#include "scene/size_distribution.hpp"
+#include "solver/scene/size_distribution.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // springs bit for bit (the time loop runs the widest the machine has; this compares all of them on
 // one machine).
 
-#include "contact/touch_test.hpp"
+#include "solver/contact/touch_test.hpp"
 
 #include <gtest/gtest.h>
 

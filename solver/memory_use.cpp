@@ -1,0 +1,44 @@
+// Simulation::memory_use: the run's arrays by name (see memory_use.hpp).
+
+#include "solver/memory_use.hpp"
+
+#include "solver/particles/capacity.hpp"
+#include "solver/simulation.hpp"
+
+namespace screendem {
+
+std::vector<ArrayBytes> Simulation::memory_use() const {
+  const ParticleStore& p = particles_;
+  const NeighbourList& l = list_;
+  const ContactHistory& h = history_;
+  return {
+      {"particles: position, velocity, angular velocity",
+       allocated_bytes(p.x, p.y, p.z, p.vx, p.vy, p.vz, p.wx, p.wy, p.wz)},
+      {"particles: predicted velocities",
+       allocated_bytes(p.pvx, p.pvy, p.pvz, p.pwx, p.pwy, p.pwz)},
+      {"particles: force, torque", allocated_bytes(p.fx, p.fy, p.fz, p.tx, p.ty, p.tz)},
+      {"particles: contact-edge corrections", allocated_bytes(p.ex, p.ey, p.ez)},
+      {"particles: positions at the last rebuild", allocated_bytes(p.ref_x, p.ref_y, p.ref_z)},
+      {"particles: radius, masses, inverse inertia, wall damping",
+       allocated_bytes(p.radius, p.mass, p.inv_mass, p.inv_inertia, p.wall_damping,
+                       p.contact_mass)},
+      {"particles: id, material, body, size class, deck",
+       allocated_bytes(p.id, p.material, p.body, p.size_class, p.deck_level)},
+      {"particles: entry time, crossing x", allocated_bytes(p.entry_time, p.cross_x)},
+      {"particles: springs against walls", allocated_bytes(p.wall_shear)},
+      {"particles: springs against the deck", allocated_bytes(p.deck_key, p.deck_shear)},
+      {"particles: partner view", allocated_bytes(p.view)},
+      {"list: offsets", allocated_bytes(l.offset)},
+      {"list: owner, partner, mirror", allocated_bytes(l.owner, l.partner, l.mirror)},
+      {"list: damping", allocated_bytes(l.damping)},
+      {"list: springs", allocated_bytes(l.shear_x, l.shear_y, l.shear_z)},
+      {"list: bridges", allocated_bytes(l.bridged)},
+      {"history across rebuilds", h.allocated_bytes()},
+      {"cell search", search_.allocated_bytes()},
+      {"pair kernel work space (per block of 1024 particles)", pair_scratch_.allocated_bytes(),
+       true},
+      {"removals, ranks, clumps", allocated_bytes(keep_, rank_x_, index_of_id_)},
+  };
+}
+
+}  // namespace screendem
