@@ -137,7 +137,7 @@ nlohmann::json cohesion_facts(const Scene& scene) {
   const double g = scene.gravity.norm();
   for (const auto& [key, kind] :
        {std::pair{"smallest", kinds.front()}, {"largest", kinds.back()}}) {
-    const auto [radius, mass] = kind;
+    const double radius = kind.radius, mass = kind.mass;
     const double pull = cohesion_pull(CohesionConstants(c), 0.0, radius, radius);
     j[key] = {
         {"radius_m", radius}, {"pull_n", pull}, {"bond_number", g > 0.0 ? pull / (mass * g) : 0.0}};

@@ -2,12 +2,12 @@
 // (issue 15 §4). The resting bed of bed_scene.hpp (4 layers, 8,100 spheres), settled, in variants
 // that each add or drop one thing - friction, rolling resistance, a vibrating floor, the clump path
 // (every sphere a clump of one), the canonical order, the Hertz-Mindlin law, cohesion by a surface
-// energy or by liquid bridges - timed alternately in chunks in one run, so that the ratios to the
-// base (spheres, friction, static floor, one rank) are measured on the same machine minute. The
-// kernel a variant gets is chosen by one dispatch at start-up (KernelVariant): what a scene does
-// not have is not compiled into its loop. Usage: bench_variants [timed_steps=1000] [rounds=4]
-// [settle_seconds=0.05] Prints one line per variant: name, kernel variant, PSPS (median of the
-// rounds), ratio to the base.
+// energy or by liquid bridges, particles of two materials meeting by three laws - timed alternately
+// in chunks in one run, so that the ratios to the base (spheres, friction, static floor, one rank)
+// are measured on the same machine minute. The kernel a variant gets is chosen by one dispatch at
+// start-up (KernelVariant): what a scene does not have is not compiled into its loop. Usage:
+// bench_variants [timed_steps=1000] [rounds=4] [settle_seconds=0.05] Prints one line per variant:
+// name, kernel variant, PSPS (median of the rounds), ratio to the base.
 
 #include <algorithm>
 #include <chrono>
@@ -24,24 +24,35 @@ namespace {
 
 using namespace screendem;
 
-// The bed with every sphere a clump of one member: the same contacts through the clump path.
-Scene as_clumps(Scene s) {
-  ClumpTemplate sphere = builtin_template("sphere");
-  sphere.name = "sphere";
-  s.shapes = {sphere};
+// The bed's spheres as explicit particles at the lattice's own positions, unjittered (the jitter's
+// generator belongs to the lattice), of material (i + j + k) % materials.
+Scene as_particles(Scene s, int materials) {
   const LatticeSpec l = s.lattices.front();
   s.lattices.clear();
-  // the lattice's own positions, unjittered (the jitter's generator belongs to the lattice)
+  while (static_cast<int>(s.materials.size()) < materials) {
+    Material m = s.materials.front();
+    m.name += std::to_string(s.materials.size());
+    s.materials.push_back(m);
+  }
   for (int i = 0; i < l.counts[0]; ++i)
     for (int j = 0; j < l.counts[1]; ++j)
       for (int k = 0; k < l.counts[2]; ++k) {
         ParticleSpec p;
         p.position = l.origin + l.spacing * Eigen::Vector3d(i, j, k);
-        p.shape = 0;
-        p.diameter = 2.0 * l.radius;
         p.radius = l.radius;
+        p.material = (i + j + k) % materials;
         s.particles.push_back(p);
       }
+  return s;
+}
+
+// The bed with every sphere a clump of one member: the same contacts through the clump path.
+Scene as_clumps(Scene s) {
+  ClumpTemplate sphere = builtin_template("sphere");
+  sphere.name = "sphere";
+  s = as_particles(s, 1);
+  s.shapes = {sphere};
+  for (ParticleSpec& p : s.particles) p.shape = 0, p.diameter = 2.0 * p.radius;
   return s;
 }
 
@@ -109,6 +120,21 @@ int main(int argc, char** argv) {
     s.cohesion.surface_tension = 0.072;
     s.cohesion.contact_angle = 0.0;
     variants.push_back({"cohesion: liquid bridges", s});
+  }
+
+  {
+    // two materials in a checkerboard meeting by three laws (PairLaws), against the same
+    // explicit, unjittered bed with one law: what grouping the entries by law costs
+    const Scene one = as_particles(base, 1);
+    variants.push_back({"explicit spheres, one law", one});
+    Scene s = as_particles(base, 2);
+    ContactLaw soft = s.particle_law, softer = s.particle_law;
+    soft.normal_stiffness *= 0.5, soft.tangential_stiffness *= 0.5, soft.restitution = 0.4;
+    softer.normal_stiffness *= 0.25, softer.tangential_stiffness *= 0.25, softer.friction = 0.8;
+    s.pair_laws.laws = {s.particle_law, soft, softer};
+    s.pair_laws.law_of = {0, 1, 1, 2};
+    s.pair_laws.materials = 2;
+    variants.push_back({"two materials, three laws", s});
   }
 
   std::vector<Simulation> sims;

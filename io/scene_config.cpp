@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <sstream>
 #include <string_view>
@@ -121,8 +122,11 @@ void check_inside(const Scene& s, TomlReader& r, const std::string& key, const E
 // One [[interactions]] entry: the law between two materials, and where it was given.
 struct Interaction {
   int a = 0, b = 0;
-  ContactLaw law;
+  ContactLaw law;  // its keys default to [contact]'s between particles, else [contact.wall]'s
   std::string at;
+  // the entry: its law is read once the particles' materials are known (resolve_laws), since
+  // they decide its defaults
+  std::shared_ptr<TomlReader> reader;
 };
 
 // The materials the particles are of (explicit, lattices, feed), sorted, each once.
@@ -136,23 +140,71 @@ std::vector<int> particle_materials(const Scene& s) {
   return used;
 }
 
+// Particles of several materials: the law of every pair of them, its [[interactions]] entry's or
+// else [contact]'s. When the pairs that can meet all take one law, it is the particles' law and
+// the scene has no table (the single-law kernel runs).
+void resolve_pair_laws(Scene& s, const std::vector<Interaction>& interactions,
+                       const std::vector<int>& used) {
+  PairLaws t;
+  t.materials = s.materials.size();
+  t.laws = {s.particle_law};
+  t.law_of.assign(t.materials * t.materials, 0);
+  for (const Interaction& i : interactions) {
+    const ContactLaw& law_read = i.law;
+    auto same = std::find(t.laws.begin(), t.laws.end(), law_read);
+    if (same == t.laws.end()) {
+      if (t.laws.size() == PairLaws::most)
+        throw ConfigError(i.at + fmt::format("interactions: more than {} different laws between "
+                                             "particle materials; allowed: at most {}",
+                                             PairLaws::most - 1, PairLaws::most - 1));
+      same = t.laws.insert(t.laws.end(), law_read);
+    }
+    const auto law = static_cast<std::uint8_t>(same - t.laws.begin());
+    t.law_of[static_cast<std::size_t>(i.a) * t.materials + static_cast<std::size_t>(i.b)] = law;
+    t.law_of[static_cast<std::size_t>(i.b) * t.materials + static_cast<std::size_t>(i.a)] = law;
+  }
+  std::vector<std::uint8_t> meeting;  // the laws of the pairs that can meet
+  for (const int a : used)
+    for (const int b : used) meeting.push_back(t.index(a, b));
+  if (std::all_of(meeting.begin(), meeting.end(),
+                  [&meeting](std::uint8_t l) { return l == meeting.front(); })) {
+    s.particle_law = t.laws[meeting.front()];
+    return;
+  }
+  s.pair_laws = std::move(t);
+}
+
 // Each surface's law against the particles (the [[interactions]] entry of the particles' material
 // with the surface's, else contact.wall's), and the Hertz-Mindlin law's E* and G* of every pair
 // from the materials; hertz_at: where that law was chosen.
-void resolve_laws(Scene& s, const std::vector<Interaction>& interactions,
-                  const std::string& hertz_at) {
+void resolve_laws(Scene& s, std::vector<Interaction>& interactions, const std::string& hertz_at) {
   const std::vector<int> used = particle_materials(s);
-  if (used.size() > 1 && (s.particle_law.hertz() || !interactions.empty()))
-    throw ConfigError(
-        (s.particle_law.hertz() ? hertz_at + "contact.law: hertz_mindlin"
-                                : interactions.front().at + "interactions") +
-        fmt::format(" with particles of {} materials needs a law per pair of particle "
-                    "materials, which is still to come; allowed: particles of one material",
-                    used.size()));
+  const bool several = used.size() > 1;
+  if (several && s.particle_law.hertz())
+    throw ConfigError(hertz_at + fmt::format("contact.law: hertz_mindlin with particles of {} "
+                                             "materials is still to come (E* and G* per pair of "
+                                             "particle materials); allowed: particles of one "
+                                             "material, or the linear law",
+                                             used.size()));
+  const auto is_particle = [&used](int m) {
+    return std::binary_search(used.begin(), used.end(), m);
+  };
   const int particles = used.empty() ? 0 : used.front();
+  for (Interaction& i : interactions) {
+    const bool between_particles = several && is_particle(i.a) && is_particle(i.b);
+    i.law = read_law(*i.reader, between_particles ? &s.particle_law : &s.wall_law);
+    i.reader->finish();
+  }
   for (const Interaction& i : interactions) {
     const std::string& a = s.materials[i.a].name;
     const std::string& b = s.materials[i.b].name;
+    if (several && is_particle(i.a) && is_particle(i.b)) continue;  // a law between particles
+    if (several)
+      throw ConfigError(i.at + fmt::format("interactions.materials: [\"{}\", \"{}\"]: a law "
+                                           "between a surface and particles of several materials "
+                                           "is still to come; allowed with particles of {} "
+                                           "materials: pairs of two particle materials",
+                                           a, b, used.size()));
     if (i.a == particles && i.b == particles)
       throw ConfigError(i.at + fmt::format("interactions.materials: [\"{}\", \"{}\"] is the "
                                            "particles' law with themselves; give it in [contact]",
@@ -190,6 +242,7 @@ void resolve_laws(Scene& s, const std::vector<Interaction>& interactions,
     if (s.particle_law.hertz()) moduli(law, particles, material);
     return law;
   };
+  if (several) resolve_pair_laws(s, interactions, used);
   s.wall_laws.clear();
   for (const PlaneWall& w : s.walls) s.wall_laws.push_back(law_against(w.material));
   s.deck_laws.clear();
@@ -477,8 +530,7 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
         r.fail("law",
                "differs from [contact] law; allowed: the scene's one law (a law of its "
                "own per pair is still to come)");
-      i.law = read_law(r, &s.wall_law);  // its keys default to [contact.wall]'s
-      r.finish();
+      i.reader = std::make_shared<TomlReader>(std::move(r));
       interactions.push_back(i);
     }
   }

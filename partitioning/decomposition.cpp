@@ -8,11 +8,12 @@ namespace screendem {
 namespace {
 
 // What a ghost carries: enough to find it as a partner and to compute a pair with it (the mass
-// its contacts see: a clump member's is the whole clump's).
+// its contacts see: a clump member's is the whole clump's; the material that picks the pair's law).
 struct GhostRecord {
   GlobalId id;
   double contact_mass;
   PartnerView view;
+  std::uint16_t material;
 };
 
 }  // namespace
@@ -61,8 +62,8 @@ void Decomposition::gather_ghosts(ParticleStore& p) {
   to_lower_.clear();
   to_upper_.clear();
   for (std::size_t i = p.first_owned; i < p.size(); ++i) {
-    const GhostRecord g{p.id[i], p.contact_mass[i] > 0.0 ? p.contact_mass[i] : p.mass[i],
-                        p.view[i]};
+    const GhostRecord g{p.id[i], p.contact_mass[i] > 0.0 ? p.contact_mass[i] : p.mass[i], p.view[i],
+                        p.material[i]};
     if (rank() > 0 && p.x[i] < lower + ghost_width_) {
       send_lower_.push_back(static_cast<std::uint32_t>(i));
       append_bytes(to_lower_, g);
@@ -87,6 +88,7 @@ void Decomposition::gather_ghosts(ParticleStore& p) {
       const auto g = read_bytes<GhostRecord>(in);
       p.id[k] = g.id;
       p.mass[k] = g.contact_mass;
+      p.material[k] = g.material;
       p.view[k] = g.view;
       p.x[k] = g.view.x, p.y[k] = g.view.y, p.z[k] = g.view.z;
       p.radius[k] = g.view.radius;

@@ -71,7 +71,7 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
 }
 
 void Simulation::build_list() {
-  search_.build(particles_, list_, particle_damping_);
+  search_.build(particles_, list_, pair_damping());
   if (keeps_history()) import_history(particles_, history_, list_);
 }
 

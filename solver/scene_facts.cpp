@@ -10,38 +10,40 @@
 
 namespace screendem {
 
-// (radius, mass) of every kind of sphere the scene can hold: explicit, lattices and feed classes.
-std::vector<std::pair<double, double>> sphere_kinds(const Scene& scene) {
-  std::vector<std::pair<double, double>> kinds;
+// Every kind of sphere the scene can hold: explicit, lattices and feed classes.
+std::vector<SphereKind> sphere_kinds(const Scene& scene) {
+  std::vector<SphereKind> kinds;
   for (const auto& s : scene.particles) {
     const double density = scene.materials[s.material].density;
     if (s.shape < 0) {
-      kinds.emplace_back(s.radius, sphere_mass(s.radius, density));
+      kinds.push_back({s.radius, sphere_mass(s.radius, density), s.material});
       continue;
     }
     // a clump's members: their own radius, the whole clump's mass
     const ClumpTemplate t = scaled_to(scene.shapes[s.shape], 2.0 * s.radius);
     const double mass = density * mass_properties(t.members).volume;
-    for (const auto& m : t.members) kinds.emplace_back(m.radius, mass);
+    for (const auto& m : t.members) kinds.push_back({m.radius, mass, s.material});
   }
   for (const auto& l : scene.lattices)
-    kinds.emplace_back(l.radius, sphere_mass(l.radius, scene.materials[l.material].density));
+    kinds.push_back(
+        {l.radius, sphere_mass(l.radius, scene.materials[l.material].density), l.material});
   if (scene.feed && scene.feed->distribution) {
     // a distribution's spheres: the two ends of its range bound the contacts of every size between
     const auto& classes = scene.feed->classes;
     const double density = scene.materials[scene.feed->material].density;
     for (const double d : {classes.front().smallest, classes.back().largest})
-      kinds.emplace_back(0.5 * d, sphere_mass(0.5 * d, density));
+      kinds.push_back({0.5 * d, sphere_mass(0.5 * d, density), scene.feed->material});
   } else if (scene.feed) {
     for (const auto& c : scene.feed->classes) {
       const double density = scene.materials[scene.feed->material].density;
       if (c.shape < 0) {
-        kinds.emplace_back(0.5 * c.diameter, sphere_mass(0.5 * c.diameter, density));
+        kinds.push_back(
+            {0.5 * c.diameter, sphere_mass(0.5 * c.diameter, density), scene.feed->material});
         continue;
       }
       const ClumpTemplate t = scaled_to(scene.shapes[c.shape], c.diameter);
       const double mass = density * mass_properties(t.members).volume;
-      for (const auto& m : t.members) kinds.emplace_back(m.radius, mass);
+      for (const auto& m : t.members) kinds.push_back({m.radius, mass, scene.feed->material});
     }
   }
   std::sort(kinds.begin(), kinds.end());
@@ -78,6 +80,7 @@ KernelVariant choose_variant(const Scene& scene) {
   std::vector<const ContactLaw*> laws{&scene.particle_law, &scene.wall_law};
   for (const ContactLaw& law : scene.wall_laws) laws.push_back(&law);
   for (const ContactLaw& law : scene.deck_laws) laws.push_back(&law);
+  for (const ContactLaw& law : scene.pair_laws.laws) laws.push_back(&law);
   for (const ContactLaw* law : laws) {
     v.friction |= law->friction > 0.0;
     v.rolling |= law->rolling_friction > 0.0;
@@ -102,7 +105,7 @@ std::size_t particle_count(const Scene& scene) {
 double neighbour_skin(const Scene& scene) {
   if (scene.skin) return *scene.skin;
   double min_radius = std::numeric_limits<double>::infinity();
-  for (const auto& kind : sphere_kinds(scene)) min_radius = std::min(min_radius, kind.first);
+  for (const auto& kind : sphere_kinds(scene)) min_radius = std::min(min_radius, kind.radius);
   return 0.5 * (std::isfinite(min_radius) ? min_radius : 1.0);
 }
 

@@ -10,9 +10,15 @@
 
 namespace screendem {
 
-// (radius, mass) of every kind of sphere the scene can hold: explicit, lattices and feed classes
-// (a clump member with its whole clump's mass), sorted, each once.
-std::vector<std::pair<double, double>> sphere_kinds(const Scene& scene);
+// A kind of sphere the scene can hold: its radius, the mass its contacts see (a clump member's is
+// its whole clump's) and its material.
+struct SphereKind {
+  double radius = 0.0, mass = 0.0;
+  int material = 0;
+  auto operator<=>(const SphereKind&) const = default;
+};
+// Every kind of sphere the scene can hold: explicit, lattices and feed classes, sorted, each once.
+std::vector<SphereKind> sphere_kinds(const Scene& scene);
 // The largest distance of a member's centre from its clump's centre of mass over the clumps the
 // scene can hold (0 without clumps): how far outside its owner's slab a member can lie.
 double clump_reach(const Scene& scene);

@@ -31,12 +31,20 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart, Commu
   // the history the laws keep per pair: springs where one has friction, bridges where they form
   list_.kept = {variant_.friction, scene.cohesion.bridges()};
   particle_damping_ = damping_per_sqrt_mass(scene.particle_law);
+  if (scene.pair_laws.several()) {
+    // each pair of materials its law's damping; the kernel its law's constants (pair_contact.hpp)
+    const std::size_t m = scene.pair_laws.materials;
+    pair_damping_.resize(m * m);
+    for (std::size_t a = 0; a < m; ++a)
+      for (std::size_t b = 0; b < m; ++b)
+        pair_damping_[a * m + b] = damping_per_sqrt_mass(scene.pair_laws.between(a, b));
+  }
   wall_damping_per_sqrt_mass_ = damping_per_sqrt_mass(scene.wall_law);
   cohesion_ = CohesionConstants(scene.cohesion);
 
   gravity_ = scene.screen ? scene.screen->deck_gravity(scene.gravity) : scene.gravity;
   double max_radius = 0.0;
-  for (const auto& [radius, mass] : sphere_kinds(scene)) max_radius = std::max(max_radius, radius);
+  for (const SphereKind& kind : sphere_kinds(scene)) max_radius = std::max(max_radius, kind.radius);
   if (max_radius == 0.0) max_radius = 1.0;  // no spheres at all
   const double skin = neighbour_skin(scene);
   if (scene.screen) set_up_screen(skin, max_radius);

@@ -49,36 +49,40 @@ TimeStepReport plan_time_step(const Scene& scene) {
   if (count >= 2)
     for (std::size_t a = 0; a < kinds.size(); ++a)
       for (std::size_t b = a; b < kinds.size(); ++b) {
-        const double ma = kinds[a].second, mb = kinds[b].second;
-        const double ra = kinds[a].first, rb = kinds[b].first;
-        add(fmt::format("particle-particle r={:g}+{:g} m", ra, rb), scene.particle_law,
-            ma * mb / (ma + mb), ra * rb / (ra + rb));
+        const double ma = kinds[a].mass, mb = kinds[b].mass;
+        const double ra = kinds[a].radius, rb = kinds[b].radius;
+        if (!scene.pair_laws.several()) {
+          add(fmt::format("particle-particle r={:g}+{:g} m", ra, rb), scene.particle_law,
+              ma * mb / (ma + mb), ra * rb / (ra + rb));
+          continue;
+        }
+        const int ka = kinds[a].material, kb = kinds[b].material;
+        add(fmt::format("particle-particle {}+{} r={:g}+{:g} m", scene.materials[ka].name,
+                        scene.materials[kb].name, ra, rb),
+            scene.pair_laws.between(ka, kb), ma * mb / (ma + mb), ra * rb / (ra + rb));
       }
   if (!scene.walls.empty() || scene.screen)
-    for (const auto& [radius, mass] : kinds)
-      add(fmt::format("particle-wall r={:g} m", radius), scene.wall_law, mass, radius);
+    for (const SphereKind& k : kinds)
+      add(fmt::format("particle-wall r={:g} m", k.radius), scene.wall_law, k.mass, k.radius);
   // the surfaces whose law is their own ([[interactions]])
   auto add_surface = [&](const std::string& surface, const ContactLaw& law) {
     if (law == scene.wall_law) return;
-    for (const auto& [radius, mass] : kinds)
-      add(fmt::format("particle-{} r={:g} m", surface, radius), law, mass, radius);
+    for (const SphereKind& k : kinds)
+      add(fmt::format("particle-{} r={:g} m", surface, k.radius), law, k.mass, k.radius);
   };
   for (std::size_t w = 0; w < scene.wall_laws.size(); ++w)
     add_surface(fmt::format("wall {}", w + 1), scene.wall_laws[w]);
   for (std::size_t k = 0; k < scene.deck_laws.size(); ++k)
     add_surface(k == 0 ? std::string("deck") : fmt::format("deck {}", k + 1), scene.deck_laws[k]);
   if (scene.particle_law.hertz()) {
-    // of the particles' material (one, with this law: io/scene_config.cpp) and smallest sphere
-    const int material = scene.feed                 ? scene.feed->material
-                         : !scene.lattices.empty()  ? scene.lattices.front().material
-                         : !scene.particles.empty() ? scene.particles.front().material
-                                                    : 0;
-    const Material& m = scene.materials[material];
+    // of each kind of sphere with its material's elasticity
     report.rayleigh_time = std::numeric_limits<double>::infinity();
-    for (const auto& kind : kinds)
+    for (const SphereKind& kind : kinds) {
+      const Material& m = scene.materials[kind.material];
       report.rayleigh_time =
           std::min(report.rayleigh_time,
-                   rayleigh_time(kind.first, m.density, m.youngs_modulus, m.poisson_ratio));
+                   rayleigh_time(kind.radius, m.density, m.youngs_modulus, m.poisson_ratio));
+    }
   }
 
   report.shortest_contact_duration = std::numeric_limits<double>::infinity();

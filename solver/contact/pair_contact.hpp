@@ -55,10 +55,14 @@ struct PairBlockScratch {
     double x, y, z;
   };
   std::vector<EdgeTerm> edges;
+  // several laws between particle materials: each computed entry's law, and the entries by law
+  std::vector<std::uint8_t> law_of_entry;
+  std::vector<std::uint32_t> by_law;
   std::size_t allocated_bytes() const {
     return screendem::allocated_bytes(entry, all_touching, touches, in_block, crossing, slot, fx,
                                       fy, fz, tx, ty, tz, ex, ey, ez, excess, sx, sy, sz,
-                                      partner_tx, partner_ty, partner_tz, rare, rare_entry, edges);
+                                      partner_tx, partner_ty, partner_tz, rare, rare_entry, edges,
+                                      law_of_entry, by_law);
   }
   void reserve(std::size_t n) {
     if (entry.size() >= n + 16) return;
@@ -67,6 +71,8 @@ struct PairBlockScratch {
     all_touching.resize(n + 16);
     for (auto* v : {&touches, &in_block, &crossing, &slot, &rare}) v->resize(n);
     rare_entry.resize(n + 16);
+    law_of_entry.resize(n);
+    by_law.resize(n);
     edges.resize(2 * n);  // each computed entry and its mirror at most
     for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &ex, &ey, &ez, &excess, &sx, &sy, &sz,
                     &partner_tx, &partner_ty, &partner_tz})
@@ -105,6 +111,40 @@ inline std::uint32_t compact_flagged(const std::uint32_t* __restrict flags, std:
     kept += flags[k];
   }
   return kept;
+}
+
+// Pass 2 with several laws between particle materials: the computed entries entry[begin, end)
+// grouped by their law (a stable counting sort, in place), each law's run with its constants. The
+// order in which entries are computed changes no sum: pass 3 reads each result by its slot.
+template <bool Friction, bool Rolling, bool WithPartner, bool Hertz>
+inline void entry_forces_by_law(const PartnerView* view, const std::uint32_t* owner,
+                                const std::uint32_t* partner, const std::uint16_t* material,
+                                std::uint32_t* entry, std::uint32_t begin, std::uint32_t end,
+                                const PairConstants& c, const EntryForceArrays& a,
+                                PairBlockScratch& o) {
+  const PairLaws& laws = *c.laws;
+  const std::size_t count = laws.laws.size();
+  std::array<std::uint32_t, PairLaws::most + 1> start{};  // law g's run: start[g] .. start[g+1]
+  std::uint8_t* law = o.law_of_entry.data();
+  for (std::uint32_t k = begin; k < end; ++k) {
+    const std::uint32_t e = entry[k];
+    law[k - begin] = laws.index(material[owner[e]], material[partner[e]]);
+    ++start[law[k - begin] + 1u];
+  }
+  for (std::size_t g = 0; g < count; ++g) start[g + 1] += start[g];
+  std::array<std::uint32_t, PairLaws::most> next{};
+  std::copy(start.begin(), start.begin() + static_cast<long>(count), next.begin());
+  std::uint32_t* sorted = o.by_law.data();
+  for (std::uint32_t k = begin; k < end; ++k) sorted[next[law[k - begin]]++] = entry[k];
+  std::copy(sorted, sorted + (end - begin), entry + begin);
+  for (std::size_t g = 0; g < count; ++g) {
+    const std::uint32_t first = begin + start[g], run = start[g + 1] - start[g];
+    if (run == 0) continue;
+    PairConstants with_law = c;
+    with_law.law = laws.laws[g];
+    entry_forces<Friction, Rolling, WithPartner, Hertz>(view, owner, partner, entry + first, run,
+                                                        with_law, a.from(first));
+  }
 }
 
 // How many entries compute_touching_entries computed: o.entry[0, in_block) are pairs inside the
@@ -176,12 +216,24 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
         compact_flagged(touches, block_entries, entries_begin, o.all_touching.data());
   }
   const std::uint32_t touching_count = computed.total;
-  const std::uint32_t* __restrict touching_entry = selected;
 
   // pass 2
   const EntryForceArrays arrays = o.arrays(list);
-  entry_forces<Friction, Rolling, with_partner, Hertz>(view, owner, partner, touching_entry,
-                                                       touching_count, c, arrays);
+  if (c.laws == nullptr) {
+    entry_forces<Friction, Rolling, with_partner, Hertz>(view, owner, partner, selected,
+                                                         touching_count, c, arrays);
+  } else {
+    // the entries in list order kept for the sums (once_in_block has them already), then each
+    // section by law: pairs inside the block (whose partners take the negated results) first
+    if constexpr (Select != PairSelection::once_in_block)
+      std::copy(selected, selected + touching_count, o.all_touching.data());
+    const std::uint32_t inside = Select == PairSelection::once_in_block ? computed.in_block : 0;
+    entry_forces_by_law<Friction, Rolling, with_partner, Hertz>(
+        view, owner, partner, p.material.data(), selected, 0, inside, c, arrays, o);
+    entry_forces_by_law<Friction, Rolling, with_partner, Hertz>(
+        view, owner, partner, p.material.data(), selected, inside, touching_count, c, arrays, o);
+  }
+  const std::uint32_t* __restrict touching_entry = selected;
   if constexpr (Friction) {
     // the springs back into the list: plain stores (a vector scatter costs more on some machines)
     double *__restrict shear_x = list.shear_x.data(), *__restrict shear_y = list.shear_y.data(),
@@ -216,7 +268,9 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
   const double *__restrict oex = o.ex.data(), *__restrict oey = o.ey.data(),
                *__restrict oez = o.ez.data(), *__restrict oov = o.excess.data();
   std::uint32_t* __restrict slot = o.slot.data();
-  const std::uint32_t* __restrict touching_entry = Once ? o.all_touching.data() : entry;
+  // in list order: with several laws the computed entries are grouped by law
+  const std::uint32_t* __restrict touching_entry =
+      Once || c.laws != nullptr ? o.all_touching.data() : entry;
   const std::uint32_t* __restrict owner = list.owner.data();
   const std::uint32_t* __restrict partner = list.partner.data();
   const std::uint32_t* __restrict mirror = list.mirror.data();
@@ -311,7 +365,12 @@ inline bool pair_contacts_scatter(std::uint32_t first, std::uint32_t last, const
           first, last, p, list, c, o)
           .total;
   bool runaway = false;
-  for (std::uint32_t k = 0; k < touching_count; ++k) {
+  // with several laws the results are grouped by law: added in list order all the same
+  const std::uint32_t entries_begin = list.offset[first];
+  if (c.laws != nullptr)
+    for (std::uint32_t k = 0; k < touching_count; ++k) o.slot[o.entry[k] - entries_begin] = k;
+  for (std::uint32_t q = 0; q < touching_count; ++q) {
+    const std::uint32_t k = c.laws != nullptr ? o.slot[o.all_touching[q] - entries_begin] : q;
     const std::uint32_t e = o.entry[k];
     const std::uint32_t i = list.owner[e], j = list.partner[e];
     f.fx[i] += o.fx[k], f.fy[i] += o.fy[k], f.fz[i] += o.fz[k];

@@ -15,6 +15,7 @@
 #include "solver/contact/hertz_mindlin.hpp"
 #include "solver/contact/lanes.hpp"
 #include "solver/contact/linear_spring_dashpot.hpp"
+#include "solver/contact/pair_laws.hpp"
 #include "solver/contact/touch_test.hpp"
 
 namespace screendem {
@@ -23,6 +24,9 @@ struct PairConstants {
   ContactLaw law;
   double dt;
   PeriodicBox box;  // the minimum image
+  // particles of several materials whose pairs meet by different laws: each entry's law from its
+  // two materials (pair_contact.hpp computes each law's entries with law set to it); else null
+  const PairLaws* laws = nullptr;
 };
 
 // What one side of a pair reads of a particle (PartnerView has these fields, for T = double).

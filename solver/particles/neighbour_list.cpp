@@ -87,7 +87,8 @@ void NeighbourSearch::build_stencil(int cx, int cy, int cz) {
   stencil_.erase(std::unique(stencil_.begin(), stencil_.end()), stencil_.end());
 }
 
-void NeighbourSearch::rebuild(ParticleStore& p, NeighbourList& list, double damping_per_sqrt_mass) {
+void NeighbourSearch::rebuild(ParticleStore& p, NeighbourList& list,
+                              PairDamping damping_per_sqrt_mass) {
   prepare(p);
   build(p, list, damping_per_sqrt_mass);
 }
@@ -104,7 +105,8 @@ void NeighbourSearch::prepare(ParticleStore& p) {
   }
 }
 
-void NeighbourSearch::build(ParticleStore& p, NeighbourList& list, double damping_per_sqrt_mass) {
+void NeighbourSearch::build(ParticleStore& p, NeighbourList& list,
+                            PairDamping damping_per_sqrt_mass) {
   const std::size_t n = p.size();
   // every particle, ghosts included, bucketed by cell (the store itself is not reordered here)
   bucket_by_cell(p, members_);
@@ -150,7 +152,8 @@ void NeighbourSearch::build(ParticleStore& p, NeighbourList& list, double dampin
       const double mi = p.contact_mass[i] > 0 ? p.contact_mass[i] : p.mass[i];
       const double mj = p.contact_mass[j] > 0 ? p.contact_mass[j] : p.mass[j];
       const double reduced_mass = mi * mj / (mi + mj);
-      list.damping.push_back(damping_per_sqrt_mass * std::sqrt(reduced_mass));
+      list.damping.push_back(damping_per_sqrt_mass.between(p.material[i], p.material[j]) *
+                             std::sqrt(reduced_mass));
     }
     list.offset[i + 1] = static_cast<std::uint32_t>(list.partner.size());
   }

@@ -51,6 +51,19 @@ struct NeighbourList {
   std::size_t entries() const { return partner.size(); }
 };
 
+// gamma_n per sqrt(m*) of a pair: one value, or one per pair of materials (several laws between
+// particle materials; by_materials[a * materials + b]).
+struct PairDamping {
+  double single = 0.0;
+  const double* by_materials = nullptr;
+  std::size_t materials = 0;
+  PairDamping(double d) : single(d) {}  // NOLINT: a plain number is the one-law case
+  PairDamping(const double* table, std::size_t count) : by_materials(table), materials(count) {}
+  double between(std::uint16_t a, std::uint16_t b) const {
+    return by_materials ? by_materials[a * materials + b] : single;
+  }
+};
+
 class NeighbourSearch {
  public:
   NeighbourSearch(CellBox box, double skin, double max_radius, double reach = 0.0);
@@ -61,14 +74,14 @@ class NeighbourSearch {
   // (history not carried: see contact_history.hpp; the arrays list.kept asks for are sized, the
   // bridges cleared). gamma_n of a pair is
   // damping_per_sqrt_mass * sqrt(m*), m* the pair's effective mass.
-  void rebuild(ParticleStore& particles, NeighbourList& list, double damping_per_sqrt_mass);
+  void rebuild(ParticleStore& particles, NeighbourList& list, PairDamping damping_per_sqrt_mass);
   // The two halves of rebuild, for several ranks (ghosts arrive in between): wrap, sort by cell and
   // take the reference positions (no ghosts present) ...
   void prepare(ParticleStore& particles);
   // Sorts by cell only: positions, views and reference positions keep their bits (a restart).
   void sort(ParticleStore& particles) { sort_by_cell(particles); }
   // ... then the lists of the owned particles, whose partners may be ghosts.
-  void build(ParticleStore& particles, NeighbourList& list, double damping_per_sqrt_mass);
+  void build(ParticleStore& particles, NeighbourList& list, PairDamping damping_per_sqrt_mass);
 
   double skin() const { return skin_; }
   std::size_t allocated_bytes() const {

@@ -12,6 +12,7 @@
 #include "solver/bodies/clump_shape.hpp"
 #include "solver/contact/cohesion.hpp"
 #include "solver/contact/contact_law.hpp"
+#include "solver/contact/pair_laws.hpp"
 #include "solver/geometry/plane_wall.hpp"
 #include "solver/geometry/screen_deck.hpp"
 #include "solver/scene/size_distribution.hpp"
@@ -101,6 +102,9 @@ struct Scene {
   // [[materials]], [contact], [contact.wall], [contact.cohesion], [[interactions]]
   std::vector<Material> materials;
   ContactLaw particle_law, wall_law;
+  // particles of several materials whose pairs meet by different laws ([[interactions]] of two
+  // particle materials); empty (several() false): every particle pair meets by particle_law
+  PairLaws pair_laws;
   CohesionLaw cohesion;   // between particles
   int wall_material = 0;  // contact.wall.material: the surfaces' unless they name their own
   // Each surface's law against the particles: the [[interactions]] entry of the particles' material

@@ -106,6 +106,13 @@ TEST(Ranks, LiquidBridgesGiveTheSameBitsOnTwoRanks) {
                  result_files);
 }
 
+// particles of two materials meeting by three laws (configs/validation/mixed_pile.toml): a ghost
+// carries its material, so a pair across a slab face meets by its own law (without it the digest
+// at two ranks differs: tried)
+TEST(Ranks, ParticlesOfTwoMaterialsGiveTheSameBitsOnTwoRanks) {
+  expect_same_at({2}, "mixed_pile", "validation/mixed_pile.toml", {}, {});
+}
+
 TEST(Ranks, SquareWiresGiveTheSameBitsOnThreeRanks) {
   expect_same_at({3}, "square", section,
                  {"simulation.end_time=0.6", "screen.wire_shape=\"square\""}, result_files);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <utility>
 #include <vector>
 
 #include "random_packing.hpp"
@@ -83,6 +84,51 @@ TEST(PairOnce, EdgeSumsAndRunawaysAreThoseOfAPlainLoopOverEveryEntry) {
   // positions: some overlap deeply), so the test sees them
   EXPECT_GT(with_edge, 2u);
   EXPECT_GT(runaways, 2u);
+}
+
+// Particles of two materials meeting by three laws: the kernel computes each law's entries as one
+// run (entry_forces_by_law); every force, torque and spring must be that of the entry's own law,
+// computed entry by entry (forces summed in list order from +0), and the mirrored pairs those of
+// both sides.
+TEST(PairOnce, SeveralLawsGiveEachEntryItsPairsLaw) {
+  Packing k = random_packing(1500, 12);
+  for (std::size_t i = 0; i < k.p.size(); ++i) k.p.material[i] = (k.p.id[i] / 3) % 2;
+  PairLaws laws;
+  laws.materials = 2;
+  laws.laws = {k.constants.law, ContactLaw{3e3, 0.2, 1e3, 0.9, 0.1},
+               ContactLaw{2e4, 0.8, 4e3, 0.2, 0.0}};
+  laws.law_of = {0, 1, 1, 2};
+  k.constants.laws = &laws;
+  const Packing before = k;
+  Packing every = k;
+  const std::vector<ContactSum> sums = sums_in_blocks<true, true, true>(k, 1024);
+  const std::vector<ContactSum> both_sides = sums_in_blocks<true, true, false>(every, 1);
+  std::size_t by_law[3] = {};
+  for (std::uint32_t i = 0; i < before.p.size(); ++i) {
+    double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
+    for (std::uint32_t e = before.list.offset[i]; e < before.list.offset[i + 1]; ++e) {
+      const std::uint32_t j = before.list.partner[e];
+      PairConstants c = before.constants;
+      const std::uint8_t law = laws.index(before.p.material[i], before.p.material[j]);
+      c.law = laws.laws[law];
+      double sx = before.list.shear_x[e], sy = before.list.shear_y[e], sz = before.list.shear_z[e];
+      const PairResult<double> r = pair_force<true, true>(before.p.view[i], before.p.view[j],
+                                                          before.list.damping[e], sx, sy, sz, c);
+      if (r.fx == 0.0 && r.fy == 0.0 && r.fz == 0.0) continue;  // not touching
+      ++by_law[law];
+      fx += r.fx, fy += r.fy, fz += r.fz, tx += r.tx, ty += r.ty, tz += r.tz;
+      ASSERT_EQ(sx, k.list.shear_x[e]) << "entry " << e;
+      ASSERT_EQ(sy, k.list.shear_y[e]);
+      ASSERT_EQ(sz, k.list.shear_z[e]);
+    }
+    for (const auto& [mine, kernel] :
+         {std::pair{fx, sums[i].fx}, std::pair{fy, sums[i].fy}, std::pair{fz, sums[i].fz},
+          std::pair{tx, sums[i].tx}, std::pair{ty, sums[i].ty}, std::pair{tz, sums[i].tz}})
+      ASSERT_EQ(mine, kernel) << "particle " << i;
+    ASSERT_EQ(sums[i].fx, both_sides[i].fx) << "particle " << i;
+    ASSERT_EQ(sums[i].tz, both_sides[i].tz) << "particle " << i;
+  }
+  for (std::size_t law = 0; law < 3; ++law) EXPECT_GT(by_law[law], 200u) << "law " << law;
 }
 
 TEST(PairOnce, MirroredPairsGiveTheSameBitsAsBothSidesWithFriction) {

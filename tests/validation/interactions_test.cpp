@@ -1,7 +1,9 @@
 // Laws per material pair (issue 19, [[interactions]]) through `screendem run`: each wall and the
 // deck meet the particles with the law of their two materials (contact.wall's when the pair is
 // not given): the restitution of each pair's linear law, and with Hertz-Mindlin each pair's E*
-// from its two materials (the contact time by Hertz's closed form).
+// from its two materials (the contact time by Hertz's closed form); particles of two materials
+// meet each other by their pair's law ([contact]'s when the pair is not given), and the stiffest
+// pair sets the automatic time step.
 
 #include <gtest/gtest.h>
 
@@ -73,6 +75,38 @@ TEST(Interactions, EachPairsHertzModuliComeFromItsTwoMaterials) {
     durations.push_back(end - start);
   }
   EXPECT_GT(durations[1] / durations[0], 10.0);  // the soft wall's contact is the long one
+}
+
+TEST(ParticleMaterials, EachPairOfMaterialsPartsWithItsOwnLawsRestitution) {
+  // head-on at 1 m/s relative: glass on glass by [contact] (e = 0.9), glass on rubber and rubber
+  // on rubber by their [[interactions]] entries (glass on rubber's e defaults to [contact]'s 0.9,
+  // not [contact.wall]'s 0.2; rubber on rubber's 0.3): e = (v_b' - v_a') / 1 m/s, the linear
+  // law's restitution to 1e-3 as against the walls above
+  const auto s =
+      read_csv(run("particle_materials", "validation/particle_materials.toml") / "final_state.csv");
+  struct Pair {
+    std::size_t a, b;
+    double restitution;
+  };
+  for (const Pair& p : {Pair{0, 1, 0.9}, Pair{2, 3, 0.9}, Pair{4, 5, 0.3}})
+    EXPECT_NEAR(s.at("vx")[p.b] - s.at("vx")[p.a], p.restitution, 1e-3) << "ids " << p.a;
+}
+
+TEST(ParticleMaterials, TheStiffestPairOfMaterialsSetsTheTimeStep) {
+  // rubber on rubber 1000 times stiffer: its contact (T_c = pi / sqrt(k/m* - zeta^2 k/m*)) is the
+  // shortest, and the automatic step is its T_c / 50
+  std::string text = file_text(config_path("validation/particle_materials.toml"));
+  const std::string soft = "normal_stiffness = 1.0e4";
+  ASSERT_NE(text.find(soft), std::string::npos);
+  text.replace(text.find(soft), soft.size(), "normal_stiffness = 1.0e7");
+  const auto check = run_screendem({"check", write_config("stiff_pair", text), "--json"});
+  ASSERT_EQ(check.exit_code, 0) << check.output;
+  const auto j = nlohmann::json::parse(check.output);
+  const double m = 1100.0 * 4.0 / 3.0 * pi * 0.005 * 0.005 * 0.005 / 2.0;  // rubber on rubber
+  const double zeta = -std::log(0.3) / std::sqrt(pi * pi + std::log(0.3) * std::log(0.3));
+  const double duration = pi / (std::sqrt(1.0e7 / m) * std::sqrt(1.0 - zeta * zeta));
+  EXPECT_NEAR(j["shortest_contact_duration_s"].get<double>() / duration, 1.0, 1e-9);
+  EXPECT_NEAR(j["time_step_s"].get<double>() / (duration / 50.0), 1.0, 1e-9);
 }
 
 }  // namespace
