@@ -15,6 +15,7 @@
 #include "io/atomic_file.hpp"
 #include "io/config_error.hpp"
 #include "io/scene_config.hpp"
+#include "solver/scene_facts.hpp"
 #include "solver/simulation.hpp"
 #include "study/accuracy_table.hpp"
 
@@ -41,8 +42,8 @@ SweepBasis sweep_basis(const std::string& config, const std::vector<std::string>
   basis.config = config;
   basis.time_step_fraction =
       step.automatic ? scene.time_step_fraction : step.time_step / step.shortest_contact_duration;
-  basis.normal_stiffness = scene.particle_law.normal_stiffness;
-  if (scene.particle_law.hertz())
+  basis.normal_stiffness = scene.particle_law.hertz() ? 0.0 : scene.particle_law.normal_stiffness;
+  if (uses_hertz(scene))
     for (const Material& m : scene.materials) basis.youngs_moduli.push_back(m.youngs_modulus);
   const toml::table raw = parse_config_file(config);
   if (node_at(raw, "contact.wall.normal_stiffness"))

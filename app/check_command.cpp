@@ -186,7 +186,7 @@ int check_command(const CheckOptions& options) {
     j["time_step_capped"] = plan.capped;
     j["stability_limit_s"] = plan.stability_limit;
     j["shortest_contact_duration_s"] = plan.shortest_contact_duration;
-    if (scene.particle_law.hertz()) {
+    if (uses_hertz(scene)) {
       j["impact_speed_m_s"] = plan.impact_speed;
       j["rayleigh_time_s"] = plan.rayleigh_time;
     }
@@ -268,7 +268,7 @@ int check_command(const CheckOptions& options) {
   for (const auto& d : plan.durations)
     std::printf("  %-40s m* = %.6g kg, T_c = %.6g s, stable dt < %.6g s\n", d.pair.c_str(),
                 d.reduced_mass, d.contact_duration, d.stability_limit);
-  if (scene.particle_law.hertz())
+  if (uses_hertz(scene))
     std::printf(
         "Hertz-Mindlin:         contacts at the largest impact speed %.4g m/s; Rayleigh "
         "time %.6g s (smallest sphere)\n",

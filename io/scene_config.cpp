@@ -24,20 +24,27 @@ const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
 const auto non_negative = [](double v) { return v >= 0.0 && std::isfinite(v); };
 const auto finite = [](double v) { return std::isfinite(v); };
 
-// [contact] or [contact.wall] (base: [contact], whose values are the defaults and whose law it
-// takes). The Hertz-Mindlin law's moduli come from the materials later (hertz_moduli).
+// [contact], [contact.wall] or an [[interactions]] entry (base: the law whose values are the
+// defaults, and whose kind it takes unless it names its own `law`; a linear law under a
+// Hertz-Mindlin base has no normal_stiffness to inherit). The Hertz-Mindlin law's moduli come from
+// the materials later (resolve_laws).
 ContactLaw read_law(TomlReader& r, const ContactLaw* base) {
   ContactLaw law;
+  if (!base || r.has("law")) {
+    if (r.choice("law", base ? std::nullopt : std::optional<std::string>("linear"),
+                 {"linear", "hertz_mindlin"},
+                 "(the linear spring-dashpot from k_n, or Hertz-Mindlin from the materials' "
+                 "youngs_modulus and poisson_ratio)") == 1)
+      law.model = ContactModel::hertz_mindlin;
+  } else {
+    law.model = base->model;
+  }
   auto from_base = [&](double ContactLaw::*field) -> std::optional<double> {
-    if (base) return (*base).*field;
+    // the stiffness only from a base of the same kind
+    if (base && (field != &ContactLaw::normal_stiffness || base->model == law.model))
+      return (*base).*field;
     return std::nullopt;
   };
-  if (base)
-    law.model = base->model;
-  else if (r.choice("law", "linear", {"linear", "hertz_mindlin"},
-                    "(the linear spring-dashpot from k_n, or Hertz-Mindlin from the materials' "
-                    "youngs_modulus and poisson_ratio)") == 1)
-    law.model = ContactModel::hertz_mindlin;
   if (law.hertz()) {
     for (const char* linear : {"normal_stiffness", "tangential_stiffness_ratio"})
       if (r.has(linear))
@@ -59,11 +66,11 @@ ContactLaw read_law(TomlReader& r, const ContactLaw* base) {
   law.restitution = r.number(
       "restitution", from_base(&ContactLaw::restitution),
       [](double e) { return e > 0.0 && e <= 1.0; }, "0 < e <= 1");
-  const double ratio =
-      r.number("tangential_stiffness_ratio",
-               base ? std::optional(base->tangential_stiffness / base->normal_stiffness)
-                    : std::optional(2.0 / 7.0),
-               non_negative, ">= 0 (k_t / k_n)");
+  const double ratio = r.number(
+      "tangential_stiffness_ratio",
+      base && !base->hertz() ? std::optional(base->tangential_stiffness / base->normal_stiffness)
+                             : std::optional(2.0 / 7.0),
+      non_negative, ">= 0 (k_t / k_n)");
   law.tangential_stiffness = ratio * law.normal_stiffness;
   law.friction = r.number("friction", base ? std::optional(base->friction) : std::optional(0.0),
                           non_negative, ">= 0");
@@ -124,6 +131,7 @@ struct Interaction {
   int a = 0, b = 0;
   ContactLaw law;  // its keys default to [contact]'s between particles, else [contact.wall]'s
   std::string at;
+  std::string law_chosen;  // "file:line:column: interactions.law" when it names its own law
   // the entry: its law is read once the particles' materials are known (resolve_laws), since
   // they decide its defaults
   std::shared_ptr<TomlReader> reader;
@@ -140,52 +148,75 @@ std::vector<int> particle_materials(const Scene& s) {
   return used;
 }
 
+// The E* and G* of a Hertz-Mindlin law between two materials; chosen: where that law was chosen
+// ("file:line:column: contact.law").
+void set_moduli(const Scene& s, ContactLaw& law, int one, int other, const std::string& chosen) {
+  for (const int m : {one, other}) {
+    const Material& k = s.materials[m];
+    if (!(k.youngs_modulus > 0.0) || !std::isfinite(k.poisson_ratio))
+      throw ConfigError(chosen + fmt::format(": hertz_mindlin needs youngs_modulus and "
+                                             "poisson_ratio of material \"{}\" ([[materials]])",
+                                             k.name));
+  }
+  const Material &a = s.materials[one], &b = s.materials[other];
+  law.effective_modulus =
+      effective_modulus(a.youngs_modulus, a.poisson_ratio, b.youngs_modulus, b.poisson_ratio);
+  law.effective_shear_modulus =
+      effective_shear_modulus(a.youngs_modulus, a.poisson_ratio, b.youngs_modulus, b.poisson_ratio);
+}
+
+// The [[interactions]] entry of two materials, if any.
+const Interaction* entry_of(const std::vector<Interaction>& interactions, int one, int other) {
+  for (const Interaction& i : interactions)
+    if ((i.a == one && i.b == other) || (i.a == other && i.b == one)) return &i;
+  return nullptr;
+}
+
 // Particles of several materials: the law of every pair of them, its [[interactions]] entry's or
-// else [contact]'s. When the pairs that can meet all take one law, it is the particles' law and
-// the scene has no table (the single-law kernel runs).
+// else [contact]'s (with Hertz-Mindlin each with its pair's E* and G*). When the pairs that can
+// meet all take one law, it is the particles' law and the scene has no table (the single-law
+// kernel runs).
 void resolve_pair_laws(Scene& s, const std::vector<Interaction>& interactions,
-                       const std::vector<int>& used) {
+                       const std::vector<int>& used, const std::string& hertz_chosen) {
   PairLaws t;
   t.materials = s.materials.size();
-  t.laws = {s.particle_law};
   t.law_of.assign(t.materials * t.materials, 0);
-  for (const Interaction& i : interactions) {
-    const ContactLaw& law_read = i.law;
-    auto same = std::find(t.laws.begin(), t.laws.end(), law_read);
-    if (same == t.laws.end()) {
-      if (t.laws.size() == PairLaws::most)
-        throw ConfigError(i.at + fmt::format("interactions: more than {} different laws between "
-                                             "particle materials; allowed: at most {}",
-                                             PairLaws::most - 1, PairLaws::most - 1));
-      same = t.laws.insert(t.laws.end(), law_read);
-    }
-    const auto law = static_cast<std::uint8_t>(same - t.laws.begin());
-    t.law_of[static_cast<std::size_t>(i.a) * t.materials + static_cast<std::size_t>(i.b)] = law;
-    t.law_of[static_cast<std::size_t>(i.b) * t.materials + static_cast<std::size_t>(i.a)] = law;
-  }
-  std::vector<std::uint8_t> meeting;  // the laws of the pairs that can meet
   for (const int a : used)
-    for (const int b : used) meeting.push_back(t.index(a, b));
-  if (std::all_of(meeting.begin(), meeting.end(),
-                  [&meeting](std::uint8_t l) { return l == meeting.front(); })) {
-    s.particle_law = t.laws[meeting.front()];
+    for (const int b : used) {
+      if (b < a) continue;
+      const Interaction* i = entry_of(interactions, a, b);
+      ContactLaw law = i ? i->law : s.particle_law;
+      if (law.hertz())
+        set_moduli(s, law, a, b, i && !i->law_chosen.empty() ? i->law_chosen : hertz_chosen);
+      auto same = std::find(t.laws.begin(), t.laws.end(), law);
+      if (same == t.laws.end()) {
+        if (t.laws.size() == PairLaws::most)
+          throw ConfigError((i ? i->at : "") +
+                            fmt::format("interactions: more than {} different laws between "
+                                        "particle materials; allowed: at most {}",
+                                        PairLaws::most, PairLaws::most));
+        same = t.laws.insert(t.laws.end(), law);
+      }
+      const auto index = static_cast<std::uint8_t>(same - t.laws.begin());
+      t.law_of[static_cast<std::size_t>(a) * t.materials + static_cast<std::size_t>(b)] = index;
+      t.law_of[static_cast<std::size_t>(b) * t.materials + static_cast<std::size_t>(a)] = index;
+    }
+  if (t.laws.size() == 1) {
+    s.particle_law = t.laws.front();
     return;
   }
   s.pair_laws = std::move(t);
 }
 
-// Each surface's law against the particles (the [[interactions]] entry of the particles' material
-// with the surface's, else contact.wall's), and the Hertz-Mindlin law's E* and G* of every pair
-// from the materials; hertz_at: where that law was chosen.
-void resolve_laws(Scene& s, std::vector<Interaction>& interactions, const std::string& hertz_at) {
+// Each surface's law against the particles of each of their materials (the [[interactions]]
+// entry of the particles' material with the surface's, else contact.wall's), the laws between
+// particles of several materials, and the Hertz-Mindlin law's E* and G* of every pair from its
+// two materials; hertz_chosen, wall_chosen: where [contact]'s and [contact.wall]'s kinds of law
+// were chosen ("file:line:column: contact.law"), for the messages.
+void resolve_laws(Scene& s, std::vector<Interaction>& interactions, const std::string& hertz_chosen,
+                  const std::string& wall_chosen) {
   const std::vector<int> used = particle_materials(s);
   const bool several = used.size() > 1;
-  if (several && s.particle_law.hertz())
-    throw ConfigError(hertz_at + fmt::format("contact.law: hertz_mindlin with particles of {} "
-                                             "materials is still to come (E* and G* per pair of "
-                                             "particle materials); allowed: particles of one "
-                                             "material, or the linear law",
-                                             used.size()));
   const auto is_particle = [&used](int m) {
     return std::binary_search(used.begin(), used.end(), m);
   };
@@ -195,59 +226,51 @@ void resolve_laws(Scene& s, std::vector<Interaction>& interactions, const std::s
     i.law = read_law(*i.reader, between_particles ? &s.particle_law : &s.wall_law);
     i.reader->finish();
   }
+  std::string names;  // the particles' materials, for the messages
+  for (const int m : used) names += (names.empty() ? "\"" : ", \"") + s.materials[m].name + "\"";
   for (const Interaction& i : interactions) {
     const std::string& a = s.materials[i.a].name;
     const std::string& b = s.materials[i.b].name;
-    if (several && is_particle(i.a) && is_particle(i.b)) continue;  // a law between particles
-    if (several)
-      throw ConfigError(i.at + fmt::format("interactions.materials: [\"{}\", \"{}\"]: a law "
-                                           "between a surface and particles of several materials "
-                                           "is still to come; allowed with particles of {} "
-                                           "materials: pairs of two particle materials",
-                                           a, b, used.size()));
-    if (i.a == particles && i.b == particles)
+    if (!several && i.a == particles && i.b == particles)
       throw ConfigError(i.at + fmt::format("interactions.materials: [\"{}\", \"{}\"] is the "
                                            "particles' law with themselves; give it in [contact]",
                                            a, b));
-    if (i.a != particles && i.b != particles)
-      throw ConfigError(i.at + fmt::format("interactions.materials: [\"{}\", \"{}\"] never meet: "
-                                           "the particles are of \"{}\"; allowed: pairs of it "
-                                           "with a wall's or a deck's material",
-                                           a, b, s.materials[particles].name));
+    if (!is_particle(i.a) && !is_particle(i.b))
+      throw ConfigError(
+          i.at + fmt::format("interactions.materials: [\"{}\", \"{}\"] never meet: the particles "
+                             "are of {}; allowed: pairs of {} with a wall's or a deck's material{}",
+                             a, b, names, several ? "one of them" : "it",
+                             several ? " or with each other" : ""));
   }
-  auto moduli = [&](ContactLaw& law, int one, int other) {
-    for (const int m : {one, other}) {
-      const Material& k = s.materials[m];
-      if (!(k.youngs_modulus > 0.0) || !std::isfinite(k.poisson_ratio))
-        throw ConfigError(hertz_at + fmt::format("contact.law: hertz_mindlin needs youngs_modulus "
-                                                 "and poisson_ratio of material \"{}\" "
-                                                 "([[materials]])",
-                                                 k.name));
-    }
-    const Material &a = s.materials[one], &b = s.materials[other];
-    law.effective_modulus =
-        effective_modulus(a.youngs_modulus, a.poisson_ratio, b.youngs_modulus, b.poisson_ratio);
-    law.effective_shear_modulus = effective_shear_modulus(a.youngs_modulus, a.poisson_ratio,
-                                                          b.youngs_modulus, b.poisson_ratio);
-  };
-  if (s.particle_law.hertz()) {
-    moduli(s.particle_law, particles, particles);
-    moduli(s.wall_law, particles, s.wall_material);
-  }
-  auto law_against = [&](int material) {
-    ContactLaw law = s.wall_law;
-    for (const Interaction& i : interactions)
-      if ((i.a == particles && i.b == material) || (i.b == particles && i.a == material))
-        law = i.law;
-    if (s.particle_law.hertz()) moduli(law, particles, material);
+  if (s.particle_law.hertz()) set_moduli(s, s.particle_law, particles, particles, hertz_chosen);
+  if (s.wall_law.hertz()) set_moduli(s, s.wall_law, particles, s.wall_material, wall_chosen);
+  if (several) resolve_pair_laws(s, interactions, used, hertz_chosen);
+  // a surface of `material` against particles of m
+  auto law_against = [&](int m, int material) {
+    const Interaction* i = entry_of(interactions, m, material);
+    ContactLaw law = i ? i->law : s.wall_law;
+    if (law.hertz())
+      set_moduli(s, law, m, material, i && !i->law_chosen.empty() ? i->law_chosen : wall_chosen);
     return law;
   };
-  if (several) resolve_pair_laws(s, interactions, used);
+  const auto materials = static_cast<int>(s.materials.size());
+  s.wall_law_by_material.clear();
+  for (int m = 0; m < materials; ++m) {
+    ContactLaw law = s.wall_law;
+    if (law.hertz() && is_particle(m)) set_moduli(s, law, m, s.wall_material, wall_chosen);
+    s.wall_law_by_material.push_back(law);
+  }
+  auto by_material = [&](int surface) {
+    std::vector<ContactLaw> laws;
+    for (int m = 0; m < materials; ++m)
+      laws.push_back(is_particle(m) ? law_against(m, surface) : s.wall_law);
+    return laws;
+  };
   s.wall_laws.clear();
-  for (const PlaneWall& w : s.walls) s.wall_laws.push_back(law_against(w.material));
+  for (const PlaneWall& w : s.walls) s.wall_laws.push_back(by_material(w.material));
   s.deck_laws.clear();
   for (std::size_t k = 0; k < s.decks(); ++k)
-    s.deck_laws.push_back(law_against(s.deck(k).material));
+    s.deck_laws.push_back(by_material(s.deck(k).material));
 }
 
 }  // namespace
@@ -486,12 +509,13 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
     }
   }
 
-  std::string hertz_law_at;  // where [contact] law = "hertz_mindlin" is, for its messages
+  // where [contact]'s and [contact.wall]'s kinds of law were chosen, for the messages
+  std::string hertz_chosen, wall_chosen;
   {
     TomlReader r(top.table("contact"), "contact", path);
     toml::table* wall_table = nullptr;
     s.particle_law = read_law(r, nullptr);
-    if (s.particle_law.hertz()) hertz_law_at = r.where("law");
+    if (s.particle_law.hertz()) hertz_chosen = r.where("law") + "contact.law";
     wall_table = &r.table("wall");
     if (r.has("cohesion")) {
       TomlReader c(r.table("cohesion"), "contact.cohesion", path);
@@ -501,6 +525,7 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
     r.finish();
     TomlReader w(*wall_table, "contact.wall", path);
     s.wall_law = read_law(w, &s.particle_law);
+    wall_chosen = w.has("law") ? w.where("law") + "contact.wall.law" : hertz_chosen;
     s.wall_material = material_index(s, w, 0);
     w.finish();
   }
@@ -525,11 +550,7 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
           r.fail("materials", fmt::format("[\"{}\", \"{}\"] is given twice; allowed: each pair "
                                           "once, in either order",
                                           names[0], names[1]));
-      if (r.has("law") && r.choice("law", std::nullopt, {"linear", "hertz_mindlin"}) !=
-                              (s.particle_law.hertz() ? 1u : 0u))
-        r.fail("law",
-               "differs from [contact] law; allowed: the scene's one law (a law of its "
-               "own per pair is still to come)");
+      if (r.has("law")) i.law_chosen = r.where("law") + "interactions.law";
       i.reader = std::make_shared<TomlReader>(std::move(r));
       interactions.push_back(i);
     }
@@ -670,7 +691,7 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
 
   top.finish();
   if (!std::isfinite(s.end_time)) top.fail("simulation", "end_time must be finite");
-  resolve_laws(s, interactions, hertz_law_at);
+  resolve_laws(s, interactions, hertz_chosen, wall_chosen);
   return loaded;
 }
 

@@ -74,21 +74,31 @@ bool scene_has_clumps(const Scene& scene) {
   return clumps;
 }
 
+std::vector<const ContactLaw*> scene_laws(const Scene& scene) {
+  std::vector<const ContactLaw*> laws{&scene.particle_law, &scene.wall_law};
+  for (const ContactLaw& law : scene.wall_law_by_material) laws.push_back(&law);
+  for (const auto& surface : {&scene.wall_laws, &scene.deck_laws})
+    for (const auto& by_material : *surface)
+      for (const ContactLaw& law : by_material) laws.push_back(&law);
+  for (const ContactLaw& law : scene.pair_laws.laws) laws.push_back(&law);
+  return laws;
+}
+
+bool uses_hertz(const Scene& scene) {
+  const auto laws = scene_laws(scene);
+  return std::any_of(laws.begin(), laws.end(), [](const ContactLaw* l) { return l->hertz(); });
+}
+
 KernelVariant choose_variant(const Scene& scene) {
   KernelVariant v;
-  // the laws of the particles, and of every surface against them
-  std::vector<const ContactLaw*> laws{&scene.particle_law, &scene.wall_law};
-  for (const ContactLaw& law : scene.wall_laws) laws.push_back(&law);
-  for (const ContactLaw& law : scene.deck_laws) laws.push_back(&law);
-  for (const ContactLaw& law : scene.pair_laws.laws) laws.push_back(&law);
-  for (const ContactLaw* law : laws) {
+  for (const ContactLaw* law : scene_laws(scene)) {
     v.friction |= law->friction > 0.0;
     v.rolling |= law->rolling_friction > 0.0;
   }
   v.moving_walls = std::any_of(scene.walls.begin(), scene.walls.end(),
                                [](const PlaneWall& w) { return w.motion.moves(); });
   v.canonical = scene.canonical_order;
-  v.hertz = scene.particle_law.hertz();
+  v.hertz = scene.particle_law.hertz();  // the pair kernel's, and the surfaces' common kind
   v.cohesion = scene.cohesion.active();
   v.screen = scene.screen.has_value();
   v.moving_walls |= v.screen && scene.screen->motion.moves();

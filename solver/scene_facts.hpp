@@ -23,6 +23,11 @@ std::vector<SphereKind> sphere_kinds(const Scene& scene);
 // scene can hold (0 without clumps): how far outside its owner's slab a member can lie.
 double clump_reach(const Scene& scene);
 bool scene_has_clumps(const Scene& scene);
+// Every contact law of the scene: the particles', [contact.wall]'s, each surface's against each
+// material, each pair of particle materials'.
+std::vector<const ContactLaw*> scene_laws(const Scene& scene);
+// Whether any of them is Hertz-Mindlin (the impact speed and the Rayleigh time then matter).
+bool uses_hertz(const Scene& scene);
 // The kernel variant the scene needs.
 KernelVariant choose_variant(const Scene& scene);
 // Number of particles the scene starts with.

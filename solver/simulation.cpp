@@ -39,7 +39,6 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart, Commu
       for (std::size_t b = 0; b < m; ++b)
         pair_damping_[a * m + b] = damping_per_sqrt_mass(scene.pair_laws.between(a, b));
   }
-  wall_damping_per_sqrt_mass_ = damping_per_sqrt_mass(scene.wall_law);
   cohesion_ = CohesionConstants(scene.cohesion);
 
   gravity_ = scene.screen ? scene.screen->deck_gravity(scene.gravity) : scene.gravity;
@@ -96,18 +95,26 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart, Commu
 }
 
 void Simulation::set_up_surface_laws() {
-  auto constants = [&](const ContactLaw& law) {
+  const int materials = static_cast<int>(scene_.materials.size());
+  // a particle's dashpot against the surfaces is its wall_damping, from [contact.wall]'s law for
+  // its material; a surface whose own law damps otherwise says so (own_damping)
+  wall_damping_by_material_.clear();
+  for (int m = 0; m < materials; ++m)
+    wall_damping_by_material_.push_back(damping_per_sqrt_mass(scene_.wall_law_for(m)));
+  auto constants = [&](const ContactLaw& law, int m) {
     const double damping = damping_per_sqrt_mass(law);
-    return WallConstants{law, dt_, damping != wall_damping_per_sqrt_mass_, damping};
+    return WallConstants{law, dt_, damping != wall_damping_by_material_[m], damping};
   };
-  // [[walls]] first, then the deck's own walls (set_up_screen)
+  // per surface, one per material: [[walls]] first, then the deck's own walls (set_up_screen)
   wall_constants_.clear();
   for (std::size_t w = 0; w < walls_.size(); ++w)
-    wall_constants_.push_back(
-        constants(w < scene_.walls.size() ? scene_.law_of_wall(w) : scene_.law_of_deck(0)));
+    for (int m = 0; m < materials; ++m)
+      wall_constants_.push_back(constants(
+          w < scene_.walls.size() ? scene_.law_of_wall(w, m) : scene_.law_of_deck(0, m), m));
   deck_constants_.clear();
   for (std::size_t k = 0; k < scene_.decks(); ++k)
-    deck_constants_.push_back(constants(scene_.law_of_deck(k)));
+    for (int m = 0; m < materials; ++m)
+      deck_constants_.push_back(constants(scene_.law_of_deck(k, m), m));
 }
 
 void Simulation::set_up_screen(double skin, double max_radius) {

@@ -283,7 +283,7 @@ class Simulation {
     if (pair_damping_.empty()) return particle_damping_;
     return {pair_damping_.data(), scene_.pair_laws.materials};
   }
-  double wall_damping_per_sqrt_mass_ = 0.0;  // gamma_n per sqrt(m) against walls
+  std::vector<double> wall_damping_by_material_;  // gamma_n per sqrt(m) against walls, by material
   PhaseTimes times_;
   std::int64_t rebuilds_ = 0, particle_steps_ = 0;
   std::int64_t restored_particle_steps_ = 0;  // particle_steps_ as a checkpoint left it

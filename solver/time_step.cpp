@@ -82,8 +82,9 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
   auto& p = particles_;
   const std::uint32_t n = last - first;
   // per particle: the plane walls in order, then the deck
-  wall_contacts<V::friction, V::rolling, V::hertz>(
-      first, last, wall_state, p, wall_constants_.data(), wall_overlap_.data(), sums);
+  wall_contacts<V::friction, V::rolling, V::hertz>(first, last, wall_state, p,
+                                                   wall_constants_.data(), scene_.materials.size(),
+                                                   wall_overlap_.data(), sums);
   if constexpr (V::screen) {
     // where the block is over each framed deck (banana, lower decks), all at once
     for (int j = 0; j < decks(); ++j)
@@ -95,8 +96,9 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
                              std::uint32_t& used) {
       const std::size_t at = j * pair_block + k;
       deck_contacts<V::friction, V::rolling, decltype(framed)::value, V::hertz>(
-          first + k, d, deck, p, deck_constants_[j], sums[k], used, over_panel_[at],
-          over_height_[at]);
+          first + k, d, deck, p,
+          deck_constants_[j * scene_.materials.size() + p.material[first + k]], sums[k], used,
+          over_panel_[at], over_height_[at]);
     };
     // one deck: its kind chosen once per block
     auto one_deck = [&](auto framed) {

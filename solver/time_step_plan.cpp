@@ -38,7 +38,8 @@ TimeStepReport plan_time_step(const Scene& scene) {
   // the masses and radii that can meet
   const auto kinds = sphere_kinds(scene);
   const std::size_t count = particle_count(scene) + (scene.feed ? 2 : 0);
-  if (scene.particle_law.hertz()) report.impact_speed = impact_speed(scene);
+  const bool hertz = uses_hertz(scene);
+  if (hertz) report.impact_speed = impact_speed(scene);
 
   auto add = [&](std::string pair, const ContactLaw& law, double reduced_mass,
                  double reduced_radius) {
@@ -63,22 +64,27 @@ TimeStepReport plan_time_step(const Scene& scene) {
       }
   if (!scene.walls.empty() || scene.screen)
     for (const SphereKind& k : kinds)
-      add(fmt::format("particle-wall r={:g} m", k.radius), scene.wall_law, k.mass, k.radius);
-  // the surfaces whose law is their own ([[interactions]])
-  auto add_surface = [&](const std::string& surface, const ContactLaw& law) {
-    if (law == scene.wall_law) return;
-    for (const SphereKind& k : kinds)
+      add(fmt::format("particle-wall r={:g} m", k.radius), scene.wall_law_for(k.material), k.mass,
+          k.radius);
+  // the surfaces whose law against a kind's material is their own ([[interactions]])
+  auto add_surface = [&](const std::string& surface, auto law_of) {
+    for (const SphereKind& k : kinds) {
+      const ContactLaw& law = law_of(k.material);
+      if (law == scene.wall_law_for(k.material)) continue;
       add(fmt::format("particle-{} r={:g} m", surface, k.radius), law, k.mass, k.radius);
+    }
   };
   for (std::size_t w = 0; w < scene.wall_laws.size(); ++w)
-    add_surface(fmt::format("wall {}", w + 1), scene.wall_laws[w]);
-  for (std::size_t k = 0; k < scene.deck_laws.size(); ++k)
-    add_surface(k == 0 ? std::string("deck") : fmt::format("deck {}", k + 1), scene.deck_laws[k]);
-  if (scene.particle_law.hertz()) {
-    // of each kind of sphere with its material's elasticity
+    add_surface(fmt::format("wall {}", w + 1), [&](int m) { return scene.law_of_wall(w, m); });
+  for (std::size_t d = 0; d < scene.deck_laws.size(); ++d)
+    add_surface(d == 0 ? std::string("deck") : fmt::format("deck {}", d + 1),
+                [&](int m) { return scene.law_of_deck(d, m); });
+  if (hertz) {
+    // of each kind of sphere whose material gives its elasticity
     report.rayleigh_time = std::numeric_limits<double>::infinity();
     for (const SphereKind& kind : kinds) {
       const Material& m = scene.materials[kind.material];
+      if (!(m.youngs_modulus > 0.0)) continue;
       report.rayleigh_time =
           std::min(report.rayleigh_time,
                    rayleigh_time(kind.radius, m.density, m.youngs_modulus, m.poisson_ratio));

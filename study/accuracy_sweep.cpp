@@ -113,16 +113,15 @@ void apply_settings(toml::table& config, const SweepBasis& basis,
   assign_value(config, "simulation.time_step_fraction",
                toml::value<double>(settings.time_step_fraction), origin);
   assign_value(config, "simulation.skin", toml::value<double>(settings.skin), origin);
-  if (!basis.youngs_moduli.empty()) {  // Hertz-Mindlin: the materials' moduli
-    for (std::size_t m = 0; m < basis.youngs_moduli.size(); ++m)
-      if (basis.youngs_moduli[m] > 0.0)
-        assign_value(config, fmt::format("materials.{}.youngs_modulus", m),
-                     toml::value<double>(basis.youngs_moduli[m] * settings.stiffness_factor),
-                     origin);
-    return;
-  }
-  assign_value(config, "contact.normal_stiffness",
-               toml::value<double>(basis.normal_stiffness * settings.stiffness_factor), origin);
+  // Hertz-Mindlin laws soften with the materials' moduli, linear ones with their stiffnesses (a
+  // scene may have both kinds, pair by pair)
+  for (std::size_t m = 0; m < basis.youngs_moduli.size(); ++m)
+    if (basis.youngs_moduli[m] > 0.0)
+      assign_value(config, fmt::format("materials.{}.youngs_modulus", m),
+                   toml::value<double>(basis.youngs_moduli[m] * settings.stiffness_factor), origin);
+  if (basis.normal_stiffness > 0.0)  // [contact] is linear
+    assign_value(config, "contact.normal_stiffness",
+                 toml::value<double>(basis.normal_stiffness * settings.stiffness_factor), origin);
   if (basis.wall_stiffness)
     assign_value(config, "contact.wall.normal_stiffness",
                  toml::value<double>(*basis.wall_stiffness * settings.stiffness_factor), origin);

@@ -114,9 +114,10 @@ inline std::uint32_t compact_flagged(const std::uint32_t* __restrict flags, std:
 }
 
 // Pass 2 with several laws between particle materials: the computed entries entry[begin, end)
-// grouped by their law (a stable counting sort, in place), each law's run with its constants. The
-// order in which entries are computed changes no sum: pass 3 reads each result by its slot.
-template <bool Friction, bool Rolling, bool WithPartner, bool Hertz>
+// grouped by their law (a stable counting sort, in place), each law's run with its constants and
+// its kind's kernel. The order in which entries are computed changes no sum: pass 3 reads each
+// result by its slot.
+template <bool Friction, bool Rolling, bool WithPartner>
 inline void entry_forces_by_law(const PartnerView* view, const std::uint32_t* owner,
                                 const std::uint32_t* partner, const std::uint16_t* material,
                                 std::uint32_t* entry, std::uint32_t begin, std::uint32_t end,
@@ -142,8 +143,12 @@ inline void entry_forces_by_law(const PartnerView* view, const std::uint32_t* ow
     if (run == 0) continue;
     PairConstants with_law = c;
     with_law.law = laws.laws[g];
-    entry_forces<Friction, Rolling, WithPartner, Hertz>(view, owner, partner, entry + first, run,
-                                                        with_law, a.from(first));
+    if (with_law.law.hertz())
+      entry_forces<Friction, Rolling, WithPartner, true>(view, owner, partner, entry + first, run,
+                                                         with_law, a.from(first));
+    else
+      entry_forces<Friction, Rolling, WithPartner, false>(view, owner, partner, entry + first, run,
+                                                          with_law, a.from(first));
   }
 }
 
@@ -228,9 +233,9 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
     if constexpr (Select != PairSelection::once_in_block)
       std::copy(selected, selected + touching_count, o.all_touching.data());
     const std::uint32_t inside = Select == PairSelection::once_in_block ? computed.in_block : 0;
-    entry_forces_by_law<Friction, Rolling, with_partner, Hertz>(
-        view, owner, partner, p.material.data(), selected, 0, inside, c, arrays, o);
-    entry_forces_by_law<Friction, Rolling, with_partner, Hertz>(
+    entry_forces_by_law<Friction, Rolling, with_partner>(view, owner, partner, p.material.data(),
+                                                         selected, 0, inside, c, arrays, o);
+    entry_forces_by_law<Friction, Rolling, with_partner>(
         view, owner, partner, p.material.data(), selected, inside, touching_count, c, arrays, o);
   }
   const std::uint32_t* __restrict touching_entry = selected;

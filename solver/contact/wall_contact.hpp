@@ -44,10 +44,22 @@ struct WallState {
 // The contact of particle i with an infinite-mass surface moving at u, once its geometry is known:
 // unit normal n from the surface toward the particle's centre, overlap > 0, and the particle's
 // tangential spring against this surface in shear[0..2].
+template <bool Friction, bool Rolling, bool Hertz>
+void surface_contact_of_other_kind(std::uint32_t i, double nx, double ny, double nz, double overlap,
+                                   double ux, double uy, double uz, double* shear,
+                                   const ParticleStore& p, const WallConstants& c, ContactSum& sum);
+
 template <bool Friction, bool Rolling, bool Hertz = false>
 inline void surface_contact(std::uint32_t i, double nx, double ny, double nz, double overlap,
                             double ux, double uy, double uz, double* shear, const ParticleStore& p,
                             const WallConstants& c, ContactSum& sum) {
+  // a surface whose law is of the other kind than the particles' (its [[interactions]] entry or
+  // [contact.wall] names its own law): out of line, so that the common case stays as it was
+  if (c.law.hertz() != Hertz) [[unlikely]] {
+    surface_contact_of_other_kind<Friction, Rolling, Hertz>(i, nx, ny, nz, overlap, ux, uy, uz,
+                                                            shear, p, c, sum);
+    return;
+  }
   const double ri = p.radius[i];
   const double a = ri - 0.5 * overlap;
   const double wx = p.pwx[i], wy = p.pwy[i], wz = p.pwz[i];
@@ -89,15 +101,25 @@ inline void surface_contact(std::uint32_t i, double nx, double ny, double nz, do
   }
 }
 
+template <bool Friction, bool Rolling, bool Hertz>
+[[gnu::noinline]] void surface_contact_of_other_kind(std::uint32_t i, double nx, double ny,
+                                                     double nz, double overlap, double ux,
+                                                     double uy, double uz, double* shear,
+                                                     const ParticleStore& p, const WallConstants& c,
+                                                     ContactSum& sum) {
+  surface_contact<Friction, Rolling, !Hertz>(i, nx, ny, nz, overlap, ux, uy, uz, shear, p, c, sum);
+}
+
 // The contacts of particles first .. last-1 with every plane wall, as the time step runs them:
 // each wall's overlaps for the whole block in one loop that vectorises, then the few that touch
 // one by one, adding into sums[k] for particle first + k (walls in order). A wall that no longer
-// touches forgets the particle's spring. c: each wall's law; overlap: scratch for last - first
-// values.
+// touches forgets the particle's spring. c: each wall's law against each of the scene's
+// `materials` (c[w * materials + m]); overlap: scratch for last - first values.
 template <bool Friction, bool Rolling, bool Hertz = false>
 inline void wall_contacts(std::uint32_t first, std::uint32_t last,
                           const std::vector<WallState>& walls, ParticleStore& p,
-                          const WallConstants* c, double* __restrict overlap, ContactSum* sums) {
+                          const WallConstants* c, std::size_t materials, double* __restrict overlap,
+                          ContactSum* sums) {
   const std::uint32_t n = last - first;
   const double* __restrict x = p.x.data() + first;
   const double* __restrict y = p.y.data() + first;
@@ -111,8 +133,9 @@ inline void wall_contacts(std::uint32_t first, std::uint32_t last,
     for (std::uint32_t k = 0; k < n; ++k) {
       double* shear = Friction ? &p.wall_shear[3 * ((first + k) * p.walls + w)] : nullptr;
       if (overlap[k] > 0.0) {
-        surface_contact<Friction, Rolling, Hertz>(first + k, s.nx, s.ny, s.nz, overlap[k], s.ux,
-                                                  s.uy, s.uz, shear, p, c[w], sums[k]);
+        surface_contact<Friction, Rolling, Hertz>(
+            first + k, s.nx, s.ny, s.nz, overlap[k], s.ux, s.uy, s.uz, shear, p,
+            c[w * materials + p.material[first + k]], sums[k]);
       } else if constexpr (Friction) {
         shear[0] = shear[1] = shear[2] = 0.0;
       }

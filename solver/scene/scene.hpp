@@ -107,15 +107,26 @@ struct Scene {
   PairLaws pair_laws;
   CohesionLaw cohesion;   // between particles
   int wall_material = 0;  // contact.wall.material: the surfaces' unless they name their own
-  // Each surface's law against the particles: the [[interactions]] entry of the particles' material
-  // with the surface's, else wall_law (io/scene_config.cpp resolves them; empty: all wall_law).
-  std::vector<ContactLaw> wall_laws;  // per [[walls]] entry
-  std::vector<ContactLaw> deck_laws;  // per deck, top first: its mesh or panels, plate and walls
-  const ContactLaw& law_of_wall(std::size_t k) const {
-    return k < wall_laws.size() ? wall_laws[k] : wall_law;
+  // Each surface's law against the particles of each material m: the [[interactions]] entry of m
+  // with the surface's material, else [contact.wall] (with Hertz-Mindlin the pair's E* and G*);
+  // io/scene_config.cpp resolves them for the particles' materials (empty: wall_law for all).
+  std::vector<ContactLaw> wall_law_by_material;    // [contact.wall] against material m
+  std::vector<std::vector<ContactLaw>> wall_laws;  // [[walls]] entry w, material m
+  std::vector<std::vector<ContactLaw>> deck_laws;  // deck k (top first), material m: its mesh
+                                                   // or panels, plate and walls
+  const ContactLaw& wall_law_for(int m) const {
+    return static_cast<std::size_t>(m) < wall_law_by_material.size() ? wall_law_by_material[m]
+                                                                     : wall_law;
   }
-  const ContactLaw& law_of_deck(std::size_t k) const {
-    return k < deck_laws.size() ? deck_laws[k] : wall_law;
+  const ContactLaw& law_of_wall(std::size_t k, int m) const {
+    return k < wall_laws.size() && static_cast<std::size_t>(m) < wall_laws[k].size()
+               ? wall_laws[k][m]
+               : wall_law_for(m);
+  }
+  const ContactLaw& law_of_deck(std::size_t k, int m) const {
+    return k < deck_laws.size() && static_cast<std::size_t>(m) < deck_laws[k].size()
+               ? deck_laws[k][m]
+               : wall_law_for(m);
   }
   // [domain]
   Eigen::Vector3d domain_lower{0, 0, 0}, domain_upper{0, 0, 0};

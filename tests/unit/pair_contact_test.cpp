@@ -185,7 +185,7 @@ TEST(WallContact, PlaneSpringDashpotAgainstAMovingWall) {
   ContactSum s;
   double overlap = 0.0;
   const WallConstants law{ContactLaw{1e5, 0.5, 0.0, 0.0, 0.0}, 1e-6};
-  wall_contacts<false, false>(0, 1, state, p, &law, &overlap, &s);
+  wall_contacts<false, false>(0, 1, state, p, &law, 1, &overlap, &s);
   const double vn = -0.2 - 0.001 * 2.0 * M_PI * 10.0;
   EXPECT_NEAR(s.fz, 1e5 * 1e-4 - 3.0 * vn, 1e-12);
 }
