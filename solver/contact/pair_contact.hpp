@@ -154,7 +154,8 @@ inline void entry_forces_by_law(const PartnerView* view, const std::uint32_t* ow
 
 // How many entries compute_touching_entries computed: o.entry[0, in_block) are pairs inside the
 // block (with once_in_block: their partners' entries are not computed), o.entry[in_block, total)
-// the others; touching counts every touching entry (in o.all_touching, once_in_block only).
+// the others; touching counts every touching entry (in o.all_touching, in list order: with
+// once_in_block, and with several laws, whose computed entries are grouped by law).
 struct ComputedEntries {
   std::uint32_t in_block = 0, total = 0, touching = 0;
 };

@@ -14,7 +14,7 @@ namespace screendem {
 
 struct PairLaws {
   static constexpr std::size_t most = 64;  // laws, and so runs per block of the pair kernel
-  std::vector<ContactLaw> laws;            // laws[0] is [contact]'s
+  std::vector<ContactLaw> laws;            // the distinct laws the pairs meet by
   std::vector<std::uint8_t> law_of;        // per pair of materials a * materials + b, symmetric
   std::size_t materials = 0;
   bool several() const { return laws.size() > 1; }
