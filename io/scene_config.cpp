@@ -165,6 +165,11 @@ void set_moduli(const Scene& s, ContactLaw& law, int one, int other, const std::
       effective_shear_modulus(a.youngs_modulus, a.poisson_ratio, b.youngs_modulus, b.poisson_ratio);
 }
 
+// Where the law of a pair was chosen: its entry's own `law` key, else where its default's kind was.
+std::string chosen_at(const Interaction* i, const std::string& fallback) {
+  return i && !i->law_chosen.empty() ? i->law_chosen : fallback;
+}
+
 // The [[interactions]] entry of two materials, if any.
 const Interaction* entry_of(const std::vector<Interaction>& interactions, int one, int other) {
   for (const Interaction& i : interactions)
@@ -186,8 +191,7 @@ void resolve_pair_laws(Scene& s, const std::vector<Interaction>& interactions,
       if (b < a) continue;
       const Interaction* i = entry_of(interactions, a, b);
       ContactLaw law = i ? i->law : s.particle_law;
-      if (law.hertz())
-        set_moduli(s, law, a, b, i && !i->law_chosen.empty() ? i->law_chosen : hertz_chosen);
+      if (law.hertz()) set_moduli(s, law, a, b, chosen_at(i, hertz_chosen));
       auto same = std::find(t.laws.begin(), t.laws.end(), law);
       if (same == t.laws.end()) {
         if (t.laws.size() == PairLaws::most)
@@ -243,14 +247,12 @@ void resolve_laws(Scene& s, std::vector<Interaction>& interactions, const std::s
                              several ? " or with each other" : ""));
   }
   if (s.particle_law.hertz()) set_moduli(s, s.particle_law, particles, particles, hertz_chosen);
-  if (s.wall_law.hertz()) set_moduli(s, s.wall_law, particles, s.wall_material, wall_chosen);
   if (several) resolve_pair_laws(s, interactions, used, hertz_chosen);
   // a surface of `material` against particles of m
   auto law_against = [&](int m, int material) {
     const Interaction* i = entry_of(interactions, m, material);
     ContactLaw law = i ? i->law : s.wall_law;
-    if (law.hertz())
-      set_moduli(s, law, m, material, i && !i->law_chosen.empty() ? i->law_chosen : wall_chosen);
+    if (law.hertz()) set_moduli(s, law, m, material, chosen_at(i, wall_chosen));
     return law;
   };
   const auto materials = static_cast<int>(s.materials.size());
@@ -275,13 +277,23 @@ void resolve_laws(Scene& s, std::vector<Interaction>& interactions, const std::s
 
 }  // namespace
 
-int material_index(const Scene& scene, TomlReader& r, int fallback) {
-  const std::string name = r.string("material", scene.materials.at(fallback).name);
+namespace {
+
+// The index of the material called `name`, which `key` gave.
+int material_named(const Scene& scene, TomlReader& r, const std::string& key,
+                   const std::string& name) {
   for (std::size_t m = 0; m < scene.materials.size(); ++m)
     if (scene.materials[m].name == name) return static_cast<int>(m);
   std::string names;
   for (const auto& m : scene.materials) names += (names.empty() ? "" : ", ") + m.name;
-  r.fail("material", fmt::format("\"{}\" is not a material; defined: {}", name, names));
+  r.fail(key, fmt::format("\"{}\" is not a material; defined: {}", name, names));
+}
+
+}  // namespace
+
+int material_index(const Scene& scene, TomlReader& r, int fallback) {
+  return material_named(scene, r, "material",
+                        r.string("material", scene.materials.at(fallback).name));
 }
 
 int shape_index(const Scene& scene, TomlReader& r) {
@@ -537,14 +549,8 @@ LoadedScene read_scene(toml::table table, const std::string& path) {
       Interaction i;
       i.at = r.where("materials");
       const auto names = r.string_pair("materials");
-      auto index = [&](const std::string& name) {
-        for (std::size_t m = 0; m < s.materials.size(); ++m)
-          if (s.materials[m].name == name) return static_cast<int>(m);
-        std::string defined;
-        for (const auto& m : s.materials) defined += (defined.empty() ? "" : ", ") + m.name;
-        r.fail("materials", fmt::format("\"{}\" is not a material; defined: {}", name, defined));
-      };
-      i.a = index(names[0]), i.b = index(names[1]);
+      i.a = material_named(s, r, "materials", names[0]);
+      i.b = material_named(s, r, "materials", names[1]);
       for (const Interaction& other : interactions)
         if ((other.a == i.a && other.b == i.b) || (other.a == i.b && other.b == i.a))
           r.fail("materials", fmt::format("[\"{}\", \"{}\"] is given twice; allowed: each pair "

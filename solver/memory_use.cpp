@@ -10,8 +10,7 @@ namespace screendem {
 std::vector<ArrayBytes> Simulation::memory_use() const {
   const ParticleStore& p = particles_;
   const NeighbourList& l = list_;
-  const ContactHistory& h = history_;
-  return {
+  std::vector<ArrayBytes> use{
       {"particles: position, velocity, angular velocity",
        allocated_bytes(p.x, p.y, p.z, p.vx, p.vy, p.vz, p.wx, p.wy, p.wz)},
       {"particles: predicted velocities",
@@ -22,23 +21,30 @@ std::vector<ArrayBytes> Simulation::memory_use() const {
       {"particles: radius, masses, inverse inertia, wall damping",
        allocated_bytes(p.radius, p.mass, p.inv_mass, p.inv_inertia, p.wall_damping,
                        p.contact_mass)},
-      {"particles: id, material, body, size class, deck",
-       allocated_bytes(p.id, p.material, p.body, p.size_class, p.deck_level)},
-      {"particles: entry time, crossing x", allocated_bytes(p.entry_time, p.cross_x)},
       {"particles: springs against walls", allocated_bytes(p.wall_shear)},
       {"particles: springs against the deck", allocated_bytes(p.deck_key, p.deck_shear)},
       {"particles: partner view", allocated_bytes(p.view)},
-      {"list: offsets", allocated_bytes(l.offset)},
-      {"list: owner, partner, mirror", allocated_bytes(l.owner, l.partner, l.mirror)},
-      {"list: damping", allocated_bytes(l.damping)},
-      {"list: springs", allocated_bytes(l.shear_x, l.shear_y, l.shear_z)},
-      {"list: bridges", allocated_bytes(l.bridged)},
-      {"history across rebuilds", h.allocated_bytes()},
-      {"cell search", search_.allocated_bytes()},
-      {"pair kernel work space (per block of 1024 particles)", pair_scratch_.allocated_bytes(),
-       true},
-      {"removals, ranks, clumps", allocated_bytes(keep_, rank_x_, index_of_id_)},
   };
+  // the rest of the store (ids, material, body, size class, deck, screen times, and any array
+  // added later), so that the total is always the store's
+  std::size_t named = 0;
+  for (const ArrayBytes& a : use) named += a.bytes;
+  use.push_back(
+      {"particles: ids, classes, decks, screen times and the rest", p.allocated_bytes() - named});
+  use.insert(use.end(),
+             {
+                 {"list: offsets", allocated_bytes(l.offset)},
+                 {"list: owner, partner, mirror", allocated_bytes(l.owner, l.partner, l.mirror)},
+                 {"list: damping", allocated_bytes(l.damping)},
+                 {"list: springs", allocated_bytes(l.shear_x, l.shear_y, l.shear_z)},
+                 {"list: bridges", allocated_bytes(l.bridged)},
+                 {"history across rebuilds", history_.allocated_bytes()},
+                 {"cell search", search_.allocated_bytes()},
+                 {"pair kernel work space (per block of 1024 particles)",
+                  pair_scratch_.allocated_bytes(), true},
+                 {"removals, ranks, clumps", allocated_bytes(keep_, rank_x_, index_of_id_)},
+             });
+  return use;
 }
 
 }  // namespace screendem

@@ -371,12 +371,7 @@ inline bool pair_contacts_scatter(std::uint32_t first, std::uint32_t last, const
           first, last, p, list, c, o)
           .total;
   bool runaway = false;
-  // with several laws the results are grouped by law: added in list order all the same
-  const std::uint32_t entries_begin = list.offset[first];
-  if (c.laws != nullptr)
-    for (std::uint32_t k = 0; k < touching_count; ++k) o.slot[o.entry[k] - entries_begin] = k;
-  for (std::uint32_t q = 0; q < touching_count; ++q) {
-    const std::uint32_t k = c.laws != nullptr ? o.slot[o.all_touching[q] - entries_begin] : q;
+  auto scatter = [&](std::uint32_t k) {
     const std::uint32_t e = o.entry[k];
     const std::uint32_t i = list.owner[e], j = list.partner[e];
     f.fx[i] += o.fx[k], f.fy[i] += o.fy[k], f.fz[i] += o.fz[k];
@@ -388,6 +383,15 @@ inline bool pair_contacts_scatter(std::uint32_t first, std::uint32_t last, const
     f.ex[i] += o.ex[k], f.ey[i] += o.ey[k], f.ez[i] += o.ez[k];
     f.ex[j] -= o.ex[k], f.ey[j] -= o.ey[k], f.ez[j] -= o.ez[k];
     runaway |= o.excess[k] > 0.0;
+  };
+  if (c.laws == nullptr) {
+    for (std::uint32_t k = 0; k < touching_count; ++k) scatter(k);
+  } else {
+    // several laws: the results are grouped by law, added in list order all the same
+    const std::uint32_t entries_begin = list.offset[first];
+    for (std::uint32_t k = 0; k < touching_count; ++k) o.slot[o.entry[k] - entries_begin] = k;
+    for (std::uint32_t q = 0; q < touching_count; ++q)
+      scatter(o.slot[o.all_touching[q] - entries_begin]);
   }
   return runaway;
 }

@@ -57,7 +57,7 @@ struct PairDamping {
   double single = 0.0;
   const double* by_materials = nullptr;
   std::size_t materials = 0;
-  PairDamping(double d) : single(d) {}  // NOLINT: a plain number is the one-law case
+  PairDamping(double d) : single(d) {}  // implicit: a plain number is the one-law case
   PairDamping(const double* table, std::size_t count) : by_materials(table), materials(count) {}
   double between(std::uint16_t a, std::uint16_t b) const {
     return by_materials ? by_materials[a * materials + b] : single;

@@ -2,6 +2,8 @@
 
 #include <type_traits>
 
+#include "solver/particles/capacity.hpp"
+
 namespace screendem {
 namespace {
 
@@ -85,6 +87,13 @@ void ParticleStore::pack(std::size_t i, std::vector<std::byte>& bytes) const {
   for_each_strided(*this, [&](auto& a, std::size_t stride) {
     if (stride) put(&a[i * stride], stride * sizeof(a[0]));
   });
+}
+
+std::size_t ParticleStore::allocated_bytes() const {
+  std::size_t bytes = 0;
+  for_each_array(*this, [&](auto& a) { bytes += screendem::allocated_bytes(a); });
+  for_each_strided(*this, [&](auto& a, std::size_t) { bytes += screendem::allocated_bytes(a); });
+  return bytes;
 }
 
 std::size_t ParticleStore::packed_size() const {

@@ -83,6 +83,8 @@ struct ParticleStore {
   void pack(std::size_t i, std::vector<std::byte>& bytes) const;
   // Bytes pack writes per particle.
   std::size_t packed_size() const;
+  // Bytes every per-particle array holds allocated (capacity.hpp).
+  std::size_t allocated_bytes() const;
   // Appends a particle written by pack; returns where the next one starts.
   const std::byte* unpack(const std::byte* bytes);
   // Removes the ghosts.

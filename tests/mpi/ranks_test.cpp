@@ -171,7 +171,8 @@ TEST(Ranks, TooManyRanksForTheDeckIsRefused) {
 // Runs config to 0.3 s on `before` ranks, continues from its checkpoint to 0.6 s on `after`
 // ranks, for each pair: the same digest and results files as one rank run through to 0.6 s.
 void expect_restarts_equal(const std::string& name, const std::string& config,
-                           const std::vector<std::pair<int, int>>& rank_pairs) {
+                           const std::vector<std::pair<int, int>>& rank_pairs,
+                           const std::vector<std::string>& files = result_files) {
   const auto whole = run_on(1, name + "_whole", config, {"simulation.end_time=0.6"});
   for (const auto& [before, after] : rank_pairs) {
     const std::string run = name + "_" + std::to_string(before) + "_" + std::to_string(after);
@@ -183,7 +184,7 @@ void expect_restarts_equal(const std::string& name, const std::string& config,
     ASSERT_EQ(r.exit_code, 0) << r.output;
     SCOPED_TRACE(run);
     EXPECT_EQ(digest(out), digest(whole));
-    for (const auto& f : result_files) EXPECT_EQ(file_text(out / f), file_text(whole / f)) << f;
+    for (const auto& f : files) EXPECT_EQ(file_text(out / f), file_text(whole / f)) << f;
   }
 }
 
@@ -209,6 +210,12 @@ TEST(Ranks, RestartWithClumpsContinuesBitForBitOnOneAndOnAnotherRankCount) {
 // the bridges of pairs apart at the checkpoint come back with it (format 3)
 TEST(Ranks, RestartWithLiquidBridgesContinuesBitForBitOnAnotherRankCount) {
   expect_restarts_equal("moist_restart", "validation/moist_section.toml", {{1, 1}, {1, 2}});
+}
+
+// particles of two materials: each comes back from the checkpoint with its material, so every
+// pair meets by its own law after a restart too
+TEST(Ranks, RestartWithTwoMaterialsContinuesBitForBitOnAnotherRankCount) {
+  expect_restarts_equal("mixed_restart", "validation/mixed_pile.toml", {{1, 2}}, {});
 }
 
 TEST(Ranks, ANumericalFailureOnOneRankStopsEveryRankWithExit3) {
