@@ -21,11 +21,16 @@ namespace fs = std::filesystem;
 
 const std::string double_section = "validation/double_section.toml";
 
-// One run of the double section (1 s: the lower deck fills and screens), shared by the tests.
+// One run of the double section (1 s: the lower deck fills and screens), shared by the tests of one
+// process; its folder named by the test, since ctest runs each test in a process of its own, in
+// parallel (one shared folder made two runs write it at once).
 const fs::path& double_section_run() {
-  static const fs::path out = run_config("double_section", double_section,
-                                         {"simulation.end_time=1.0", "analysis.steady_state=0.5",
-                                          "analysis.interval=1", "analysis.fit=true"});
+  static const fs::path out =
+      run_config(std::string("double_section_") +
+                     ::testing::UnitTest::GetInstance()->current_test_info()->name(),
+                 double_section,
+                 {"simulation.end_time=1.0", "analysis.steady_state=0.5", "analysis.interval=1",
+                  "analysis.fit=true"});
   return out;
 }
 
