@@ -68,10 +68,18 @@ void print_deck_motion(const Scene& scene, const SceneEstimate& estimate) {
   for (std::size_t k = 0; k < estimate.panels.size(); ++k) {
     const PanelSpec& panel = scene.screen->panels[k];
     const PointMassTransport& t = estimate.panels[k];
+    const ScreenSpec mesh = scene.screen->of_panel(k);
+    const std::string openings =
+        mesh.panel()
+            ? fmt::format("{:g} x {:g} mm slots", 1e3 * mesh.aperture, 1e3 * mesh.slot_length)
+            : fmt::format("{:g} mm openings, {:g} mm {} wires", 1e3 * mesh.aperture,
+                          1e3 * mesh.wire_diameter,
+                          mesh.wire_shape == WireShape::square ? "square" : "round");
     std::printf(
-        "panel %zu:               %g m at %g deg: throw number %.3f, point-mass transport %.4f "
-        "m/s\n",
-        k + 1, panel.length, panel.inclination_deg, t.throw_number, t.transport_velocity);
+        "panel %zu:               %g m at %g deg, %s%s: throw number %.3f, point-mass "
+        "transport %.4f m/s\n",
+        k + 1, panel.length, panel.inclination_deg, openings.c_str(),
+        panel.openings ? " (its own)" : "", t.throw_number, t.transport_velocity);
   }
   if (scene.feed)
     std::printf("feed:                  %.0f particles/s, about %.0f on the deck at steady state\n",
@@ -100,7 +108,8 @@ nlohmann::json lower_decks(const Scene& scene) {
   const std::vector<DeckPath> paths = deck_paths(*scene.screen, scene.lower_decks);
   for (std::size_t k = 0; k < scene.lower_decks.size(); ++k) {
     const ScreenSpec &d = scene.deck(k + 1), &above = scene.deck(k);
-    const DeckGap gap = narrowest_gap(paths[k], above.depth() - above.top(), paths[k + 1], d.top());
+    const DeckGap gap = narrowest_gap(paths[k], above.largest_depth() - above.highest_top(),
+                                      paths[k + 1], d.highest_top());
     decks.push_back({{"deck", k + 2},
                      {"length_m", d.length},
                      {"aperture_m", d.aperture},
@@ -232,6 +241,8 @@ int check_command(const CheckOptions& options) {
       j["panels"].push_back(
           {{"length_m", scene.screen->panels[k].length},
            {"inclination_deg", scene.screen->panels[k].inclination_deg},
+           {"aperture_m", scene.screen->of_panel(k).aperture},
+           {"wire_diameter_m", scene.screen->of_panel(k).wire_diameter},
            {"throw_number", estimate.panels[k].throw_number},
            {"point_mass_transport_velocity_m_s", estimate.panels[k].transport_velocity}});
     if (point_mass) {

@@ -85,50 +85,96 @@ void read_vibration(TomlReader& v, ScreenSpec& d) {
   }
 }
 
-// The wire meshes: wire diameter and shape, and the aperture or the pitch.
-void read_wires(TomlReader& r, ScreenSpec& d) {
-  d.wire_diameter = r.number("wire_diameter", std::nullopt, positive, "> 0 m");
+// The wire meshes: wire diameter and shape, and the aperture or the pitch; a banana panel's keys
+// default to its deck's (deck), the deck's are required.
+void read_wires(TomlReader& r, Openings& o, const Openings* deck = nullptr) {
+  auto or_deck = [&](double Openings::*key) {
+    return deck ? std::optional(deck->*key) : std::nullopt;
+  };
+  o.wire_diameter = r.number("wire_diameter", or_deck(&Openings::wire_diameter), positive, "> 0 m");
   // the mesh is given by its clear aperture, or by its pitch (aperture = pitch - wire diameter)
   std::optional<double> pitch_given;
   if (r.has("pitch")) {
     pitch_given = r.number("pitch", std::nullopt, positive, "> 0 m (aperture + wire_diameter)");
-    if (d.wire_diameter >= *pitch_given)
-      r.fail("wire_diameter",
+    if (o.wire_diameter >= *pitch_given)
+      r.fail(r.has("wire_diameter") ? "wire_diameter" : "pitch",
              fmt::format("is {:g} m, thicker than the pitch {:g} m; allowed: less than the pitch",
-                         d.wire_diameter, *pitch_given));
+                         o.wire_diameter, *pitch_given));
   }
-  d.aperture = r.number("aperture",
-                        pitch_given ? std::optional(*pitch_given - d.wire_diameter) : std::nullopt,
-                        positive, "> 0 m (clear opening)");
-  if (pitch_given && std::fabs(d.aperture + d.wire_diameter - *pitch_given) > 1e-9 * *pitch_given)
+  o.aperture = r.number(
+      "aperture",
+      pitch_given ? std::optional(*pitch_given - o.wire_diameter) : or_deck(&Openings::aperture),
+      positive, "> 0 m (clear opening)");
+  if (pitch_given && std::fabs(o.aperture + o.wire_diameter - *pitch_given) > 1e-9 * *pitch_given)
     r.fail("pitch", fmt::format("is {:g} m, but aperture + wire_diameter = {:g} m; give two of the "
                                 "three",
-                                *pitch_given, d.aperture + d.wire_diameter));
-  d.wire_shape = r.choice("wire_shape", "round", {"round", "square"}) == 0 ? WireShape::round
-                                                                           : WireShape::square;
+                                *pitch_given, o.aperture + o.wire_diameter));
+  const bool square_by_default = deck && deck->wire_shape == WireShape::square;
+  o.wire_shape =
+      r.choice("wire_shape", square_by_default ? "square" : "round", {"round", "square"}) == 0
+          ? WireShape::round
+          : WireShape::square;
 }
 
-// A slotted panel: slots of aperture x slot_length between side and cross bars, the panel's
-// thickness, and which way the slots run.
+// A slotted panel's openings: slots of aperture x slot_length between side and cross bars (a
+// banana panel's keys default to its deck's, the deck's are required).
+void read_slots(TomlReader& r, Openings& o, const Openings* deck = nullptr) {
+  auto or_deck = [&](double Openings::*key) {
+    return deck ? std::optional(deck->*key) : std::nullopt;
+  };
+  o.wire_diameter = 0.0;
+  o.aperture = r.number("aperture", or_deck(&Openings::aperture), positive,
+                        "> 0 m (the slots' clear width)");
+  o.slot_length = r.number(
+      "slot_length", or_deck(&Openings::slot_length),
+      [&](double l) { return l >= o.aperture && std::isfinite(l); },
+      fmt::format(">= aperture = {:g} m (the slots' clear length)", o.aperture));
+  o.side_bar = r.number("side_bar", or_deck(&Openings::side_bar), positive,
+                        "> 0 m (the bar between slots side by side)");
+  o.cross_bar = r.number("cross_bar", or_deck(&Openings::cross_bar), positive,
+                         "> 0 m (the bar between slots end to end)");
+}
+
+// A slotted panel: its slots, the panel's thickness, and which way the slots run.
 void read_panel(TomlReader& r, ScreenSpec& d) {
-  d.wire_diameter = 0.0;
-  d.aperture = r.number("aperture", std::nullopt, positive, "> 0 m (the slots' clear width)");
-  d.slot_length = r.number(
-      "slot_length", std::nullopt, [&](double l) { return l >= d.aperture && std::isfinite(l); },
-      fmt::format(">= aperture = {:g} m (the slots' clear length)", d.aperture));
-  d.side_bar =
-      r.number("side_bar", std::nullopt, positive, "> 0 m (the bar between slots side by side)");
-  d.cross_bar =
-      r.number("cross_bar", std::nullopt, positive, "> 0 m (the bar between slots end to end)");
+  read_slots(r, d);
   d.thickness = r.number("thickness", std::nullopt, positive, "> 0 m (of the panel)");
   d.slots_along_flow = r.choice("slots", "along_flow", {"along_flow", "across_flow"},
                                 "(the slots' length along the deck, or across it)") == 0;
 }
 
-}  // namespace
+// A banana panel's own openings, if it gives any of its deck's mesh keys (the others are the
+// deck's); the keys of the deck alone, or of another kind of mesh, are refused by name.
+std::optional<Openings> read_panel_openings(TomlReader& p, const ScreenSpec& d) {
+  const std::string allowed = d.panel() ? "aperture, slot_length, side_bar, cross_bar"
+                                        : "aperture, wire_diameter, pitch, wire_shape";
+  for (const char* key : {"mesh", "thickness", "slots"})
+    if (p.has(key))
+      p.fail(key, fmt::format("is the deck's, the same on every panel; a panel may give its own "
+                              "{}",
+                              allowed));
+  const auto& others = d.panel() ? std::vector<const char*>{"wire_diameter", "pitch", "wire_shape"}
+                                 : std::vector<const char*>{"slot_length", "side_bar", "cross_bar"};
+  for (const char* key : others)
+    if (p.has(key))
+      p.fail(key, fmt::format("is not a key of this deck's mesh ({}); a panel may give its own {}",
+                              d.panel() ? "a slotted panel" : "wires", allowed));
+  bool own = false;
+  for (const char* key :
+       {"aperture", "wire_diameter", "pitch", "wire_shape", "slot_length", "side_bar", "cross_bar"})
+    own |= p.has(key);
+  if (!own) return std::nullopt;
+  Openings o;
+  if (d.panel())
+    read_slots(p, o, &d);
+  else
+    read_wires(p, o, &d);
+  return o;
+}
 
 // [[screen.panels]] (or [[decks.panels]]): a banana deck's panels, each with its length and
-// inclination; the deck's length is their sum and its frame the first one's.
+// inclination and, if it gives them, its own openings; the deck's length is their sum and its
+// frame the first one's. The deck's mesh is read before.
 void read_panels(TomlReader& r, toml::array& list, ScreenSpec& d) {
   constexpr std::size_t most = 8;
   const std::string table = r.name() + ".panels";
@@ -153,6 +199,7 @@ void read_panels(TomlReader& r, toml::array& list, ScreenSpec& d) {
              fmt::format("is {:g} deg, steeper than the panel before ({:g} deg); allowed: at most "
                          "that (a banana deck gets flatter toward the discharge)",
                          panel.inclination_deg, d.panels.back().inclination_deg));
+    panel.openings = read_panel_openings(p, d);
     p.finish();
     d.length += panel.length;
     d.panels.push_back(panel);
@@ -160,17 +207,9 @@ void read_panels(TomlReader& r, toml::array& list, ScreenSpec& d) {
   d.inclination_deg = d.panels.front().inclination_deg;
 }
 
-namespace {
-
-// A deck's own keys, in [screen] or a [[decks]] entry: its length or panels, its mesh and
-// openings, its inclination (by default default_inclination).
+// A deck's own keys, in [screen] or a [[decks]] entry: its mesh and openings, its length or
+// panels (each may have openings of its own), its inclination (by default default_inclination).
 void read_deck(TomlReader& r, ScreenSpec& d, double default_inclination) {
-  d.panels.clear();
-  toml::array* panels = r.array_of_tables("panels");
-  if (panels && !panels->empty())
-    read_panels(r, *panels, d);
-  else
-    d.length = r.number("length", std::nullopt, positive, "> 0 m (mesh from x = 0 to x = length)");
   constexpr std::array meshes{MeshKind::square, MeshKind::slots, MeshKind::slotted};
   d.mesh = meshes[r.choice("mesh", "square", {"square", "slots", "slotted"},
                            "(wires both ways, wires along the deck only, or a slotted panel)")];
@@ -178,20 +217,27 @@ void read_deck(TomlReader& r, ScreenSpec& d, double default_inclination) {
     read_panel(r, d);
   else
     read_wires(r, d);
+  d.panels.clear();
+  toml::array* panels = r.array_of_tables("panels");
+  if (panels && !panels->empty())
+    read_panels(r, *panels, d);
+  else
+    d.length = r.number("length", std::nullopt, positive, "> 0 m (mesh from x = 0 to x = length)");
   if (d.panels.empty())
     d.inclination_deg = r.number(
         "inclination_deg", default_inclination, [](double a) { return a >= 0.0 && a < 60.0; },
         "0 <= degrees < 60 (sloping down toward the discharge)");
-  const double pitch = d.pitch_x();
   const std::string along = d.panel() ? "a slot and a bar along x" : "aperture + wire_diameter";
-  if (d.panels.empty() && d.length < pitch)
-    r.fail("length",
-           fmt::format("is {:g} m, shorter than one pitch ({} = {:g} m)", d.length, along, pitch));
-  for (std::size_t k = 0; k < d.panels.size(); ++k)
+  if (d.panels.empty() && d.length < d.pitch_x())
+    r.fail("length", fmt::format("is {:g} m, shorter than one pitch ({} = {:g} m)", d.length, along,
+                                 d.pitch_x()));
+  for (std::size_t k = 0; k < d.panels.size(); ++k) {
+    const double pitch = d.of_panel(k).pitch_x();
     if (d.panels[k].length < pitch)
       TomlReader(*panels->get(k)->as_table(), r.name() + ".panels", r.file())
           .fail("length", fmt::format("is {:g} m, shorter than one pitch ({} = {:g} m)",
                                       d.panels[k].length, along, pitch));
+  }
 }
 
 // The deck's openings across against the machine's width (named at key of r).
@@ -216,6 +262,23 @@ void check_width(TomlReader& r, const char* key, const ScreenSpec& d) {
                             width, d.width, across, pitch_y));
 }
 
+// The openings of the deck (named at key of r) and of each banana panel with its own (named at
+// the panel's first mesh key) against the machine's width.
+void check_widths(TomlReader& r, const char* key, const ScreenSpec& d) {
+  check_width(r, key, d);
+  toml::array* panels = r.array_of_tables("panels");
+  for (std::size_t k = 0; k < d.panels.size(); ++k) {
+    if (!d.panels[k].openings) continue;
+    TomlReader p(*panels->get(k)->as_table(), r.name() + ".panels", r.file());
+    for (const char* own : {"aperture", "pitch", "wire_diameter", "slot_length", "side_bar",
+                            "cross_bar", "wire_shape"})
+      if (p.has(own)) {
+        check_width(p, own, d.of_panel(k));
+        break;
+      }
+  }
+}
+
 }  // namespace
 
 void read_screen(TomlReader& r, Scene& s) {
@@ -225,7 +288,7 @@ void read_screen(TomlReader& r, Scene& s) {
   d.periodic_width = r.boolean("periodic_width", true);
   d.feed_length =
       r.number("feed_length", 0.1, non_negative, ">= 0 m (solid plate before the mesh)");
-  check_width(r, "width", d);
+  check_widths(r, "width", d);
   d.height = r.number("height", 0.25, positive, "> 0 m (top of the domain above the deck)");
   d.material = material_index(s, r, s.wall_material);  // of its mesh, plate and walls
   {
@@ -385,7 +448,7 @@ void read_feed(TomlReader& r, Scene& s) {
            fmt::format("the largest diameter {:g} m does not fit in the width "
                        "{:g} m",
                        largest, d.width));
-  const double lowest = 0.5 * largest + d.top() + d.motion.reach();
+  const double lowest = 0.5 * largest + d.highest_top() + d.motion.reach();
   if (f.drop_height <= lowest || f.drop_height + 1.5 * largest >= d.height)
     r.fail("drop_height",
            fmt::format("is {:g} m; the largest sphere must start clear of the vibrating deck and "
@@ -422,7 +485,7 @@ void read_lower_decks(TomlReader& top, toml::array& list, Scene& s) {
                          "> 0 m (from the feed end of the deck above, normal to the top deck)");
     read_deck(r, d, decks.back().inclination_deg);
     d.material = material_index(s, r, machine.material);
-    check_width(r, d.panel() ? "slot_length" : "aperture", d);
+    check_widths(r, d.panel() ? "slot_length" : "aperture", d);
     r.finish();
     decks.push_back(d);
     const std::vector<DeckPath> paths =
@@ -436,7 +499,8 @@ void read_lower_decks(TomlReader& top, toml::array& list, Scene& s) {
                                    "above it ({:g} m): what passes that deck near its end would "
                                    "miss this one; allowed: at least as long along the deck",
                                    k, lower.x_end(), k - 1, upper.x_end()));
-    const DeckGap gap = narrowest_gap(upper, above.depth() - above.top(), lower, d.top());
+    const DeckGap gap =
+        narrowest_gap(upper, above.largest_depth() - above.highest_top(), lower, d.highest_top());
     if (gap.gap < room)
       r.fail("spacing",
              fmt::format(
@@ -489,7 +553,7 @@ void derive_screen_domain(Scene& s) {
   double x_end = 0.0, lowest = 0.0;
   for (std::size_t k = 0; k < paths.size(); ++k) {
     x_end = std::max(x_end, paths[k].x_end());
-    lowest = std::min(lowest, paths[k].lowest_z() - s.deck(k).depth());
+    lowest = std::min(lowest, paths[k].lowest_z() - s.deck(k).largest_depth());
   }
   s.domain_lower = {-d.feed_length - margin, 0.0, lowest - margin};
   s.domain_upper = {x_end + margin, d.width, paths[0].highest_z() + d.height};

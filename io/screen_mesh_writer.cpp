@@ -61,16 +61,18 @@ struct Mesh {
 
 // One deck's panels (its wires or bars, each panel in its own frame) and its feed plate, from x =
 // -plate to its start in its first panel's frame.
-void draw_deck(Mesh& m, const ScreenSpec& s, const DeckPath& path, double plate) {
-  const double p = s.pitch(), rw = s.top(), W = s.width;
-  const bool square = s.wire_shape == WireShape::square;
-  // a box of side d_w is a 4-sided prism of circumradius rw sqrt(2), turned 45 degrees
-  const int sides = square ? 4 : 12;
-  const double radius = square ? rw * std::numbers::sqrt2 : rw;
-  const double turn = square ? std::numbers::pi / 4 : 0.0;
-  for (const PanelFrame& panel : path.panels) {
-    m.panel = panel;
-    const double L = panel.length;
+void draw_deck(Mesh& m, const ScreenSpec& deck, const DeckPath& path, double plate) {
+  const double W = deck.width;
+  for (std::size_t k = 0; k < path.panels.size(); ++k) {
+    const ScreenSpec s = deck.of_panel(k);  // the panel's own openings, or the deck's
+    const double p = s.pitch(), rw = s.top();
+    const bool square = s.wire_shape == WireShape::square;
+    // a box of side d_w is a 4-sided prism of circumradius rw sqrt(2), turned 45 degrees
+    const int sides = square ? 4 : 12;
+    const double radius = square ? rw * std::numbers::sqrt2 : rw;
+    const double turn = square ? std::numbers::pi / 4 : 0.0;
+    m.panel = path.panels[k];
+    const double L = m.panel.length;
     if (s.panel()) {  // side and cross bars as boxes of the panel's thickness, cut at x = 0 and L
       const double px = s.pitch_x(), py = s.pitch_y(), hx = 0.5 * s.bar_x(), hy = 0.5 * s.bar_y();
       for (int j = 0; j * py <= W * (1 + 1e-12); ++j)
@@ -86,7 +88,8 @@ void draw_deck(Mesh& m, const ScreenSpec& s, const DeckPath& path, double plate)
     }
   }
   m.panel = path.panels.front();
-  if (plate > 0)  // the feed plate at the wires' top
+  const double rw = deck.of_panel(0).top();
+  if (plate > 0)  // the feed plate at the first panel's top
     m.quad(m.point(-plate, 0, rw), m.point(0, 0, rw), m.point(0, W, rw), m.point(-plate, W, rw));
   m.panel = PanelFrame{};
 }

@@ -87,7 +87,7 @@ void Simulation::set_up_lower_decks(double max_radius, const ScreenLayout& top_l
                       ? scene_.analysis.bins
                       : std::max(1, static_cast<int>(std::lround(d.length / d.pitch_x())));
     LowerDeck lower{DeckConstants::of(d, deck_.slots, paths[k + 1], key_offset), paths[k + 1],
-                    d.depth() + max_radius, ScreeningRecord(layout)};
+                    d.largest_depth() + max_radius, ScreeningRecord(layout)};
     key_offset += lower.contacts.key_span;
     lower_decks_.push_back(std::move(lower));
   }

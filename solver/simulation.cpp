@@ -142,7 +142,7 @@ void Simulation::set_up_screen(double skin, double max_radius) {
   }
   deck_ = DeckConstants::of(s, slots);
   particles_.deck_slots = deck_.slots;
-  sink_depth_ = s.depth() + max_radius;
+  sink_depth_ = s.largest_depth() + max_radius;
   ScreenLayout layout;
   if (scene_.feed)
     for (const auto& c : scene_.feed->classes) layout.diameters.push_back(c.diameter);

@@ -19,18 +19,38 @@
 
 namespace screendem {
 
+// One panel's openings as its contacts look them up: the lattice's pitch along x and pitch_y along
+// y (the same for wires), the top (a wire's radius, a slotted panel's half thickness), the wires
+// along x per period of the width (periodic) or the last index, the wires' shape and a slotted
+// panel's bars (bars along y at x = i pitch and along x at y = j pitch_y, of these half widths).
+struct DeckLattice {
+  double pitch = 0.0, pitch_y = 0.0, wire_radius = 0.0;
+  int wires_across = 0;
+  bool square_wires = false;
+  double half_bar_x = 0.0, half_bar_y = 0.0;
+
+  static DeckLattice of(const ScreenSpec& s) {
+    DeckLattice m;
+    m.pitch = s.pitch_x();
+    m.pitch_y = s.pitch_y();
+    m.wire_radius = s.top();
+    m.wires_across = static_cast<int>(std::lround(s.width / m.pitch_y));
+    m.square_wires = s.wire_shape == WireShape::square;
+    m.half_bar_x = 0.5 * s.bar_x();
+    m.half_bar_y = 0.5 * s.bar_y();
+    return m;
+  }
+};
+
 struct DeckConstants {
-  // the openings' lattice: pitch along x, pitch_y along y (the same for wires); wire_radius: the
-  // deck's top (a panel's half thickness)
+  // the mesh of the deck (a banana deck: of its first panel, whose plane the feed plate continues);
+  // wire_radius: the highest top of its panels, which the reach of every early out covers
   // plate_length: the feed plate's, behind the deck's start (the config's feed_length on the top
   // deck, longer on a lower one: it reaches back to the back wall)
-  double pitch = 0.0, pitch_y = 0.0, wire_radius = 0.0, length = 0.0, plate_length = 0.0;
-  int wires_across = 0;     // wires along x per period of the width (periodic) or the last index
+  DeckLattice mesh;
+  double wire_radius = 0.0, length = 0.0, plate_length = 0.0;
   int last_cross_wire = 0;  // wires along y at x = i p, i = 0 .. last_cross_wire
-  bool periodic_width = true, square_wires = false, cross_wires = true;
-  // a slotted panel: bars along y at x = i pitch and along x at y = j pitch_y, of these half widths
-  bool panel = false;
-  double half_bar_x = 0.0, half_bar_y = 0.0;
+  bool periodic_width = true, cross_wires = true, panel = false;  // panel: a slotted panel
   // a banana deck's panels, or a lower deck's (count 1 and framed false: the flat top deck, in its
   // own frame, nothing turned); each panel's mesh starts at its start, its wire keys offset by
   // k key_stride
@@ -41,7 +61,8 @@ struct DeckConstants {
     static constexpr int most = 8;
     int count = 1;
     std::array<PanelFrame, most> frames{};
-    PanelColumns columns;  // the same, for locate_over_deck
+    PanelColumns columns;                    // the same, for locate_over_deck
+    std::array<DeckLattice, most> meshes{};  // each panel's (the deck's where it has none)
     std::array<int, most> last_cross{};
     std::array<double, most> joint_margin{};  // per reach, see deck_contacts
     // the cross wire at the joint with the next panel is that panel's first (DeckConstants::of)
@@ -60,34 +81,36 @@ struct DeckConstants {
   static DeckConstants of(const ScreenSpec& s, std::uint32_t slots, const DeckPath& path,
                           std::int32_t key_offset) {
     DeckConstants d;
-    d.pitch = s.pitch_x();
-    d.pitch_y = s.pitch_y();
-    d.wire_radius = s.top();
+    d.mesh = DeckLattice::of(s.of_panel(0));
+    d.wire_radius = s.highest_top();
     d.length = s.length;
     d.plate_length = s.feed_length;
-    d.wires_across = static_cast<int>(std::lround(s.width / d.pitch_y));
-    d.last_cross_wire = static_cast<int>(std::floor(s.length / d.pitch * (1.0 + 1e-12)));
+    d.last_cross_wire = static_cast<int>(std::floor(s.length / d.mesh.pitch * (1.0 + 1e-12)));
     d.periodic_width = s.periodic_width;
-    d.square_wires = s.wire_shape == WireShape::square;
     d.cross_wires = s.mesh == MeshKind::square;
     d.panel = s.panel();
-    d.half_bar_x = 0.5 * s.bar_x();
-    d.half_bar_y = 0.5 * s.bar_y();
-    // above every key of one panel: 8 per opening of a slotted panel, 3 per wire
-    const std::int32_t stride = 8 * (d.last_cross_wire + 2) * (d.wires_across + 2);
+    // above every key of one panel: 8 per opening of a slotted panel, 3 per wire, over the
+    // deck's whole length in the finest panel's lattice
+    std::int32_t stride = 0;
+    for (std::size_t k = 0; k < s.panel_count(); ++k) {
+      const DeckLattice m = DeckLattice::of(s.of_panel(k));
+      const auto cross = static_cast<int>(std::floor(s.length / m.pitch * (1.0 + 1e-12)));
+      stride = std::max(stride, 8 * (cross + 2) * (m.wires_across + 2));
+    }
     d.framed = !path.in_own_frame();
     if (d.framed) {
       d.banana.count = static_cast<int>(path.panels.size());
       for (int k = 0; k < d.banana.count; ++k) {
         d.banana.frames[k] = path.panels[k];
+        const DeckLattice& m = d.banana.meshes[k] = DeckLattice::of(s.of_panel(k));
         // a joined panel's cross wire at its end (a whole number of pitches) is the next
         // panel's first: seen from either panel under that one's key, so that a contact with it
         // keeps its spring across the switch (joint_wire; a slotted panel keeps its end bar)
         const PanelFrame& f = path.panels[k];
         const bool joined = k + 1 < d.banana.count;
-        int last_cross = static_cast<int>(std::floor(f.length / d.pitch * (1.0 + 1e-12)));
+        int last_cross = static_cast<int>(std::floor(f.length / m.pitch * (1.0 + 1e-12)));
         d.banana.joint_wire[k] = joined && d.cross_wires && !d.panel;
-        if (d.banana.joint_wire[k] && f.length - last_cross * d.pitch <= 1e-9 * d.pitch)
+        if (d.banana.joint_wire[k] && f.length - last_cross * m.pitch <= 1e-9 * m.pitch)
           --last_cross;
         d.banana.last_cross[k] = last_cross;
         // tan of the turn to the next panel: sin(b - a) / cos(b - a) from both panels' turns
@@ -111,9 +134,15 @@ struct DeckConstants {
   // panel: an opening's four walls or a face, and the feed plate.
   static std::uint32_t slots_for(const ScreenSpec& s, double max_radius) {
     if (s.panel()) return 6;
-    const double reach = max_radius + s.wire_radius();
-    const auto per_axis = static_cast<std::uint32_t>(std::floor(2.0 * reach / s.pitch())) + 1;
-    return (s.mesh == MeshKind::square ? 2 : 1) * per_axis + 1;  // + the feed plate
+    std::uint32_t slots = 0;  // of the panel that needs most
+    for (std::size_t k = 0; k < s.panel_count(); ++k) {
+      const ScreenSpec m = s.of_panel(k);
+      const double reach = max_radius + m.wire_radius();
+      const auto per_axis = static_cast<std::uint32_t>(std::floor(2.0 * reach / m.pitch())) + 1;
+      // + the feed plate
+      slots = std::max(slots, (s.mesh == MeshKind::square ? 2 : 1) * per_axis + 1);
+    }
+    return slots;
   }
 };
 
@@ -132,13 +161,14 @@ struct DeckState {
 // the vector from the nearest point of a surface to the centre. Keys: 3 the top face (the feed
 // plate's), 2 the bottom face, 8 * opening + 4 + side a wall.
 template <class Touch>
-inline void panel_contacts(const DeckConstants& d, double length, int last_cross, bool joined,
-                           double x, double y, double z, Touch&& touch) {
+inline void panel_contacts(const DeckConstants& d, const DeckLattice& m, double length,
+                           int last_cross, bool joined, double x, double y, double z,
+                           Touch&& touch) {
+  const double px = m.pitch, py = m.pitch_y, hx = m.half_bar_x, hy = m.half_bar_y;
+  const double ht = m.wire_radius;
   // above a banana deck's joint, past this panel's end: the edge of its top face
-  if (joined && x > length) return touch(3, x - length, 0.0, z - d.wire_radius);
+  if (joined && x > length) return touch(3, x - length, 0.0, z - ht);
   if (!(x > 0.0 && x <= length)) return;  // the feed plate's, or past the discharge
-  const double px = d.pitch, py = d.pitch_y, hx = d.half_bar_x, hy = d.half_bar_y;
-  const double ht = d.wire_radius;
   // the opening whose cell holds the centre: cross bars at x = i px, side bars at y = j py
   const int i = static_cast<int>(std::floor(x / px)), j = static_cast<int>(std::floor(y / py));
   const double x0 = i * px + hx, x1 = (i + 1) * px - hx, y0 = j * py + hy, y1 = (j + 1) * py - hy;
@@ -153,15 +183,15 @@ inline void panel_contacts(const DeckConstants& d, double length, int last_cross
   }
   int column = j;
   if (d.periodic_width) {
-    column = j % d.wires_across;
-    if (column < 0) column += d.wires_across;
+    column = j % m.wires_across;
+    if (column < 0) column += m.wires_across;
   }
-  const std::int32_t key = 8 * (i * (d.wires_across + 1) + column) + 4;
+  const std::int32_t key = 8 * (i * (m.wires_across + 1) + column) + 4;
   const double dz = z - std::clamp(z, -ht, ht);
   touch(key, x - x0, 0.0, dz);
   if (!last) touch(key + 1, x - x1, 0.0, dz);
   if (d.periodic_width || j >= 0) touch(key + 2, 0.0, y - y0, dz);
-  if (d.periodic_width || j + 1 <= d.wires_across) touch(key + 3, 0.0, y - y1, dz);
+  if (d.periodic_width || j + 1 <= m.wires_across) touch(key + 3, 0.0, y - y1, dz);
 }
 
 // Where particles first .. first + n are over a framed deck (d.framed): the panel below each
@@ -203,7 +233,8 @@ template <bool Friction, bool Rolling, bool Framed, bool Hertz = false>
 inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckState& deck,
                           ParticleStore& p, const WallConstants& c, ContactSum& sum,
                           std::uint32_t& used, std::size_t below = 0, double above = 0.0) {
-  const double r = p.radius[i], rw = d.wire_radius, reach = r + rw;
+  // reach: of the highest top of the deck's panels (each panel's mesh looks with its own)
+  const double r = p.radius[i], reach = r + d.wire_radius;
   // position relative to the deck at rest
   const double deck_x = p.x[i] - deck.shift_x, y = p.y[i] - deck.shift_y,
                deck_z = p.z[i] - deck.shift_z;
@@ -232,10 +263,10 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
   if (!near_mesh && (d.plate_framed ? below == 0 : !near_plane)) return;
   std::int32_t* keys = Friction ? &p.deck_key[i * d.slots] : nullptr;
   double* springs = Friction ? &p.deck_shear[3 * i * d.slots] : nullptr;
-  // the panel of a banana deck being looked at (none: the first, whose frame is the deck's), and
-  // the centre's height above it
+  // the panel of a banana deck being looked at (none: the first, whose frame is the deck's), the
+  // centre's height above it and that panel's top
   const PanelFrame* turned = nullptr;
-  double height = deck_z;
+  double height = deck_z, top = d.mesh.wire_radius;
 
   // one candidate: dx, dy, dz from the body's core (wire axis, box or plate surface) to the centre,
   // in the frame of the panel looked at
@@ -250,7 +281,7 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
       overlap = contact - distance;
     } else {  // centre inside a square wire: push up through its top face
       nx = 0.0, ny = 0.0, nz = 1.0;
-      overlap = r + (rw - height);
+      overlap = r + (top - height);
     }
     if (turned) {
       const Eigen::Vector3d n = turned->to_frame({nx, ny, nz});
@@ -278,60 +309,69 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
                                               deck.velocity_y, deck.velocity_z, spring, p, c, sum);
   };
 
-  // the mesh of one panel: x along it from its start, z above it; its keys offset by `keyed`
+  // the mesh m of one panel: x along it from its start, z above it; its keys offset by `keyed`;
+  // next: the next panel's mesh when its first cross wire is this panel's joint wire
   // inlined: a call per particle here cost the flat deck 6-10 % (bench_screen)
-  auto mesh = [&](double x, double z, double length, int last_cross, bool joined, bool joint_wire,
-                  std::int32_t keyed) __attribute__((always_inline)) {
+  auto mesh = [&](const DeckLattice& lattice, double x, double z, double length, int last_cross,
+                  bool joined, const DeckLattice* next, std::int32_t keyed)
+      __attribute__((always_inline)) {
+    // a copy: the compiler cannot tell that the contacts' stores leave the deck's constants alone
+    const DeckLattice m = lattice;
+    const double rw = m.wire_radius, wire_reach = r + rw;
+    top = rw;
     if (d.panel) {
-      if (z < reach && z > -reach)
-        panel_contacts(d, length, last_cross, joined, x, y, z,
+      if (z < wire_reach && z > -wire_reach)
+        panel_contacts(d, m, length, last_cross, joined, x, y, z,
                        [&](std::int32_t key, double dx, double dy, double dz) {
                          touch(key + keyed, dx, dy, dz, 0.0);
                        });
       return;
     }
-    if (!(z < reach)) return;
-    const double pitch = d.pitch;
+    if (!(z < wire_reach)) return;
+    const double pitch = m.pitch;
     // wires along x at y = j p, from x = 0 to L
-    const int j_first = static_cast<int>(std::ceil((y - reach) / pitch));
-    const int j_last = static_cast<int>(std::floor((y + reach) / pitch));
+    const int j_first = static_cast<int>(std::ceil((y - wire_reach) / pitch));
+    const int j_last = static_cast<int>(std::floor((y + wire_reach) / pitch));
     const double cx = std::clamp(x, 0.0, length);
     for (int j = j_first; j <= j_last; ++j) {
       int index = j;
       if (d.periodic_width) {
-        index = j % d.wires_across;
-        if (index < 0) index += d.wires_across;
-      } else if (j < 0 || j > d.wires_across) {
+        index = j % m.wires_across;
+        if (index < 0) index += m.wires_across;
+      } else if (j < 0 || j > m.wires_across) {
         continue;
       }
       const double wy = j * pitch;
       const std::int32_t key = 3 * index + 1 + keyed;
-      if (d.square_wires)
+      if (m.square_wires)
         touch(key, x - cx, y - std::clamp(y, wy - rw, wy + rw), z - std::clamp(z, -rw, rw), 0.0);
       else
         touch(key, x - cx, y - wy, z, rw);
     }
     // wires along y at x = i p
     if (d.cross_wires) {
-      auto cross_wire = [&](double wx, std::int32_t key) {
-        if (d.square_wires)
-          touch(key, x - std::clamp(x, wx - rw, wx + rw), 0.0, z - std::clamp(z, -rw, rw), 0.0);
+      auto cross_wire = [&](double rc, bool square, double wx, std::int32_t key) {
+        if (square)
+          touch(key, x - std::clamp(x, wx - rc, wx + rc), 0.0, z - std::clamp(z, -rc, rc), 0.0);
         else
-          touch(key, x - wx, 0.0, z, rw);
+          touch(key, x - wx, 0.0, z, rc);
       };
-      const int i_first = std::max(0, static_cast<int>(std::ceil((x - reach) / pitch)));
-      const int i_last = std::min(last_cross, static_cast<int>(std::floor((x + reach) / pitch)));
-      for (int k = i_first; k <= i_last; ++k) cross_wire(k * pitch, 3 * k + 2 + keyed);
-      // a banana panel's joint: the next panel's first cross wire, within reach of a centre that
-      // still belongs to this panel (its key the next panel's, so that the contact goes on
-      // across the switch)
-      if (joint_wire && x + reach > length) cross_wire(length, 2 + keyed + d.banana.key_stride);
+      const int i_first = std::max(0, static_cast<int>(std::ceil((x - wire_reach) / pitch)));
+      const int i_last =
+          std::min(last_cross, static_cast<int>(std::floor((x + wire_reach) / pitch)));
+      for (int k = i_first; k <= i_last; ++k)
+        cross_wire(rw, m.square_wires, k * pitch, 3 * k + 2 + keyed);
+      // a banana panel's joint: the next panel's first cross wire (of its mesh), within reach of
+      // a centre that still belongs to this panel (its key the next panel's, so that the contact
+      // goes on across the switch)
+      if (next && x + r + next->wire_radius > length)
+        cross_wire(next->wire_radius, next->square_wires, length, 2 + keyed + d.banana.key_stride);
     }
   };
 
   if constexpr (!Framed) {
     // (well below it, on a lower deck, it touches none)
-    if (near_mesh) mesh(deck_x, deck_z, d.length, d.last_cross_wire, false, false, 0);
+    if (near_mesh) mesh(d.mesh, deck_x, deck_z, d.length, d.last_cross_wire, false, nullptr, 0);
   } else {
     // the one panel the centre belongs to (DeckPath::panel_of), in its own frame; out of the band
     // above the panel below it (near_mesh) it touches none
@@ -342,14 +382,16 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
       const PanelFrame& f = d.banana.frames[k];
       turned = f.sin_turn == 0.0 ? nullptr : &f;
       height = f.height(deck_x, deck_z);
-      mesh(f.path(deck_x, deck_z) - f.path_start, height, f.length, d.banana.last_cross[k],
-           k + 1 < d.banana.count, d.banana.joint_wire[k], k * d.banana.key_stride);
+      mesh(d.banana.meshes[k], f.path(deck_x, deck_z) - f.path_start, height, f.length,
+           d.banana.last_cross[k], k + 1 < d.banana.count,
+           d.banana.joint_wire[k] ? &d.banana.meshes[k + 1] : nullptr, k * d.banana.key_stride);
       turned = nullptr;
       height = deck_z;
     }
   }
-  // the feed plate: its top face at the deck's top, from x = -plate_length to 0 (a panel takes over
-  // at x = 0, in the same plane)
+  // the feed plate: its top face at the first panel's top, from x = -plate_length to 0 (a panel
+  // takes over at x = 0, in the same plane)
+  const double rw = top = d.mesh.wire_radius;
   if (!d.plate_framed) {
     if (deck_z < reach && d.plate_length > 0.0 && (d.panel ? deck_x <= 0.0 : deck_x < r))
       touch(3, deck_x - std::clamp(deck_x, -d.plate_length, 0.0), 0.0, deck_z - rw, 0.0);

@@ -22,21 +22,29 @@ enum class WireShape { round, square };
 // slotted: a panel of thickness t with rectangular openings between bars (polyurethane panels)
 enum class MeshKind { square, slots, slotted };
 
-// One panel of a banana deck: its length along the deck and its inclination.
-struct PanelSpec {
-  double length = 0.0, inclination_deg = 0.0;
+// A mesh's openings: its aperture and wires (a wire mesh), or its slots and bars (a slotted panel).
+struct Openings {
+  double aperture = 0.01;        // w, clear opening, m (a slotted panel: the slot's width)
+  double wire_diameter = 0.002;  // d_w, m (0 for a slotted panel)
+  WireShape wire_shape = WireShape::round;
+  double slot_length = 0.0, side_bar = 0.0, cross_bar = 0.0;  // a slotted panel's
 };
 
-struct ScreenSpec {
-  double length = 1.0;  // L, mesh from x = 0 to x = L (a banana deck: its path length), m
-  double width = 0.12;  // W, m
+// One panel of a banana deck: its length along the deck and its inclination, and its own openings
+// where they are not the deck's (of the deck's mesh kind; a slotted panel keeps the deck's
+// thickness, so that the faces of panels join flush).
+struct PanelSpec {
+  double length = 0.0, inclination_deg = 0.0;
+  std::optional<Openings> openings;
+};
+
+struct ScreenSpec : Openings {  // the deck's openings: every panel's that has none of its own
+  double length = 1.0;          // L, mesh from x = 0 to x = L (a banana deck: its path length), m
+  double width = 0.12;          // W, m
   double inclination_deg =
       0.0;  // alpha, deck sloping down toward the discharge (the first panel's)
   // a banana deck: its panels in order, each joined to the last (empty: one flat panel)
   std::vector<PanelSpec> panels;
-  double aperture = 0.01;        // w, clear opening, m (a slotted panel: the slot's width)
-  double wire_diameter = 0.002;  // d_w, m (0 for a slotted panel)
-  WireShape wire_shape = WireShape::round;
   MeshKind mesh = MeshKind::square;
   bool periodic_width = true;
   double feed_length = 0.1;  // solid plate from x = -feed_length to 0, m
@@ -47,13 +55,34 @@ struct ScreenSpec {
   HarmonicMotion motion;
   std::string motion_kind = "linear";
 
-  // a slotted panel: slots of aperture x slot_length, side bars between slots side by side, cross
-  // bars between slots end to end, the slots' length along the flow (x) or across it (y)
-  double slot_length = 0.0, side_bar = 0.0, cross_bar = 0.0, thickness = 0.0;
+  // a slotted panel (its openings: slots of aperture x slot_length, side bars between slots side
+  // by side, cross bars between slots end to end): its thickness, and the slots' length along the
+  // flow (x) or across it (y)
+  double thickness = 0.0;
   bool slots_along_flow = true;
   // a lower deck of a multi-deck screen ([[decks]]): its feed end this far below the feed end of
   // the deck above, normal to the top deck (0 for the top deck)
   double spacing = 0.0;
+
+  // The deck as panel k sees it: with that panel's own openings if it has them (a flat deck, or a
+  // panel without: the deck itself). Its contacts, its picture and its checks use this.
+  ScreenSpec of_panel(std::size_t k) const {
+    ScreenSpec s = *this;
+    if (k < panels.size() && panels[k].openings) static_cast<Openings&>(s) = *panels[k].openings;
+    return s;
+  }
+  std::size_t panel_count() const { return std::max<std::size_t>(1, panels.size()); }
+  // over every panel: the highest top and the deepest depth (what reaches and sinks must cover)
+  double highest_top() const {
+    double t = 0.0;
+    for (std::size_t k = 0; k < panel_count(); ++k) t = std::max(t, of_panel(k).top());
+    return t;
+  }
+  double largest_depth() const {
+    double d = 0.0;
+    for (std::size_t k = 0; k < panel_count(); ++k) d = std::max(d, of_panel(k).depth());
+    return d;
+  }
 
   double pitch() const { return aperture + wire_diameter; }
   double wire_radius() const { return 0.5 * wire_diameter; }

@@ -81,6 +81,21 @@ std::filesystem::path run_config(const std::string& name, const std::string& con
   return out;
 }
 
+std::map<std::string, std::vector<double>> expect_exact_balance_at_every_sample(
+    const std::filesystem::path& out) {
+  const auto b = read_csv(out / "results" / "mass_balance.csv");
+  for (std::size_t i = 0; i < b.at("t_s").size(); ++i) {
+    const double out_and_on =
+        b.at("on_deck")[i] + b.at("underflow")[i] + b.at("overflow")[i] + b.at("escaped")[i];
+    if (b.at("fed")[i] != out_and_on) {  // the first failing sample is enough
+      ADD_FAILURE() << "sample " << i + 1 << ": fed " << b.at("fed")[i]
+                    << " != on deck + underflow + overflow + escaped " << out_and_on;
+      break;
+    }
+  }
+  return b;
+}
+
 void expect_refused_at(const std::string& config, const std::string& at,
                        const std::string& message) {
   const std::string t = file_text(config);

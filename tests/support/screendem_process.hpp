@@ -50,6 +50,11 @@ std::map<std::string, std::vector<double>> read_csv(const std::filesystem::path&
 
 nlohmann::json read_json(const std::filesystem::path& path);
 
+// results/mass_balance.csv of a run's output directory: fed = on deck + underflow + overflow +
+// escaped in the exact integer mass units at every sample (the failing one named). Its columns.
+std::map<std::string, std::vector<double>> expect_exact_balance_at_every_sample(
+    const std::filesystem::path& out);
+
 // The automatic time step of a scene, from `screendem check --json`.
 double automatic_time_step(const std::string& config, const std::vector<std::string>& overrides);
 

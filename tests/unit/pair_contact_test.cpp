@@ -230,7 +230,7 @@ TEST(DeckContact, TheWireAtABananaJointIsOneContactFromEitherPanel) {
   screen.aperture = 0.01, screen.wire_diameter = 0.002, screen.width = 0.12;
   screen.length = 0.24;
   screen.inclination_deg = 20.0;
-  screen.panels = {{0.12, 20.0}, {0.12, 10.0}};
+  screen.panels = {{0.12, 20.0, std::nullopt}, {0.12, 10.0, std::nullopt}};
   const DeckPath path = screen.path();
   const double r = 0.004, rw = screen.wire_radius();
   const std::uint32_t slots = DeckConstants::slots_for(screen, r);

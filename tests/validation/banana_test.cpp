@@ -78,11 +78,7 @@ void expect_balanced_and_passing_through_each(const std::string& name, const std
        "feed.inlet_length=0.09", "--set", "analysis.interval=1", "--set",
        "analysis.steady_state=0.2", "--set", "analysis.block_duration=0.2"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto b = read_csv(out / "results" / "mass_balance.csv");
-  for (std::size_t i = 0; i < b.at("t_s").size(); ++i)
-    ASSERT_EQ(b.at("fed")[i],
-              b.at("on_deck")[i] + b.at("underflow")[i] + b.at("overflow")[i] + b.at("escaped")[i])
-        << "step " << i + 1;
+  const auto b = expect_exact_balance_at_every_sample(out);
   EXPECT_GT(b.at("underflow").back(), 0);
   EXPECT_GT(b.at("overflow").back(), 0);
   EXPECT_EQ(b.at("escaped").back(), 0);
@@ -123,6 +119,43 @@ TEST(Banana, ThreeSlottedPanelsKeepTheMassBalanceAndPassThroughEach) {
       with_panels("banana_slotted", {{0.046, 20.0}, {0.046, 15.0}, {0.046, 10.0}},
                   slotted_section()),
       0.138);
+}
+
+// A panel with openings of its own: the middle one of three has 13.5 mm openings (pitch 15 mm,
+// two across the 30 mm width) between the deck's 6 mm ones. The 7.5 mm grains pass there and only
+// there (within a grain's size of its ends: the pass is recorded where the centre is once it is
+// through), the smaller ones through every panel, and the balance stays exact.
+TEST(Banana, EachPanelPassesByItsOwnOpenings) {
+  std::string config = file_text(config_path(section));
+  config.erase(config.find("length = 0.15\n"), 14);
+  config +=
+      "\n[[screen.panels]]\nlength = 0.03\ninclination_deg = 20.0\n"
+      "\n[[screen.panels]]\nlength = 0.03\ninclination_deg = 15.0\naperture = 0.0135\n"
+      "\n[[screen.panels]]\nlength = 0.03\ninclination_deg = 10.0\n";
+  const auto out = fresh_output_dir("banana_own_openings");
+  const auto r = run_screendem({"run", write_config("banana_own_openings", config), "--out",
+                                out.string(), "--quiet", "--set", "simulation.end_time=0.8",
+                                "--set", "feed.inlet_length=0.09", "--set", "analysis.interval=1"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_exact_balance_at_every_sample(out);
+  const auto events = read_csv(out / "results" / "events.csv");
+  const auto kinds = read_csv_text(out / "results" / "events.csv", "kind");
+  int largest_through = 0, smaller_on_first = 0, smaller_on_last = 0;
+  for (std::size_t e = 0; e < kinds.size(); ++e) {
+    if (kinds[e] != "underflow") continue;
+    const double x = events.at("x_m")[e];
+    if (events.at("class")[e] == 2) {  // 7.5 mm
+      ++largest_through;
+      EXPECT_GT(x, 0.03 - 0.0075) << "a 7.5 mm grain through the first panel's 6 mm openings";
+      EXPECT_LT(x, 0.06 + 0.0075) << "a 7.5 mm grain through the last panel's 6 mm openings";
+    } else {
+      smaller_on_first += x < 0.03;
+      smaller_on_last += x > 0.06;
+    }
+  }
+  EXPECT_GT(largest_through, 0);
+  EXPECT_GT(smaller_on_first, 0);
+  EXPECT_GT(smaller_on_last, 0);
 }
 
 // A later panel steeper than the one before (a ridge), a length beside the panels and a panel

@@ -233,11 +233,7 @@ INSTANTIATE_TEST_SUITE_P(Impacts, HertzOblique, ::testing::Values(0.3, 3.0),
 TEST(HertzScreen, SievesWithTheExactBalanceAndNothingTooLargePasses) {
   const auto out = run_config("hertz_section", "validation/hertz_section.toml",
                               {"simulation.end_time=1.2", "analysis.steady_state=0.6"});
-  const auto b = read_csv(out / "results" / "mass_balance.csv");
-  for (std::size_t i = 0; i < b.at("t_s").size(); ++i)
-    ASSERT_EQ(b.at("fed")[i],
-              b.at("on_deck")[i] + b.at("underflow")[i] + b.at("overflow")[i] + b.at("escaped")[i])
-        << "sample " << i;
+  const auto b = expect_exact_balance_at_every_sample(out);
   EXPECT_EQ(b.at("escaped").back(), 0);
   const auto events = read_csv(out / "results" / "events.csv");
   const auto kinds = read_csv_text(out / "results" / "events.csv", "kind");

@@ -148,12 +148,8 @@ TEST(MultiDeck, EveryDeckKeepsAnExactMassBalanceAndTheProductsAddUpToTheFeed) {
       decks[0]["mass_overflow_kg"].get<double>() + decks[1]["mass_overflow_kg"].get<double>();
   EXPECT_NEAR(summary["mass_overflow_kg"].get<double>(), overflow, 1e-12);
   // and the machine's balance at every step (analysis.interval = 1)
-  const auto b = read_csv(out / "results" / "mass_balance.csv");
+  const auto b = expect_exact_balance_at_every_sample(out);
   ASSERT_GT(b.at("t_s").size(), 1000u);
-  for (std::size_t i = 0; i < b.at("t_s").size(); ++i)
-    ASSERT_EQ(b.at("fed")[i],
-              b.at("on_deck")[i] + b.at("underflow")[i] + b.at("overflow")[i] + b.at("escaped")[i])
-        << "step " << i + 1;
   // the products: both overflows and the fines, which with what is on the decks make the feed
   const auto products = read_csv(out / "results" / "products.csv");
   const auto names = read_csv_text(out / "results" / "products.csv", "product");

@@ -15,10 +15,10 @@
 namespace screendem::testing {
 namespace {
 
-// The spheres of a run's trace that stayed in free fall from t = 0 (v = v0 + g t, no sideways
-// velocity) until they left it, and all of them.
-std::pair<int, int> untouched_of(const std::string& config, const std::string& name,
-                                 const std::vector<std::string>& sets = {}) {
+// Whether each sphere of a run's trace (by id) stayed in free fall from t = 0 (v = v0 + g t, no
+// sideways velocity) until it left it.
+std::map<double, bool> free_fall_of(const std::string& config, const std::string& name,
+                                    const std::vector<std::string>& sets = {}) {
   const auto out = run_config(name, config, sets);
   const auto trace = read_csv(out / "trace.csv");
   std::map<double, bool> free_fall;  // by id
@@ -30,6 +30,13 @@ std::pair<int, int> untouched_of(const std::string& config, const std::string& n
     auto [at, fresh] = free_fall.insert({trace.at("id")[k], falling});
     if (!fresh) at->second = at->second && falling;
   }
+  return free_fall;
+}
+
+// The spheres that stayed in free fall, and all of them.
+std::pair<int, int> untouched_of(const std::string& config, const std::string& name,
+                                 const std::vector<std::string>& sets = {}) {
+  const std::map<double, bool> free_fall = free_fall_of(config, name, sets);
   int untouched = 0;
   for (const auto& [id, yes] : free_fall) untouched += yes;
   return {untouched, static_cast<int>(free_fall.size())};
@@ -52,6 +59,17 @@ TEST(Gaudin, UntouchedPassageOfASlottedPanelBothWays) {
                    {"screen.slots=\"across_flow\"", "screen.width=0.384"});
   ASSERT_EQ(all_across, 900);
   EXPECT_EQ(across, 200);
+}
+
+// A deck of two panels, the second with a mesh of its own (13 mm openings, 2 mm square wires,
+// pitch 15 mm, beside the deck's 10 mm between round wires): each panel passes by its own openings.
+TEST(Gaudin, UntouchedPassageOnEachPanelByItsOwnMesh) {
+  const std::map<double, bool> free_fall = free_fall_of("validation/G_panels.toml", "G_panels");
+  ASSERT_EQ(free_fall.size(), 1800u);
+  int untouched[2] = {0, 0}, seen = 0;  // the first lattice's 900 ids come first
+  for (const auto& [id, yes] : free_fall) untouched[seen++ < 900 ? 0 : 1] += yes;
+  EXPECT_EQ(untouched[0], 100);  // ((10 - 6) / 12)^2 = 1/9
+  EXPECT_EQ(untouched[1], 196);  // ((13 - 6) / 15)^2 = 49/225
 }
 
 }  // namespace
