@@ -171,14 +171,14 @@ std::vector<std::byte> Communicator::exchange(
 void Communicator::swap_with_neighbours(const std::vector<std::byte>& to_lower,
                                         const std::vector<std::byte>& to_upper,
                                         std::vector<std::byte>& from_lower,
-                                        std::vector<std::byte>& from_upper) const {
+                                        std::vector<std::byte>& from_upper, bool around) const {
   if (single_rank()) {  // no neighbours
     from_lower.clear();
     from_upper.clear();
     return;
   }
-  const int lower = rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL;
-  const int upper = rank_ + 1 < size_ ? rank_ + 1 : MPI_PROC_NULL;
+  const int lower = rank_ > 0 ? rank_ - 1 : around ? size_ - 1 : MPI_PROC_NULL;
+  const int upper = rank_ + 1 < size_ ? rank_ + 1 : around ? 0 : MPI_PROC_NULL;
   // sizes first, then the data
   int send_sizes[2] = {byte_count(to_lower.size()), byte_count(to_upper.size())};
   int receive_sizes[2] = {0, 0};

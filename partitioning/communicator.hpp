@@ -47,13 +47,15 @@ class Communicator {
   std::vector<std::byte> gather(const std::vector<std::byte>& mine) const;
   // outgoing[r] goes to rank r; returns what each rank sent here, concatenated in rank order.
   std::vector<std::byte> exchange(const std::vector<std::vector<std::byte>>& outgoing) const;
-  // Sends to the lower and upper neighbour (rank - 1, rank + 1; none at the ends) and receives
-  // from them in the same call, into from_lower and from_upper (resized; their capacity is reused,
-  // so a call every step does not allocate once the messages have their size).
+  // Sends to the lower and upper neighbour (rank - 1, rank + 1; none at the ends, or with around
+  // the ends' each other's: a periodic x, the last rank below rank 0) and receives from them in
+  // the same call, into from_lower and from_upper (resized; their capacity is reused, so a call
+  // every step does not allocate once the messages have their size). On two ranks around, both
+  // neighbours are the other rank: its to_upper arrives in from_lower, its to_lower in from_upper.
   void swap_with_neighbours(const std::vector<std::byte>& to_lower,
                             const std::vector<std::byte>& to_upper,
-                            std::vector<std::byte>& from_lower,
-                            std::vector<std::byte>& from_upper) const;
+                            std::vector<std::byte>& from_lower, std::vector<std::byte>& from_upper,
+                            bool around = false) const;
   // Rank 0's bytes on every rank.
   void broadcast(std::vector<std::byte>& bytes) const;
 

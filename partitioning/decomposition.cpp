@@ -18,8 +18,9 @@ struct GhostRecord {
 
 }  // namespace
 
-Decomposition::Decomposition(Slabs slabs, double ghost_width, Communicator comm)
-    : comm_(comm), slabs_(std::move(slabs)), ghost_width_(ghost_width) {}
+Decomposition::Decomposition(Slabs slabs, double ghost_width, Communicator comm,
+                             std::optional<std::array<double, 2>> periodic_x)
+    : comm_(comm), slabs_(std::move(slabs)), ghost_width_(ghost_width), periodic_x_(periodic_x) {}
 
 void Decomposition::migrate(ParticleStore& p, ContactHistory& history,
                             const std::vector<double>& rank_x) {
@@ -56,7 +57,15 @@ void Decomposition::migrate(ParticleStore& p, ContactHistory& history,
 }
 
 void Decomposition::gather_ghosts(ParticleStore& p) {
-  const double lower = slab_lower(), upper = slab_upper();
+  // the slab's faces (the outer slabs' are open, or with a periodic x the box's faces, across
+  // which the other end's slab is the neighbour)
+  const bool first = rank() == 0, last = rank() + 1 == ranks(), around = periodic_x_.has_value();
+  const double lower = first && around ? (*periodic_x_)[0] : slab_lower();
+  const double upper = last && around ? (*periodic_x_)[1] : slab_upper();
+  const bool has_lower = !first || around, has_upper = !last || around;
+  // on two ranks around a periodic x both neighbours are the other rank: a particle near both
+  // faces goes once (the pairs' minimum image finds it across either)
+  const bool one_neighbour = around && ranks() == 2;
   send_lower_.clear();
   send_upper_.clear();
   to_lower_.clear();
@@ -64,16 +73,18 @@ void Decomposition::gather_ghosts(ParticleStore& p) {
   for (std::size_t i = p.first_owned; i < p.size(); ++i) {
     const GhostRecord g{p.id[i], p.contact_mass[i] > 0.0 ? p.contact_mass[i] : p.mass[i], p.view[i],
                         p.material[i]};
-    if (rank() > 0 && p.x[i] < lower + ghost_width_) {
+    const bool to_lower = has_lower && p.x[i] < lower + ghost_width_;
+    if (to_lower) {
       send_lower_.push_back(static_cast<std::uint32_t>(i));
       append_bytes(to_lower_, g);
     }
-    if (rank() + 1 < ranks() && p.x[i] >= upper - ghost_width_) {
+    if (has_upper && p.x[i] >= upper - ghost_width_ && !(one_neighbour && to_lower)) {
       send_upper_.push_back(static_cast<std::uint32_t>(i));
       append_bytes(to_upper_, g);
     }
   }
-  comm_.swap_with_neighbours(to_lower_, to_upper_, from_lower_bytes_, from_upper_bytes_);
+  comm_.swap_with_neighbours(to_lower_, to_upper_, from_lower_bytes_, from_upper_bytes_,
+                             periodic_x_.has_value());
   const auto& from_lower = from_lower_bytes_;
   const auto& from_upper = from_upper_bytes_;
   from_lower_ = from_lower.size() / sizeof(GhostRecord);
@@ -102,7 +113,8 @@ void Decomposition::refresh_ghosts(ParticleStore& p) {
     std::memcpy(&to_lower_[k * sizeof(PartnerView)], &p.view[send_lower_[k]], sizeof(PartnerView));
   for (std::size_t k = 0; k < send_upper_.size(); ++k)
     std::memcpy(&to_upper_[k * sizeof(PartnerView)], &p.view[send_upper_[k]], sizeof(PartnerView));
-  comm_.swap_with_neighbours(to_lower_, to_upper_, from_lower_bytes_, from_upper_bytes_);
+  comm_.swap_with_neighbours(to_lower_, to_upper_, from_lower_bytes_, from_upper_bytes_,
+                             periodic_x_.has_value());
   const auto& from_lower = from_lower_bytes_;
   const auto& from_upper = from_upper_bytes_;
   // (no copy from an empty message: its data() may be null)

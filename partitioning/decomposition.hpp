@@ -6,7 +6,9 @@
 // Only the owned particles are integrated; a pair across a face is computed on both sides from the
 // same bits.
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "partitioning/communicator.hpp"
@@ -20,8 +22,11 @@ class Decomposition {
  public:
   // ghost_width: how far beyond a face a neighbour's particle can still meet one of ours (the
   // largest interaction range, largest diameter + skin, plus the reach of the largest clump,
-  // whose members may lie that far outside their owner's slab).
-  Decomposition(Slabs slabs, double ghost_width, Communicator comm);
+  // whose members may lie that far outside their owner's slab). periodic_x: the box's x faces
+  // when x is periodic; the first and the last slab are then neighbours across them (their
+  // ghosts keep their positions: the pairs' minimum image finds them, as on one rank).
+  Decomposition(Slabs slabs, double ghost_width, Communicator comm,
+                std::optional<std::array<double, 2>> periodic_x = std::nullopt);
 
   const Communicator& communicator() const { return comm_; }
   int rank() const { return comm_.rank(); }
@@ -47,6 +52,7 @@ class Decomposition {
   Communicator comm_;
   Slabs slabs_;
   double ghost_width_;
+  std::optional<std::array<double, 2>> periodic_x_;
   std::vector<std::uint32_t> send_lower_, send_upper_;  // owned particles others hold as ghosts
   std::size_t from_lower_ = 0, from_upper_ = 0;
   std::vector<std::byte> to_lower_, to_upper_, from_lower_bytes_, from_upper_bytes_;

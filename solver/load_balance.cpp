@@ -10,9 +10,6 @@
 namespace screendem {
 
 void Simulation::set_up_decomposition(double cutoff) {
-  if (scene_.periodic[0])
-    throw std::invalid_argument(
-        "a periodic x cannot be cut into slabs along x yet: run this scene on one rank");
   if (!scene_.canonical_order)
     throw std::invalid_argument(
         "simulation.canonical_order = false gives results that depend on the rank count: it runs "
@@ -42,8 +39,14 @@ void Simulation::set_up_decomposition(double cutoff) {
     cost[k] += scene_.screen ? (x >= -scene_.screen->feed_length && x <= scene_.screen->length) : 1;
   }
   split_ = partition(cost, comm_.size());
-  decomposition_.emplace(slabs_of(split_, first_cell_x_, cell_width_), cutoff + clump_reach_,
-                         comm_);
+  // a periodic x: the first and the last slab are neighbours (the slabs still start at the box's
+  // lower x face, and the particles are wrapped into the box before they migrate)
+  const std::optional<std::array<double, 2>> periodic_x =
+      scene_.periodic[0]
+          ? std::optional(std::array{scene_.domain_lower.x(), scene_.domain_upper.x()})
+          : std::nullopt;
+  decomposition_.emplace(slabs_of(split_, first_cell_x_, cell_width_), cutoff + clump_reach_, comm_,
+                         periodic_x);
 }
 
 std::vector<std::int64_t> Simulation::cell_costs() const {

@@ -55,6 +55,9 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
   }
   if (clumps_) wrap_bodies();
   if (decomposition_) {
+    // into the periodic box first, so that a particle that left it through a periodic face goes
+    // to the rank whose slab it is in now (search_.prepare wraps again: a no-op then)
+    search_.wrap_periodic(particles_);
     // a clump's members go where its centre of mass is
     rank_x_.resize(particles_.size());
     for (std::size_t i = 0; i < particles_.size(); ++i)

@@ -78,6 +78,9 @@ class NeighbourSearch {
   // The two halves of rebuild, for several ranks (ghosts arrive in between): wrap, sort by cell and
   // take the reference positions (no ghosts present) ...
   void prepare(ParticleStore& particles);
+  // Periodic coordinates into the box (prepare's first half; several ranks wrap before the
+  // particles migrate, so that each goes to the slab it is in).
+  void wrap_periodic(ParticleStore& particles) const;
   // Sorts by cell only: positions, views and reference positions keep their bits (a restart).
   void sort(ParticleStore& particles) { sort_by_cell(particles); }
   // ... then the lists of the owned particles, whose partners may be ghosts.
@@ -100,7 +103,6 @@ class NeighbourSearch {
   std::uint32_t cell_index(int cx, int cy, int cz) const {
     return static_cast<std::uint32_t>((cx * cells_[1] + cy) * cells_[2] + cz);
   }
-  void wrap_periodic(ParticleStore& particles) const;
   // Cells of every particle, and their indices in cell order (stable) into members; cell_start_
   // marks where each cell's run begins.
   void bucket_by_cell(const ParticleStore& particles, std::vector<std::uint32_t>& members);

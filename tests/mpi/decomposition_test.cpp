@@ -70,6 +70,12 @@ TEST(Communicator, TheVerbsOverTheWorld) {
   world.swap_with_neighbours(bytes_of({-me}), bytes_of({me}), from_lower, from_upper);
   EXPECT_EQ(ints_of(from_lower), me > 0 ? std::vector<int>{me - 1} : std::vector<int>{});
   EXPECT_EQ(ints_of(from_upper), me + 1 < ranks ? std::vector<int>{-(me + 1)} : std::vector<int>{});
+  // around (a periodic x): the ends are each other's neighbours; on two ranks the other rank is
+  // both, its to_upper arriving from below and its to_lower from above
+  world.swap_with_neighbours(bytes_of({-me}), bytes_of({me}), from_lower, from_upper, true);
+  const int below = (me + ranks - 1) % ranks, above = (me + 1) % ranks;
+  EXPECT_EQ(ints_of(from_lower), std::vector<int>{below});
+  EXPECT_EQ(ints_of(from_upper), std::vector<int>{-above});
 }
 
 // Two independent runs in one mpirun: the even and the odd ranks, each its own communicator.

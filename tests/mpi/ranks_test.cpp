@@ -172,15 +172,18 @@ TEST(Ranks, TooManyRanksForTheDeckIsRefused) {
 // ranks, for each pair: the same digest and results files as one rank run through to 0.6 s.
 void expect_restarts_equal(const std::string& name, const std::string& config,
                            const std::vector<std::pair<int, int>>& rank_pairs,
-                           const std::vector<std::string>& files = result_files) {
-  const auto whole = run_on(1, name + "_whole", config, {"simulation.end_time=0.6"});
+                           const std::vector<std::string>& files = result_files,
+                           const std::string& checkpoint_at = "0.3",
+                           const std::string& end = "0.6") {
+  const auto whole = run_on(1, name + "_whole", config, {"simulation.end_time=" + end});
   for (const auto& [before, after] : rank_pairs) {
     const std::string run = name + "_" + std::to_string(before) + "_" + std::to_string(after);
-    const auto first = run_on(before, run + "_first", config, {"simulation.end_time=0.3"});
+    const auto first =
+        run_on(before, run + "_first", config, {"simulation.end_time=" + checkpoint_at});
     const auto out = fresh_output_dir(run);
     const auto r = run_screendem_ranks(
         after, {"run", config_path(config), "--out", out.string(), "--quiet", "--set",
-                "simulation.end_time=0.6", "--restart", (first / "checkpoint.h5").string()});
+                "simulation.end_time=" + end, "--restart", (first / "checkpoint.h5").string()});
     ASSERT_EQ(r.exit_code, 0) << r.output;
     SCOPED_TRACE(run);
     EXPECT_EQ(digest(out), digest(whole));
@@ -216,6 +219,22 @@ TEST(Ranks, RestartWithLiquidBridgesContinuesBitForBitOnAnotherRankCount) {
 // pair meets by its own law after a restart too
 TEST(Ranks, RestartWithTwoMaterialsContinuesBitForBitOnAnotherRankCount) {
   expect_restarts_equal("mixed_restart", "validation/mixed_pile.toml", {{1, 2}}, {});
+}
+
+// a periodic x cut into slabs: the first and the last slab are each other's neighbours across the
+// box's faces (on two ranks the other rank is both neighbours), and particles that leave through a
+// periodic face go to the slab they are in then; the final states byte for byte too. Thrown at
+// 0.6 m/s against the floor's friction the bed slides about 3 cm in the 5.3 cm box, so most
+// spheres cross the face x = 0.0528 m (the lattice's last column starts 2.2 mm before it).
+TEST(Ranks, APeriodicXGivesTheSameBitsOnOneToFourRanks) {
+  const auto four = expect_same_at({2, 3, 4}, "periodic_bed", "validation/periodic_bed.toml", {},
+                                   {"final_state.csv"});
+  EXPECT_EQ(read_csv(four / "final_state.csv").at("id").size(), 432u);
+}
+
+TEST(Ranks, RestartWithAPeriodicXContinuesBitForBitOnAnotherRankCount) {
+  expect_restarts_equal("periodic_restart", "validation/periodic_bed.toml", {{1, 2}, {3, 2}},
+                        {"final_state.csv"}, "0.04", "0.08");
 }
 
 TEST(Ranks, ANumericalFailureOnOneRankStopsEveryRankWithExit3) {
