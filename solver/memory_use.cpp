@@ -22,7 +22,8 @@ std::vector<ArrayBytes> Simulation::memory_use() const {
        allocated_bytes(p.radius, p.mass, p.inv_mass, p.inv_inertia, p.wall_damping,
                        p.contact_mass)},
       {"particles: springs against walls", allocated_bytes(p.wall_shear)},
-      {"particles: springs against the deck", allocated_bytes(p.deck_key, p.deck_shear)},
+      {"particles: springs against the deck",
+       allocated_bytes(p.deck_key, p.deck_shear, p.deck_held)},
       {"particles: partner view", allocated_bytes(p.view)},
   };
   // the rest of the store (ids, material, body, size class, deck, screen times, and any array

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 
@@ -408,18 +409,23 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
   }
 }
 
-// After every deck's contacts of particle i: the springs of the contacts that ended are freed.
+// After every deck's contacts of particle i: the springs of the contacts that ended are freed, and
+// the slots used this step are the ones it holds.
 template <bool Friction>
 inline void release_unused_deck_slots(std::uint32_t i, std::uint32_t slots, ParticleStore& p,
                                       std::uint32_t used) {
   if constexpr (Friction) {
-    std::int32_t* keys = &p.deck_key[i * slots];
-    double* springs = &p.deck_shear[3 * i * slots];
-    for (std::uint32_t q = 0; q < slots; ++q)
-      if (!(used >> q & 1u) && keys[q] != 0) {
+    std::uint32_t& held = p.deck_held[i];
+    if (std::uint32_t ended = held & ~used; ended != 0) {
+      std::int32_t* keys = &p.deck_key[i * slots];
+      double* springs = &p.deck_shear[3 * i * slots];
+      for (; ended != 0; ended &= ended - 1) {
+        const int q = std::countr_zero(ended);
         keys[q] = 0;
         springs[3 * q] = springs[3 * q + 1] = springs[3 * q + 2] = 0.0;
       }
+    }
+    held = used;
   }
 }
 

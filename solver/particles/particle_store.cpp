@@ -34,6 +34,7 @@ void for_each_strided(Store& s, Fn&& fn) {
   fn(s.wall_shear, 3 * s.walls);
   fn(s.deck_key, s.deck_slots);
   fn(s.deck_shear, 3 * s.deck_slots);
+  fn(s.deck_held, std::size_t{s.deck_slots > 0 ? 1u : 0u});
 }
 
 }  // namespace

@@ -59,6 +59,9 @@ struct ParticleStore {
   // springs against the deck's wires: deck_slots per particle, key 0 = free (deck_contact.hpp)
   HotVector<std::int32_t> deck_key;
   HotVector<double> deck_shear;  // 3 per slot, m
+  // bit q: deck slot q holds a contact (its key is not 0); one per particle where deck_slots > 0,
+  // so that a particle whose slots are all free frees none without reading its keys
+  HotVector<std::uint32_t> deck_held;
   std::size_t deck_slots = 0;
 
   HotVector<PartnerView> view;  // one per particle, see PartnerView
