@@ -85,13 +85,16 @@ void read_vibration(TomlReader& v, ScreenSpec& d) {
   }
 }
 
+// A banana panel's default for one of its openings' keys: its deck's value (none for the deck).
+std::optional<double> deck_default(const Openings* deck, double Openings::*key) {
+  return deck ? std::optional(deck->*key) : std::nullopt;
+}
+
 // The wire meshes: wire diameter and shape, and the aperture or the pitch; a banana panel's keys
 // default to its deck's (deck), the deck's are required.
 void read_wires(TomlReader& r, Openings& o, const Openings* deck = nullptr) {
-  auto or_deck = [&](double Openings::*key) {
-    return deck ? std::optional(deck->*key) : std::nullopt;
-  };
-  o.wire_diameter = r.number("wire_diameter", or_deck(&Openings::wire_diameter), positive, "> 0 m");
+  o.wire_diameter =
+      r.number("wire_diameter", deck_default(deck, &Openings::wire_diameter), positive, "> 0 m");
   // the mesh is given by its clear aperture, or by its pitch (aperture = pitch - wire diameter)
   std::optional<double> pitch_given;
   if (r.has("pitch")) {
@@ -101,10 +104,10 @@ void read_wires(TomlReader& r, Openings& o, const Openings* deck = nullptr) {
              fmt::format("is {:g} m, thicker than the pitch {:g} m; allowed: less than the pitch",
                          o.wire_diameter, *pitch_given));
   }
-  o.aperture = r.number(
-      "aperture",
-      pitch_given ? std::optional(*pitch_given - o.wire_diameter) : or_deck(&Openings::aperture),
-      positive, "> 0 m (clear opening)");
+  o.aperture = r.number("aperture",
+                        pitch_given ? std::optional(*pitch_given - o.wire_diameter)
+                                    : deck_default(deck, &Openings::aperture),
+                        positive, "> 0 m (clear opening)");
   if (pitch_given && std::fabs(o.aperture + o.wire_diameter - *pitch_given) > 1e-9 * *pitch_given)
     r.fail("pitch", fmt::format("is {:g} m, but aperture + wire_diameter = {:g} m; give two of the "
                                 "three",
@@ -119,19 +122,16 @@ void read_wires(TomlReader& r, Openings& o, const Openings* deck = nullptr) {
 // A slotted panel's openings: slots of aperture x slot_length between side and cross bars (a
 // banana panel's keys default to its deck's, the deck's are required).
 void read_slots(TomlReader& r, Openings& o, const Openings* deck = nullptr) {
-  auto or_deck = [&](double Openings::*key) {
-    return deck ? std::optional(deck->*key) : std::nullopt;
-  };
   o.wire_diameter = 0.0;
-  o.aperture = r.number("aperture", or_deck(&Openings::aperture), positive,
+  o.aperture = r.number("aperture", deck_default(deck, &Openings::aperture), positive,
                         "> 0 m (the slots' clear width)");
   o.slot_length = r.number(
-      "slot_length", or_deck(&Openings::slot_length),
+      "slot_length", deck_default(deck, &Openings::slot_length),
       [&](double l) { return l >= o.aperture && std::isfinite(l); },
       fmt::format(">= aperture = {:g} m (the slots' clear length)", o.aperture));
-  o.side_bar = r.number("side_bar", or_deck(&Openings::side_bar), positive,
+  o.side_bar = r.number("side_bar", deck_default(deck, &Openings::side_bar), positive,
                         "> 0 m (the bar between slots side by side)");
-  o.cross_bar = r.number("cross_bar", or_deck(&Openings::cross_bar), positive,
+  o.cross_bar = r.number("cross_bar", deck_default(deck, &Openings::cross_bar), positive,
                          "> 0 m (the bar between slots end to end)");
 }
 
