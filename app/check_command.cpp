@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 
 #include "app/commands.hpp"
 #include "app/scene_estimate.hpp"
@@ -17,14 +19,38 @@ namespace screendem {
 
 namespace {
 
+// Where along a rocking deck particles lift off: the stretch whose throw number exceeds 1, its
+// ends interpolated between the points (none if it is 1 or less everywhere).
+std::optional<std::array<double, 2>> lift_off_stretch(
+    const std::vector<SceneEstimate::AlongDeck>& along) {
+  std::optional<std::array<double, 2>> stretch;
+  auto crossing = [&](std::size_t k) {  // where the throw number is 1 between points k and k + 1
+    const double a = along[k].model.throw_number - 1.0, b = along[k + 1].model.throw_number - 1.0;
+    return along[k].x + (along[k + 1].x - along[k].x) * a / (a - b);
+  };
+  for (std::size_t k = 0; k < along.size(); ++k) {
+    if (!(along[k].model.throw_number > 1.0)) continue;
+    const double from = k > 0 ? crossing(k - 1) : along[k].x;
+    std::size_t last = k;
+    while (last + 1 < along.size() && along[last + 1].model.throw_number > 1.0) ++last;
+    const double to = last + 1 < along.size() ? crossing(last) : along[last].x;
+    if (!stretch) stretch = std::array{from, to};
+    (*stretch)[1] = to;
+    k = last;
+  }
+  return stretch;
+}
+
 // The deck's motion and what a point mass does on it: the closed-form throw theory for a linear
 // stroke, and the integrated point-mass model for any stroke.
 void print_deck_motion(const Scene& scene, const SceneEstimate& estimate) {
   const HarmonicMotion& m = scene.screen->motion;
   const std::optional<ThrowTheory>& theory = estimate.theory;
   const std::optional<PointMassTransport>& point_mass = estimate.point_mass;
+  const Rocking& rocking = scene.screen->rocking;
   if (!m.moves()) {
-    std::printf("deck motion:           none (at rest)\n");
+    std::printf("deck motion:           %s\n",
+                rocking.moves() ? "no stroke, the rocking below" : "none (at rest)");
   } else if (m.lowest_frequency() == m.highest_frequency()) {
     std::printf("deck motion:           %s, %g Hz\n", scene.screen->motion_kind.c_str(),
                 m.lowest_frequency());
@@ -33,10 +59,17 @@ void print_deck_motion(const Scene& scene, const SceneEstimate& estimate) {
                 scene.screen->motion_kind.c_str(), m.harmonics.size(), m.lowest_frequency(),
                 m.highest_frequency());
   }
+  if (rocking.moves())
+    std::printf(
+        "rocking:               %g deg at %g Hz, phase %g deg, about y through x = %g m, "
+        "z = %g m\n",
+        rocking.amplitude * 180.0 / std::numbers::pi, rocking.frequency,
+        rocking.phase * 180.0 / std::numbers::pi, rocking.pivot_x, rocking.pivot_z);
   if (point_mass)
     std::printf("peak normal accel.:    %.3f g, %s\n", point_mass->peak_normal_acceleration_g,
-                estimate.panels.empty() ? "the same all along the deck (a rigid translation)"
-                                        : "on the first panel (each panel's throw below)");
+                rocking.moves()           ? "at the mesh's middle (along the deck below)"
+                : estimate.panels.empty() ? "the same all along the deck (a rigid translation)"
+                                          : "on the first panel (each panel's throw below)");
   if (theory) {
     std::printf("throw number K_v:      %.4f\n", theory->throw_number);
     if (theory->throw_number > 1.0) {
@@ -56,7 +89,10 @@ void print_deck_motion(const Scene& scene, const SceneEstimate& estimate) {
                 point_mass->throw_number);
     if (std::isfinite(point_mass->lift_off_phase_deg))
       std::printf("lift-off phase:        %.2f deg of the %g Hz period, resting from t = 0\n",
-                  point_mass->lift_off_phase_deg, m.lowest_frequency());
+                  point_mass->lift_off_phase_deg,
+                  !rocking.moves() ? m.lowest_frequency()
+                  : m.moves()      ? std::min(m.lowest_frequency(), rocking.frequency)
+                                   : rocking.frequency);
     else
       std::printf("lift-off:              none: particles stay on the deck\n");
   }
@@ -65,6 +101,21 @@ void print_deck_motion(const Scene& scene, const SceneEstimate& estimate) {
         "point-mass transport:  %.4f m/s along the deck, %.4f across (integrated, no sliding, "
         "plastic landing; %.2f flights per period)\n",
         point_mass->transport_velocity, point_mass->cross_velocity, point_mass->flights_per_period);
+  if (!estimate.along_deck.empty()) {
+    std::printf(
+        "along the deck:        x (m), peak normal accel. (g), throw number, point-mass "
+        "transport (m/s)\n");
+    for (const SceneEstimate::AlongDeck& a : estimate.along_deck)
+      std::printf("                      %8.3f %8.3f %8.4f %9.4f\n", a.x,
+                  a.model.peak_normal_acceleration_g, a.model.throw_number,
+                  a.model.transport_velocity);
+    const std::optional<std::array<double, 2>> lift = lift_off_stretch(estimate.along_deck);
+    if (lift)
+      std::printf("lift-off:              from x = %.3f to %.3f m (throw number > 1)\n", (*lift)[0],
+                  (*lift)[1]);
+    else
+      std::printf("lift-off:              nowhere along the deck (throw number <= 1)\n");
+  }
   for (std::size_t k = 0; k < estimate.panels.size(); ++k) {
     const PanelSpec& panel = scene.screen->panels[k];
     const PointMassTransport& t = estimate.panels[k];
@@ -245,6 +296,22 @@ int check_command(const CheckOptions& options) {
            {"wire_diameter_m", scene.screen->of_panel(k).wire_diameter},
            {"throw_number", estimate.panels[k].throw_number},
            {"point_mass_transport_velocity_m_s", estimate.panels[k].transport_velocity}});
+    if (scene.screen && scene.screen->rocking.moves()) {
+      const Rocking& r = scene.screen->rocking;
+      j["rocking"] = {{"angle_deg", r.amplitude * 180.0 / std::numbers::pi},
+                      {"frequency_hz", r.frequency},
+                      {"phase_deg", r.phase * 180.0 / std::numbers::pi},
+                      {"pivot_x_m", r.pivot_x},
+                      {"pivot_z_m", r.pivot_z}};
+      for (const SceneEstimate::AlongDeck& a : estimate.along_deck)
+        j["along_deck"].push_back(
+            {{"x_m", a.x},
+             {"peak_normal_acceleration_g", a.model.peak_normal_acceleration_g},
+             {"throw_number", a.model.throw_number},
+             {"point_mass_transport_velocity_m_s", a.model.transport_velocity}});
+      if (const auto lift = lift_off_stretch(estimate.along_deck))
+        j["lift_off_from_x_m"] = (*lift)[0], j["lift_off_to_x_m"] = (*lift)[1];
+    }
     if (point_mass) {
       j["peak_normal_acceleration_g"] = point_mass->peak_normal_acceleration_g;
       j["point_mass_transport_velocity_m_s"] = point_mass->transport_velocity;

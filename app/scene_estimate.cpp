@@ -13,8 +13,22 @@ SceneEstimate estimate_scene(const Scene& scene, const TimeStepReport& plan) {
   if (scene.screen) {
     const ScreenSpec& screen = *scene.screen;
     e.theory = throw_theory(screen, scene.gravity.norm());
-    if (screen.motion.moves())
-      e.point_mass = point_mass_transport(screen.motion, screen.deck_gravity(scene.gravity));
+    const Eigen::Vector3d gravity = screen.deck_gravity(scene.gravity);
+    if (screen.rocking.moves()) {
+      const DeckPath path = screen.path();
+      const PanelFrame& first = path.panels.front();
+      constexpr int points = 10;
+      const double from = -screen.feed_length, to = first.length;
+      for (int k = 0; k <= points; ++k) {
+        const double x = from + (to - from) * k / points;
+        e.along_deck.push_back(
+            {x, point_mass_transport(screen.motion, screen.rocking, x, 0.0, gravity)});
+      }
+      e.point_mass = point_mass_transport(
+          screen.motion, screen.rocking, 0.5 * std::min(first.length, screen.length), 0.0, gravity);
+    } else if (screen.motion.moves()) {
+      e.point_mass = point_mass_transport(screen.motion, gravity);
+    }
     if (screen.motion.moves() && screen.panels.size() > 1)
       for (const PanelFrame& f : screen.path().panels) {
         HarmonicMotion seen = screen.motion;

@@ -19,6 +19,13 @@ struct SceneEstimate {
   std::optional<PointMassTransport> point_mass;
   // a banana deck: the point-mass model on each panel (the stroke and gravity in its frame)
   std::vector<PointMassTransport> panels;
+  // a rocking deck: the point-mass model at points x along the first panel (feed plate to its
+  // end), since the stroke varies along the deck; point_mass is the one at the mesh's middle
+  struct AlongDeck {
+    double x = 0.0;
+    PointMassTransport model;
+  };
+  std::vector<AlongDeck> along_deck;
   double feed_per_second = 0.0;  // particles fed per second
   double expected_holdup = 0.0;  // particles on the deck at steady state
   double particles = 0.0;        // at the start plus the expected hold-up

@@ -42,9 +42,11 @@ void refuse_meaningless_steps(const LoadedScene& loaded, const std::string& conf
         fmt::format("{} would take {:.3g} steps to simulation.end_time = {:g} s; allowed: at most "
                     "{:g} steps",
                     source, scene.end_time / step.time_step, scene.end_time, most_steps));
-  if (scene.screen && scene.screen->motion.moves()) {
+  if (scene.screen && scene.screen->moves()) {
     constexpr double fewest_per_period = 20.0;
-    const double frequency = scene.screen->motion.highest_frequency();
+    const double frequency =
+        std::max(scene.screen->motion.highest_frequency(),
+                 scene.screen->rocking.moves() ? scene.screen->rocking.frequency : 0.0);
     const double per_period = 1.0 / (frequency * step.time_step);
     if (per_period < fewest_per_period)
       throw ConfigError(fmt::format(

@@ -17,11 +17,12 @@ constexpr std::int64_t max_size_bins = 200;
 const auto non_negative = [](double v) { return v >= 0.0 && std::isfinite(v); };
 
 // Room around the deck: thrown or falling particles stay inside the cells' box.
-double deck_margin(const Scene& s) {
+// below: how far the lowest deck reaches under the top deck (a rocking moves it farthest)
+double deck_margin(const Scene& s, double below) {
   double largest = 0.0;
   if (s.feed)
     for (const auto& c : s.feed->classes) largest = std::max(largest, c.largest);
-  return std::max(0.05, 2.0 * (largest + s.screen->motion.reach()));
+  return std::max(0.05, 2.0 * (largest + s.screen->motion_reach(below)));
 }
 
 constexpr double degree = std::numbers::pi / 180.0;
@@ -83,6 +84,32 @@ void read_vibration(TomlReader& v, ScreenSpec& d) {
       h.finish();
     }
   }
+}
+
+// [screen.vibration.rocking]: a rotation of the deck about a y-parallel axis through the pivot
+// (x, z of the deck frame at rest), on top of the stroke; its frequency is the stroke's by default
+// where the stroke has one.
+void read_rocking(TomlReader& k, ScreenSpec& d) {
+  Rocking& r = d.rocking;
+  r.amplitude = k.number(
+                    "angle_deg", std::nullopt, [](double a) { return a > 0.0 && a <= 10.0; },
+                    "0 < degrees <= 10 (the angle's amplitude; a positive angle turns the deck's "
+                    "discharge end down)") *
+                degree;
+  const double stroke = d.motion.highest_frequency();
+  const bool one_frequency = stroke > 0.0 && d.motion.lowest_frequency() == stroke;
+  r.frequency =
+      k.number("frequency", one_frequency ? std::optional(stroke) : std::nullopt, positive,
+               "> 0 Hz; by default the stroke's, where the stroke moves at one frequency");
+  r.phase = k.number(
+                "phase_deg", 0.0, [](double p) { return std::isfinite(p); }, "finite degrees") *
+            degree;
+  r.pivot_x = k.number(
+      "pivot_x", std::nullopt, [](double x) { return std::isfinite(x); },
+      "finite m (the axis's x in the deck frame at rest, from the mesh's start)");
+  r.pivot_z = k.number(
+      "pivot_z", std::nullopt, [](double z) { return std::isfinite(z); },
+      "finite m (the axis's height above the deck, normal to it; below it is negative)");
 }
 
 // A banana panel's default for one of its openings' keys: its deck's value (none for the deck).
@@ -294,6 +321,11 @@ void read_screen(TomlReader& r, Scene& s) {
   {
     TomlReader v(r.table("vibration"), "screen.vibration", r.file());
     read_vibration(v, d);
+    if (v.has("rocking")) {
+      TomlReader k(v.table("rocking"), "screen.vibration.rocking", v.file());
+      read_rocking(k, d);
+      k.finish();
+    }
     v.finish();
   }
   r.finish();
@@ -448,7 +480,7 @@ void read_feed(TomlReader& r, Scene& s) {
            fmt::format("the largest diameter {:g} m does not fit in the width "
                        "{:g} m",
                        largest, d.width));
-  const double lowest = 0.5 * largest + d.highest_top() + d.motion.reach();
+  const double lowest = 0.5 * largest + d.highest_top() + d.motion_reach();
   if (f.drop_height <= lowest || f.drop_height + 1.5 * largest >= d.height)
     r.fail("drop_height",
            fmt::format("is {:g} m; the largest sphere must start clear of the vibrating deck and "
@@ -546,7 +578,6 @@ void read_analysis(TomlReader& r, Scene& s) {
 
 void derive_screen_domain(Scene& s) {
   const ScreenSpec& d = *s.screen;
-  const double margin = deck_margin(s);
   // a banana deck's later panels rise (or fall) in the first one's frame; a multi-deck screen's
   // lower decks lie below
   const std::vector<DeckPath> paths = deck_paths(d, s.lower_decks);
@@ -555,6 +586,7 @@ void derive_screen_domain(Scene& s) {
     x_end = std::max(x_end, paths[k].x_end());
     lowest = std::min(lowest, paths[k].lowest_z() - s.deck(k).largest_depth());
   }
+  const double margin = deck_margin(s, -lowest);
   s.domain_lower = {-d.feed_length - margin, 0.0, lowest - margin};
   s.domain_upper = {x_end + margin, d.width, paths[0].highest_z() + d.height};
   s.periodic = {false, d.periodic_width, false};

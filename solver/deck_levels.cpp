@@ -37,11 +37,14 @@ struct DeckStackColumns {
 // or has passed through it. Each deck's locate_on_panels is computed for every particle and the
 // particle's own is kept (cheaper than a pass per deck). Decks: the screen's count (1: a banana
 // screen, whose particles are all on the top deck: the deck bytes are not read); Panels: the
-// most of any deck (a deck with fewer has x_end = +inf past its last, so nothing is past those).
-template <int Decks, int Panels>
-bool track_on_decks(ParticleStore& p, const DeckStackColumns& columns, double t, double shift_x,
-                    double shift_z) {
+// most of any deck (a deck with fewer has x_end = +inf past its last, so nothing is past those);
+// Rocks: the deck rocks (each centre turned into the deck frame, DeckPose::to_deck).
+template <int Decks, int Panels, bool Rocks>
+[[gnu::noinline]] bool track_on_decks(ParticleStore& p, const DeckStackColumns& columns, double t,
+                                      const DeckPose& pose) {
   const DeckStackColumns c = columns;  // a local copy: no store in the loop can change it
+  const double shift_x = pose.shift_x, shift_z = pose.shift_z, px = pose.pivot_x, pz = pose.pivot_z,
+               cos_a = pose.cos_angle, sin_a = pose.sin_angle;
   int level_of_deck[Decks];
   for (int d = 0; d < Decks; ++d) level_of_deck[d] = c.level[d];
   const std::size_t first = p.first_owned, n = p.size();
@@ -52,7 +55,11 @@ bool track_on_decks(ParticleStore& p, const DeckStackColumns& columns, double t,
 #pragma omp simd reduction(| : off)
   for (std::size_t i = first; i < n; ++i) {
     const int level = Decks == 1 ? 0 : level_of[i];
-    const double xd = x[i] - shift_x, zd = z[i] - shift_z;
+    double xd = x[i] - shift_x, zd = z[i] - shift_z;
+    if constexpr (Rocks) {
+      const double rx = xd - px, rz = zd - pz;
+      xd = cos_a * rx - sin_a * rz + px, zd = sin_a * rx + cos_a * rz + pz;
+    }
     double s = 0.0, h = 0.0;
     bool out = false;  // past its deck's end or through it
     for (int d = 0; d < Decks; ++d) {
@@ -93,7 +100,7 @@ void Simulation::set_up_lower_decks(double max_radius, const ScreenLayout& top_l
   }
 }
 
-bool Simulation::track_deck_levels(double t, const Eigen::Vector3d& shift) {
+bool Simulation::track_deck_levels(double t, const DeckPose& pose) {
   auto& p = particles_;
   const int last = decks() - 1;
   passes_.clear();
@@ -111,20 +118,21 @@ bool Simulation::track_deck_levels(double t, const Eigen::Vector3d& shift) {
     panels = std::max(panels, c.count);
   }
   // some particle is past its deck's end or through it
-  const bool off = with_panel_count(panels, [&](auto most_panels) {
-    constexpr int count = decltype(most_panels)::value;
-    switch (last) {
-      case 0:
-        return track_on_decks<1, count>(p, columns, t, shift.x(), shift.z());
-      case 1:
-        return track_on_decks<2, count>(p, columns, t, shift.x(), shift.z());
-      case 2:
-        return track_on_decks<3, count>(p, columns, t, shift.x(), shift.z());
-      default:
-        static_assert(DeckStackColumns::most == 4);
-        return track_on_decks<4, count>(p, columns, t, shift.x(), shift.z());
-    }
-  });
+  auto track = [&](auto decks, auto most_panels, auto rocks) {
+    return track_on_decks<decltype(decks)::value, decltype(most_panels)::value,
+                          decltype(rocks)::value>(p, columns, t, pose);
+  };
+  auto on_decks = [&](auto decks) {
+    return with_panel_count(panels, [&](auto most_panels) {
+      return pose.rocks ? track(decks, most_panels, std::true_type{})
+                        : track(decks, most_panels, std::false_type{});
+    });
+  };
+  static_assert(DeckStackColumns::most == 4);
+  const bool off = last == 0   ? on_decks(std::integral_constant<int, 1>{})
+                   : last == 1 ? on_decks(std::integral_constant<int, 2>{})
+                   : last == 2 ? on_decks(std::integral_constant<int, 3>{})
+                               : on_decks(std::integral_constant<int, 4>{});
   if (!off) return false;
   bool leaves = false;
   // where particle i is past its deck: its end (overflow, or the fines through the last deck) or
@@ -132,7 +140,8 @@ bool Simulation::track_deck_levels(double t, const Eigen::Vector3d& shift) {
   auto through = [&](std::size_t i, double& x) {
     const int level = p.deck_level[i];
     const DeckPath& path = path_of_deck(level);
-    const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
+    double xd, zd;
+    pose.to_deck(p.x[i], p.z[i], xd, zd);
     const PanelFrame& f = path.frame_below(xd);
     if (xd > path.x_end()) {  // over this deck's discharge end
       leaves = true;
@@ -195,21 +204,22 @@ bool Simulation::track_deck_levels(double t, const Eigen::Vector3d& shift) {
   return leaves;
 }
 
-bool Simulation::leaves_its_deck(std::size_t i, const Eigen::Vector3d& shift) const {
+bool Simulation::leaves_its_deck(std::size_t i, const DeckPose& pose) const {
   const auto& p = particles_;
   const int level = p.deck_level[i];
   const DeckPath& path = path_of_deck(level);
-  const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
+  double xd, zd;
+  pose.to_deck(p.x[i], p.z[i], xd, zd);
   return xd > path.x_end() ||
          (level == decks() - 1 && path.passed(xd, zd, sink_depth_of_deck(level)));
 }
 
-void Simulation::classify_on_its_deck(std::size_t i, const Eigen::Vector3d& shift,
-                                      RemovalEvent& e) const {
+void Simulation::classify_on_its_deck(std::size_t i, const DeckPose& pose, RemovalEvent& e) const {
   const auto& p = particles_;
   const int level = p.deck_level[i];
   const DeckPath& path = path_of_deck(level);
-  const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
+  double xd, zd;
+  pose.to_deck(p.x[i], p.z[i], xd, zd);
   e.deck = static_cast<std::uint8_t>(level);
   e.x = path.frame_below(xd).path(xd, zd);
   if (level == decks() - 1 && path.passed(xd, zd, sink_depth_of_deck(level))) {
@@ -224,7 +234,7 @@ void Simulation::classify_on_its_deck(std::size_t i, const Eigen::Vector3d& shif
 
 void Simulation::sample_decks(double t) {
   const auto& p = particles_;
-  const Eigen::Vector3d shift = deck_motion_.displacement(t);
+  const DeckPose pose = deck_pose(t);
   const std::size_t n = owned();
   deck_sample_x_.resize(n), deck_sample_v_.resize(n), deck_sample_mass_.resize(n);
   deck_sample_class_.resize(n);
@@ -234,10 +244,12 @@ void Simulation::sample_decks(double t) {
     std::size_t count = 0;
     for (std::size_t i = p.first_owned; i < p.size(); ++i) {
       if (p.deck_level[i] != k) continue;
-      const double xd = p.x[i] - shift.x(), zd = p.z[i] - shift.z();
+      double xd, zd, vx = p.vx[i], vz = p.vz[i];
+      pose.to_deck(p.x[i], p.z[i], xd, zd);
+      if (pose.rocks) pose.turn_to_deck(vx, vz);  // along the deck as it is turned now
       const PanelFrame& panel = path.frame_below(xd);
       deck_sample_x_[count] = panel.path(xd, zd);
-      deck_sample_v_[count] = panel.from_frame({p.vx[i], p.vy[i], p.vz[i]}).x();
+      deck_sample_v_[count] = panel.from_frame({vx, p.vy[i], vz}).x();
       deck_sample_mass_[count] = p.mass[i];
       deck_sample_class_[count] = p.size_class[i];
       ++count;

@@ -88,7 +88,7 @@ RemovalEvent Simulation::removal_of(std::uint32_t i) const {
   e.residence = e.t - p.entry_time[i];  // NaN when it never crossed x = 0
   e.x = p.x[i];
   // a screen: underflow, overflow or escaped from the deck it is on, x along that deck
-  if (scene_.screen) classify_on_its_deck(i, deck_motion_.displacement(e.t), e);
+  if (scene_.screen) classify_on_its_deck(i, deck_pose(e.t), e);
   return e;
 }
 
@@ -119,12 +119,12 @@ void Simulation::update_neighbours(DriftCheck drift, const RemovalBox& removal) 
     keep_.resize(n - first_owned);
     for (std::size_t i = first_owned; i < n; ++i)
       keep_[i - first_owned] = inside_box(p.x[i], p.y[i], p.z[i], removal.lower, removal.upper);
-    if (scene_.screen && (!deck_path_.flat() || !lower_decks_.empty())) {
+    if (scene_.screen && decks_framed()) {
       // off the deck it is on where the box cannot see it: below a later panel of a banana deck,
-      // past a lower deck's end, the fines under the last deck
-      const Eigen::Vector3d shift = deck_motion_.displacement(time());
+      // past a lower deck's end, the fines under the last deck, off a rocking deck
+      const DeckPose pose = deck_pose(time());
       for (std::size_t i = first_owned; i < n; ++i)
-        if (leaves_its_deck(i, shift)) keep_[i - first_owned] = 0;
+        if (leaves_its_deck(i, pose)) keep_[i - first_owned] = 0;
     }
     // a clump with one member out goes out whole (its event is the first member out)
     for (const ClumpBody& b : bodies_) {

@@ -120,7 +120,12 @@ void Simulation::create_particles(const Scene& scene) {
 
 void Simulation::feed_particles() {
   const double t = time();
-  const Eigen::Vector3d shift = deck_motion_.displacement(t), u = deck_motion_.velocity(t);
+  // the inlet moves with the deck; a rocking deck's inlet as the deck's point under its middle
+  const DeckPose pose = deck_pose(t);
+  const double inlet_x = -scene_.screen->feed_length + 0.5 * scene_.feed->inlet_length,
+               inlet_z = scene_.feed->drop_height;
+  const Eigen::Vector3d shift = pose.displacement_of(inlet_x, inlet_z),
+                        u = pose.velocity_of(inlet_x, inlet_z);
   auto& p = particles_;
   near_inlet_.clear();
   const double from_z = feeder_->nearby_from_z() + shift.z();

@@ -101,7 +101,7 @@ KernelVariant choose_variant(const Scene& scene) {
   v.hertz = scene.particle_law.hertz();  // the pair kernel's, and the surfaces' common kind
   v.cohesion = scene.cohesion.active();
   v.screen = scene.screen.has_value();
-  v.moving_walls |= v.screen && scene.screen->motion.moves();
+  v.moving_walls |= v.screen && scene.screen->moves();
   return v;
 }
 

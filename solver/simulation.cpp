@@ -120,12 +120,14 @@ void Simulation::set_up_surface_laws() {
 void Simulation::set_up_screen(double skin, double max_radius) {
   const ScreenSpec& s = *scene_.screen;
   deck_motion_ = s.motion;
+  deck_rocking_ = s.rocking;
   deck_path_ = s.path();
   auto deck_wall = [&](Eigen::Vector3d point, Eigen::Vector3d normal) {
     PlaneWall w;
     w.point = point;
     w.normal = normal;
     w.motion = deck_motion_;
+    w.rocking = deck_rocking_;
     walls_.push_back(w);
   };
   deck_wall({-s.feed_length, 0, 0}, {1, 0, 0});  // the back wall of the feed end
@@ -153,6 +155,13 @@ void Simulation::set_up_screen(double skin, double max_radius) {
   layout.block_duration = scene_.analysis.block_duration;
   record_.emplace(layout);
   set_up_lower_decks(max_radius, layout);
+  // the farthest the rocking moves a point of any deck (below the top one by its sinks too)
+  double below = sink_depth_, x_end = 0.0;
+  for (int k = 0; k < decks(); ++k) {
+    below = std::max(below, sink_depth_of_deck(k) - path_of_deck(k).lowest_z());
+    x_end = std::max(x_end, path_of_deck(k).x_end());
+  }
+  rocking_reach_ = deck_rocking_.reach(s.farthest_from_pivot(2.0 * below, x_end));
   if (scene_.feed)
     feeder_.emplace(*scene_.feed, s, scene_.materials[scene_.feed->material].density, scene_.seed,
                     skin, scene_.shapes);
@@ -165,8 +174,8 @@ void Simulation::sample_screen() {
   for (std::size_t i = p.first_owned; i < p.size(); ++i) on_deck_mass += mass_units(p.mass[i]);
   balance_samples_.push_back({t, on_deck_count(), on_deck_mass, balance_});
   const std::size_t f = p.first_owned;
-  // a banana deck or several decks: where along the panels, and how fast along them
-  if (!deck_path_.flat() || !lower_decks_.empty()) return sample_decks(t);
+  // a banana deck, several decks or a rocking one: where along the panels, how fast along them
+  if (decks_framed()) return sample_decks(t);
   record_->sample(t, p.x.data() + f, p.vx.data() + f, p.mass.data() + f, p.size_class.data() + f,
                   owned(), deck_motion_.displacement(t).x());
 }

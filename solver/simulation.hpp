@@ -203,9 +203,16 @@ class Simulation {
   // deck; each deck's statistics sample along its panels. Every screen: how particle i leaves
   // (and, off a banana deck or several, whether it does where the removal box cannot see it).
   void set_up_lower_decks(double max_radius, const ScreenLayout& top_layout);
-  bool track_deck_levels(double t, const Eigen::Vector3d& shift);
-  bool leaves_its_deck(std::size_t i, const Eigen::Vector3d& shift) const;
-  void classify_on_its_deck(std::size_t i, const Eigen::Vector3d& shift, RemovalEvent& e) const;
+  bool track_deck_levels(double t, const DeckPose& pose);
+  bool leaves_its_deck(std::size_t i, const DeckPose& pose) const;
+  void classify_on_its_deck(std::size_t i, const DeckPose& pose, RemovalEvent& e) const;
+  // where the deck is at t (its stroke and rocking)
+  DeckPose deck_pose(double t) const { return DeckPose::at(deck_motion_, deck_rocking_, t); }
+  // the decks' frame differs from the particles' by more than a shift: a banana deck, several
+  // decks, or a rocking (the sinks and samples go through each particle's deck and panel)
+  bool decks_framed() const {
+    return !deck_path_.flat() || !lower_decks_.empty() || deck_rocking_.moves();
+  }
   void sample_decks(double t);
   ScreeningRecord& record_of_deck(int k) { return k == 0 ? *record_ : lower_decks_[k - 1].record; }
   const ScreeningRecord& record_of_deck(int k) const {
@@ -244,7 +251,7 @@ class Simulation {
   // and checks them.
   template <class V>
   void finish_block(std::uint32_t first, std::uint32_t last,
-                    const std::vector<WallState>& wall_state, const DeckState& deck,
+                    const std::vector<WallState>& wall_state, const DeckPose& deck,
                     ContactSum* sums);
   // Throws the numerical failure of particle i if its sums have one.
   void raise_if_bad(std::uint32_t i, const ContactSum& sum) const;
@@ -292,6 +299,8 @@ class Simulation {
   // screen scenes
   DeckConstants deck_;
   HarmonicMotion deck_motion_;  // the stroke every surface of the deck moves with
+  Rocking deck_rocking_;        // and its rocking (none unless it moves)
+  double rocking_reach_ = 0.0;  // how far the rocking moves a point of any deck, at most
   DeckPath deck_path_;          // its panels (one for a flat deck)
   double sink_depth_ = 0.0;     // a centre this far below the deck (z < -sink_depth) has passed
   std::optional<Feeder> feeder_;

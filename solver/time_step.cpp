@@ -77,7 +77,7 @@ void Simulation::advance_variant(std::int64_t steps) {
 
 template <class V>
 void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
-                              const std::vector<WallState>& wall_state, const DeckState& deck,
+                              const std::vector<WallState>& wall_state, const DeckPose& deck,
                               ContactSum* sums) {
   auto& p = particles_;
   const std::uint32_t n = last - first;
@@ -91,43 +91,52 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
       if (contacts_of_deck(j).framed)
         locate_over_deck(contacts_of_deck(j), deck, p, first, n, &over_panel_[j * pair_block],
                          &over_height_[j * pair_block]);
-    // a flat deck's lookup, or one through the panels' frames, each inlined; j: the deck's level
-    auto contacts_with = [&](const DeckConstants& d, auto framed, std::uint32_t k, int j,
-                             std::uint32_t& used) {
-      const std::size_t at = j * pair_block + k;
-      deck_contacts<V::friction, V::rolling, decltype(framed)::value, V::hertz>(
-          first + k, d, deck, p,
-          deck_constants_[j * scene_.materials.size() + p.material[first + k]], sums[k], used,
-          over_panel_[at], over_height_[at]);
-    };
-    // one deck: its kind chosen once per block
-    auto one_deck = [&](auto framed) {
-      for (std::uint32_t k = 0; k < n; ++k) {
-        std::uint32_t used = 0;  // the deck slots that hold a contact of this step
-        contacts_with(deck_, framed, k, 0, used);
-        release_unused_deck_slots<V::friction>(first + k, deck_.slots, p, used);
-      }
-    };
-    if (!lower_decks_.empty()) {
-      // several decks: the particle's own and the one above it (which it may touch from below
-      // after a bounce; the others are farther than any reach), the same slots
-      for (std::uint32_t k = 0; k < n; ++k) {
-        std::uint32_t used = 0;
-        const int level = p.deck_level[first + k];
-        for (int j = std::max(0, level - 1); j <= level; ++j) {
-          const DeckConstants& d = contacts_of_deck(j);
-          if (d.framed)
-            contacts_with(d, std::true_type{}, k, j, used);
-          else
-            contacts_with(d, std::false_type{}, k, j, used);
+    // a flat deck's lookup, or one through the panels' frames, each inlined, and a rocking deck's
+    // turned (chosen once per block: a deck that does not rock pays nothing for it); j: the
+    // deck's level
+    auto deck_section = [&](auto rocks) {
+      auto contacts_with = [&](const DeckConstants& d, auto framed, std::uint32_t k, int j,
+                               std::uint32_t& used) {
+        const std::size_t at = j * pair_block + k;
+        deck_contacts<V::friction, V::rolling, decltype(framed)::value, V::hertz,
+                      decltype(rocks)::value>(
+            first + k, d, deck, p,
+            deck_constants_[j * scene_.materials.size() + p.material[first + k]], sums[k], used,
+            over_panel_[at], over_height_[at]);
+      };
+      // one deck: its kind chosen once per block
+      auto one_deck = [&](auto framed) {
+        for (std::uint32_t k = 0; k < n; ++k) {
+          std::uint32_t used = 0;  // the deck slots that hold a contact of this step
+          contacts_with(deck_, framed, k, 0, used);
+          release_unused_deck_slots<V::friction>(first + k, deck_.slots, p, used);
         }
-        release_unused_deck_slots<V::friction>(first + k, deck_.slots, p, used);
+      };
+      if (!lower_decks_.empty()) {
+        // several decks: the particle's own and the one above it (which it may touch from below
+        // after a bounce; the others are farther than any reach), the same slots
+        for (std::uint32_t k = 0; k < n; ++k) {
+          std::uint32_t used = 0;
+          const int level = p.deck_level[first + k];
+          for (int j = std::max(0, level - 1); j <= level; ++j) {
+            const DeckConstants& d = contacts_of_deck(j);
+            if (d.framed)
+              contacts_with(d, std::true_type{}, k, j, used);
+            else
+              contacts_with(d, std::false_type{}, k, j, used);
+          }
+          release_unused_deck_slots<V::friction>(first + k, deck_.slots, p, used);
+        }
+      } else if (deck_.framed) {
+        one_deck(std::true_type{});
+      } else {
+        one_deck(std::false_type{});
       }
-    } else if (deck_.framed) {
-      one_deck(std::true_type{});
-    } else {
-      one_deck(std::false_type{});
-    }
+    };
+    if (deck.rocks)
+      deck_section(std::true_type{});
+    else
+      deck_section(std::false_type{});
   }
   double* __restrict fx = p.fx.data() + first;
   double* __restrict fy = p.fy.data() + first;
@@ -196,20 +205,21 @@ DriftCheck Simulation::integrate_first_half(RemovalBox& removal) {
   bool off_its_deck = false;  // a particle off its deck where the box cannot see it
   if constexpr (V::screen) {
     // the sinks move with the deck: overflow past x = L, underflow below the deck
-    const Eigen::Vector3d shift = deck_motion_.displacement(time());
-    removal.upper[0] = scene_.screen->length + shift.x();
-    removal.lower[2] = -sink_depth_ + shift.z();
-    if (deck_path_.flat() && lower_decks_.empty()) {
-      track_deck_crossings(p, time(), shift.x(), shift.z());
+    const DeckPose pose = deck_pose(time());
+    removal.upper[0] = scene_.screen->length + pose.shift_x;
+    removal.lower[2] = -sink_depth_ + pose.shift_z;
+    if (!decks_framed()) {
+      track_deck_crossings(p, time(), pose.shift_x, pose.shift_z);
     } else {
-      // a banana deck or several decks: the box holds every deck, whose last one reaches
-      // farthest and lies lowest (read_lower_decks; a later panel's height is at most its z over
-      // cos 60); each particle's own deck and panel decide (track_deck_levels)
+      // a banana deck, several decks or a rocking one: the box holds every deck, whose last one
+      // reaches farthest and lies lowest (read_lower_decks; a later panel's height is at most its
+      // z over cos 60), wherever the rocking turns it; each particle's own deck and panel decide
+      // (track_deck_levels)
       const int bottom = decks() - 1;
-      removal.upper[0] = path_of_deck(bottom).x_end() + shift.x();
-      removal.lower[2] =
-          path_of_deck(bottom).lowest_z() - 2.0 * sink_depth_of_deck(bottom) + shift.z();
-      off_its_deck = track_deck_levels(time(), shift);
+      removal.upper[0] = path_of_deck(bottom).x_end() + pose.shift_x + rocking_reach_;
+      removal.lower[2] = path_of_deck(bottom).lowest_z() - 2.0 * sink_depth_of_deck(bottom) +
+                         pose.shift_z - rocking_reach_;
+      off_its_deck = track_deck_levels(time(), pose);
     }
   }
   const double rebuild_distance2 = 0.25 * search_.skin() * search_.skin();
@@ -235,8 +245,8 @@ void Simulation::compute_forces(const PairConstants& pair) {
   const double t = time();
   for (std::size_t w = 0; w < walls_.size(); ++w)
     wall_state_[w] = WallState::at(walls_[w], V::moving_walls ? t : 0.0);
-  DeckState deck;
-  if constexpr (V::screen) deck = DeckState::at(deck_motion_, V::moving_walls ? t : 0.0);
+  DeckPose deck;
+  if constexpr (V::screen) deck = deck_pose(V::moving_walls ? t : 0.0);
   const auto n = static_cast<std::uint32_t>(p.size());
   constexpr std::uint32_t block = pair_block;
   if constexpr (V::canonical) {

@@ -25,7 +25,8 @@ double impact_speed(const Scene& scene) {
   if (scene.feed)
     start = std::max(
         start, scene.feed->inlet_velocity.norm() + std::sqrt(3.0) * scene.feed->random_velocity);
-  if (scene.screen) surface = scene.screen->motion.peak_speed();
+  if (scene.screen)
+    surface = scene.screen->motion_peak_speed(scene.domain_upper.z() - scene.domain_lower.z());
   for (const auto& w : scene.walls) surface = std::max(surface, w.motion.peak_speed());
   const double height = scene.domain_upper.z() - scene.domain_lower.z();
   const double fall = std::sqrt(2.0 * scene.gravity.norm() * std::max(height, 0.0));

@@ -40,6 +40,7 @@ add_executable(validation_tests
   validation/screen_deck_test.cpp
   validation/untouched_passage_test.cpp
   validation/banana_test.cpp
+  validation/rocking_deck_test.cpp
   validation/multi_deck_test.cpp
   validation/restart_test.cpp
   validation/clump_test.cpp

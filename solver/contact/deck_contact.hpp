@@ -16,6 +16,7 @@
 
 #include "solver/contact/wall_contact.hpp"
 #include "solver/geometry/deck_path.hpp"
+#include "solver/geometry/deck_pose.hpp"
 #include "solver/geometry/screen_deck.hpp"
 
 namespace screendem {
@@ -147,15 +148,6 @@ struct DeckConstants {
   }
 };
 
-// The deck's displacement and velocity at the current time (deck frame).
-struct DeckState {
-  double shift_x = 0, shift_y = 0, shift_z = 0, velocity_x = 0, velocity_y = 0, velocity_z = 0;
-  static DeckState at(const HarmonicMotion& stroke, double t) {
-    const Eigen::Vector3d d = stroke.displacement(t), u = stroke.velocity(t);
-    return {d.x(), d.y(), d.z(), u.x(), u.y(), u.z()};
-  }
-};
-
 // A slotted panel: the slab |z| <= t/2 from x = 0 to L minus its openings. A centre over solid
 // material touches the top face (or the bottom one, from below); a centre over an opening touches
 // that opening's walls, each at its nearest point (the rim from above). touch(key, dx, dy, dz):
@@ -199,28 +191,38 @@ inline void panel_contacts(const DeckConstants& d, const DeckLattice& m, double 
 // centre by x and the centre's height above it (locate_on_panels), in one vectorised pass before
 // their contacts. Looked up inside the contacts, the answer came late for the branches that wait
 // on it: the banana deck's contacts took 40 % longer than the flat deck's.
-template <int Panels>
+// Rocks: the deck rocks (each centre turned into the deck frame, DeckPose::to_deck).
+template <int Panels, bool Rocks>
 inline void locate_over_panels(const PanelColumns& columns, const double* __restrict x,
-                               const double* __restrict z, double shift_x, double shift_z,
-                               std::uint32_t n, std::int32_t* __restrict panel,
-                               double* __restrict height) {
+                               const double* __restrict z, const DeckPose& pose, std::uint32_t n,
+                               std::int32_t* __restrict panel, double* __restrict height) {
   const PanelColumns c = columns;  // a local copy: no store in the loop can change it
+  const double shift_x = pose.shift_x, shift_z = pose.shift_z, px = pose.pivot_x, pz = pose.pivot_z,
+               cos_a = pose.cos_angle, sin_a = pose.sin_angle;
 #pragma omp simd
   for (std::uint32_t k = 0; k < n; ++k) {
     int below;
-    double path;
-    locate_on_panels<Panels>(c, x[k] - shift_x, z[k] - shift_z, below, path, height[k]);
+    double path, xd = x[k] - shift_x, zd = z[k] - shift_z;
+    if constexpr (Rocks) {
+      const double rx = xd - px, rz = zd - pz;
+      xd = cos_a * rx - sin_a * rz + px, zd = sin_a * rx + cos_a * rz + pz;
+    }
+    locate_on_panels<Panels>(c, xd, zd, below, path, height[k]);
     panel[k] = below;
   }
 }
 
-inline void locate_over_deck(const DeckConstants& d, const DeckState& deck, const ParticleStore& p,
+inline void locate_over_deck(const DeckConstants& d, const DeckPose& deck, const ParticleStore& p,
                              std::uint32_t first, std::uint32_t n, std::int32_t* panel,
                              double* height) {
   with_panel_count(d.banana.columns.count, [&](auto panels) {
-    locate_over_panels<decltype(panels)::value>(d.banana.columns, p.x.data() + first,
-                                                p.z.data() + first, deck.shift_x, deck.shift_z, n,
-                                                panel, height);
+    constexpr int count = decltype(panels)::value;
+    if (deck.rocks)
+      locate_over_panels<count, true>(d.banana.columns, p.x.data() + first, p.z.data() + first,
+                                      deck, n, panel, height);
+    else
+      locate_over_panels<count, false>(d.banana.columns, p.x.data() + first, p.z.data() + first,
+                                       deck, n, panel, height);
   });
 }
 
@@ -229,16 +231,18 @@ inline void locate_over_deck(const DeckConstants& d, const DeckState& deck, cons
 // step. Framed: d.framed (the lookup through the panels' frames), a template argument so that
 // each kind of deck gets its own inlined lookup (both in one function made the banana deck's
 // lookup a call per candidate); below and above: the particle's panel and height over it from
-// locate_over_deck (Framed only).
-template <bool Friction, bool Rolling, bool Framed, bool Hertz = false>
-inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckState& deck,
+// locate_over_deck (Framed only); Rocks: the deck rocks (deck.rocks; a template argument so that
+// a deck that does not rock has none of its arithmetic or branches).
+template <bool Friction, bool Rolling, bool Framed, bool Hertz = false, bool Rocks = false>
+inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckPose& deck,
                           ParticleStore& p, const WallConstants& c, ContactSum& sum,
                           std::uint32_t& used, std::size_t below = 0, double above = 0.0) {
   // reach: of the highest top of the deck's panels (each panel's mesh looks with its own)
   const double r = p.radius[i], reach = r + d.wire_radius;
   // position relative to the deck at rest
-  const double deck_x = p.x[i] - deck.shift_x, y = p.y[i] - deck.shift_y,
-               deck_z = p.z[i] - deck.shift_z;
+  double deck_x = p.x[i] - deck.shift_x, deck_z = p.z[i] - deck.shift_z;
+  if constexpr (Rocks) deck.to_deck(p.x[i], p.z[i], deck_x, deck_z);
+  const double y = p.y[i] - deck.shift_y;
   // out of reach of the mesh (below) and of an unframed feed plate (within a reach of z = 0):
   // nothing to touch, so none of the lookup's set-up either (most of a bed is above its bottom
   // layer; the set-up cost as much as the lookup)
@@ -288,6 +292,13 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
       const Eigen::Vector3d n = turned->to_frame({nx, ny, nz});
       nx = n.x(), ny = n.y(), nz = n.z();
     }
+    // the deck's velocity at the point touched (lever arm r - overlap / 2 from the centre)
+    double ux = deck.velocity_x, uz = deck.velocity_z;
+    if constexpr (Rocks) {
+      deck.turn_to_lab(nx, nz);
+      const double arm = r - 0.5 * overlap;
+      deck.velocity_at(p.x[i] - arm * nx, p.z[i] - arm * nz, ux, uz);
+    }
     double scratch[3] = {0.0, 0.0, 0.0};
     double* spring = scratch;
     if constexpr (Friction) {
@@ -306,8 +317,8 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckSta
         spring = &springs[3 * q];
       }
     }
-    surface_contact<Friction, Rolling, Hertz>(i, nx, ny, nz, overlap, deck.velocity_x,
-                                              deck.velocity_y, deck.velocity_z, spring, p, c, sum);
+    surface_contact<Friction, Rolling, Hertz>(i, nx, ny, nz, overlap, ux, deck.velocity_y, uz,
+                                              spring, p, c, sum);
   };
 
   // the mesh m of one panel: x along it from its start, z above it; its keys offset by `keyed`;

@@ -13,6 +13,7 @@
 #include "solver/contact/contact_sum.hpp"
 #include "solver/contact/hertz_mindlin.hpp"
 #include "solver/contact/linear_spring_dashpot.hpp"
+#include "solver/geometry/deck_pose.hpp"
 #include "solver/geometry/plane_wall.hpp"
 #include "solver/particles/particle_store.hpp"
 
@@ -28,16 +29,38 @@ struct WallConstants {
   double damping_per_sqrt_mass = 0.0;
 };
 
-// A wall's position and velocity at the current time, for the contact loop.
+// A wall's position and velocity at the current time, for the contact loop. A rocking deck's wall
+// also turns: at rate spin about the y-parallel axis through (centre_x, centre_z), so that the
+// velocity of a point q of it is u + spin (q_z - centre_z, 0, centre_x - q_x).
 struct WallState {
   double px = 0, py = 0, pz = 0;  // a point on the plane, m
   double nx = 0, ny = 0, nz = 1;  // unit normal
   double ux = 0, uy = 0, uz = 0;  // velocity, m/s
+  double spin = 0, centre_x = 0, centre_z = 0;
   static WallState at(const PlaneWall& wall, double t) {
+    if (wall.rocking.moves()) return turned_at(wall, t);
     const Eigen::Vector3d p = wall.point + wall.motion.displacement(t);
     const Eigen::Vector3d u = wall.motion.velocity(t);
     return {p.x(), p.y(), p.z(), wall.normal.x(), wall.normal.y(), wall.normal.z(),
             u.x(), u.y(), u.z()};
+  }
+  static WallState turned_at(const PlaneWall& wall, double t) {
+    const DeckPose pose = DeckPose::at(wall.motion, wall.rocking, t);
+    const Eigen::Vector3d p = wall.point + pose.displacement_of(wall.point.x(), wall.point.z());
+    double nx = wall.normal.x(), nz = wall.normal.z();
+    pose.turn_to_lab(nx, nz);
+    return {p.x(),
+            p.y(),
+            p.z(),
+            nx,
+            wall.normal.y(),
+            nz,
+            pose.velocity_x,
+            pose.velocity_y,
+            pose.velocity_z,
+            pose.angular_velocity,
+            pose.shift_x + pose.pivot_x,
+            pose.shift_z + pose.pivot_z};
   }
 };
 
@@ -133,8 +156,14 @@ inline void wall_contacts(std::uint32_t first, std::uint32_t last,
     for (std::uint32_t k = 0; k < n; ++k) {
       double* shear = Friction ? &p.wall_shear[3 * ((first + k) * p.walls + w)] : nullptr;
       if (overlap[k] > 0.0) {
+        double ux = s.ux, uz = s.uz;
+        if (s.spin != 0.0) [[unlikely]] {  // a rocking deck's wall: at the point touched
+          const double arm = radius[k] - 0.5 * overlap[k];
+          ux += s.spin * (z[k] - arm * s.nz - s.centre_z);
+          uz -= s.spin * (x[k] - arm * s.nx - s.centre_x);
+        }
         surface_contact<Friction, Rolling, Hertz>(
-            first + k, s.nx, s.ny, s.nz, overlap[k], s.ux, s.uy, s.uz, shear, p,
+            first + k, s.nx, s.ny, s.nz, overlap[k], ux, s.uy, uz, shear, p,
             c[w * materials + p.material[first + k]], sums[k]);
       } else if constexpr (Friction) {
         shear[0] = shear[1] = shear[2] = 0.0;

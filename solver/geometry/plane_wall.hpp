@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "solver/geometry/harmonic_motion.hpp"
+#include "solver/geometry/rocking.hpp"
 
 namespace screendem {
 
@@ -12,6 +13,7 @@ struct PlaneWall {
   Eigen::Vector3d point{0, 0, 0};
   Eigen::Vector3d normal{0, 0, 1};  // unit, pointing into the particles' side
   HarmonicMotion motion;            // at rest unless its amplitude and frequency are > 0
+  Rocking rocking;                  // a rocking deck's wall turns with it (point: at rest)
   int material = 0;                 // index into Scene::materials
 };
 

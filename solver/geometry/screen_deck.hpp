@@ -14,6 +14,7 @@
 
 #include "solver/geometry/deck_path.hpp"
 #include "solver/geometry/harmonic_motion.hpp"
+#include "solver/geometry/rocking.hpp"
 
 namespace screendem {
 
@@ -54,6 +55,8 @@ struct ScreenSpec : Openings {  // the deck's openings: every panel's that has n
   // empty. motion_kind names the config's shortcut ("linear", "circular", ...) for the reports.
   HarmonicMotion motion;
   std::string motion_kind = "linear";
+  // a rocking rotation of the whole machine on top of the stroke (none unless it moves)
+  Rocking rocking;
 
   // a slotted panel (its openings: slots of aperture x slot_length, side bars between slots side
   // by side, cross bars between slots end to end): its thickness, and the slots' length along the
@@ -125,6 +128,24 @@ struct ScreenSpec : Openings {  // the deck's openings: every panel's that has n
     }
     return DeckPath::of(lengths, inclinations, frame_inclination, origin_z);
   }
+  // The farthest a point of the deck (its feed plate and panels) is from the rocking's pivot, down
+  // to `below` under the top deck and on to `x_end` (a lower deck's, longer; by default its own).
+  double farthest_from_pivot(double below = 0.0, std::optional<double> x_end = std::nullopt) const {
+    const DeckPath p = path();
+    double far = 0.0;
+    for (double x : {-feed_length, std::max(p.x_end(), x_end.value_or(0.0))})
+      for (double z : {p.lowest_z() - below, p.highest_z()})
+        far = std::max(far, std::hypot(x - rocking.pivot_x, z - rocking.pivot_z));
+    return far;
+  }
+  // Bounds on how far and how fast any point of the deck moves: the stroke's and the rocking's.
+  double motion_reach(double below = 0.0) const {
+    return motion.reach() + rocking.reach(farthest_from_pivot(below));
+  }
+  double motion_peak_speed(double below = 0.0) const {
+    return motion.peak_speed() + rocking.peak_speed(farthest_from_pivot(below));
+  }
+  bool moves() const { return motion.moves() || rocking.moves(); }
   // Lab gravity (along -z of the lab) seen in the deck frame: g (sin alpha, 0, -cos alpha).
   Eigen::Vector3d deck_gravity(const Eigen::Vector3d& lab_gravity) const {
     const double a = inclination();

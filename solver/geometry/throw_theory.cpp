@@ -7,6 +7,7 @@
 namespace screendem {
 
 std::optional<ThrowTheory> throw_theory(const ScreenSpec& s, double g) {
+  if (s.rocking.moves()) return std::nullopt;  // the stroke varies along the deck
   int moving = 0;
   const Harmonic* stroke = nullptr;
   for (const Harmonic& h : s.motion.harmonics)
@@ -58,26 +59,82 @@ std::optional<ThrowTheory> throw_theory(const ScreenSpec& s, double g) {
 
 namespace {
 
-// The point mass: resting on the deck (moving with it, offset by `rest` from the deck's origin), or
-// in flight since `start` from `p0` at `v0` (deck frame).
-struct PointMass {
+// The deck as a point mass on it sees it (deck frame, not turning): the path of the deck's point
+// under it, and the component along the surface's normal of a vector. A translating deck's normal
+// is z.
+struct TranslatingDeck {
   const HarmonicMotion& motion;
+  Eigen::Vector3d displacement(double t) const { return motion.displacement(t); }
+  Eigen::Vector3d velocity(double t) const { return motion.velocity(t); }
+  Eigen::Vector3d acceleration(double t) const { return motion.acceleration(t); }
+  double normal(const Eigen::Vector3d& v, double) const { return v.z(); }
+  double lowest_frequency() const { return motion.lowest_frequency(); }
+  double highest_frequency() const { return motion.highest_frequency(); }
+};
+
+// A rocking deck at its point (x, z) of the deck at rest: that point's path exactly (the stroke
+// plus the rotation R(theta) about the pivot), and the surface there turned by theta, normal
+// (sin theta, 0, cos theta). The point mass sees this one point's motion (the model is local).
+struct RockingDeckPoint {
+  const HarmonicMotion& stroke;
+  Rocking rocking;
+  double arm_x = 0.0, arm_z = 0.0;  // the point from the pivot, at rest
+
+  // R(theta) of the arm
+  Eigen::Vector3d arm(double t) const {
+    const double a = rocking.angle(t), c = std::cos(a), s = std::sin(a);
+    return {c * arm_x + s * arm_z, 0.0, c * arm_z - s * arm_x};
+  }
+  static Eigen::Vector3d y_cross(const Eigen::Vector3d& v) { return {v.z(), 0.0, -v.x()}; }
+  Eigen::Vector3d displacement(double t) const {
+    return stroke.displacement(t) + arm(t) - Eigen::Vector3d(arm_x, 0.0, arm_z);
+  }
+  Eigen::Vector3d velocity(double t) const {
+    return stroke.velocity(t) + rocking.rate(t) * y_cross(arm(t));
+  }
+  Eigen::Vector3d acceleration(double t) const {
+    const double w = rocking.rate(t);
+    return stroke.acceleration(t) + rocking.rate_change(t) * y_cross(arm(t)) - w * w * arm(t);
+  }
+  double normal(const Eigen::Vector3d& v, double t) const {
+    const double a = rocking.angle(t);
+    return std::sin(a) * v.x() + std::cos(a) * v.z();
+  }
+  double lowest_frequency() const {
+    const double f = stroke.lowest_frequency();
+    return f > 0.0 ? std::min(f, rocking.frequency) : rocking.frequency;
+  }
+  double highest_frequency() const {
+    return std::max(stroke.highest_frequency(), rocking.frequency);
+  }
+};
+
+// The point mass: resting on the deck's point (moving with it), or in flight since `start` from
+// `p0` at `v0` (deck frame). Where it lands it rests on the deck's point again, and `travel` keeps
+// how far from that point it landed, added up: the model is local, each landing on the deck's
+// motion at the one point (of a rocking deck, whose motion varies along it).
+template <class Deck>
+struct PointMass {
+  const Deck& motion;
   Eigen::Vector3d gravity;
   bool resting = true;
-  Eigen::Vector3d rest = Eigen::Vector3d::Zero(), p0 = Eigen::Vector3d::Zero(),
+  Eigen::Vector3d travel = Eigen::Vector3d::Zero(), p0 = Eigen::Vector3d::Zero(),
                   v0 = Eigen::Vector3d::Zero();
   double start = 0.0;
   int flights = 0;
 
+  // relative to the deck's point (where it lands is its point again)
   Eigen::Vector3d position(double t) const {
-    if (resting) return motion.displacement(t) + rest;
+    if (resting) return motion.displacement(t);
     const double tau = t - start;
     return p0 + v0 * tau + 0.5 * tau * tau * gravity;
   }
+  // how far it has gone along the deck
+  Eigen::Vector3d travelled(double t) const { return travel + position(t); }
   // the deck's push per unit mass needed to keep a resting mass on it; it lifts off below 0
-  double push(double t) const { return motion.acceleration(t).z() - gravity.z(); }
+  double push(double t) const { return motion.normal(motion.acceleration(t) - gravity, t); }
   // height above the deck in flight
-  double gap(double t) const { return position(t).z() - motion.displacement(t).z(); }
+  double gap(double t) const { return motion.normal(position(t) - motion.displacement(t), t); }
 
   void lift_off(double t) {
     p0 = position(t), v0 = motion.velocity(t), start = t;
@@ -85,8 +142,8 @@ struct PointMass {
     ++flights;
   }
   void land(double t) {
-    rest = position(t) - motion.displacement(t);
-    rest.z() = 0.0;  // on the deck's surface
+    travel += position(t) - motion.displacement(t);
+    travel.z() = 0.0;  // on the deck's surface
     resting = true;
   }
   // The first t in [a, b] where f turns from > 0 (at a, or just after it) to <= 0 at b.
@@ -118,14 +175,10 @@ struct PointMass {
   }
 };
 
-}  // namespace
-
-PointMassTransport point_mass_transport(const HarmonicMotion& motion,
-                                        const Eigen::Vector3d& deck_gravity) {
+template <class Deck>
+PointMassTransport integrate_point_mass(const Deck& motion, const Eigen::Vector3d& deck_gravity) {
   PointMassTransport r;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  r.lift_off_phase_deg = nan;
-  if (!motion.moves() || !(deck_gravity.z() < 0.0)) return r;
+  r.lift_off_phase_deg = std::numeric_limits<double>::quiet_NaN();
   const double normal_g = -deck_gravity.z();
   const double period = 1.0 / motion.lowest_frequency();
   // about 1000 steps in the shortest period (each step's events are found exactly), at most 4e6
@@ -136,27 +189,47 @@ PointMassTransport point_mass_transport(const HarmonicMotion& motion,
   const auto steps = static_cast<int>(per_period);
   const double h = period / per_period;
 
-  PointMass mass{.motion = motion, .gravity = deck_gravity};
+  PointMass<Deck> mass{.motion = motion, .gravity = deck_gravity};
   double peak_up = 0.0, peak_down = 0.0;
   Eigen::Vector3d from = Eigen::Vector3d::Zero();
   int flights_before = 0;
   for (int k = 0; k < steps * (settle + measured); ++k) {
     const double a = k * h, b = (k + 1) * h;
-    const double az = motion.acceleration(b).z();
+    const double az = motion.normal(motion.acceleration(b), b);
     peak_up = std::max(peak_up, az), peak_down = std::max(peak_down, -az);
     mass.advance(a, b);
     if (mass.flights == 1 && std::isnan(r.lift_off_phase_deg))
       r.lift_off_phase_deg = std::fmod(mass.start / period, 1.0) * 360.0;
-    if (k + 1 == steps * settle) from = mass.position(b), flights_before = mass.flights;
+    if (k + 1 == steps * settle) from = mass.travelled(b), flights_before = mass.flights;
   }
   const double window = measured * period;
-  const Eigen::Vector3d travelled = mass.position(steps * (settle + measured) * h) - from;
+  const Eigen::Vector3d travelled = mass.travelled(steps * (settle + measured) * h) - from;
   r.transport_velocity = travelled.x() / window;
   r.cross_velocity = travelled.y() / window;
   r.flights_per_period = static_cast<double>(mass.flights - flights_before) / measured;
   r.peak_normal_acceleration_g = std::max(peak_up, peak_down) / deck_gravity.norm();
   r.throw_number = peak_down / normal_g;
   return r;
+}
+
+}  // namespace
+
+PointMassTransport point_mass_transport(const HarmonicMotion& motion,
+                                        const Eigen::Vector3d& deck_gravity) {
+  PointMassTransport r;
+  r.lift_off_phase_deg = std::numeric_limits<double>::quiet_NaN();
+  if (!motion.moves() || !(deck_gravity.z() < 0.0)) return r;
+  return integrate_point_mass(TranslatingDeck{motion}, deck_gravity);
+}
+
+PointMassTransport point_mass_transport(const HarmonicMotion& stroke, const Rocking& rocking,
+                                        double x, double z, const Eigen::Vector3d& deck_gravity) {
+  if (!rocking.moves()) return point_mass_transport(stroke, deck_gravity);
+  PointMassTransport r;
+  r.lift_off_phase_deg = std::numeric_limits<double>::quiet_NaN();
+  if (!(deck_gravity.z() < 0.0)) return r;
+  return integrate_point_mass(
+      RockingDeckPoint{stroke, rocking, x - rocking.pivot_x, z - rocking.pivot_z}, deck_gravity);
 }
 
 }  // namespace screendem

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "solver/geometry/harmonic_motion.hpp"
+#include "solver/geometry/rocking.hpp"
 #include "solver/geometry/screen_deck.hpp"
 
 namespace screendem {
@@ -39,5 +40,10 @@ struct PointMassTransport {
 // for 10 periods of the lowest frequency, then averages over 50.
 PointMassTransport point_mass_transport(const HarmonicMotion& motion,
                                         const Eigen::Vector3d& deck_gravity);
+// The same on a rocking deck at its point (x, z) (deck frame, at rest): that point's path and the
+// surface's tilt there (the model is local: the motion at x everywhere). Without rocking, the one
+// above.
+PointMassTransport point_mass_transport(const HarmonicMotion& stroke, const Rocking& rocking,
+                                        double x, double z, const Eigen::Vector3d& deck_gravity);
 
 }  // namespace screendem

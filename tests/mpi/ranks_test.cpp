@@ -1,8 +1,8 @@
 // The same bits at any rank count (DESIGN.md §3): `mpiexec -n P screendem run` for P = 1..4 gives
 // the same state_digest, events and results/*.csv as one rank, with round and square wires,
-// periodic width and side walls, on a banana deck and a double deck, with re-partitioning during
-// the run, and with clumps; migration keeps every particle once and carries its springs across slab
-// faces; restarts continue bit for bit on another rank count.
+// periodic width and side walls, on a banana deck and a double deck (also rocking), with
+// re-partitioning during the run, and with clumps; migration keeps every particle once and carries
+// its springs across slab faces; restarts continue bit for bit on another rank count.
 
 #include <gtest/gtest.h>
 
@@ -67,15 +67,30 @@ TEST(Ranks, ABananaDeckGivesTheSameBitsOnTwoRanks) {
                  files);
 }
 
-// a double deck (validation/double_section.toml): the slabs cut both decks alike along x; the
-// passes from one deck to the next, each deck's results and the products are rank-independent
-TEST(Ranks, ADoubleDeckGivesTheSameBitsOnTwoRanks) {
+// a double deck's results: both decks' and the products
+std::vector<std::string> double_deck_files() {
   std::vector<std::string> files = result_files;
   for (const char* f : {"events", "partition", "residual_mass_flow", "transport", "residence"})
     files.push_back(std::string("results/deck_2/") + f + ".csv");
   files.push_back("results/products.csv");
+  return files;
+}
+
+// a double deck (validation/double_section.toml): the slabs cut both decks alike along x; the
+// passes from one deck to the next, each deck's results and the products are rank-independent
+TEST(Ranks, ADoubleDeckGivesTheSameBitsOnTwoRanks) {
   expect_same_at({2}, "double_deck", "validation/double_section.toml",
-                 {"simulation.end_time=0.6", "analysis.steady_state=0.3"}, files);
+                 {"simulation.end_time=0.6", "analysis.steady_state=0.3"}, double_deck_files());
+}
+
+// the same double deck rocking (issue 18): every deck turned with the machine, its contacts, sinks
+// and passes in the turned frame, rank-independent
+TEST(Ranks, ARockingDoubleDeckGivesTheSameBitsOnTwoRanks) {
+  expect_same_at({2}, "rocking_double_deck", "validation/double_section.toml",
+                 {"simulation.end_time=0.6", "analysis.steady_state=0.3",
+                  "screen.vibration.rocking.angle_deg=0.2", "screen.vibration.rocking.pivot_x=0.1",
+                  "screen.vibration.rocking.pivot_z=-0.3"},
+                 double_deck_files());
 }
 
 // clumps passing from deck to deck whole, their members on both sides of slab faces
@@ -208,6 +223,12 @@ TEST(Ranks, ClumpsCrossingSlabFacesGiveTheSameBitsOnOneTwoAndThreeRanks) {
 
 TEST(Ranks, RestartWithClumpsContinuesBitForBitOnOneAndOnAnotherRankCount) {
   expect_restarts_equal("clump_restart", clumps, {{1, 1}, {2, 3}});
+}
+
+// a rocking deck: its pose is a function of time alone, so a restart on another rank count
+// continues it bit for bit
+TEST(Ranks, RestartOnARockingDeckContinuesBitForBitOnAnotherRankCount) {
+  expect_restarts_equal("rocking_restart", "validation/rocking_section.toml", {{1, 2}});
 }
 
 // the bridges of pairs apart at the checkpoint come back with it (format 3)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "solver/geometry/deck_pose.hpp"
 #include "solver/geometry/harmonic_motion.hpp"
 #include "solver/geometry/throw_theory.hpp"
 
@@ -102,6 +103,48 @@ TEST(PointMass, TheSenseOfACircleSetsTheDirectionOfTransport) {
   const PointMassTransport across = point_mass_transport(sideways, {0, 0, -g});
   EXPECT_GT(across.cross_velocity, 0.05);
   EXPECT_LT(std::fabs(across.transport_velocity), 1e-12);
+}
+
+// A rocking deck's pose: a deck point carried to the lab and back is itself, the deck's velocity
+// at a lab point is the time derivative of that point's position, and a far pivot with a tiny
+// angle is a translation along x (what the point-mass model sees of it too).
+TEST(DeckPose, RockingMapsDeckPointsBothWaysAndMovesThemAtTheirVelocity) {
+  const HarmonicMotion stroke =
+      HarmonicMotion::linear(0.004, 15.0, {std::sqrt(0.5), 0, std::sqrt(0.5)});
+  const Rocking rocking{0.5 * pi / 180, 15.0, 0.3, -0.4, -0.7};
+  const double xd = 0.35, zd = 0.02, h = 1e-7;
+  for (double t : {0.0, 0.011, 0.05}) {
+    const DeckPose pose = DeckPose::at(stroke, rocking, t);
+    ASSERT_TRUE(pose.rocks);
+    const Eigen::Vector3d lab = Eigen::Vector3d(xd, 0, zd) + pose.displacement_of(xd, zd);
+    double bx, bz;
+    pose.to_deck(lab.x(), lab.z(), bx, bz);
+    EXPECT_NEAR(bx, xd, 1e-15);
+    EXPECT_NEAR(bz, zd, 1e-15);
+    const Eigen::Vector3d velocity =
+        (DeckPose::at(stroke, rocking, t + h).displacement_of(xd, zd) -
+         DeckPose::at(stroke, rocking, t - h).displacement_of(xd, zd)) /
+        (2 * h);
+    EXPECT_LT((velocity - pose.velocity_of(xd, zd)).norm(), 1e-7) << t;
+    double nx = 0.0, nz = 1.0;  // the deck's normal, turned with it
+    pose.turn_to_lab(nx, nz);
+    EXPECT_NEAR(nx, std::sin(rocking.angle(t)), 1e-15);
+  }
+  // without rocking, the pose is the stroke's shift, bit for bit
+  const DeckPose still = DeckPose::at(stroke, Rocking{}, 0.011);
+  double x, z;
+  still.to_deck(0.3, 0.01, x, z);
+  EXPECT_EQ(x, 0.3 - stroke.displacement(0.011).x());
+  EXPECT_EQ(z, 0.01 - stroke.displacement(0.011).z());
+  // a pivot 1000 m below turning 3e-6 rad: the stroke plus 3 mm along x
+  const Rocking far{0.003 / 1000.0, 15.0, 0.0, 0.0, -1000.0};
+  HarmonicMotion with_x = stroke;
+  with_x.harmonics.push_back({0.003, 15.0, 0.0, {1, 0, 0}});
+  const PointMassTransport a = point_mass_transport(stroke, far, 0.0, 0.0, {0, 0, -g});
+  const PointMassTransport b = point_mass_transport(with_x, {0, 0, -g});
+  EXPECT_NEAR(a.transport_velocity, b.transport_velocity, 1e-3 * b.transport_velocity);
+  // (the rocking's centripetal part, theta'^2 1000 m, is 3e-6 of the throw)
+  EXPECT_NEAR(a.throw_number, b.throw_number, 1e-5 * b.throw_number);
 }
 
 }  // namespace

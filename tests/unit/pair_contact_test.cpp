@@ -209,7 +209,7 @@ TEST(DeckContact, ARoundWireOfAMovingDeckPushesAlongTheLineOfCentres) {
   p.pvz = {-0.1};
   ContactSum s;
   std::uint32_t used = 0;
-  deck_contacts<false, false, false>(0, deck, DeckState::at(screen.motion, 0.0), p,
+  deck_contacts<false, false, false>(0, deck, DeckPose::at(screen.motion, Rocking{}, 0.0), p,
                                      WallConstants{ContactLaw{1e5, 0.5, 0.0, 0.0, 0.0}, 1e-6}, s,
                                      used);
   const double ny = dy / distance, nz = dz / distance;
@@ -253,7 +253,7 @@ TEST(DeckContact, TheWireAtABananaJointIsOneContactFromEitherPanel) {
     belongs[side] = panel_of(path.panels, 2, panel_below(path.panels, 2, p.x[0]), p.x[0], p.z[0]);
     ContactSum s;
     std::uint32_t used = 0;
-    const DeckState at_rest = DeckState::at(screen.motion, 0.0);
+    const DeckPose at_rest = DeckPose::at(screen.motion, Rocking{}, 0.0);
     std::int32_t panel = -1;
     double height = 0.0;
     locate_over_deck(deck, at_rest, p, 0, 1, &panel, &height);
