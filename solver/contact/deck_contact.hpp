@@ -57,6 +57,10 @@ struct DeckConstants {
   // own frame, nothing turned); each panel's mesh starts at its start, its wire keys offset by
   // k key_stride
   bool framed = false;  // the lookup goes through the panels' frames
+  // a lower deck that is only lower (one panel, as inclined as the frame, starting at x = 0): the
+  // flat deck's lookup, its plane at frame z = offset_z (through the frames it was the same
+  // numbers, with a pass over every particle first and the framed lookup's branches)
+  double offset_z = 0.0;
   // the feed plate lies in the first panel's frame, which is not the particles' (a lower deck)
   bool plate_framed = false;
   struct Banana {
@@ -99,7 +103,10 @@ struct DeckConstants {
       const auto cross = static_cast<int>(std::floor(s.length / m.pitch * (1.0 + 1e-12)));
       stride = std::max(stride, 8 * (cross + 2) * (m.wires_across + 2));
     }
-    d.framed = !path.in_own_frame();
+    const bool only_lower = path.flat() && !path.panels.empty() && path.panels[0].sin_turn == 0.0 &&
+                            path.panels[0].cos_turn == 1.0 && path.panels[0].origin_x == 0.0;
+    d.offset_z = only_lower ? path.panels[0].origin_z : 0.0;
+    d.framed = !path.in_own_frame() && !only_lower;
     if (d.framed) {
       d.banana.count = static_cast<int>(path.panels.size());
       for (int k = 0; k < d.banana.count; ++k) {
@@ -242,6 +249,7 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckPos
   // position relative to the deck at rest
   double deck_x = p.x[i] - deck.shift_x, deck_z = p.z[i] - deck.shift_z;
   if constexpr (Rocks) deck.to_deck(p.x[i], p.z[i], deck_x, deck_z);
+  if constexpr (!Framed) deck_z -= d.offset_z;  // above this deck's plane (a lower deck's)
   const double y = p.y[i] - deck.shift_y;
   // out of reach of the mesh (below) and of an unframed feed plate (within a reach of z = 0):
   // nothing to touch, so none of the lookup's set-up either (most of a bed is above its bottom
