@@ -67,7 +67,7 @@ void print_deck_motion(const Scene& scene, const SceneEstimate& estimate) {
         rocking.phase * 180.0 / std::numbers::pi, rocking.pivot_x, rocking.pivot_z);
   if (point_mass)
     std::printf("peak normal accel.:    %.3f g, %s\n", point_mass->peak_normal_acceleration_g,
-                rocking.moves()           ? "at the mesh's middle (along the deck below)"
+                rocking.moves()           ? "at the first panel's middle (along the deck below)"
                 : estimate.panels.empty() ? "the same all along the deck (a rigid translation)"
                                           : "on the first panel (each panel's throw below)");
   if (theory) {

@@ -14,28 +14,45 @@ SceneEstimate estimate_scene(const Scene& scene, const TimeStepReport& plan) {
     const ScreenSpec& screen = *scene.screen;
     e.theory = throw_theory(screen, scene.gravity.norm());
     const Eigen::Vector3d gravity = screen.deck_gravity(scene.gravity);
+    const DeckPath path = screen.path();
     if (screen.rocking.moves()) {
-      const DeckPath path = screen.path();
-      const PanelFrame& first = path.panels.front();
-      constexpr int points = 10;
-      const double from = -screen.feed_length, to = first.length;
-      for (int k = 0; k <= points; ++k) {
-        const double x = from + (to - from) * k / points;
-        e.along_deck.push_back(
-            {x, point_mass_transport(screen.motion, screen.rocking, x, 0.0, gravity)});
-      }
-      e.point_mass = point_mass_transport(
-          screen.motion, screen.rocking, 0.5 * std::min(first.length, screen.length), 0.0, gravity);
-    } else if (screen.motion.moves()) {
-      e.point_mass = point_mass_transport(screen.motion, gravity);
-    }
-    if (screen.motion.moves() && screen.panels.size() > 1)
-      for (const PanelFrame& f : screen.path().panels) {
+      // the model at path length s along the deck, in the frame of the panel there (before the
+      // deck: the first panel's plane, the feed plate): the stroke, gravity, the pivot and the
+      // point turned into it (a turn about y commutes with the rocking's)
+      auto at = [&](double along) {
+        std::size_t k = 0;
+        while (k + 1 < path.panels.size() && along > path.panels[k + 1].path_start) ++k;
+        const PanelFrame& f = path.panels[k];
+        const double local = along - f.path_start;
+        const Eigen::Vector3d point =
+            f.from_frame({f.origin_x + local * f.cos_turn, 0.0, f.origin_z + local * f.sin_turn});
+        const Eigen::Vector3d pivot =
+            f.from_frame({screen.rocking.pivot_x, 0.0, screen.rocking.pivot_z});
         HarmonicMotion seen = screen.motion;
         for (Harmonic& h : seen.harmonics) h.direction = f.from_frame(h.direction);
-        e.panels.push_back(
-            point_mass_transport(seen, f.from_frame(screen.deck_gravity(scene.gravity))));
+        Rocking turned = screen.rocking;
+        turned.pivot_x = pivot.x(), turned.pivot_z = pivot.z();
+        return point_mass_transport(seen, turned, point.x(), point.z(), f.from_frame(gravity));
+      };
+      constexpr int points = 10;
+      const double from = -screen.feed_length, to = screen.length;
+      for (int k = 0; k <= points; ++k) {
+        const double x = from + (to - from) * k / points;
+        e.along_deck.push_back({x, at(x)});
       }
+      e.point_mass = at(0.5 * path.panels.front().length);
+      if (screen.panels.size() > 1)
+        for (const PanelFrame& f : path.panels)
+          e.panels.push_back(at(f.path_start + 0.5 * f.length));
+    } else if (screen.motion.moves()) {
+      e.point_mass = point_mass_transport(screen.motion, gravity);
+      if (screen.panels.size() > 1)
+        for (const PanelFrame& f : path.panels) {
+          HarmonicMotion seen = screen.motion;
+          for (Harmonic& h : seen.harmonics) h.direction = f.from_frame(h.direction);
+          e.panels.push_back(point_mass_transport(seen, f.from_frame(gravity)));
+        }
+    }
     if (scene.feed) {
       const double density = scene.materials[scene.feed->material].density;
       for (const auto& k : scene.feed->classes) {

@@ -17,10 +17,12 @@ struct SceneEstimate {
   // point-mass model integrated for any stroke that moves
   std::optional<ThrowTheory> theory;
   std::optional<PointMassTransport> point_mass;
-  // a banana deck: the point-mass model on each panel (the stroke and gravity in its frame)
+  // a banana deck: the point-mass model on each panel (the stroke and gravity in its frame; a
+  // rocking deck's at the panel's middle)
   std::vector<PointMassTransport> panels;
-  // a rocking deck: the point-mass model at points x along the first panel (feed plate to its
-  // end), since the stroke varies along the deck; point_mass is the one at the mesh's middle
+  // a rocking deck: the point-mass model at points x (path length) along the deck, from the feed
+  // plate's back wall to the discharge, since the stroke varies along it; point_mass is the one
+  // at the first panel's middle
   struct AlongDeck {
     double x = 0.0;
     PointMassTransport model;
