@@ -12,6 +12,7 @@
 #include "app/commands.hpp"
 #include "app/scene_estimate.hpp"
 #include "app/scene_setup.hpp"
+#include "solver/geometry/deck_pose.hpp"
 #include "solver/geometry/deck_stack.hpp"
 #include "solver/scene_facts.hpp"
 
@@ -89,10 +90,7 @@ void print_deck_motion(const Scene& scene, const SceneEstimate& estimate) {
                 point_mass->throw_number);
     if (std::isfinite(point_mass->lift_off_phase_deg))
       std::printf("lift-off phase:        %.2f deg of the %g Hz period, resting from t = 0\n",
-                  point_mass->lift_off_phase_deg,
-                  !rocking.moves() ? m.lowest_frequency()
-                  : m.moves()      ? std::min(m.lowest_frequency(), rocking.frequency)
-                                   : rocking.frequency);
+                  point_mass->lift_off_phase_deg, lowest_frequency(m, rocking));
     else
       std::printf("lift-off:              none: particles stay on the deck\n");
   }

@@ -6,6 +6,17 @@
 
 namespace screendem {
 
+namespace {
+
+// The stroke as a banana deck's panel f sees it: each harmonic's direction in its frame.
+HarmonicMotion stroke_in_frame(const HarmonicMotion& stroke, const PanelFrame& f) {
+  HarmonicMotion seen = stroke;
+  for (Harmonic& h : seen.harmonics) h.direction = f.from_frame(h.direction);
+  return seen;
+}
+
+}  // namespace
+
 SceneEstimate estimate_scene(const Scene& scene, const TimeStepReport& plan) {
   SceneEstimate e;
   e.particles_at_start = particle_count(scene);
@@ -28,8 +39,7 @@ SceneEstimate estimate_scene(const Scene& scene, const TimeStepReport& plan) {
             f.from_frame({f.origin_x + local * f.cos_turn, 0.0, f.origin_z + local * f.sin_turn});
         const Eigen::Vector3d pivot =
             f.from_frame({screen.rocking.pivot_x, 0.0, screen.rocking.pivot_z});
-        HarmonicMotion seen = screen.motion;
-        for (Harmonic& h : seen.harmonics) h.direction = f.from_frame(h.direction);
+        const HarmonicMotion seen = stroke_in_frame(screen.motion, f);
         Rocking turned = screen.rocking;
         turned.pivot_x = pivot.x(), turned.pivot_z = pivot.z();
         return point_mass_transport(seen, turned, point.x(), point.z(), f.from_frame(gravity));
@@ -47,11 +57,9 @@ SceneEstimate estimate_scene(const Scene& scene, const TimeStepReport& plan) {
     } else if (screen.motion.moves()) {
       e.point_mass = point_mass_transport(screen.motion, gravity);
       if (screen.panels.size() > 1)
-        for (const PanelFrame& f : path.panels) {
-          HarmonicMotion seen = screen.motion;
-          for (Harmonic& h : seen.harmonics) h.direction = f.from_frame(h.direction);
-          e.panels.push_back(point_mass_transport(seen, f.from_frame(gravity)));
-        }
+        for (const PanelFrame& f : path.panels)
+          e.panels.push_back(
+              point_mass_transport(stroke_in_frame(screen.motion, f), f.from_frame(gravity)));
     }
     if (scene.feed) {
       const double density = scene.materials[scene.feed->material].density;

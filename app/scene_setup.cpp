@@ -9,6 +9,7 @@
 #include "app/scene_estimate.hpp"
 #include "io/config_error.hpp"
 #include "partitioning/communicator.hpp"
+#include "solver/geometry/deck_pose.hpp"
 
 namespace screendem {
 
@@ -44,9 +45,7 @@ void refuse_meaningless_steps(const LoadedScene& loaded, const std::string& conf
                     source, scene.end_time / step.time_step, scene.end_time, most_steps));
   if (scene.screen && scene.screen->moves()) {
     constexpr double fewest_per_period = 20.0;
-    const double frequency =
-        std::max(scene.screen->motion.highest_frequency(),
-                 scene.screen->rocking.moves() ? scene.screen->rocking.frequency : 0.0);
+    const double frequency = highest_frequency(scene.screen->motion, scene.screen->rocking);
     const double per_period = 1.0 / (frequency * step.time_step);
     if (per_period < fewest_per_period)
       throw ConfigError(fmt::format(

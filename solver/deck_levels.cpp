@@ -56,10 +56,7 @@ template <int Decks, int Panels, bool Rocks>
   for (std::size_t i = first; i < n; ++i) {
     const int level = Decks == 1 ? 0 : level_of[i];
     double xd = x[i] - shift_x, zd = z[i] - shift_z;
-    if constexpr (Rocks) {
-      const double rx = xd - px, rz = zd - pz;
-      xd = cos_a * rx - sin_a * rz + px, zd = sin_a * rx + cos_a * rz + pz;
-    }
+    if constexpr (Rocks) DeckPose::unturn(cos_a, sin_a, px, pz, xd, zd);
     double s = 0.0, h = 0.0;
     bool out = false;  // past its deck's end or through it
     for (int d = 0; d < Decks; ++d) {

@@ -122,8 +122,7 @@ void Simulation::feed_particles() {
   const double t = time();
   // the inlet moves with the deck; a rocking deck's inlet as the deck's point under its middle
   const DeckPose pose = deck_pose(t);
-  const double inlet_x = -scene_.screen->feed_length + 0.5 * scene_.feed->inlet_length,
-               inlet_z = scene_.feed->drop_height;
+  const double inlet_x = feeder_->inlet_middle_x(), inlet_z = feeder_->inlet_middle_z();
   const Eigen::Vector3d shift = pose.displacement_of(inlet_x, inlet_z),
                         u = pose.velocity_of(inlet_x, inlet_z);
   auto& p = particles_;

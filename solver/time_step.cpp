@@ -82,9 +82,15 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
   auto& p = particles_;
   const std::uint32_t n = last - first;
   // per particle: the plane walls in order, then the deck
-  wall_contacts<V::friction, V::rolling, V::hertz>(first, last, wall_state, p,
-                                                   wall_constants_.data(), scene_.materials.size(),
-                                                   wall_overlap_.data(), sums);
+  auto walls = [&](auto turning) {
+    wall_contacts<V::friction, V::rolling, V::hertz, decltype(turning)::value>(
+        first, last, wall_state, p, wall_constants_.data(), scene_.materials.size(),
+        wall_overlap_.data(), sums);
+  };
+  if (V::screen && deck.rocks)
+    walls(std::true_type{});
+  else
+    walls(std::false_type{});
   if constexpr (V::screen) {
     // where the block is over each framed deck (banana, lower decks), all at once
     for (int j = 0; j < decks(); ++j)

@@ -210,10 +210,7 @@ inline void locate_over_panels(const PanelColumns& columns, const double* __rest
   for (std::uint32_t k = 0; k < n; ++k) {
     int below;
     double path, xd = x[k] - shift_x, zd = z[k] - shift_z;
-    if constexpr (Rocks) {
-      const double rx = xd - px, rz = zd - pz;
-      xd = cos_a * rx - sin_a * rz + px, zd = sin_a * rx + cos_a * rz + pz;
-    }
+    if constexpr (Rocks) DeckPose::unturn(cos_a, sin_a, px, pz, xd, zd);
     locate_on_panels<Panels>(c, xd, zd, below, path, height[k]);
     panel[k] = below;
   }
@@ -248,7 +245,8 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckPos
   const double r = p.radius[i], reach = r + d.wire_radius;
   // position relative to the deck at rest
   double deck_x = p.x[i] - deck.shift_x, deck_z = p.z[i] - deck.shift_z;
-  if constexpr (Rocks) deck.to_deck(p.x[i], p.z[i], deck_x, deck_z);
+  if constexpr (Rocks)
+    DeckPose::unturn(deck.cos_angle, deck.sin_angle, deck.pivot_x, deck.pivot_z, deck_x, deck_z);
   if constexpr (!Framed) deck_z -= d.offset_z;  // above this deck's plane (a lower deck's)
   const double y = p.y[i] - deck.shift_y;
   // out of reach of the mesh (below) and of an unframed feed plate (within a reach of z = 0):

@@ -49,18 +49,11 @@ struct WallState {
     const Eigen::Vector3d p = wall.point + pose.displacement_of(wall.point.x(), wall.point.z());
     double nx = wall.normal.x(), nz = wall.normal.z();
     pose.turn_to_lab(nx, nz);
-    return {p.x(),
-            p.y(),
-            p.z(),
-            nx,
-            wall.normal.y(),
-            nz,
-            pose.velocity_x,
-            pose.velocity_y,
-            pose.velocity_z,
-            pose.angular_velocity,
-            pose.shift_x + pose.pivot_x,
-            pose.shift_z + pose.pivot_z};
+    WallState s{p.x(),           p.y(),           p.z(),          nx, wall.normal.y(), nz,
+                pose.velocity_x, pose.velocity_y, pose.velocity_z};
+    s.spin = pose.angular_velocity;
+    s.centre_x = pose.shift_x + pose.pivot_x, s.centre_z = pose.shift_z + pose.pivot_z;
+    return s;
   }
 };
 
@@ -137,8 +130,10 @@ template <bool Friction, bool Rolling, bool Hertz>
 // each wall's overlaps for the whole block in one loop that vectorises, then the few that touch
 // one by one, adding into sums[k] for particle first + k (walls in order). A wall that no longer
 // touches forgets the particle's spring. c: each wall's law against each of the scene's
-// `materials` (c[w * materials + m]); overlap: scratch for last - first values.
-template <bool Friction, bool Rolling, bool Hertz = false>
+// `materials` (c[w * materials + m]); overlap: scratch for last - first values. Turning: the
+// scene's deck rocks, so its walls turn (WallState::spin; chosen once per block, as the deck's
+// contacts are: a scene without it has no per-contact test of it).
+template <bool Friction, bool Rolling, bool Hertz = false, bool Turning = false>
 inline void wall_contacts(std::uint32_t first, std::uint32_t last,
                           const std::vector<WallState>& walls, ParticleStore& p,
                           const WallConstants* c, std::size_t materials, double* __restrict overlap,
@@ -157,7 +152,7 @@ inline void wall_contacts(std::uint32_t first, std::uint32_t last,
       double* shear = Friction ? &p.wall_shear[3 * ((first + k) * p.walls + w)] : nullptr;
       if (overlap[k] > 0.0) {
         double ux = s.ux, uz = s.uz;
-        if (s.spin != 0.0) [[unlikely]] {  // a rocking deck's wall: at the point touched
+        if constexpr (Turning) {  // at the point touched (spin 0 on a wall that does not turn)
           const double arm = radius[k] - 0.5 * overlap[k];
           ux += s.spin * (z[k] - arm * s.nz - s.centre_z);
           uz -= s.spin * (x[k] - arm * s.nx - s.centre_x);

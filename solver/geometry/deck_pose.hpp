@@ -6,6 +6,7 @@
 // rocking the deck only translates, and every mapping below is today's x - s, bit for bit.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 
 #include "solver/geometry/harmonic_motion.hpp"
@@ -34,13 +35,14 @@ struct DeckPose {
 
   // The deck-frame x and z (the deck at rest) of a lab point's x and z: R(-theta) (x - s - P) + P.
   void to_deck(double x, double z, double& xd, double& zd) const {
-    if (!rocks) {
-      xd = x - shift_x, zd = z - shift_z;
-      return;
-    }
-    const double rx = x - shift_x - pivot_x, rz = z - shift_z - pivot_z;
-    xd = cos_angle * rx - sin_angle * rz + pivot_x;
-    zd = sin_angle * rx + cos_angle * rz + pivot_z;
+    xd = x - shift_x, zd = z - shift_z;
+    if (rocks) unturn(cos_angle, sin_angle, pivot_x, pivot_z, xd, zd);
+  }
+  // The turn of to_deck alone, on a point already relative to the shifted deck (x - s), without a
+  // branch: the vectorised loops over every particle call it with their local copies.
+  static void unturn(double cos_a, double sin_a, double px, double pz, double& xd, double& zd) {
+    const double rx = xd - px, rz = zd - pz;
+    xd = cos_a * rx - sin_a * rz + px, zd = sin_a * rx + cos_a * rz + pz;
   }
   // A deck-frame vector's x and z turned into the lab: R(theta) v (rocking only).
   void turn_to_lab(double& vx, double& vz) const {
@@ -76,5 +78,15 @@ struct DeckPose {
     return {ux, velocity_y, uz};
   }
 };
+
+// The lowest and highest frequency the deck moves at, its stroke's and its rocking's (0 at rest).
+inline double lowest_frequency(const HarmonicMotion& stroke, const Rocking& rocking) {
+  const double f = stroke.lowest_frequency();
+  if (!rocking.moves()) return f;
+  return f > 0.0 ? std::min(f, rocking.frequency) : rocking.frequency;
+}
+inline double highest_frequency(const HarmonicMotion& stroke, const Rocking& rocking) {
+  return std::max(stroke.highest_frequency(), rocking.moves() ? rocking.frequency : 0.0);
+}
 
 }  // namespace screendem

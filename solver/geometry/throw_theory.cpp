@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "solver/geometry/deck_pose.hpp"
+
 namespace screendem {
 
 std::optional<ThrowTheory> throw_theory(const ScreenSpec& s, double g) {
@@ -100,13 +102,8 @@ struct RockingDeckPoint {
     const double a = rocking.angle(t);
     return std::sin(a) * v.x() + std::cos(a) * v.z();
   }
-  double lowest_frequency() const {
-    const double f = stroke.lowest_frequency();
-    return f > 0.0 ? std::min(f, rocking.frequency) : rocking.frequency;
-  }
-  double highest_frequency() const {
-    return std::max(stroke.highest_frequency(), rocking.frequency);
-  }
+  double lowest_frequency() const { return screendem::lowest_frequency(stroke, rocking); }
+  double highest_frequency() const { return screendem::highest_frequency(stroke, rocking); }
 };
 
 // The point mass: resting on the deck's point (moving with it), or in flight since `start` from

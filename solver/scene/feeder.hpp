@@ -46,6 +46,10 @@ class Feeder {
   // Lowest centre height (deck frame) a placed particle can have, minus the largest reach: the
   // particles below cannot be near a placement.
   double nearby_from_z() const;
+  // The middle of the inlet (deck frame at rest): over the feed plate, at the drop height (where
+  // a rocking deck's inlet takes its motion from).
+  double inlet_middle_x() const { return -screen_.feed_length + 0.5 * feed_.inlet_length; }
+  double inlet_middle_z() const { return feed_.drop_height; }
 
   // A class of clumps: its template scaled to the class's diameter, centred, in principal axes.
   const ClumpTemplate* class_shape(int c) const {
