@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   const auto steps = static_cast<std::int64_t>(
       std::llround(periods / (scene.screen->motion.lowest_frequency() * sim.time_step())));
   const PhaseTimes before = sim.phase_times();
-  const std::int64_t particle_steps = sim.particle_steps();
+  const std::int64_t particle_steps = sim.particle_steps(), rebuilds = sim.rebuilds();
   const auto timed = Clock::now();
   sim.advance(steps);
   const double wall = seconds_since(timed);
@@ -63,8 +63,10 @@ int main(int argc, char** argv) {
       100 * screen / phases);
   std::printf("PSPS %.0f\n", static_cast<double>(sim.particle_steps() - particle_steps) / wall);
   // (for cycles per particle-step: perf stat of this run minus one with periods = 0)
-  std::printf("particle-steps %lld\n",
-              static_cast<long long>(sim.particle_steps() - particle_steps));
+  std::printf("particle-steps %lld, steps per neighbour rebuild %.1f\n",
+              static_cast<long long>(sim.particle_steps() - particle_steps),
+              static_cast<double>(steps) /
+                  static_cast<double>(std::max<std::int64_t>(1, sim.rebuilds() - rebuilds)));
 
   const double walls = after.wall_contacts - before.wall_contacts, pairs = contacts - walls;
   std::printf(

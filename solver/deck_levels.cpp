@@ -15,6 +15,7 @@
 
 #include "analysis/fixed_point.hpp"
 #include "solver/geometry/deck_stack.hpp"
+#include "solver/integrator.hpp"
 #include "solver/simulation.hpp"
 
 namespace screendem {
@@ -69,10 +70,43 @@ template <int Decks, int Panels, bool Rocks>
       h = mine ? h_d : h;
       out |= mine & ((xd > c.x_end[d]) | (h_d < -c.sink_depth[d]));
     }
-    // the top deck is entered at x = 0; a lower one when its particle arrives (track_deck_levels)
-    entry[i] = (level == level_of_deck[0]) & (entry[i] != entry[i]) & (xd >= 0.0) ? t : entry[i];
-    cross[i] = h < 0.0 ? (cross[i] != cross[i] ? s : cross[i]) : NAN;
+    note_entry_and_crossing(level == level_of_deck[0], xd, s, h, t, entry[i], cross[i]);
     off |= out;
+  }
+  return off != 0;
+}
+
+// Decks that are each one plane of the top deck's frame at its height (a flat top deck over lower
+// decks that are only lower, DeckConstants::offset_z), not rocking: track_on_decks for them, whose
+// path length is x and height z - origin_z as locate_on_panels gives them: the same numbers at
+// two thirds of the cost (written as a template flag of track_on_decks, the double deck ran 1.3 %
+// slower than with this loop of its own).
+template <int Decks>
+[[gnu::noinline]] bool track_on_plain_decks(ParticleStore& p, const DeckStackColumns& columns,
+                                            double t, double shift_x, double shift_z) {
+  double height[Decks], x_end[Decks], sink_depth[Decks];
+  int level_of_deck[Decks];
+  for (int d = 0; d < Decks; ++d) {
+    height[d] = columns.decks[d].origin_z[0], x_end[d] = columns.x_end[d];
+    sink_depth[d] = columns.sink_depth[d], level_of_deck[d] = columns.level[d];
+  }
+  const std::size_t first = p.first_owned, n = p.size();
+  const double* __restrict x = p.x.data(), * __restrict z = p.z.data();
+  const std::uint8_t* __restrict level_of = p.deck_level.data();
+  double* __restrict entry = p.entry_time.data(), * __restrict cross = p.cross_x.data();
+  int off = 0;
+#pragma omp simd reduction(| : off)
+  for (std::size_t i = first; i < n; ++i) {
+    const int level = level_of[i];
+    double above = height[0], end = x_end[0], depth = sink_depth[0];
+    for (int d = 1; d < Decks; ++d) {  // the particle's deck's, as blends
+      const bool mine = level == level_of_deck[d];
+      above = mine ? height[d] : above, end = mine ? x_end[d] : end;
+      depth = mine ? sink_depth[d] : depth;
+    }
+    const double xd = x[i] - shift_x, h = (z[i] - shift_z) - above;
+    note_entry_and_crossing(level == level_of_deck[0], xd, xd, h, t, entry[i], cross[i]);
+    off |= (xd > end) | (h < -depth);
   }
   return off != 0;
 }
@@ -95,6 +129,14 @@ void Simulation::set_up_lower_decks(double max_radius, const ScreenLayout& top_l
     key_offset += lower.contacts.key_span;
     lower_decks_.push_back(std::move(lower));
   }
+  for (int j = 1; j < decks(); ++j) {
+    const DeckPath& above = path_of_deck(j - 1);
+    const DeckConstants& d = contacts_of_deck(j - 1);
+    const PanelFrame& first = above.panels.front();
+    const double plate_end = first.origin_z - d.plate_length * std::fabs(first.sin_turn);
+    touches_no_deck_above_below_z_[j] =
+        std::min(above.lowest_z(), plate_end) - 2.0 * (max_radius + d.wire_radius);
+  }
 }
 
 bool Simulation::track_deck_levels(double t, const DeckPose& pose) {
@@ -115,6 +157,11 @@ bool Simulation::track_deck_levels(double t, const DeckPose& pose) {
     panels = std::max(panels, c.count);
   }
   // some particle is past its deck's end or through it
+  bool plain = !pose.rocks;
+  for (int k = 0; k <= last; ++k) plain &= !contacts_of_deck(k).framed;
+  auto track_plain = [&](auto decks) {
+    return track_on_plain_decks<decltype(decks)::value>(p, columns, t, pose.shift_x, pose.shift_z);
+  };
   auto track = [&](auto decks, auto most_panels, auto rocks) {
     return track_on_decks<decltype(decks)::value, decltype(most_panels)::value,
                           decltype(rocks)::value>(p, columns, t, pose);
@@ -126,10 +173,11 @@ bool Simulation::track_deck_levels(double t, const DeckPose& pose) {
     });
   };
   static_assert(DeckStackColumns::most == 4);
-  const bool off = last == 0   ? on_decks(std::integral_constant<int, 1>{})
-                   : last == 1 ? on_decks(std::integral_constant<int, 2>{})
-                   : last == 2 ? on_decks(std::integral_constant<int, 3>{})
-                               : on_decks(std::integral_constant<int, 4>{});
+  auto on = [&](auto decks) { return plain ? track_plain(decks) : on_decks(decks); };
+  const bool off = last == 0   ? on(std::integral_constant<int, 1>{})
+                   : last == 1 ? on(std::integral_constant<int, 2>{})
+                   : last == 2 ? on(std::integral_constant<int, 3>{})
+                               : on(std::integral_constant<int, 4>{});
   if (!off) return false;
   bool leaves = false;
   // where particle i is past its deck: its end (overflow, or the fines through the last deck) or

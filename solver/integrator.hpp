@@ -97,8 +97,17 @@ inline DriftCheck check_drift(const ParticleStore& p, double rebuild_distance2,
   return {moved_far != 0, outside != 0, not_finite != 0};
 }
 
-// Screen scenes, after the drift: the time a particle first crosses x = 0 (its entry onto the mesh)
-// and the deck-frame x where its centre last went below z = 0 (where it passed, if it does).
+// A particle's entry time onto the top deck, the time its centre first crosses deck-frame x = 0
+// (on_top: it is on that deck; a lower deck is entered when its particle arrives,
+// deck_levels.cpp), and where along its deck (s) its centre last went below it (h < 0: where it
+// passed, if it does).
+inline void note_entry_and_crossing(bool on_top, double x, double s, double h, double t,
+                                    double& entry, double& cross) {
+  entry = on_top & (entry != entry) & (x >= 0.0) ? t : entry;  // entry != entry: NaN, not entered
+  cross = h < 0.0 ? (cross != cross ? s : cross) : NAN;
+}
+
+// Screen scenes of one flat deck, after the drift: note_entry_and_crossing for every particle.
 inline void track_deck_crossings(ParticleStore& p, double t, double shift_x, double shift_z) {
   const std::size_t first = p.first_owned, n = p.size();
   const double* __restrict x = p.x.data(), * __restrict z = p.z.data();
@@ -106,8 +115,7 @@ inline void track_deck_crossings(ParticleStore& p, double t, double shift_x, dou
 #pragma omp simd
   for (std::size_t i = first; i < n; ++i) {
     const double xd = x[i] - shift_x;
-    entry[i] = entry[i] != entry[i] && xd >= 0.0 ? t : entry[i];  // x != x: NaN, not entered
-    cross[i] = z[i] - shift_z < 0.0 ? (cross[i] != cross[i] ? xd : cross[i]) : NAN;
+    note_entry_and_crossing(true, xd, xd, z[i] - shift_z, t, entry[i], cross[i]);
   }
 }
 

@@ -312,6 +312,10 @@ class Simulation {
     ScreeningRecord record;
   };
   std::vector<LowerDeck> lower_decks_;
+  // a particle of deck j whose centre is below this height in the deck frame at rest touches no
+  // deck above it (the lowest point of deck j - 1, its feed plate's too, less two reaches);
+  // [0] unused
+  std::array<double, 1 + Scene::most_lower_decks> touches_no_deck_above_below_z_{};
   std::vector<RemovalEvent> passes_;  // one step's passes to a lower deck
   std::vector<double> deck_sample_x_, deck_sample_v_, deck_sample_mass_;
   std::vector<std::uint16_t> deck_sample_class_;
@@ -365,6 +369,10 @@ class Simulation {
   static constexpr std::size_t most_decks = 1 + Scene::most_lower_decks;
   std::vector<std::int32_t> over_panel_ = std::vector<std::int32_t>(most_decks * pair_block);
   std::vector<double> over_height_ = std::vector<double>(most_decks * pair_block);
+  // a multi-deck block's particles on a lower deck, and the deck slots each particle used this
+  // step (finish_block)
+  std::vector<std::uint32_t> on_lower_deck_ = std::vector<std::uint32_t>(pair_block);
+  std::vector<std::uint32_t> deck_slots_used_ = std::vector<std::uint32_t>(pair_block);
 };
 
 }  // namespace screendem

@@ -120,19 +120,58 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
       };
       if (!lower_decks_.empty()) {
         // several decks: the particle's own and the one above it (which it may touch from below
-        // after a bounce; the others are farther than any reach), the same slots
-        for (std::uint32_t k = 0; k < n; ++k) {
-          std::uint32_t used = 0;
-          const int level = p.deck_level[first + k];
-          for (int j = std::max(0, level - 1); j <= level; ++j) {
-            const DeckConstants& d = contacts_of_deck(j);
-            if (d.framed)
-              contacts_with(d, std::true_type{}, k, j, used);
-            else
-              contacts_with(d, std::false_type{}, k, j, used);
+        // after a bounce; the others are farther than any reach), the same slots. Every
+        // particle's own deck in one loop, then the deck above for the few within reach below it
+        // in another: one loop with one or two decks per particle made the early outs branches
+        // that the interleaved decks mispredicted, and most of a lower deck's particles are far
+        // below the deck above (each cost the double deck 4 to 6 %, bench_screen). A
+        // particle never touches two decks in one step (they are two of the largest particles
+        // apart), so the order changes no sum.
+        const std::uint8_t* level = p.deck_level.data() + first;
+        std::uint32_t* used = deck_slots_used_.data();
+        std::uint32_t* lower = on_lower_deck_.data();
+        std::uint32_t lower_count = 0;
+        // (on a rocking deck every particle of a lower deck looks at the deck above)
+        double from_z[most_decks];
+        for (int j = 0; j < decks(); ++j)
+          from_z[j] = j == 0       ? std::numeric_limits<double>::infinity()
+                      : deck.rocks ? -std::numeric_limits<double>::infinity()
+                                   : touches_no_deck_above_below_z_[j] + deck.shift_z;
+        const double* z = p.z.data() + first;
+        // deck j's contacts with particle k, its kind looked up
+        auto with_deck = [&](int j, std::uint32_t k) {
+          if (contacts_of_deck(j).framed)
+            contacts_with(contacts_of_deck(j), std::true_type{}, k, j, used[k]);
+          else
+            contacts_with(contacts_of_deck(j), std::false_type{}, k, j, used[k]);
+        };
+        auto own_decks = [&](auto contacts) {
+          for (std::uint32_t k = 0; k < n; ++k) {
+            const int j = level[k];
+            used[k] = 0;
+            contacts(j, k);
+            lower[lower_count] = k;  // (branch-free: kept when within reach of the deck above)
+            lower_count += z[k] > from_z[j];
           }
-          release_unused_deck_slots<V::friction>(first + k, deck_.slots, p, used);
-        }
+        };
+        // every deck of one kind (the kind chosen once), or not
+        bool framed = false, flat = false;
+        for (int j = 0; j < decks(); ++j) (contacts_of_deck(j).framed ? framed : flat) = true;
+        auto of_kind = [&](auto kind) {
+          own_decks([&](int j, std::uint32_t k) {
+            contacts_with(contacts_of_deck(j), kind, k, j, used[k]);
+          });
+        };
+        if (framed && flat)
+          own_decks(with_deck);
+        else if (framed)
+          of_kind(std::true_type{});
+        else
+          of_kind(std::false_type{});
+        // the deck above, from below
+        for (std::uint32_t q = 0; q < lower_count; ++q) with_deck(level[lower[q]] - 1, lower[q]);
+        for (std::uint32_t k = 0; k < n; ++k)
+          release_unused_deck_slots<V::friction>(first + k, deck_.slots, p, used[k]);
       } else if (deck_.framed) {
         one_deck(std::true_type{});
       } else {
