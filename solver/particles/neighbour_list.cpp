@@ -85,6 +85,17 @@ void NeighbourSearch::build_stencil(int cx, int cy, int cz) {
   // fewer than three cells along a periodic axis: the same cell appears twice
   std::sort(stencil_.begin(), stencil_.end());
   stencil_.erase(std::unique(stencil_.begin(), stencil_.end()), stencil_.end());
+  // the members of consecutive cells (the cells along z, which runs fastest) are one run
+  runs_.clear();
+  std::uint32_t members = 0;
+  for (std::size_t k = 0; k < stencil_.size(); ++k) {
+    const std::uint32_t begin = cell_start_[stencil_[k]];
+    while (k + 1 < stencil_.size() && stencil_[k + 1] == stencil_[k] + 1) ++k;
+    const std::uint32_t end = cell_start_[stencil_[k] + 1];
+    if (end > begin) runs_.push_back({begin, end});
+    members += end - begin;
+  }
+  if (candidates_.size() < members) candidates_.resize(members);
 }
 
 void NeighbourSearch::rebuild(ParticleStore& p, NeighbourList& list,
@@ -105,8 +116,47 @@ void NeighbourSearch::prepare(ParticleStore& p) {
   }
 }
 
+template <bool PeriodicX, bool PeriodicY, bool PeriodicZ>
+std::uint32_t NeighbourSearch::find_near(const ParticleStore& p, std::uint32_t i) {
+  // every member of the stencil's runs tested without a branch (a branch on each member's
+  // distance was mispredicted often: the list build took a third longer), the near ones kept in
+  // candidates_[0, found); the minimum image only on the periodic axes (elsewhere it subtracts 0:
+  // the same numbers)
+  const double il[3] = {inv_length_[0], inv_length_[1], inv_length_[2]};
+  const double len[3] = {box_.length(0), box_.length(1), box_.length(2)};
+  const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
+  const std::int32_t body = p.body[i];
+  const std::uint32_t* __restrict members = members_.data();
+  std::uint32_t* __restrict candidates = candidates_.data();
+  std::uint32_t found = 0;
+  for (const auto& [begin, end] : runs_)
+    for (std::uint32_t m = begin; m < end; ++m) {
+      const std::uint32_t j = members[m];
+      double dx = xi - p.x[j], dy = yi - p.y[j], dz = zi - p.z[j];
+      if constexpr (PeriodicX) dx -= len[0] * std::nearbyint(dx * il[0]);
+      if constexpr (PeriodicY) dy -= len[1] * std::nearbyint(dy * il[1]);
+      if constexpr (PeriodicZ) dz -= len[2] * std::nearbyint(dz * il[2]);
+      const double reach = ri + p.radius[j] + margin_;
+      // not itself, nor a member of its own clump (no contacts inside a clump)
+      const bool other = (j != i) & ((body == 0) | (body != p.body[j]));
+      candidates[found] = j;
+      found += other & (dx * dx + dy * dy + dz * dz < reach * reach);
+    }
+  return found;
+}
+
 void NeighbourSearch::build(ParticleStore& p, NeighbourList& list,
                             PairDamping damping_per_sqrt_mass) {
+  using Finder = std::uint32_t (NeighbourSearch::*)(const ParticleStore&, std::uint32_t);
+  static constexpr Finder finders[8] = {&NeighbourSearch::find_near<false, false, false>,
+                                        &NeighbourSearch::find_near<false, false, true>,
+                                        &NeighbourSearch::find_near<false, true, false>,
+                                        &NeighbourSearch::find_near<false, true, true>,
+                                        &NeighbourSearch::find_near<true, false, false>,
+                                        &NeighbourSearch::find_near<true, false, true>,
+                                        &NeighbourSearch::find_near<true, true, false>,
+                                        &NeighbourSearch::find_near<true, true, true>};
+  const Finder near_of = finders[4 * box_.periodic[0] + 2 * box_.periodic[1] + box_.periodic[2]];
   const std::size_t n = p.size();
   // every particle, ghosts included, bucketed by cell (the store itself is not reordered here)
   bucket_by_cell(p, members_);
@@ -115,8 +165,6 @@ void NeighbourSearch::build(ParticleStore& p, NeighbourList& list,
   list.owner.clear();
   list.partner.clear();
   list.damping.clear();
-  const double il[3] = {inv_length_[0], inv_length_[1], inv_length_[2]};
-  const double len[3] = {box_.length(0), box_.length(1), box_.length(2)};
   int last_cell = -1;
   for (auto i = static_cast<std::uint32_t>(p.first_owned); i < n; ++i) {
     const int cell = static_cast<int>(cell_of_particle_[i]);
@@ -126,26 +174,15 @@ void NeighbourSearch::build(ParticleStore& p, NeighbourList& list,
       build_stencil(cx, cy, cz);
       last_cell = cell;
     }
-    candidates_.clear();
-    for (std::uint32_t c : stencil_) {
-      for (std::uint32_t m = cell_start_[c]; m < cell_start_[c + 1]; ++m) {
-        const std::uint32_t j = members_[m];
-        if (j == i) continue;
-        if (p.body[i] != 0 && p.body[i] == p.body[j]) continue;  // no contacts inside a clump
-        double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
-        dx -= len[0] * std::nearbyint(dx * il[0]);
-        dy -= len[1] * std::nearbyint(dy * il[1]);
-        dz -= len[2] * std::nearbyint(dz * il[2]);
-        const double reach = p.radius[i] + p.radius[j] + margin_;
-        if (dx * dx + dy * dy + dz * dz < reach * reach) candidates_.push_back(j);
-      }
-    }
-    std::sort(candidates_.begin(), candidates_.end(),
-              [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
-    const std::size_t needed = list.partner.size() + candidates_.size();
+    const std::uint32_t found = (this->*near_of)(p, i);
+    // in ascending partner id
+    by_id_.resize(found);
+    for (std::uint32_t k = 0; k < found; ++k) by_id_[k] = {p.id[candidates_[k]], candidates_[k]};
+    std::sort(by_id_.begin(), by_id_.end());
+    const std::size_t needed = list.partner.size() + found;
     for (auto* v : {&list.owner, &list.partner}) reserve_with_slack(*v, needed);
     reserve_with_slack(list.damping, needed);
-    for (std::uint32_t j : candidates_) {
+    for (const auto& [id, j] : by_id_) {
       list.owner.push_back(i);
       list.partner.push_back(j);
       // a clump's members meet others with the whole clump's mass (0: not set, a free sphere's own)

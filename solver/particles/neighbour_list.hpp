@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "solver/particles/capacity.hpp"
@@ -88,8 +89,8 @@ class NeighbourSearch {
 
   double skin() const { return skin_; }
   std::size_t allocated_bytes() const {
-    return screendem::allocated_bytes(cell_start_, cell_of_particle_, order_, stencil_, candidates_,
-                                      members_);
+    return screendem::allocated_bytes(cell_start_, cell_of_particle_, order_, stencil_, runs_,
+                                      candidates_, by_id_, members_);
   }
   const CellBox& box() const { return box_; }
   // 1/L on periodic axes and 0 on the others: d -= L * round(d * inv_length) is the minimum image.
@@ -108,6 +109,10 @@ class NeighbourSearch {
   void bucket_by_cell(const ParticleStore& particles, std::vector<std::uint32_t>& members);
   void sort_by_cell(ParticleStore& particles);
   void build_stencil(int cx, int cy, int cz);
+  // The particles within listing reach of particle i among the stencil's members, into
+  // candidates_; how many.
+  template <bool PeriodicX, bool PeriodicY, bool PeriodicZ>
+  std::uint32_t find_near(const ParticleStore& particles, std::uint32_t i);
 
   CellBox box_;
   double skin_;
@@ -117,8 +122,11 @@ class NeighbourSearch {
   std::array<double, 3> inv_length_{};  // 1/L on periodic axes, 0 elsewhere (minimum image)
   std::vector<std::uint32_t> cell_start_, cell_of_particle_, order_;
   std::vector<std::uint32_t> stencil_;  // neighbour cells of one cell, without repeats
-  std::vector<std::uint32_t> candidates_;
-  std::vector<std::uint32_t> members_;  // particle indices bucketed by cell
+  // the stencil's members as runs [begin, end) of members_ (build_stencil)
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> runs_;
+  std::vector<std::uint32_t> candidates_;                  // one particle's, as build finds them
+  std::vector<std::pair<GlobalId, std::uint32_t>> by_id_;  // the same, with their ids, sorted
+  std::vector<std::uint32_t> members_;                     // particle indices bucketed by cell
 };
 
 }  // namespace screendem

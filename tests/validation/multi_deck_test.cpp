@@ -7,10 +7,12 @@
 // from deck to deck whole.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "screendem_process.hpp"
 
@@ -199,6 +201,45 @@ TEST(MultiDeck, ALowerBananaDeckPassesThroughEachPanelAndKeepsItsBalance) {
   EXPECT_NEAR(all, underflow, 1e-9 * underflow);
   // every pass of the lower deck lies on its 0.16 m path
   expect_passes_along(out / "results" / "deck_2", 0.16);
+}
+
+// double_underside.toml: two spheres on the lower deck (they start below the top deck by more than
+// its sink depth), shot up at 1 m/s, one at the top deck's feed plate and one at a wire along it,
+// head-on from below. Each stops at the deck above (its centre within a tenth of its radius past
+// the contact: the plate's top face at the wire radius, the wire's axis at 0) and falls back with
+// the wall's restitution e = 0.6 (within 2e-3: the head-on error at T_c/50 is 1.1e-3, README,
+// Numerical choices), its speed in and out read where the centre crosses the contact height.
+TEST(MultiDeck, ASphereOnTheLowerDeckBouncesOffTheUndersideOfTheDeckAbove) {
+  const auto out = run_config("double_underside", "validation/double_underside.toml", {});
+  const auto events = read_csv(out / "results" / "events.csv");
+  ASSERT_EQ(events.at("id").size(), 2u);  // both passed the top deck, at the first step
+  for (double t : events.at("t_s")) EXPECT_LT(t, 1e-5);
+  const auto trace = read_csv(out / "trace.csv");
+  const double radius = 0.004, wire_radius = 0.001, e = 0.6;
+  const double contact_z[2] = {wire_radius - radius, -wire_radius - radius};  // plate, wire
+  for (int sphere = 0; sphere < 2; ++sphere) {
+    std::vector<double> z, vz;
+    for (std::size_t k = 0; k < trace.at("id").size(); ++k)
+      if (static_cast<int>(trace.at("id")[k]) == sphere)
+        z.push_back(trace.at("z")[k]), vz.push_back(trace.at("vz")[k]);
+    const auto top = static_cast<std::size_t>(std::max_element(z.begin(), z.end()) - z.begin());
+    const double at = contact_z[sphere];
+    EXPECT_GT(z[top], at) << "sphere " << sphere << " never reached the deck above";
+    EXPECT_LT(z[top], at + 0.1 * radius) << "sphere " << sphere << " went into the deck above";
+    double in = std::nan(""), back = std::nan("");
+    for (std::size_t k = 0; k + 1 < z.size(); ++k) {
+      if (k < top && z[k] < at && z[k + 1] >= at) in = vz[k];
+      if (k >= top && z[k] >= at && z[k + 1] < at) back = vz[k + 1];
+    }
+    ASSERT_TRUE(std::isfinite(in) && std::isfinite(back)) << "sphere " << sphere;
+    EXPECT_NEAR(-back / in, e, 2e-3) << "sphere " << sphere;
+  }
+  const auto decks = read_json(out / "summary.json")["decks"];
+  ASSERT_EQ(decks.size(), 2u);
+  // both still on the lower deck, none on the top one
+  EXPECT_EQ(units(decks[0], "on_deck"), 0);
+  EXPECT_GT(units(decks[1], "on_deck"), 0);
+  EXPECT_EQ(units(decks[1], "underflow") + units(decks[1], "overflow"), 0);
 }
 
 TEST(MultiDeck, DecksThatDoNotStackAreRefused) {
