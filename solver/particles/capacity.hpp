@@ -3,8 +3,8 @@
 // solver/memory_use.hpp, adds it up) and how the neighbour list and the history grow. std::vector
 // doubles when it runs out (a bed's list of 184,000 entries held up to twice that); growing by an
 // eighth keeps the slack under 12.5 % at the price of more (rare) reallocations. The particle
-// store keeps the doubling: with an eighth the bed ran 1.5 % slower (bench-alternate, 4 pairs), a
-// matter of where its thirty-odd arrays fall in memory, not understood further.
+// store grows the same way: where its thirty-odd arrays fall within a page is fixed by the
+// staggered allocator, not by how much room each holds.
 
 #include <cstddef>
 

@@ -39,7 +39,13 @@ void for_each_strided(Store& s, Fn&& fn) {
 
 }  // namespace
 
+void ParticleStore::reserve(std::size_t n) {
+  for_each_array(*this, [n](auto& a) { reserve_with_slack(a, n); });
+  for_each_strided(*this, [n](auto& a, std::size_t stride) { reserve_with_slack(a, stride * n); });
+}
+
 void ParticleStore::resize(std::size_t n) {
+  reserve(n);
   for_each_array(*this, [n](auto& a) { a.resize(n); });
   for_each_strided(*this, [n](auto& a, std::size_t stride) { a.resize(stride * n); });
 }
@@ -130,6 +136,7 @@ void ParticleStore::drop_ghosts() {
 }
 
 void ParticleStore::insert_ghosts(std::size_t count) {
+  reserve(size() + count);
   for_each_array(*this, [count](auto& a) {
     a.insert(a.begin(), count, typename std::remove_reference_t<decltype(a)>::value_type{});
   });

@@ -77,6 +77,8 @@ struct ParticleStore {
     view[i] = {x[i],   y[i],   z[i],   radius[i], pvx[i],         pvy[i],
                pvz[i], pwx[i], pwy[i], pwz[i],    inv_inertia[i], 0.0};
   }
+  // Makes room for n particles, with an eighth more when an array has to grow (capacity.hpp).
+  void reserve(std::size_t n);
   void resize(std::size_t n);
   // Reorders every array so that new position k holds what was at old position order[k].
   void permute(const std::vector<std::uint32_t>& order);

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <new>
 #include <vector>
 
@@ -19,13 +20,18 @@ struct StaggeredAllocator {
   template <class U>
   StaggeredAllocator(const StaggeredAllocator<U>&) {}
 
+  static constexpr std::uintptr_t page = 4096;
+
   T* allocate(std::size_t n) {
     static std::atomic<unsigned> counter{0};
     // 63 offsets 64 bytes apart, visited in a scattered order; the gap before the data holds the
     // pointer that operator new gave
     const std::size_t shift = 64 * (1 + (counter++ * 29u) % 63u);
-    char* raw = static_cast<char*>(::operator new(n * sizeof(T) + shift));
-    char* data = raw + shift;
+    // from the start of a page, so that the offset is the shift whatever the heap gave: small
+    // arrays come from the heap at any offset, and two of them could otherwise still alias
+    char* raw = static_cast<char*>(::operator new(n * sizeof(T) + page + shift));
+    const auto page_start = (reinterpret_cast<std::uintptr_t>(raw) + page - 1) & ~(page - 1);
+    char* data = reinterpret_cast<char*>(page_start) + shift;
     reinterpret_cast<void**>(data)[-1] = raw;
     return reinterpret_cast<T*>(data);
   }
