@@ -12,6 +12,41 @@
 
 namespace screendem {
 
+void Simulation::record_removals(const std::vector<std::uint8_t>& keep) {
+  // in id order, so that sums over removals do not depend on the storage order
+  removed_.clear();
+  std::vector<std::uint8_t> clump_counted(bodies_.size(), 0);
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    if (keep[i]) continue;
+    const std::int32_t body = particles_.body[i];
+    if (body == 0) {
+      removed_.push_back(removal_of(static_cast<std::uint32_t>(i)));
+    } else if (!clump_counted[body - 1]) {
+      // a clump leaves as one, with its whole mass: through the deck if any member did, else
+      // over the discharge if any member did, else escaped
+      clump_counted[body - 1] = 1;
+      const ClumpBody& b = bodies_[body - 1];
+      RemovalEvent e = removal_of(index_of_id_[b.members.front()]);
+      for (GlobalId id : b.members) {
+        const RemovalEvent m = removal_of(index_of_id_[id]);
+        if (m.kind < e.kind) e = m;  // underflow < overflow < escaped
+      }
+      e.id = b.members.front();
+      e.mass = b.mass;
+      removed_.push_back(e);
+    }
+  }
+  for (std::size_t b = 0; b < bodies_.size(); ++b)
+    if (clump_counted[b]) bodies_[b].members.clear();  // gone; its index stays for the others
+  std::sort(removed_.begin(), removed_.end(),
+            [](const RemovalEvent& a, const RemovalEvent& b) { return a.id < b.id; });
+  for (const RemovalEvent& e : removed_) {
+    ++balance_.count(e.kind);
+    balance_.mass(e.kind) += mass_units(e.mass);
+    if (record_) record_of_deck(e.deck).removed(e);
+  }
+}
+
 void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
   // the springs leave the old list by pair of ids and come back into the new one
   if (keeps_history()) export_history(particles_, list_, history_, spring_holders());
@@ -19,38 +54,7 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
   particles_.drop_ghosts();              // keep is indexed over the owned particles
   if (keep && clumps_) index_members();  // the removals below look members up, without ghosts
   if (keep) {
-    // in id order, so that sums over removals do not depend on the storage order
-    removed_.clear();
-    std::vector<std::uint8_t> clump_counted(bodies_.size(), 0);
-    for (std::size_t i = 0; i < keep->size(); ++i) {
-      if ((*keep)[i]) continue;
-      const std::int32_t body = particles_.body[i];
-      if (body == 0) {
-        removed_.push_back(removal_of(static_cast<std::uint32_t>(i)));
-      } else if (!clump_counted[body - 1]) {
-        // a clump leaves as one, with its whole mass: through the deck if any member did, else
-        // over the discharge if any member did, else escaped
-        clump_counted[body - 1] = 1;
-        const ClumpBody& b = bodies_[body - 1];
-        RemovalEvent e = removal_of(index_of_id_[b.members.front()]);
-        for (GlobalId id : b.members) {
-          const RemovalEvent m = removal_of(index_of_id_[id]);
-          if (m.kind < e.kind) e = m;  // underflow < overflow < escaped
-        }
-        e.id = b.members.front();
-        e.mass = b.mass;
-        removed_.push_back(e);
-      }
-    }
-    for (std::size_t b = 0; b < bodies_.size(); ++b)
-      if (clump_counted[b]) bodies_[b].members.clear();  // gone; its index stays for the others
-    std::sort(removed_.begin(), removed_.end(),
-              [](const RemovalEvent& a, const RemovalEvent& b) { return a.id < b.id; });
-    for (const RemovalEvent& e : removed_) {
-      ++balance_.count(e.kind);
-      balance_.mass(e.kind) += mass_units(e.mass);
-      if (record_) record_of_deck(e.deck).removed(e);
-    }
+    record_removals(*keep);
     particles_.compact(*keep);  // a removed particle's springs find no entry and are dropped
   }
   if (clumps_) wrap_bodies();
@@ -71,6 +75,12 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
   if (clumps_) attach_members();  // before the list, which leaves out the pairs inside a clump
   build_list();
   ++rebuilds_;
+}
+
+void Simulation::remove_in_place(const std::vector<std::uint8_t>& keep) {
+  record_removals(keep);
+  remove_from_list(list_, keep, new_index_);
+  particles_.compact(keep);
 }
 
 void Simulation::build_list() {
@@ -113,6 +123,10 @@ void Simulation::update_neighbours(DriftCheck drift, const RemovalBox& removal) 
     drift.moved_far = any & 1u, drift.outside = any & 2u;
     times_.halo += seconds_since(halo_start);
   }
+  // A rebuild wraps the periodic coordinates: with a periodic axis its steps are part of the
+  // state. Without one, a step where particles only left removes them from the store and the list
+  // in place (one rank, no clumps: removes_in_place); the list still holds for the others, whose
+  // reference positions stay where they were.
   if (drift.outside || drift.moved_far) stop_if_too_fast();
   if (drift.outside) {
     const std::size_t first_owned = p.first_owned, n = p.size();
@@ -133,7 +147,10 @@ void Simulation::update_neighbours(DriftCheck drift, const RemovalBox& removal) 
       if (out)
         for (GlobalId id : b.members) keep_[index_of_id_[id] - first_owned] = 0;
     }
-    rebuild_neighbours(&keep_);
+    if (removes_in_place() && !drift.moved_far)
+      remove_in_place(keep_);
+    else
+      rebuild_neighbours(&keep_);
   } else if (drift.moved_far) {
     rebuild_neighbours();
   } else if (decomposition_) {

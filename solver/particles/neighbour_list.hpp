@@ -52,6 +52,12 @@ struct NeighbourList {
   std::size_t entries() const { return partner.size(); }
 };
 
+// The list without the particles whose keep flag is 0 (one per particle, no ghosts), in place and
+// without a search: every other entry keeps its order, spring and bridge, its indices renumbered
+// as ParticleStore::compact renumbers the particles (new_index: scratch, one per particle).
+void remove_from_list(NeighbourList& list, const std::vector<std::uint8_t>& keep,
+                      std::vector<std::uint32_t>& new_index);
+
 // gamma_n per sqrt(m*) of a pair: one value, or one per pair of materials (several laws between
 // particle materials; by_materials[a * materials + b]).
 struct PairDamping {

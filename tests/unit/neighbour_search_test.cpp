@@ -165,5 +165,54 @@ TEST(NeighbourSearch, KeepsOnlyTheHistoryTheLawsAskFor) {
     ASSERT_EQ(list.bridged[e], (p.id[list.owner[e]] + p.id[list.partner[e]]) % 3 == 0 ? 1 : 0);
 }
 
+TEST(NeighbourSearch, ParticlesRemovedInPlaceLeaveTheListARebuildWouldGive) {
+  CellBox box{{0, 0, 0}, {0.02, 0.02, 0.02}, {false, false, false}};
+  ParticleStore p = random_particles(600, box, 0.0008, 0.0012, 6);
+  NeighbourSearch search(box, 0.0005, 0.0012);
+  NeighbourList list;
+  list.kept = {true, true};
+  search.rebuild(p, list, 1.0);
+  for (std::uint32_t e = 0; e < list.entries(); ++e) {
+    const GlobalId a = p.id[list.owner[e]], b = p.id[list.partner[e]];
+    list.shear_x[e] = encoded_spring(a, b);
+    list.shear_y[e] = (a + b) % 5 == 0 ? -0.0 : 1.0;  // a spring all zero but for its sign
+    list.shear_z[e] = (a + b) % 5 == 0 ? -0.0 : -encoded_spring(a, b);
+    if ((a + b) % 5 == 0) list.shear_x[e] = -0.0;
+    list.bridged[e] = (a + b) % 3 == 0;
+  }
+  std::vector<std::uint8_t> keep(p.size());
+  for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = i % 5 != 2;
+  std::vector<std::uint32_t> scratch;
+  remove_from_list(list, keep, scratch);
+  p.compact(keep);
+
+  ASSERT_EQ(list.offset.size(), p.size() + 1);
+  PairSet found;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
+      const std::uint32_t j = list.partner[e];
+      const GlobalId a = p.id[i], b = p.id[j];
+      found.insert({a, b});
+      ASSERT_EQ(list.owner[e], i);
+      if (e > list.offset[i]) {
+        ASSERT_LT(p.id[list.partner[e - 1]], b) << "not in id order";
+      }
+      ASSERT_EQ(list.owner[list.mirror[e]], j);
+      ASSERT_EQ(list.partner[list.mirror[e]], i);
+      EXPECT_EQ(list.damping[e], std::sqrt(0.5));  // unit masses: m* = 1/2
+      EXPECT_EQ(list.bridged[e], (a + b) % 3 == 0 ? 1 : 0);
+      if ((a + b) % 5 == 0 && (a + b) % 3 != 0) {
+        // what a rebuild carries over: a zero spring without a bridge comes back +0
+        EXPECT_FALSE(std::signbit(list.shear_x[e]) || std::signbit(list.shear_y[e]) ||
+                     std::signbit(list.shear_z[e]));
+      } else if ((a + b) % 5 != 0) {
+        EXPECT_EQ(list.shear_x[e], encoded_spring(a, b));
+        EXPECT_EQ(list.shear_z[e], -encoded_spring(a, b));
+      }
+    }
+  EXPECT_EQ(found, brute_force(p, box, 0.0005));
+  EXPECT_GT(found.size(), 200u);
+}
+
 }  // namespace
 }  // namespace screendem
