@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 #include <numeric>
+#include <stdexcept>
 
 namespace screendem {
 namespace {
@@ -120,6 +121,38 @@ void Decomposition::refresh_ghosts(ParticleStore& p) {
   // (no copy from an empty message: its data() may be null)
   if (!from_lower.empty()) std::memcpy(&p.view[0], from_lower.data(), from_lower.size());
   if (!from_upper.empty()) std::memcpy(&p.view[from_lower_], from_upper.data(), from_upper.size());
+}
+
+void Decomposition::find_departed_ghosts(std::vector<std::uint8_t>& keep) {
+  // the flags of the particles each neighbour holds as ghosts, in the order it holds them
+  to_lower_.resize(send_lower_.size());
+  to_upper_.resize(send_upper_.size());
+  for (std::size_t k = 0; k < send_lower_.size(); ++k)
+    to_lower_[k] = static_cast<std::byte>(keep[send_lower_[k]]);
+  for (std::size_t k = 0; k < send_upper_.size(); ++k)
+    to_upper_[k] = static_cast<std::byte>(keep[send_upper_[k]]);
+  comm_.swap_with_neighbours(to_lower_, to_upper_, from_lower_bytes_, from_upper_bytes_,
+                             periodic_x_.has_value());
+  if (from_lower_bytes_.size() != from_lower_ || from_upper_bytes_.size() != from_upper_)
+    throw std::logic_error("decomposition: a neighbour's ghost flags do not match its ghosts");
+  for (std::size_t k = 0; k < from_lower_; ++k)
+    keep[k] = static_cast<std::uint8_t>(from_lower_bytes_[k]);
+  for (std::size_t k = 0; k < from_upper_; ++k)
+    keep[from_lower_ + k] = static_cast<std::uint8_t>(from_upper_bytes_[k]);
+}
+
+void Decomposition::renumber_after_removal(const std::vector<std::uint8_t>& keep,
+                                           const std::vector<std::uint32_t>& new_index) {
+  for (auto* sent : {&send_lower_, &send_upper_}) {
+    std::size_t out = 0;
+    for (const std::uint32_t i : *sent)
+      if (keep[i]) (*sent)[out++] = new_index[i];
+    sent->resize(out);
+  }
+  std::size_t lower = 0, upper = 0;
+  for (std::size_t k = 0; k < from_lower_; ++k) lower += keep[k];
+  for (std::size_t k = 0; k < from_upper_; ++k) upper += keep[from_lower_ + k];
+  from_lower_ = lower, from_upper_ = upper;
 }
 
 }  // namespace screendem

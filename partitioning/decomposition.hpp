@@ -45,6 +45,16 @@ class Decomposition {
   void gather_ghosts(ParticleStore& particles);
   // Copies the current views of the owners into the ghosts.
   void refresh_ghosts(ParticleStore& particles);
+  // Particles that leave without a rebuild (Simulation::remove_in_place), in two halves around
+  // the list's own renumbering. keep has one flag per particle, ghosts included, the owned ones
+  // set: each neighbour learns which of the particles it sent left, and the ghosts' flags are
+  // filled in ...
+  void find_departed_ghosts(std::vector<std::uint8_t>& keep);
+  // ... then the particles this rank sends as ghosts are renumbered as ParticleStore::compact
+  // renumbers them (new_index: each particle's index among the kept ones), the ghost counts
+  // lowered.
+  void renumber_after_removal(const std::vector<std::uint8_t>& keep,
+                              const std::vector<std::uint32_t>& new_index);
   // Ghosts in front: from the lower neighbour, then from the upper one.
   std::size_t ghosts() const { return from_lower_ + from_upper_; }
 

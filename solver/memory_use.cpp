@@ -32,20 +32,20 @@ std::vector<ArrayBytes> Simulation::memory_use() const {
   for (const ArrayBytes& a : use) named += a.bytes;
   use.push_back(
       {"particles: ids, classes, decks, screen times and the rest", p.allocated_bytes() - named});
-  use.insert(
-      use.end(),
-      {
-          {"list: offsets", allocated_bytes(l.offset)},
-          {"list: owner, partner, mirror", allocated_bytes(l.owner, l.partner, l.mirror)},
-          {"list: damping", allocated_bytes(l.damping)},
-          {"list: springs", allocated_bytes(l.shear_x, l.shear_y, l.shear_z)},
-          {"list: bridges", allocated_bytes(l.bridged)},
-          {"history across rebuilds", history_.allocated_bytes()},
-          {"cell search", search_.allocated_bytes()},
-          {"pair kernel work space (per block of 1024 particles)", pair_scratch_.allocated_bytes(),
-           true},
-          {"removals, ranks, clumps", allocated_bytes(keep_, new_index_, rank_x_, index_of_id_)},
-      });
+  use.insert(use.end(),
+             {
+                 {"list: offsets", allocated_bytes(l.offset)},
+                 {"list: owner, partner, mirror", allocated_bytes(l.owner, l.partner, l.mirror)},
+                 {"list: damping", allocated_bytes(l.damping)},
+                 {"list: springs", allocated_bytes(l.shear_x, l.shear_y, l.shear_z)},
+                 {"list: bridges", allocated_bytes(l.bridged)},
+                 {"history across rebuilds", history_.allocated_bytes()},
+                 {"cell search", search_.allocated_bytes()},
+                 {"pair kernel work space (per block of 1024 particles)",
+                  pair_scratch_.allocated_bytes(), true},
+                 {"removals, ranks, clumps",
+                  allocated_bytes(keep_, keep_all_, new_index_, rank_x_, index_of_id_)},
+             });
   return use;
 }
 

@@ -12,12 +12,13 @@
 
 namespace screendem {
 
-void Simulation::record_removals(const std::vector<std::uint8_t>& keep) {
+void Simulation::record_removals(const std::vector<std::uint8_t>& keep, std::size_t first) {
   // in id order, so that sums over removals do not depend on the storage order
   removed_.clear();
   std::vector<std::uint8_t> clump_counted(bodies_.size(), 0);
-  for (std::size_t i = 0; i < keep.size(); ++i) {
-    if (keep[i]) continue;
+  for (std::size_t k = 0; k < keep.size(); ++k) {
+    if (keep[k]) continue;
+    const std::size_t i = first + k;
     const std::int32_t body = particles_.body[i];
     if (body == 0) {
       removed_.push_back(removal_of(static_cast<std::uint32_t>(i)));
@@ -54,7 +55,7 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
   particles_.drop_ghosts();              // keep is indexed over the owned particles
   if (keep && clumps_) index_members();  // the removals below look members up, without ghosts
   if (keep) {
-    record_removals(*keep);
+    record_removals(*keep, 0);
     particles_.compact(*keep);  // a removed particle's springs find no entry and are dropped
   }
   if (clumps_) wrap_bodies();
@@ -78,9 +79,23 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
 }
 
 void Simulation::remove_in_place(const std::vector<std::uint8_t>& keep) {
-  record_removals(keep);
-  remove_from_list(list_, keep, new_index_);
-  particles_.compact(keep);
+  auto& p = particles_;
+  const std::size_t ghosts = p.first_owned;
+  record_removals(keep, ghosts);
+  // a flag per particle, the ghosts' from the ranks that own them
+  keep_all_.assign(ghosts, 1);
+  keep_all_.insert(keep_all_.end(), keep.begin(), keep.end());
+  if (decomposition_) {
+    const auto halo_start = std::chrono::steady_clock::now();
+    decomposition_->refresh_ghosts(p);  // this step's views, while the ghosts are as they were
+    decomposition_->find_departed_ghosts(keep_all_);
+    times_.halo += seconds_since(halo_start);
+  }
+  remove_from_list(list_, keep_all_, new_index_);
+  if (decomposition_) decomposition_->renumber_after_removal(keep_all_, new_index_);
+  p.compact(keep_all_);
+  p.first_owned = static_cast<std::size_t>(
+      std::count(keep_all_.begin(), keep_all_.begin() + static_cast<long>(ghosts), 1));
 }
 
 void Simulation::build_list() {
@@ -124,9 +139,9 @@ void Simulation::update_neighbours(DriftCheck drift, const RemovalBox& removal) 
     times_.halo += seconds_since(halo_start);
   }
   // A rebuild wraps the periodic coordinates: with a periodic axis its steps are part of the
-  // state. Without one, a step where particles only left removes them from the store and the list
-  // in place (one rank, no clumps: removes_in_place); the list still holds for the others, whose
-  // reference positions stay where they were.
+  // state. Without one, a step where particles only left removes them from the store, the list
+  // and the neighbours' ghosts in place (no clumps: removes_in_place); the list still holds for
+  // the others, whose reference positions stay where they were.
   if (drift.outside || drift.moved_far) stop_if_too_fast();
   if (drift.outside) {
     const std::size_t first_owned = p.first_owned, n = p.size();

@@ -191,15 +191,16 @@ class Simulation {
   // Re-sorts and rebuilds the list, carrying the springs over; with keep, first removes the
   // particles whose flag is 0, each recorded as an event.
   void rebuild_neighbours(const std::vector<std::uint8_t>* keep = nullptr);
-  // The removal events of the particles whose keep flag is 0, in id order, into the balance and
-  // the records.
-  void record_removals(const std::vector<std::uint8_t>& keep);
-  // A step where particles only left, in a scene without a periodic axis: they leave the store
-  // and the list without a rebuild (one rank, no clumps: removes_in_place).
+  // The removal events of the particles whose keep flag is 0 (keep[k]: particle first + k), in id
+  // order, into the balance and the records.
+  void record_removals(const std::vector<std::uint8_t>& keep, std::size_t first);
+  // A step where particles only left (keep: over the owned ones), in a scene without a periodic
+  // axis: they leave the store, the list and the neighbours' ghosts without a rebuild, and the
+  // ghosts are refreshed (no clumps: removes_in_place).
   void remove_in_place(const std::vector<std::uint8_t>& keep);
   bool removes_in_place() const {
     const CellBox& box = search_.box();
-    return !decomposition_ && !clumps_ && !box.periodic[0] && !box.periodic[1] && !box.periodic[2];
+    return !clumps_ && !box.periodic[0] && !box.periodic[1] && !box.periodic[2];
   }
   // Where particle i goes when it leaves: underflow, overflow or escaped.
   RemovalEvent removal_of(std::uint32_t i) const;
@@ -303,8 +304,9 @@ class Simulation {
   std::vector<double> wall_damping_by_material_;  // gamma_n per sqrt(m) against walls, by material
   PhaseTimes times_;
   std::int64_t rebuilds_ = 0, particle_steps_ = 0;
-  std::vector<std::uint32_t> new_index_;      // remove_from_list's scratch
   std::int64_t restored_particle_steps_ = 0;  // particle_steps_ as a checkpoint left it
+  std::vector<std::uint8_t> keep_all_;        // remove_in_place's flags, ghosts included
+  std::vector<std::uint32_t> new_index_;      // remove_from_list's scratch
   MassBalance balance_;
   Eigen::Vector3d gravity_{0, 0, 0};  // in the frame the particles move in
   // screen scenes
