@@ -52,9 +52,10 @@ struct NeighbourList {
   std::size_t entries() const { return partner.size(); }
 };
 
-// The list without the particles whose keep flag is 0 (one per particle, no ghosts), in place and
-// without a search: every other entry keeps its order, spring and bridge, its indices renumbered
-// as ParticleStore::compact renumbers the particles (new_index: scratch, one per particle).
+// The list without the particles whose keep flag is 0 (one flag per particle, ghosts included:
+// their ranges are empty), in place and without a search: every other entry keeps its order,
+// spring and bridge, its indices renumbered as ParticleStore::compact renumbers the particles
+// (new_index: each particle's index among the kept ones, written here).
 void remove_from_list(NeighbourList& list, const std::vector<std::uint8_t>& keep,
                       std::vector<std::uint32_t>& new_index);
 
