@@ -91,7 +91,7 @@ void export_history(const ParticleStore& particles, const NeighbourList& list,
   };
   const auto holds_history = [&](std::uint32_t e) {
     const std::array<double, 3> s = spring_of(e);
-    return s[0] != 0.0 || s[1] != 0.0 || s[2] != 0.0 || bridge_of(e) != 0;
+    return screendem::holds_history(s[0], s[1], s[2], bridge_of(e));
   };
   const auto owners = static_cast<std::uint32_t>(list.offset.size() - 1);
   // the rows first counted, so that the history holds no more than an eighth of slack

@@ -38,12 +38,12 @@ void remove_from_list(NeighbourList& list, const std::vector<std::uint8_t>& keep
     list.mirror[k] = list.mirror[e];
     list.damping[k] = list.damping[e];
     if (springs) {
-      // as a rebuild carries it over (contact_history.cpp): a spring that is all zero comes back +0
-      const bool zero = list.shear_x[e] == 0.0 && list.shear_y[e] == 0.0 &&
-                        list.shear_z[e] == 0.0 && !(bridges && list.bridged[e] != 0);
-      list.shear_x[k] = zero ? 0.0 : list.shear_x[e];
-      list.shear_y[k] = zero ? 0.0 : list.shear_y[e];
-      list.shear_z[k] = zero ? 0.0 : list.shear_z[e];
+      // as a rebuild carries it over: without history it comes back +0
+      const bool carried = holds_history(list.shear_x[e], list.shear_y[e], list.shear_z[e],
+                                         bridges ? list.bridged[e] : std::uint8_t{0});
+      list.shear_x[k] = carried ? list.shear_x[e] : 0.0;
+      list.shear_y[k] = carried ? list.shear_y[e] : 0.0;
+      list.shear_z[k] = carried ? list.shear_z[e] : 0.0;
     }
     if (bridges) list.bridged[k] = list.bridged[e];
   }

@@ -52,6 +52,13 @@ struct NeighbourList {
   std::size_t entries() const { return partner.size(); }
 };
 
+// Whether a pair has history to carry over a rebuild: a spring that is not zero (either sign of
+// zero: an all-zero spring comes back +0) or a liquid bridge (contact_history.cpp exports these,
+// remove_from_list keeps their bits).
+inline bool holds_history(double shear_x, double shear_y, double shear_z, std::uint8_t bridged) {
+  return shear_x != 0.0 || shear_y != 0.0 || shear_z != 0.0 || bridged != 0;
+}
+
 // The list without the particles whose keep flag is 0 (one flag per particle, ghosts included:
 // their ranges are empty), in place and without a search: every other entry keeps its order,
 // spring and bridge, its indices renumbered as ParticleStore::compact renumbers the particles
