@@ -52,10 +52,9 @@ void NeighbourSearch::bucket_by_cell(const ParticleStore& p, std::vector<std::ui
   for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
   members.resize(n);
   // counting sort, stable: within a cell the previous order is kept
-  thread_local std::vector<std::uint32_t> fill;
-  fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i)
-    members[fill[cell_of_particle_[i]]++] = static_cast<std::uint32_t>(i);
+    members[fill_[cell_of_particle_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 void NeighbourSearch::sort_by_cell(ParticleStore& p) {
@@ -63,7 +62,7 @@ void NeighbourSearch::sort_by_cell(ParticleStore& p) {
   p.permute(order_);
 }
 
-void NeighbourSearch::build_stencil(int cx, int cy, int cz) {
+void NeighbourSearch::build_half_stencil(int cx, int cy, int cz) {
   stencil_.clear();
   const int c[3] = {cx, cy, cz};
   for (int dz = -1; dz <= 1; ++dz)
@@ -85,17 +84,19 @@ void NeighbourSearch::build_stencil(int cx, int cy, int cz) {
   // fewer than three cells along a periodic axis: the same cell appears twice
   std::sort(stencil_.begin(), stencil_.end());
   stencil_.erase(std::unique(stencil_.begin(), stencil_.end()), stencil_.end());
-  // the members of consecutive cells (the cells along z, which runs fastest) are one run
+  // half of it: a pair of neighbour cells is visited from the lower index only (neighbourhood is
+  // symmetric, so this holds across periodic faces too), the own cell from each member on
+  const std::uint32_t own = cell_index(cx, cy, cz);
+  stencil_.erase(stencil_.begin(), std::lower_bound(stencil_.begin(), stencil_.end(), own));
+  // the members of consecutive cells (the cells along z, which runs fastest) are one run; the
+  // first run begins with the own cell
   runs_.clear();
-  std::uint32_t members = 0;
   for (std::size_t k = 0; k < stencil_.size(); ++k) {
     const std::uint32_t begin = cell_start_[stencil_[k]];
     while (k + 1 < stencil_.size() && stencil_[k + 1] == stencil_[k] + 1) ++k;
     const std::uint32_t end = cell_start_[stencil_[k] + 1];
-    if (end > begin) runs_.push_back({begin, end});
-    members += end - begin;
+    if (end > begin || runs_.empty()) runs_.push_back({begin, end});
   }
-  if (candidates_.size() < members) candidates_.resize(members);
 }
 
 void NeighbourSearch::rebuild(ParticleStore& p, NeighbourList& list,
@@ -117,36 +118,39 @@ void NeighbourSearch::prepare(ParticleStore& p) {
 }
 
 template <bool PeriodicX, bool PeriodicY, bool PeriodicZ>
-std::uint32_t NeighbourSearch::find_near(const ParticleStore& p, std::uint32_t i) {
-  // every member of the stencil's runs tested without a branch (a branch on each member's
-  // distance was mispredicted often: the list build took a third longer), the near ones kept in
-  // candidates_[0, found); the minimum image only on the periodic axes (elsewhere it subtracts 0:
-  // the same numbers)
+std::uint32_t NeighbourSearch::find_near(const ParticleStore& p, std::uint32_t m) {
+  // every member of the half stencil's runs after m tested without a branch (a branch on each
+  // member's distance was mispredicted often: the list build took a third longer), the near ones
+  // kept in candidates_[0, found); the minimum image only on the periodic axes (elsewhere it
+  // subtracts 0: the same numbers). The test is symmetric in the two particles to the bit (a
+  // swap negates dx, dy, dz exactly), so that a pair is near from either side or neither.
   const double il[3] = {inv_length_[0], inv_length_[1], inv_length_[2]};
   const double len[3] = {box_.length(0), box_.length(1), box_.length(2)};
+  const std::uint32_t* __restrict members = members_.data();
+  const std::uint32_t i = members[m];
   const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
   const std::int32_t body = p.body[i];
-  const std::uint32_t* __restrict members = members_.data();
   std::uint32_t* __restrict candidates = candidates_.data();
   std::uint32_t found = 0;
-  for (const auto& [begin, end] : runs_)
-    for (std::uint32_t m = begin; m < end; ++m) {
-      const std::uint32_t j = members[m];
+  for (std::size_t r = 0; r < runs_.size(); ++r) {
+    const std::uint32_t begin = r == 0 ? m + 1 : runs_[r].first, end = runs_[r].second;
+    for (std::uint32_t k = begin; k < end; ++k) {
+      const std::uint32_t j = members[k];
       double dx = xi - p.x[j], dy = yi - p.y[j], dz = zi - p.z[j];
       if constexpr (PeriodicX) dx -= len[0] * std::nearbyint(dx * il[0]);
       if constexpr (PeriodicY) dy -= len[1] * std::nearbyint(dy * il[1]);
       if constexpr (PeriodicZ) dz -= len[2] * std::nearbyint(dz * il[2]);
       const double reach = ri + p.radius[j] + margin_;
-      // not itself, nor a member of its own clump (no contacts inside a clump)
-      const bool other = (j != i) & ((body == 0) | (body != p.body[j]));
+      // not a member of its own clump (no contacts inside a clump)
+      const bool other = (body == 0) | (body != p.body[j]);
       candidates[found] = j;
       found += other & (dx * dx + dy * dy + dz * dz < reach * reach);
     }
+  }
   return found;
 }
 
-void NeighbourSearch::build(ParticleStore& p, NeighbourList& list,
-                            PairDamping damping_per_sqrt_mass) {
+void NeighbourSearch::find_pairs(const ParticleStore& p, NeighbourList& list) {
   using Finder = std::uint32_t (NeighbourSearch::*)(const ParticleStore&, std::uint32_t);
   static constexpr Finder finders[8] = {&NeighbourSearch::find_near<false, false, false>,
                                         &NeighbourSearch::find_near<false, false, true>,
@@ -158,60 +162,106 @@ void NeighbourSearch::build(ParticleStore& p, NeighbourList& list,
                                         &NeighbourSearch::find_near<true, true, true>};
   const Finder near_of = finders[4 * box_.periodic[0] + 2 * box_.periodic[1] + box_.periodic[2]];
   const std::size_t n = p.size();
-  // every particle, ghosts included, bucketed by cell (the store itself is not reordered here)
-  bucket_by_cell(p, members_);
-
+  const auto first_owned = static_cast<std::uint32_t>(p.first_owned);
+  // the pairs (a, b) go into owner and mirror, which the rows overwrite after: no scratch of
+  // their own; each owned particle's partners counted into offset[i + 1]
   list.offset.assign(n + 1, 0u);
   list.owner.clear();
-  list.partner.clear();
-  list.damping.clear();
-  int last_cell = -1;
-  for (auto i = static_cast<std::uint32_t>(p.first_owned); i < n; ++i) {
-    const int cell = static_cast<int>(cell_of_particle_[i]);
-    if (cell != last_cell) {
-      const int cz = cell % cells_[2], cy = (cell / cells_[2]) % cells_[1],
-                cx = cell / (cells_[2] * cells_[1]);
-      build_stencil(cx, cy, cz);
-      last_cell = cell;
+  list.mirror.clear();
+  for (std::uint32_t c = 0; c + 1 < cell_start_.size(); ++c) {
+    if (cell_start_[c] == cell_start_[c + 1]) continue;
+    const int cz = static_cast<int>(c) % cells_[2],
+              cy = (static_cast<int>(c) / cells_[2]) % cells_[1],
+              cx = static_cast<int>(c) / (cells_[2] * cells_[1]);
+    build_half_stencil(cx, cy, cz);
+    std::uint32_t members = 0;
+    for (const auto& [begin, end] : runs_) members += end - begin;
+    if (candidates_.size() < members) candidates_.resize(members);
+    for (std::uint32_t m = cell_start_[c]; m < cell_start_[c + 1]; ++m) {
+      const std::uint32_t found = (this->*near_of)(p, m);
+      const std::uint32_t a = members_[m];
+      const bool a_owned = a >= first_owned;
+      const std::size_t needed = list.owner.size() + found;
+      reserve_with_slack(list.owner, needed);
+      reserve_with_slack(list.mirror, needed);
+      for (std::uint32_t k = 0; k < found; ++k) {
+        const std::uint32_t b = candidates_[k];
+        const bool b_owned = b >= first_owned;
+        if (!a_owned && !b_owned) continue;  // between two ghosts: no row lists it
+        list.owner.push_back(a);
+        list.mirror.push_back(b);
+        list.offset[a + 1] += a_owned;
+        list.offset[b + 1] += b_owned;
+      }
     }
-    const std::uint32_t found = (this->*near_of)(p, i);
-    // in ascending partner id
-    by_id_.resize(found);
-    for (std::uint32_t k = 0; k < found; ++k) by_id_[k] = {p.id[candidates_[k]], candidates_[k]};
-    std::sort(by_id_.begin(), by_id_.end());
-    const std::size_t needed = list.partner.size() + found;
-    for (auto* v : {&list.owner, &list.partner}) reserve_with_slack(*v, needed);
-    reserve_with_slack(list.damping, needed);
-    for (const auto& [id, j] : by_id_) {
-      list.owner.push_back(i);
-      list.partner.push_back(j);
-      // a clump's members meet others with the whole clump's mass (0: not set, a free sphere's own)
-      const double mi = p.contact_mass[i] > 0 ? p.contact_mass[i] : p.mass[i];
-      const double mj = p.contact_mass[j] > 0 ? p.contact_mass[j] : p.mass[j];
-      const double reduced_mass = mi * mj / (mi + mj);
-      list.damping.push_back(damping_per_sqrt_mass.between(p.material[i], p.material[j]) *
-                             std::sqrt(reduced_mass));
-    }
-    list.offset[i + 1] = static_cast<std::uint32_t>(list.partner.size());
   }
-  // the mirrors: the partner's list runs in ascending id too, so a binary search finds i in it
-  reserve_with_slack(list.mirror, list.entries());
-  list.mirror.resize(list.entries());
+  for (std::size_t i = 1; i <= n; ++i) list.offset[i] += list.offset[i - 1];
+  // each pair into both rows (an owned particle's), then each row in ascending partner id
+  const std::size_t entries = list.offset[n];
+  reserve_with_slack(list.partner, entries);
+  list.partner.resize(entries);
+  fill_.assign(list.offset.begin(), list.offset.end() - 1);
+  for (std::size_t k = 0; k < list.owner.size(); ++k) {
+    const std::uint32_t a = list.owner[k], b = list.mirror[k];
+    if (a >= first_owned) list.partner[fill_[a]++] = b;
+    if (b >= first_owned) list.partner[fill_[b]++] = a;
+  }
+  for (std::uint32_t i = first_owned; i < n; ++i) {
+    const std::uint32_t begin = list.offset[i], end = list.offset[i + 1];
+    by_id_.resize(end - begin);
+    for (std::uint32_t e = begin; e < end; ++e)
+      by_id_[e - begin] = {p.id[list.partner[e]], list.partner[e]};
+    std::sort(by_id_.begin(), by_id_.end());
+    for (std::uint32_t e = begin; e < end; ++e) list.partner[e] = by_id_[e - begin].second;
+  }
+}
+
+void NeighbourSearch::build(ParticleStore& p, NeighbourList& list,
+                            PairDamping damping_per_sqrt_mass) {
+  const std::size_t n = p.size();
+  const auto first_owned = static_cast<std::uint32_t>(p.first_owned);
+  // every particle, ghosts included, bucketed by cell (the store itself is not reordered here)
+  bucket_by_cell(p, members_);
+  find_pairs(p, list);
+  const std::size_t entries = list.entries();
+  for (auto* v : {&list.owner, &list.mirror}) {
+    reserve_with_slack(*v, entries);
+    v->resize(entries);
+  }
+  reserve_with_slack(list.damping, entries);
+  list.damping.resize(entries);
   const std::uint32_t* partner = list.partner.data();
-  for (auto i = static_cast<std::uint32_t>(p.first_owned); i < n; ++i)
+  for (std::uint32_t i = first_owned; i < n; ++i)
+    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) list.owner[e] = i;
+  // a clump's members meet others with the whole clump's mass (0: not set, a free sphere's own)
+  const auto damping_between = [&](std::uint32_t i, std::uint32_t j) {
+    const double mi = p.contact_mass[i] > 0 ? p.contact_mass[i] : p.mass[i];
+    const double mj = p.contact_mass[j] > 0 ? p.contact_mass[j] : p.mass[j];
+    const double reduced_mass = mi * mj / (mi + mj);
+    return damping_per_sqrt_mass.between(p.material[i], p.material[j]) * std::sqrt(reduced_mass);
+  };
+  // the mirrors: the partner's list runs in ascending id too, so a binary search finds i in it;
+  // each pair of owned particles searched and its damping computed once, from the lower index
+  // (both orders give the same bits: the products, sum and law table are symmetric)
+  for (std::uint32_t i = first_owned; i < n; ++i)
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
       const std::uint32_t j = partner[e];
-      if (j < p.first_owned) {
+      if (j < first_owned) {
         list.mirror[e] = NeighbourList::no_mirror;
+        list.damping[e] = damping_between(i, j);
         continue;
       }
+      if (j < i) continue;  // set from j's row
       const std::uint32_t* begin = partner + list.offset[j];
       const std::uint32_t* end = partner + list.offset[j + 1];
       const std::uint32_t* found = std::lower_bound(
           begin, end, p.id[i], [&p](std::uint32_t k, GlobalId id) { return p.id[k] < id; });
       if (found == end || *found != i)
         throw std::logic_error("neighbour list: a pair is listed on one side only");
-      list.mirror[e] = static_cast<std::uint32_t>(found - partner);
+      const auto f = static_cast<std::uint32_t>(found - partner);
+      list.mirror[e] = f;
+      list.mirror[f] = e;
+      list.damping[e] = list.damping[f] = damping_between(i, j);
     }
   const std::size_t springs = list.kept.springs ? list.entries() : 0;
   for (auto* v : {&list.shear_x, &list.shear_y, &list.shear_z}) {

@@ -104,7 +104,7 @@ class NeighbourSearch {
   double skin() const { return skin_; }
   std::size_t allocated_bytes() const {
     return screendem::allocated_bytes(cell_start_, cell_of_particle_, order_, stencil_, runs_,
-                                      candidates_, by_id_, members_);
+                                      candidates_, by_id_, members_, fill_);
   }
   const CellBox& box() const { return box_; }
   // 1/L on periodic axes and 0 on the others: d -= L * round(d * inv_length) is the minimum image.
@@ -122,11 +122,16 @@ class NeighbourSearch {
   // marks where each cell's run begins.
   void bucket_by_cell(const ParticleStore& particles, std::vector<std::uint32_t>& members);
   void sort_by_cell(ParticleStore& particles);
-  void build_stencil(int cx, int cy, int cz);
-  // The particles within listing reach of particle i among the stencil's members, into
-  // candidates_; how many.
+  // The cells whose members a member of this cell is tested against (runs_): itself and the
+  // neighbours of higher index, so that each pair is tested once.
+  void build_half_stencil(int cx, int cy, int cz);
+  // The particles within listing reach of members_[m] among the half stencil's members after it,
+  // into candidates_; how many.
   template <bool PeriodicX, bool PeriodicY, bool PeriodicZ>
-  std::uint32_t find_near(const ParticleStore& particles, std::uint32_t i);
+  std::uint32_t find_near(const ParticleStore& particles, std::uint32_t m);
+  // Every pair within listing reach of which one is owned, into both rows of the list (partner
+  // and offset; owner and mirror left as scratch), each row in ascending partner id.
+  void find_pairs(const ParticleStore& particles, NeighbourList& list);
 
   CellBox box_;
   double skin_;
@@ -135,8 +140,9 @@ class NeighbourSearch {
   std::array<double, 3> inv_cell_size_{};
   std::array<double, 3> inv_length_{};  // 1/L on periodic axes, 0 elsewhere (minimum image)
   std::vector<std::uint32_t> cell_start_, cell_of_particle_, order_;
-  std::vector<std::uint32_t> stencil_;  // neighbour cells of one cell, without repeats
-  // the stencil's members as runs [begin, end) of members_ (build_stencil)
+  std::vector<std::uint32_t> fill_;     // where the next entry of each cell or row goes
+  std::vector<std::uint32_t> stencil_;  // a cell and its neighbours of higher index
+  // the half stencil's members as runs [begin, end) of members_ (build_half_stencil)
   std::vector<std::pair<std::uint32_t, std::uint32_t>> runs_;
   std::vector<std::uint32_t> candidates_;                  // one particle's, as build finds them
   std::vector<std::pair<GlobalId, std::uint32_t>> by_id_;  // the same, with their ids, sorted

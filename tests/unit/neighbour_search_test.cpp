@@ -23,7 +23,7 @@ ParticleStore random_particles(std::size_t n, const CellBox& box, double r_min, 
     p.y[i] = std::uniform_real_distribution<double>(box.lower[1], box.upper[1])(rng);
     p.z[i] = std::uniform_real_distribution<double>(box.lower[2], box.upper[2])(rng);
     p.radius[i] = std::uniform_real_distribution<double>(r_min, r_max)(rng);
-    p.mass[i] = 1.0;
+    p.mass[i] = 1.0 + 0.001 * static_cast<double>(i % 13);
     p.id[i] = 1000 + 7 * (n - i);  // ids not in storage order
   }
   return p;
@@ -59,6 +59,16 @@ void expect_same_as_brute_force(ParticleStore p, const CellBox& box, double skin
         EXPECT_LT(p.id[list.partner[e - 1]], p.id[list.partner[e]]) << "not in id order";
       }
       found.insert({p.id[i], p.id[list.partner[e]]});
+      // the entry knows its owner and its mirror, and the pair's damping is one value
+      ASSERT_EQ(list.owner[e], i);
+      const std::uint32_t m = list.mirror[e];
+      ASSERT_LT(m, list.entries());
+      EXPECT_EQ(list.mirror[m], e);
+      EXPECT_EQ(list.owner[m], list.partner[e]);
+      EXPECT_EQ(list.partner[m], i);
+      const double mi = p.mass[i], mj = p.mass[list.partner[e]];
+      EXPECT_EQ(list.damping[e], std::sqrt(mi * mj / (mi + mj)));
+      EXPECT_EQ(list.damping[m], list.damping[e]);
     }
   }
   EXPECT_EQ(found, expected);
@@ -73,6 +83,13 @@ TEST(NeighbourSearch, PolydisperseBoxMatchesBruteForce) {
 TEST(NeighbourSearch, PeriodicAxesMatchBruteForceWithMinimumImage) {
   CellBox box{{-0.01, 0, 0}, {0.03, 0.02, 0.03}, {true, true, false}};
   expect_same_as_brute_force(random_particles(1500, box, 0.0005, 0.0015, 2), box, 0.0004);
+}
+
+TEST(NeighbourSearch, PeriodicAxesOfTwoAndThreeCellsListEachPairOnce) {
+  // cutoff 2 * 0.0015 + 0.0004 = 0.0034 m: 2 cells along x, 3 along y, where a cell's neighbour
+  // across the periodic face is also its neighbour inside the box
+  CellBox box{{0, 0, 0}, {0.0085, 0.0105, 0.03}, {true, true, false}};
+  expect_same_as_brute_force(random_particles(400, box, 0.0005, 0.0015, 5), box, 0.0004);
 }
 
 TEST(NeighbourSearch, ThousandSpheresInOneCell) {
@@ -199,7 +216,7 @@ TEST(NeighbourSearch, ParticlesRemovedInPlaceLeaveTheListARebuildWouldGive) {
       }
       ASSERT_EQ(list.owner[list.mirror[e]], j);
       ASSERT_EQ(list.partner[list.mirror[e]], i);
-      EXPECT_EQ(list.damping[e], std::sqrt(0.5));  // unit masses: m* = 1/2
+      EXPECT_EQ(list.damping[e], std::sqrt(p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j])));
       EXPECT_EQ(list.bridged[e], (a + b) % 3 == 0 ? 1 : 0);
       if ((a + b) % 5 == 0 && (a + b) % 3 != 0) {
         // what a rebuild carries over: a zero spring without a bridge comes back +0
