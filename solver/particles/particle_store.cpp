@@ -1,5 +1,6 @@
 #include "solver/particles/particle_store.hpp"
 
+#include <algorithm>
 #include <type_traits>
 
 #include "solver/particles/capacity.hpp"
@@ -67,15 +68,18 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
 }
 
 void ParticleStore::compact(const std::vector<std::uint8_t>& keep) {
-  for_each_array(*this, [&keep](auto& a) {
-    std::size_t out = 0;
-    for (std::size_t k = 0; k < a.size(); ++k)
+  // the particles before the first that goes stay where they are
+  const auto first_gone =
+      static_cast<std::size_t>(std::find(keep.begin(), keep.end(), 0) - keep.begin());
+  for_each_array(*this, [&keep, first_gone](auto& a) {
+    std::size_t out = first_gone;
+    for (std::size_t k = first_gone; k < a.size(); ++k)
       if (keep[k]) a[out++] = a[k];
     a.resize(out);
   });
-  for_each_strided(*this, [&keep](auto& a, std::size_t stride) {
-    std::size_t out = 0;
-    for (std::size_t k = 0; k < keep.size(); ++k)
+  for_each_strided(*this, [&keep, first_gone](auto& a, std::size_t stride) {
+    std::size_t out = first_gone;
+    for (std::size_t k = first_gone; k < keep.size(); ++k)
       if (keep[k]) {
         for (std::size_t c = 0; c < stride; ++c) a[out * stride + c] = a[k * stride + c];
         ++out;

@@ -182,7 +182,9 @@ TEST(NeighbourSearch, KeepsOnlyTheHistoryTheLawsAskFor) {
     ASSERT_EQ(list.bridged[e], (p.id[list.owner[e]] + p.id[list.partner[e]]) % 3 == 0 ? 1 : 0);
 }
 
-TEST(NeighbourSearch, ParticlesRemovedInPlaceLeaveTheListARebuildWouldGive) {
+// keep_of(i): whether particle i (storage index after the rebuild) stays
+template <class KeepOf>
+void expect_removal_in_place_as_a_rebuild(KeepOf keep_of) {
   CellBox box{{0, 0, 0}, {0.02, 0.02, 0.02}, {false, false, false}};
   ParticleStore p = random_particles(600, box, 0.0008, 0.0012, 6);
   NeighbourSearch search(box, 0.0005, 0.0012);
@@ -198,7 +200,7 @@ TEST(NeighbourSearch, ParticlesRemovedInPlaceLeaveTheListARebuildWouldGive) {
     list.bridged[e] = (a + b) % 3 == 0;
   }
   std::vector<std::uint8_t> keep(p.size());
-  for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = i % 5 != 2;
+  for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = keep_of(i);
   std::vector<std::uint32_t> scratch;
   remove_from_list(list, keep, scratch);
   p.compact(keep);
@@ -229,6 +231,18 @@ TEST(NeighbourSearch, ParticlesRemovedInPlaceLeaveTheListARebuildWouldGive) {
     }
   EXPECT_EQ(found, brute_force(p, box, 0.0005));
   EXPECT_GT(found.size(), 200u);
+}
+
+TEST(NeighbourSearch, ParticlesRemovedInPlaceLeaveTheListARebuildWouldGive) {
+  expect_removal_in_place_as_a_rebuild([](std::size_t i) { return i % 5 != 2; });
+}
+
+TEST(NeighbourSearch, ParticlesRemovedLateInStorageLeaveTheEarlierRowsAsARebuild) {
+  // the rows before the first that goes keep their places; their entries with a partner that
+  // goes do not
+  expect_removal_in_place_as_a_rebuild([](std::size_t i) { return i < 450 || i % 7 != 3; });
+  expect_removal_in_place_as_a_rebuild([](std::size_t i) { return i != 599; });
+  expect_removal_in_place_as_a_rebuild([](std::size_t) { return true; });
 }
 
 }  // namespace
