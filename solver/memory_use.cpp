@@ -25,6 +25,8 @@ std::vector<ArrayBytes> Simulation::memory_use() const {
       {"particles: springs against the deck",
        allocated_bytes(p.deck_key, p.deck_shear, p.deck_held)},
       {"particles: partner view", allocated_bytes(p.view)},
+      {"particles: the cell sort's scratch (one array at a time)",
+       allocated_bytes(p.permute_scratch)},
   };
   // the rest of the store (ids, material, body, size class, deck, screen times, and any array
   // added later), so that the total is always the store's

@@ -1,6 +1,7 @@
 #include "solver/particles/particle_store.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <type_traits>
 
 #include "solver/particles/capacity.hpp"
@@ -52,19 +53,24 @@ void ParticleStore::resize(std::size_t n) {
 }
 
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
-  for_each_array(*this, [&order](auto& a) {
-    // A scratch per element type, reused across rebuilds: no allocation once the store has its
-    // size.
-    thread_local std::remove_reference_t<decltype(a)> old;
-    old.assign(a.begin(), a.end());
-    for (std::size_t k = 0; k < order.size(); ++k) a[k] = old[order[k]];
-  });
-  for_each_strided(*this, [&order](auto& a, std::size_t stride) {
-    thread_local std::remove_reference_t<decltype(a)> old;
-    old.assign(a.begin(), a.end());
+  // One scratch for every array, as bytes, reused across rebuilds: no allocation once the store
+  // has its size, and counted in the memory report (one typed scratch per element type held a
+  // partner view's 96 bytes per particle and more, unseen).
+  auto gather = [&](auto& a, std::size_t stride) {
+    using T = typename std::remove_reference_t<decltype(a)>::value_type;
+    static_assert(std::is_trivially_copyable_v<T>);
+    const std::size_t bytes = a.size() * sizeof(T), row = stride * sizeof(T);
+    reserve_with_slack(permute_scratch, bytes);
+    permute_scratch.resize(bytes);
+    if (bytes == 0) return;
+    std::memcpy(permute_scratch.data(), a.data(), bytes);
+    const std::byte* old = permute_scratch.data();
+    auto* out = reinterpret_cast<std::byte*>(a.data());
     for (std::size_t k = 0; k < order.size(); ++k)
-      for (std::size_t c = 0; c < stride; ++c) a[k * stride + c] = old[order[k] * stride + c];
-  });
+      std::memcpy(out + k * row, old + order[k] * row, row);
+  };
+  for_each_array(*this, [&gather](auto& a) { gather(a, 1); });
+  for_each_strided(*this, gather);
 }
 
 void ParticleStore::compact(const std::vector<std::uint8_t>& keep) {
@@ -104,7 +110,7 @@ std::size_t ParticleStore::allocated_bytes() const {
   std::size_t bytes = 0;
   for_each_array(*this, [&](auto& a) { bytes += screendem::allocated_bytes(a); });
   for_each_strided(*this, [&](auto& a, std::size_t) { bytes += screendem::allocated_bytes(a); });
-  return bytes;
+  return bytes + screendem::allocated_bytes(permute_scratch);
 }
 
 std::size_t ParticleStore::packed_size() const {

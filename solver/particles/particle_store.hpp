@@ -71,6 +71,8 @@ struct ParticleStore {
   // kept up to date). The particles this rank owns and integrates are [first_owned, size()).
   std::size_t first_owned = 0;
 
+  std::vector<std::byte> permute_scratch;  // permute's copy of one array at a time
+
   std::size_t size() const { return id.size(); }
   // Copies position, radius, predicted velocities and inverse inertia of particle i into view[i].
   void refresh_view(std::size_t i) {
