@@ -76,9 +76,7 @@ void remove_from_list(NeighbourList& list, const std::vector<std::uint8_t>& keep
   }
   list.offset[kept] = out;
   list.offset.resize(kept + 1);
-  for (std::size_t i = first_row; i < kept; ++i)  // the rows before it were all kept
-    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
-      list.owner[e] = static_cast<std::uint32_t>(i);
+  set_owners_from_offsets(list, first_row);  // the rows before it were all kept
   for (auto* v : {&list.owner, &list.partner, &list.mirror}) v->resize(out);
   list.damping.resize(out);
   if (springs)

@@ -231,8 +231,7 @@ void NeighbourSearch::build(ParticleStore& p, NeighbourList& list,
   reserve_with_slack(list.damping, entries);
   list.damping.resize(entries);
   const std::uint32_t* partner = list.partner.data();
-  for (std::uint32_t i = first_owned; i < n; ++i)
-    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) list.owner[e] = i;
+  set_owners_from_offsets(list, first_owned);
   // a clump's members meet others with the whole clump's mass (0: not set, a free sphere's own)
   const auto damping_between = [&](std::uint32_t i, std::uint32_t j) {
     const double mi = p.contact_mass[i] > 0 ? p.contact_mass[i] : p.mass[i];

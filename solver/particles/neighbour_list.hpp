@@ -52,6 +52,13 @@ struct NeighbourList {
   std::size_t entries() const { return partner.size(); }
 };
 
+// owner[e] from the rows' ranges, for the rows from `first` on (list build and removal).
+inline void set_owners_from_offsets(NeighbourList& list, std::size_t first) {
+  for (std::size_t i = first; i + 1 < list.offset.size(); ++i)
+    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
+      list.owner[e] = static_cast<std::uint32_t>(i);
+}
+
 // Whether a pair has history to carry over a rebuild: a spring that is not zero (either sign of
 // zero: an all-zero spring comes back +0) or a liquid bridge (contact_history.cpp exports these,
 // remove_from_list keeps their bits).

@@ -54,8 +54,7 @@ void ParticleStore::resize(std::size_t n) {
 
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   // One scratch for every array, as bytes, reused across rebuilds: no allocation once the store
-  // has its size, and counted in the memory report (one typed scratch per element type held a
-  // partner view's 96 bytes per particle and more, unseen).
+  // has its size, and counted in the memory report.
   auto gather = [&](auto& a, std::size_t stride) {
     using T = typename std::remove_reference_t<decltype(a)>::value_type;
     static_assert(std::is_trivially_copyable_v<T>);
