@@ -15,7 +15,28 @@
 namespace screendem {
 namespace {
 
-constexpr std::int64_t format_version = 3;  // 2: clumps' bodies; 3: liquid bridges
+// 2: clumps' bodies; 3: liquid bridges; 4: the predicted velocities no longer a particle array of
+// their own (they are in the partner view, which every format stores)
+constexpr std::int64_t format_version = 4;
+
+// A format 2 or 3 particle row holds the six predicted velocities after the angular velocity
+// (bytes 72 to 120: position, velocity, angular velocity come first); they are dropped, the view
+// later in the row has the same values.
+std::vector<std::byte> rows_without_predicted_velocities(const std::vector<std::uint8_t>& bytes,
+                                                         std::uint64_t particles) {
+  constexpr std::size_t at = 9 * sizeof(double), size = 6 * sizeof(double);
+  const std::size_t row = particles > 0 ? bytes.size() / particles : 0;
+  if (particles > 0 && (row * particles != bytes.size() || row < at + size))
+    throw std::runtime_error("its particles are damaged");
+  std::vector<std::byte> out(bytes.size() - particles * size);
+  for (std::size_t k = 0; k < particles; ++k) {
+    const std::uint8_t* in = bytes.data() + k * row;
+    std::byte* to = out.data() + k * (row - size);
+    std::memcpy(to, in, at);
+    std::memcpy(to + at, in + at + size, row - at - size);
+  }
+  return out;
+}
 
 template <class T>
 hid_t type_of() {
@@ -156,8 +177,9 @@ CheckpointState read_checkpoint(const std::filesystem::path& path, const std::st
   CheckpointState s;
   try {
     const auto format = get<std::int64_t>(file, "format");
-    if (format.size() != 1 || (format[0] != format_version && format[0] != 2))
-      throw std::runtime_error("its format is not the one this version writes");
+    if (format.size() != 1 || format[0] < 2 || format[0] > format_version)
+      throw std::runtime_error(fmt::format(
+          "its format is not one this version reads (formats 2 to {})", format_version));
     const auto text = get<std::uint8_t>(file, "config");
     s.config.assign(text.begin(), text.end());
     if (s.config != config) {
@@ -186,8 +208,12 @@ CheckpointState read_checkpoint(const std::filesystem::path& path, const std::st
     s.time_step = dt[0];
     s.feeder_inserted = get<std::int64_t>(file, "feeder_inserted");
     const auto particles = get<std::uint8_t>(file, "particles");
-    s.particles.resize(particles.size());
-    if (!particles.empty()) std::memcpy(s.particles.data(), particles.data(), particles.size());
+    if (format[0] < 4) {
+      s.particles = rows_without_predicted_velocities(particles, s.particle_count);
+    } else {
+      s.particles.resize(particles.size());
+      if (!particles.empty()) std::memcpy(s.particles.data(), particles.data(), particles.size());
+    }
     s.history.owner = get<std::uint64_t>(file, "history_owner");
     s.history.partner = get<std::uint64_t>(file, "history_partner");
     s.history.shear_x = get<double>(file, "history_shear_x");

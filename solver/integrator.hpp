@@ -12,14 +12,15 @@
 namespace screendem {
 
 // First half: v += a dt/2, x += v dt, and the velocities predicted at the end of the step
-// (v + a dt/2 with the old a), which the dashpot and the friction spring see.
+// (v + a dt/2 with the old a), which the dashpot and the friction spring see. The new position and
+// the predicted velocities go into the partner view too (the predicted ones live only there).
 inline void kick_drift(ParticleStore& p, double dt, double gx, double gy, double gz) {
   const double half = 0.5 * dt;
   const std::size_t first = p.first_owned, n = p.size();
+  PartnerView* __restrict view = p.view.data();
   {
     double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict z = p.z.data();
     double* __restrict vx = p.vx.data(), * __restrict vy = p.vy.data(), * __restrict vz = p.vz.data();
-    double* __restrict pvx = p.pvx.data(), * __restrict pvy = p.pvy.data(), * __restrict pvz = p.pvz.data();
     const double* __restrict fx = p.fx.data(), * __restrict fy = p.fy.data(), * __restrict fz = p.fz.data();
     const double* __restrict inv_mass = p.inv_mass.data();
 #pragma omp simd
@@ -28,11 +29,12 @@ inline void kick_drift(ParticleStore& p, double dt, double gx, double gy, double
                    az = fz[i] * inv_mass[i] + gz;
       vx[i] += half * ax, vy[i] += half * ay, vz[i] += half * az;
       x[i] += dt * vx[i], y[i] += dt * vy[i], z[i] += dt * vz[i];
-      pvx[i] = vx[i] + half * ax, pvy[i] = vy[i] + half * ay, pvz[i] = vz[i] + half * az;
+      view[i].x = x[i], view[i].y = y[i], view[i].z = z[i];
+      view[i].vx = vx[i] + half * ax, view[i].vy = vy[i] + half * ay,
+      view[i].vz = vz[i] + half * az;
     }
   }
   double* __restrict wx = p.wx.data(), * __restrict wy = p.wy.data(), * __restrict wz = p.wz.data();
-  double* __restrict pwx = p.pwx.data(), * __restrict pwy = p.pwy.data(), * __restrict pwz = p.pwz.data();
   const double* __restrict tx = p.tx.data(), * __restrict ty = p.ty.data(), * __restrict tz = p.tz.data();
   const double* __restrict inv_inertia = p.inv_inertia.data();
 #pragma omp simd
@@ -40,9 +42,8 @@ inline void kick_drift(ParticleStore& p, double dt, double gx, double gy, double
     const double bx = tx[i] * inv_inertia[i], by = ty[i] * inv_inertia[i],
                  bz = tz[i] * inv_inertia[i];
     wx[i] += half * bx, wy[i] += half * by, wz[i] += half * bz;
-    pwx[i] = wx[i] + half * bx, pwy[i] = wy[i] + half * by, pwz[i] = wz[i] + half * bz;
+    view[i].wx = wx[i] + half * bx, view[i].wy = wy[i] + half * by, view[i].wz = wz[i] + half * bz;
   }
-  for (std::size_t i = first; i < n; ++i) p.refresh_view(i);
 }
 
 // Second half: v += a dt/2 with the new forces (plus the contact-edge correction, which acts in

@@ -13,8 +13,6 @@ std::vector<ArrayBytes> Simulation::memory_use() const {
   std::vector<ArrayBytes> use{
       {"particles: position, velocity, angular velocity",
        allocated_bytes(p.x, p.y, p.z, p.vx, p.vy, p.vz, p.wx, p.wy, p.wz)},
-      {"particles: predicted velocities",
-       allocated_bytes(p.pvx, p.pvy, p.pvz, p.pwx, p.pwy, p.pwz)},
       {"particles: force, torque", allocated_bytes(p.fx, p.fy, p.fz, p.tx, p.ty, p.tz)},
       {"particles: contact-edge corrections", allocated_bytes(p.ex, p.ey, p.ez)},
       {"particles: positions at the last rebuild", allocated_bytes(p.ref_x, p.ref_y, p.ref_z)},
@@ -24,9 +22,9 @@ std::vector<ArrayBytes> Simulation::memory_use() const {
       {"particles: springs against walls", allocated_bytes(p.wall_shear)},
       {"particles: springs against the deck",
        allocated_bytes(p.deck_key, p.deck_shear, p.deck_held)},
-      {"particles: partner view", allocated_bytes(p.view)},
-      {"particles: the cell sort's scratch (one array at a time)",
-       allocated_bytes(p.permute_scratch)},
+      {"particles: partner view (with the predicted velocities)", allocated_bytes(p.view)},
+      {"particles: the cell sort's cycles (it reorders in place)",
+       allocated_bytes(p.permute_seen, p.permute_walk, p.permute_row)},
   };
   // the rest of the store (ids, material, body, size class, deck, screen times, and any array
   // added later), so that the total is always the store's

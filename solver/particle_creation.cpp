@@ -23,10 +23,10 @@ std::size_t Simulation::append_particle(const NewParticle& n) {
   p.resize(i + 1);  // zero forces, free springs
   p.x[i] = p.ref_x[i] = n.position.x(), p.y[i] = p.ref_y[i] = n.position.y(),
   p.z[i] = p.ref_z[i] = n.position.z();
-  p.vx[i] = p.pvx[i] = n.velocity.x(), p.vy[i] = p.pvy[i] = n.velocity.y(),
-  p.vz[i] = p.pvz[i] = n.velocity.z();
-  p.wx[i] = p.pwx[i] = n.angular_velocity.x(), p.wy[i] = p.pwy[i] = n.angular_velocity.y(),
-  p.wz[i] = p.pwz[i] = n.angular_velocity.z();
+  p.vx[i] = n.velocity.x(), p.vy[i] = n.velocity.y(), p.vz[i] = n.velocity.z();
+  p.wx[i] = n.angular_velocity.x(), p.wy[i] = n.angular_velocity.y(),
+  p.wz[i] = n.angular_velocity.z();
+  p.set_predicted_velocity(i, p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i]);
   p.radius[i] = n.radius;
   p.mass[i] = n.mass;
   p.contact_mass[i] = n.contact_mass;
@@ -41,7 +41,7 @@ std::size_t Simulation::append_particle(const NewParticle& n) {
   p.deck_level[i] = 0;
   p.body[i] = n.body;
   p.id[i] = n.id;
-  p.refresh_view(i);
+  p.refresh_view_geometry(i);
   return i;
 }
 

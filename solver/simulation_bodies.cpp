@@ -176,9 +176,8 @@ void Simulation::place_members(const ClumpBody& b, const Eigen::Vector3d& veloci
     if (predicted) {
       const Eigen::Vector3d x = b.position + arm;
       p.x[i] = x.x(), p.y[i] = x.y(), p.z[i] = x.z();
-      p.pvx[i] = v.x(), p.pvy[i] = v.y(), p.pvz[i] = v.z();
-      p.pwx[i] = w.x(), p.pwy[i] = w.y(), p.pwz[i] = w.z();
-      p.refresh_view(i);
+      p.set_predicted_velocity(i, v.x(), v.y(), v.z(), w.x(), w.y(), w.z());
+      p.refresh_view_geometry(i);
     } else {
       p.vx[i] = v.x(), p.vy[i] = v.y(), p.vz[i] = v.z();
       p.wx[i] = w.x(), p.wy[i] = w.y(), p.wz[i] = w.z();

@@ -19,6 +19,7 @@ add_executable(unit_tests
   unit/touch_test_test.cpp
   unit/entry_forces_test.cpp
   unit/neighbour_search_test.cpp
+  unit/particle_store_test.cpp
   unit/config_test.cpp
   unit/partition_test.cpp
   unit/clump_test.cpp

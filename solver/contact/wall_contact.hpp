@@ -78,10 +78,11 @@ inline void surface_contact(std::uint32_t i, double nx, double ny, double nz, do
   }
   const double ri = p.radius[i];
   const double a = ri - 0.5 * overlap;
-  const double wx = p.pwx[i], wy = p.pwy[i], wz = p.pwz[i];
-  const double rx = (p.pvx[i] - ux) - a * (wy * nz - wz * ny);
-  const double ry = (p.pvy[i] - uy) - a * (wz * nx - wx * nz);
-  const double rz = (p.pvz[i] - uz) - a * (wx * ny - wy * nx);
+  const PartnerView& own = p.view[i];  // the predicted velocities
+  const double wx = own.wx, wy = own.wy, wz = own.wz;
+  const double rx = (own.vx - ux) - a * (wy * nz - wz * ny);
+  const double ry = (own.vy - uy) - a * (wz * nx - wx * nz);
+  const double rz = (own.vz - uz) - a * (wx * ny - wy * nx);
   const double vn = rx * nx + ry * ny + rz * nz;
   const double damping =
       c.own_damping ? c.damping_per_sqrt_mass *

@@ -113,7 +113,7 @@ void NeighbourSearch::prepare(ParticleStore& p) {
     p.ref_x[i] = p.x[i];
     p.ref_y[i] = p.y[i];
     p.ref_z[i] = p.z[i];
-    p.refresh_view(i);  // wrapped positions
+    p.refresh_view_geometry(i);  // wrapped positions
   }
 }
 

@@ -12,15 +12,21 @@ namespace {
 // Every per-particle array of s (a const store gives const arrays).
 template <class Store, class Fn>
 void for_each_array(Store& s, Fn&& fn) {
-  for (auto* a : {&s.x,          &s.y,        &s.z,           &s.vx,
-                  &s.vy,         &s.vz,       &s.wx,          &s.wy,
-                  &s.wz,         &s.pvx,      &s.pvy,         &s.pvz,
-                  &s.pwx,        &s.pwy,      &s.pwz,         &s.fx,
-                  &s.fy,         &s.fz,       &s.tx,          &s.ty,
-                  &s.tz,         &s.ex,       &s.ey,          &s.ez,
-                  &s.ref_x,      &s.ref_y,    &s.ref_z,       &s.radius,
-                  &s.mass,       &s.inv_mass, &s.inv_inertia, &s.wall_damping,
-                  &s.entry_time, &s.cross_x,  &s.contact_mass})
+  for (auto* a : {&s.x,           &s.y,
+                  &s.z,           &s.vx,
+                  &s.vy,          &s.vz,
+                  &s.wx,          &s.wy,
+                  &s.wz,          &s.fx,
+                  &s.fy,          &s.fz,
+                  &s.tx,          &s.ty,
+                  &s.tz,          &s.ex,
+                  &s.ey,          &s.ez,
+                  &s.ref_x,       &s.ref_y,
+                  &s.ref_z,       &s.radius,
+                  &s.mass,        &s.inv_mass,
+                  &s.inv_inertia, &s.wall_damping,
+                  &s.entry_time,  &s.cross_x,
+                  &s.contact_mass})
     fn(*a);
   fn(s.id);
   fn(s.material);
@@ -53,23 +59,56 @@ void ParticleStore::resize(std::size_t n) {
 }
 
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
-  // One scratch for every array, as bytes, reused across rebuilds: no allocation once the store
-  // has its size, and counted in the memory report.
-  auto gather = [&](auto& a, std::size_t stride) {
+  // In place, one cycle at a time: along a cycle k -> order[k] -> order[order[k]] -> ... each
+  // slot takes the value of the next and the last takes the first's, held aside. No array is
+  // copied whole (a copy of the largest, the partner view, cost 108 B per particle on the bed).
+  // The cycles are written out once as their indices in walking order, each cycle's first
+  // flagged: every array then reads that list front to back, so that its loads do not wait on
+  // one another as they would when following order[] from each index to the next.
+  constexpr std::uint32_t starts_cycle = 1u << 31, index_bits = starts_cycle - 1;
+  const std::size_t n = order.size();
+  reserve_with_slack(permute_seen, n);
+  reserve_with_slack(permute_walk, n);
+  permute_seen.assign(n, 0);
+  permute_walk.clear();
+  for (std::uint32_t k = 0; k < n; ++k) {
+    if (permute_seen[k] != 0 || order[k] == k) continue;
+    permute_walk.push_back(k | starts_cycle);
+    for (std::uint32_t j = order[k]; j != k; j = order[j]) {
+      permute_seen[j] = 1;
+      permute_walk.push_back(j);
+    }
+  }
+  const std::uint32_t* walk = permute_walk.data();
+  const std::size_t steps = permute_walk.size();
+  auto walk_cycles = [&](auto& a, std::size_t stride) {
     using T = typename std::remove_reference_t<decltype(a)>::value_type;
     static_assert(std::is_trivially_copyable_v<T>);
-    const std::size_t bytes = a.size() * sizeof(T), row = stride * sizeof(T);
-    reserve_with_slack(permute_scratch, bytes);
-    permute_scratch.resize(bytes);
-    if (bytes == 0) return;
-    std::memcpy(permute_scratch.data(), a.data(), bytes);
-    const std::byte* old = permute_scratch.data();
-    auto* out = reinterpret_cast<std::byte*>(a.data());
-    for (std::size_t k = 0; k < order.size(); ++k)
-      std::memcpy(out + k * row, old + order[k] * row, row);
+    if (a.empty()) return;
+    if (stride == 1) {  // the common case, typed: a copy of one value, not a call
+      T* values = a.data();
+      for (std::size_t t = 0; t < steps;) {
+        std::uint32_t j = walk[t++] & index_bits;
+        const T first = values[j];
+        for (; t < steps && walk[t] < starts_cycle; j = walk[t++]) values[j] = values[walk[t]];
+        values[j] = first;
+      }
+      return;
+    }
+    const std::size_t row = stride * sizeof(T);
+    reserve_with_slack(permute_row, row);
+    permute_row.resize(row);
+    auto* rows = reinterpret_cast<std::byte*>(a.data());
+    for (std::size_t t = 0; t < steps;) {
+      std::uint32_t j = walk[t++] & index_bits;
+      std::memcpy(permute_row.data(), rows + j * row, row);
+      for (; t < steps && walk[t] < starts_cycle; j = walk[t++])
+        std::memcpy(rows + j * row, rows + std::size_t{walk[t]} * row, row);
+      std::memcpy(rows + j * row, permute_row.data(), row);
+    }
   };
-  for_each_array(*this, [&gather](auto& a) { gather(a, 1); });
-  for_each_strided(*this, gather);
+  for_each_array(*this, [&walk_cycles](auto& a) { walk_cycles(a, 1); });
+  for_each_strided(*this, walk_cycles);
 }
 
 void ParticleStore::compact(const std::vector<std::uint8_t>& keep) {
@@ -109,7 +148,7 @@ std::size_t ParticleStore::allocated_bytes() const {
   std::size_t bytes = 0;
   for_each_array(*this, [&](auto& a) { bytes += screendem::allocated_bytes(a); });
   for_each_strided(*this, [&](auto& a, std::size_t) { bytes += screendem::allocated_bytes(a); });
-  return bytes + screendem::allocated_bytes(permute_scratch);
+  return bytes + screendem::allocated_bytes(permute_seen, permute_walk, permute_row);
 }
 
 std::size_t ParticleStore::packed_size() const {

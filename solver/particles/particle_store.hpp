@@ -18,8 +18,8 @@ using GlobalId = std::uint64_t;
 // (partitioning/decomposition.hpp, GhostRecord).
 struct PartnerView {
   double x, y, z, radius;
-  double vx, vy, vz;  // predicted velocity
-  double wx, wy, wz;  // predicted angular velocity
+  double vx, vy, vz;  // velocity predicted at the end of the step (its only copy)
+  double wx, wy, wz;  // angular velocity predicted at the end of the step (its only copy)
   double inv_inertia, pad;
 };
 
@@ -28,8 +28,6 @@ struct ParticleStore {
   HotVector<double> x, y, z;     // position, m
   HotVector<double> vx, vy, vz;  // velocity, m/s (full step between steps, half step inside one)
   HotVector<double> wx, wy, wz;  // angular velocity, rad/s
-  // velocity predicted at the end of the step: what the dashpot and the friction spring see
-  HotVector<double> pvx, pvy, pvz, pwx, pwy, pwz;
   HotVector<double> fx, fy, fz;  // contact force, N
   HotVector<double> tx, ty, tz;  // contact torque, N m
   // onset/release correction, applied in the second half-kick only (see contact/contact_edges.hpp)
@@ -71,13 +69,25 @@ struct ParticleStore {
   // kept up to date). The particles this rank owns and integrates are [first_owned, size()).
   std::size_t first_owned = 0;
 
-  std::vector<std::byte> permute_scratch;  // permute's copy of one array at a time
+  // permute's work space: a flag per particle (seen), the cycles to walk (an index per particle
+  // that moves) and one row held aside
+  std::vector<std::uint8_t> permute_seen;
+  std::vector<std::uint32_t> permute_walk;
+  std::vector<std::byte> permute_row;
 
   std::size_t size() const { return id.size(); }
-  // Copies position, radius, predicted velocities and inverse inertia of particle i into view[i].
-  void refresh_view(std::size_t i) {
-    view[i] = {x[i],   y[i],   z[i],   radius[i], pvx[i],         pvy[i],
-               pvz[i], pwx[i], pwy[i], pwz[i],    inv_inertia[i], 0.0};
+  // Copies position, radius and inverse inertia of particle i into view[i] (the integrator
+  // writes the position there after each drift).
+  void refresh_view_geometry(std::size_t i) {
+    PartnerView& v = view[i];
+    v.x = x[i], v.y = y[i], v.z = z[i], v.radius = radius[i], v.inv_inertia = inv_inertia[i];
+  }
+  // The velocities predicted at the end of the step (what the dashpot and the friction spring
+  // see) live in the view only: the integrator writes them there, the contacts read them there.
+  void set_predicted_velocity(std::size_t i, double vx_, double vy_, double vz_, double wx_,
+                              double wy_, double wz_) {
+    PartnerView& v = view[i];
+    v.vx = vx_, v.vy = vy_, v.vz = vz_, v.wx = wx_, v.wy = wy_, v.wz = wz_;
   }
   // Makes room for n particles, with an eighth more when an array has to grow (capacity.hpp).
   void reserve(std::size_t n);

@@ -129,7 +129,7 @@ void start_on_rank_k_mod_p(ParticleStore& p, ContactHistory& history, int me, in
     p.x[i] = x_of(p.id[i]);
     p.radius[i] = 0.01;
     p.mass[i] = 1.0;
-    p.refresh_view(i);
+    p.refresh_view_geometry(i);
     history.owner.push_back(p.id[i]);
     history.partner.push_back(1000 + p.id[i]);
     history.shear_x.push_back(static_cast<double>(k));

@@ -37,8 +37,8 @@ struct Pair {
     p.x[k] = x, p.y[k] = y, p.z[k] = z, p.radius[k] = r;
   }
   ContactSum on(std::uint32_t i, bool friction) {
-    p.refresh_view(0);
-    p.refresh_view(1);
+    p.refresh_view_geometry(0);
+    p.refresh_view_geometry(1);
     ContactSum s;
     if (friction)
       pair_contacts<true, false>(i, p, list, constants, s);
@@ -52,7 +52,7 @@ TEST(PairContact, NormalSpringAndDashpotByHand) {
   Pair pair(1e5, 0.0, 0.0, 2.0);
   pair.place(0, 0.0, 0.0, 0.0, 0.002);
   pair.place(1, 0.0039, 0.0, 0.0, 0.002);  // overlap 1e-4 m along -x from i's side
-  pair.p.pvx[0] = 0.5;                     // approaching at 0.5 m/s: v_n = (v_i - v_j).n = -0.5
+  pair.p.view[0].vx = 0.5;                 // approaching at 0.5 m/s: v_n = (v_i - v_j).n = -0.5
   const ContactSum s = pair.on(0, false);
   // n = (x_i - x_j)/|.| = -x; F_n = (k delta - gamma v_n) n = (10 + 1) N along -x
   EXPECT_NEAR(s.fx, -(1e5 * 1e-4 + 2.0 * 0.5), 1e-12);
@@ -64,7 +64,7 @@ TEST(PairContact, ANewContactGetsItsEdgeCorrectionByHand) {
   Pair pair(1e5, 0.0, 0.0, 2.0);
   pair.place(0, 0.0, 0.0, 0.0, 0.002);
   pair.place(1, 0.004 - 1e-7, 0.0, 0.0, 0.002);  // overlap 1e-7 m, less than |v_n| dt = 5e-7 m
-  pair.p.pvx[0] = 0.5;
+  pair.p.view[0].vx = 0.5;
   const ContactSum s = pair.on(0, false);
   // covered fraction f = 0.2: correction (f - 1) k delta + (2 f - 1)(-gamma v_n) = -0.608 N along n
   const double f = 1e-7 / 5e-7, k_delta = 1e5 * 1e-7, dashpot = 2.0 * 0.5;
@@ -89,7 +89,7 @@ TEST(PairContact, SeparatedPairContributesExactlyNothing) {
   Pair pair(1e5, 0.3e5, 0.5, 2.0);
   pair.place(0, 0.0, 0.0, 0.0, 0.002);
   pair.place(1, 0.0041, 0.0, 0.0, 0.002);
-  pair.p.pvy[0] = 1.0;
+  pair.p.view[0].vy = 1.0;
   pair.list.shear_y = {1e-5, -1e-5};
   const ContactSum s = pair.on(0, true);
   EXPECT_EQ(s.fx, 0.0);
@@ -103,7 +103,7 @@ TEST(PairContact, TangentialSpringStuckAndSliding) {
   Pair pair(kn, kt, 0.5, 0.0);
   pair.place(0, 0.0, 0.0, 0.0, 0.002);
   pair.place(1, 0.0039, 0.0, 0.0, 0.002);
-  pair.p.pvy[0] = 0.1;  // sliding along +y, no spin
+  pair.p.view[0].vy = 0.1;  // sliding along +y, no spin
   ContactSum s = pair.on(0, true);
   // stuck (the staggered spring, linear_spring_dashpot.hpp): from a history of 0 the spring now is
   // xi = v_t dt/2, F_t = -k_t xi, and the history half a step ahead xi + v_t dt/2 = v_t dt;
@@ -135,8 +135,9 @@ TEST(PairContact, BothSidesComputeExactlyOppositeForces) {
     const double norm = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
     pair.place(1, pair.p.x[0] + gap * dir[0] / norm, pair.p.y[0] + gap * dir[1] / norm,
                pair.p.z[0] + gap * dir[2] / norm, 0.002);
-    for (auto* a : {&pair.p.pvx, &pair.p.pvy, &pair.p.pvz, &pair.p.pwx, &pair.p.pwy, &pair.p.pwz})
-      (*a)[0] = u(rng), (*a)[1] = 10 * u(rng);
+    for (auto a : {&PartnerView::vx, &PartnerView::vy, &PartnerView::vz, &PartnerView::wx,
+                   &PartnerView::wy, &PartnerView::wz})
+      pair.p.view[0].*a = u(rng), pair.p.view[1].*a = 10 * u(rng);
     const double sx = 1e-5 * u(rng), sy = 1e-5 * u(rng), sz = 1e-5 * u(rng);
     pair.list.shear_x = {sx, -sx};
     pair.list.shear_y = {sy, -sy};
@@ -156,15 +157,15 @@ TEST(PairContact, RollingResistanceOpposesTheRollingVelocity) {
   pair.p.inv_inertia = {1e6, 1e6};
   pair.place(0, 0.0, 0.0, 0.0, 0.002);
   pair.place(1, 0.0039, 0.0, 0.0, 0.002);
-  pair.p.pwz[0] = 5.0;  // rolling about z, perpendicular to n = -x
-  pair.p.refresh_view(0), pair.p.refresh_view(1);
+  pair.p.view[0].wz = 5.0;  // rolling about z, perpendicular to n = -x
+  pair.p.refresh_view_geometry(0), pair.p.refresh_view_geometry(1);
   ContactSum s;
   pair_contacts<false, true>(0, pair.p, pair.list, pair.constants, s);
   const double r_eff = 0.001, fn = 1e5 * 1e-4;
   EXPECT_NEAR(s.tz, -0.1 * r_eff * fn, 1e-15);
   // a tiny rolling velocity is stopped, not reversed: the torque is capped at what stops it in dt
-  pair.p.pwz[0] = 1e-6;
-  pair.p.refresh_view(0);
+  pair.p.view[0].wz = 1e-6;
+  pair.p.refresh_view_geometry(0);
   s = ContactSum{};
   pair_contacts<false, true>(0, pair.p, pair.list, pair.constants, s);
   EXPECT_NEAR(s.tz, -1e-6 / (2e6 * 1e-6), 1e-15);
@@ -177,7 +178,7 @@ TEST(WallContact, PlaneSpringDashpotAgainstAMovingWall) {
   p.x = {0.0}, p.y = {0.0}, p.z = {0.0019};
   p.radius = {0.002};
   p.wall_damping = {3.0};
-  p.pvz = {-0.2};
+  p.view[0].vz = -0.2;
   PlaneWall wall;
   // velocity at t = 0: A 2 pi f = 0.0628 m/s up
   wall.motion = HarmonicMotion::linear(0.001, 10.0, {0, 0, 1});
@@ -206,7 +207,7 @@ TEST(DeckContact, ARoundWireOfAMovingDeckPushesAlongTheLineOfCentres) {
   p.x = {0.006}, p.y = {dy}, p.z = {dz};  // between the cross wires at x = 0 and 0.012
   p.radius = {r};
   p.wall_damping = {3.0};
-  p.pvz = {-0.1};
+  p.view[0].vz = -0.1;
   ContactSum s;
   std::uint32_t used = 0;
   deck_contacts<false, false, false>(0, deck, DeckPose::at(screen.motion, Rocking{}, 0.0), p,

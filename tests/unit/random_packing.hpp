@@ -28,8 +28,10 @@ inline Packing random_packing(std::size_t n, std::uint64_t seed) {
     k.p.mass[i] = 1e-5 * (1.0 + u(rng));
     k.p.inv_inertia[i] = 1e9 * (1.0 + u(rng));
     k.p.id[i] = 5000 + 3 * (n - i);
-    for (auto* v : {&k.p.pvx, &k.p.pvy, &k.p.pvz}) (*v)[i] = u(rng) - 0.5;
-    for (auto* w : {&k.p.pwx, &k.p.pwy, &k.p.pwz}) (*w)[i] = 100.0 * (u(rng) - 0.5);
+    double v[6];
+    for (int c = 0; c < 3; ++c) v[c] = u(rng) - 0.5;
+    for (int c = 3; c < 6; ++c) v[c] = 100.0 * (u(rng) - 0.5);
+    k.p.set_predicted_velocity(i, v[0], v[1], v[2], v[3], v[4], v[5]);
   }
   NeighbourSearch search(box, 0.0003, 0.0012);
   search.rebuild(k.p, k.list, 0.3);

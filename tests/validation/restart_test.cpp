@@ -119,6 +119,24 @@ TEST(Restart, AKillDuringACheckpointWriteLeavesThePreviousOneValid) {
   for (const auto& f : compared) EXPECT_EQ(file_text(resumed / f), file_text(whole / f)) << f;
 }
 
+// A checkpoint of format 3 (written by 98ebcef, before the predicted velocities left the particle
+// rows: tests/configs/checkpoint_format3, the pile at 0.04 s) continues to the same bits as a run
+// from the start; the frozen copy of the pile's config is what the checkpoint was written with.
+TEST(Restart, AnEarlierFormatContinuesBitForBit) {
+  const std::filesystem::path dir =
+      std::filesystem::path(SCREENDEM_SOURCE_DIR) / "tests" / "configs" / "checkpoint_format3";
+  const std::string config = (dir / "pile.toml").string();
+  const auto whole = fresh_output_dir("format3_whole"),
+             resumed = fresh_output_dir("format3_resumed");
+  auto r = run_screendem({"run", config, "--out", whole.string(), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = run_screendem({"run", config, "--out", resumed.string(), "--quiet", "--restart",
+                     (dir / "checkpoint.h5").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(digest(resumed), digest(whole));
+  EXPECT_EQ(file_text(resumed / "final_state.csv"), file_text(whole / "final_state.csv"));
+}
+
 TEST(Restart, ForeignAndDamagedCheckpointsAreRefused) {
   const auto first = run("refuse_first", {"--end-time", "0.1"});
   const auto checkpoint = first / "checkpoint.h5";
