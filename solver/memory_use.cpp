@@ -23,6 +23,7 @@ std::vector<ArrayBytes> Simulation::memory_use() const {
       {"particles: springs against the deck",
        allocated_bytes(p.deck_key, p.deck_shear, p.deck_held)},
       {"particles: partner view (with the predicted velocities)", allocated_bytes(p.view)},
+      {"particles: index at the springs' export", allocated_bytes(p.index_at_export)},
       {"particles: the cell sort's cycles (it reorders in place)",
        allocated_bytes(p.permute_seen, p.permute_walk, p.permute_row)},
   };

@@ -49,8 +49,14 @@ void Simulation::record_removals(const std::vector<std::uint8_t>& keep, std::siz
 }
 
 void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
-  // the springs leave the old list by pair of ids and come back into the new one
-  if (keeps_history()) export_history(particles_, list_, history_, spring_holders());
+  // the springs leave the old list by pair of ids and come back into the new one; on one rank
+  // every particle stays, so each can note where its springs are (no sort, no search)
+  if (keeps_history()) {
+    if (!decomposition_ && spring_holders() == SpringHolders::every_entry)
+      export_history_by_index(particles_, list_, history_);
+    else
+      export_history(particles_, list_, history_, spring_holders());
+  }
   if (decomposition_) rebalance();       // needs the old list (its costs)
   particles_.drop_ghosts();              // keep is indexed over the owned particles
   if (keep && clumps_) index_members();  // the removals below look members up, without ghosts

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <stdexcept>
 
 #include "solver/particles/bytes.hpp"
 #include "solver/particles/capacity.hpp"
@@ -16,6 +17,8 @@ void ContactHistory::reserve(std::size_t rows) {
 }
 
 void ContactHistory::clear() {
+  by_export_index = false;
+  first_row.clear();
   owner.clear();
   partner.clear();
   shear_x.clear();
@@ -75,36 +78,82 @@ void ContactHistory::sort() {
   partner.resize(out);
 }
 
+namespace {
+
+// What the list keeps of the history (list.kept): the other parts are zero in every row.
+struct KeptHistory {
+  const NeighbourList& list;
+  bool springs, bridges;
+  explicit KeptHistory(const NeighbourList& l)
+      : list(l),
+        springs(l.shear_x.size() == l.entries()),
+        bridges(l.bridged.size() == l.entries()) {}
+  std::uint8_t bridge(std::uint32_t e) const { return bridges ? list.bridged[e] : 0; }
+  std::array<double, 3> spring(std::uint32_t e) const {
+    if (!springs) return {0.0, 0.0, 0.0};
+    return {list.shear_x[e], list.shear_y[e], list.shear_z[e]};
+  }
+  bool holds(std::uint32_t e) const {
+    const std::array<double, 3> s = spring(e);
+    return holds_history(s[0], s[1], s[2], bridge(e));
+  }
+  // the rows every_entry exports, so that the history holds no more than an eighth of slack
+  std::size_t rows() const {
+    std::size_t held = 0;
+    for (std::uint32_t e = 0; e < list.entries(); ++e) held += holds(e);
+    return held;
+  }
+};
+
+// Appends particle i's rows (its entries that hold a history, in partner-id order).
+void append_rows(std::uint32_t i, const ParticleStore& particles, const KeptHistory& kept,
+                 ContactHistory& history) {
+  const NeighbourList& list = kept.list;
+  for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
+    if (!kept.holds(e)) continue;
+    history.owner.push_back(particles.id[i]);
+    history.partner.push_back(particles.id[list.partner[e]]);
+    const std::array<double, 3> s = kept.spring(e);
+    history.shear_x.push_back(s[0]);
+    history.shear_y.push_back(s[1]);
+    history.shear_z.push_back(s[2]);
+    history.bridged.push_back(kept.bridge(e));
+  }
+}
+
+// Sets the list entries of particle i from its rows h .. h_end - 1: both run in ascending partner
+// id, so they are merged.
+void merge_rows(std::uint32_t i, std::size_t h, std::size_t h_end, const ParticleStore& particles,
+                const ContactHistory& history, NeighbourList& list, bool springs, bool bridges) {
+  for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1] && h < h_end;) {
+    const GlobalId partner = particles.id[list.partner[e]];
+    if (history.partner[h] < partner) {
+      ++h;  // the pair drifted out of range: its spring was already zero when it separated
+    } else if (history.partner[h] > partner) {
+      ++e;
+    } else {
+      if (springs) {
+        list.shear_x[e] = history.shear_x[h];
+        list.shear_y[e] = history.shear_y[h];
+        list.shear_z[e] = history.shear_z[h];
+      }
+      if (bridges) list.bridged[e] = history.bridged[h];
+      ++e;
+      ++h;
+    }
+  }
+}
+
+}  // namespace
+
 void export_history(const ParticleStore& particles, const NeighbourList& list,
                     ContactHistory& history, SpringHolders holders) {
   history.clear();
   if (list.offset.size() != particles.size() + 1) return;  // no list yet
-  // the history the list keeps (list.kept): the other parts are zero in every row
-  const bool springs = list.shear_x.size() == list.entries();
-  const bool bridges = list.bridged.size() == list.entries();
-  const auto bridge_of = [&](std::uint32_t e) -> std::uint8_t {
-    return bridges ? list.bridged[e] : 0;
-  };
-  const auto spring_of = [&](std::uint32_t e) -> std::array<double, 3> {
-    if (!springs) return {0.0, 0.0, 0.0};
-    return {list.shear_x[e], list.shear_y[e], list.shear_z[e]};
-  };
-  const auto holds_history = [&](std::uint32_t e) {
-    const std::array<double, 3> s = spring_of(e);
-    return screendem::holds_history(s[0], s[1], s[2], bridge_of(e));
-  };
+  const KeptHistory kept(list);
   const auto owners = static_cast<std::uint32_t>(list.offset.size() - 1);
-  // the rows first counted, so that the history holds no more than an eighth of slack
-  const bool one_side = holders == SpringHolders::later_partner;
-  std::size_t rows_held = 0;
-  for (std::uint32_t e = 0; e < list.entries(); ++e)
-    if (!one_side) {
-      rows_held += holds_history(e);
-    } else if (list.partner[e] > list.owner[e] && holds_history(e)) {
-      rows_held += 2;  // both orientations from this side
-    }
-  history.reserve(rows_held);
   if (holders == SpringHolders::every_entry) {
+    history.reserve(kept.rows());
     // a particle's entries run in partner-id order already: the particles in id order give the
     // rows sorted (a sort of the particles, not of the rows)
     thread_local std::vector<std::uint32_t> by_id;
@@ -113,21 +162,15 @@ void export_history(const ParticleStore& particles, const NeighbourList& list,
     std::sort(by_id.begin(), by_id.end(), [&particles](std::uint32_t a, std::uint32_t b) {
       return particles.id[a] < particles.id[b];
     });
-    for (const std::uint32_t i : by_id)
-      for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
-        if (!holds_history(e)) continue;
-        history.owner.push_back(particles.id[i]);
-        history.partner.push_back(particles.id[list.partner[e]]);
-        const std::array<double, 3> s = spring_of(e);
-        history.shear_x.push_back(s[0]);
-        history.shear_y.push_back(s[1]);
-        history.shear_z.push_back(s[2]);
-        history.bridged.push_back(bridge_of(e));
-      }
+    for (const std::uint32_t i : by_id) append_rows(i, particles, kept, history);
     return;
   }
   // one side holds each spring: both orientations from it (the partner's is the exact negative);
   // which entry that is can change with the storage order at the next rebuild
+  std::size_t rows_held = 0;
+  for (std::uint32_t e = 0; e < list.entries(); ++e)
+    if (list.partner[e] > list.owner[e] && kept.holds(e)) rows_held += 2;
+  history.reserve(rows_held);
   struct Spring {
     GlobalId owner, partner;
     double x, y, z;
@@ -137,10 +180,10 @@ void export_history(const ParticleStore& particles, const NeighbourList& list,
   rows.clear();
   reserve_with_slack(rows, rows_held);
   for (std::uint32_t e = 0; e < list.entries(); ++e) {
-    if (list.partner[e] < list.owner[e] || !holds_history(e)) continue;
+    if (list.partner[e] < list.owner[e] || !kept.holds(e)) continue;
     const GlobalId owner = particles.id[list.owner[e]], partner = particles.id[list.partner[e]];
-    const std::uint8_t b = bridge_of(e);
-    const std::array<double, 3> s = spring_of(e);
+    const std::uint8_t b = kept.bridge(e);
+    const std::array<double, 3> s = kept.spring(e);
     rows.push_back({owner, partner, s[0], s[1], s[2], b});
     rows.push_back({partner, owner, -s[0], -s[1], -s[2], b});
   }
@@ -157,6 +200,24 @@ void export_history(const ParticleStore& particles, const NeighbourList& list,
   }
 }
 
+void export_history_by_index(ParticleStore& particles, const NeighbourList& list,
+                             ContactHistory& history) {
+  history.clear();
+  if (list.offset.size() != particles.size() + 1) return;  // no list yet
+  const KeptHistory kept(list);
+  const auto owners = static_cast<std::uint32_t>(particles.size());
+  history.reserve(kept.rows());
+  reserve_with_slack(history.first_row, std::size_t{owners} + 1);
+  history.first_row.resize(std::size_t{owners} + 1);
+  history.by_export_index = true;
+  for (std::uint32_t i = 0; i < owners; ++i) {
+    particles.index_at_export[i] = i;
+    history.first_row[i] = static_cast<std::uint32_t>(history.size());
+    append_rows(i, particles, kept, history);
+  }
+  history.first_row[owners] = static_cast<std::uint32_t>(history.size());
+}
+
 void import_history(const ParticleStore& particles, const ContactHistory& history,
                     NeighbourList& list) {
   std::fill(list.shear_x.begin(), list.shear_x.end(), 0.0);
@@ -166,29 +227,27 @@ void import_history(const ParticleStore& particles, const ContactHistory& histor
   const bool bridges = list.bridged.size() == list.entries();
   if (bridges) std::fill(list.bridged.begin(), list.bridged.end(), std::uint8_t{0});
   if (history.size() == 0) return;
-  for (std::uint32_t i = 0; i < particles.size(); ++i) {
-    const GlobalId me = particles.id[i];
-    auto first = std::lower_bound(history.owner.begin(), history.owner.end(), me);
-    auto h = static_cast<std::size_t>(first - history.owner.begin());
-    // both the particle's entries and its history run in ascending partner id: merge them
-    for (std::uint32_t e = list.offset[i];
-         e < list.offset[i + 1] && h < history.size() && history.owner[h] == me;) {
-      const GlobalId partner = particles.id[list.partner[e]];
-      if (history.partner[h] < partner) {
-        ++h;  // the pair drifted out of range: its spring was already zero when it separated
-      } else if (history.partner[h] > partner) {
-        ++e;
-      } else {
-        if (springs) {
-          list.shear_x[e] = history.shear_x[h];
-          list.shear_y[e] = history.shear_y[h];
-          list.shear_z[e] = history.shear_z[h];
-        }
-        if (bridges) list.bridged[e] = history.bridged[h];
-        ++e;
-        ++h;
-      }
+  const auto n = static_cast<std::uint32_t>(particles.size());
+  if (history.by_export_index) {
+    const std::size_t exported = history.first_row.size() - 1;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const std::uint32_t was = particles.index_at_export[i];
+      if (was >= exported)
+        throw std::logic_error("contact history: a particle that was not there at the export");
+      const std::size_t h = history.first_row[was], h_end = history.first_row[was + 1];
+      if (h < h_end && history.owner[h] != particles.id[i])
+        throw std::logic_error("contact history: a particle's index at the export is another's");
+      merge_rows(i, h, h_end, particles, history, list, springs, bridges);
     }
+    return;
+  }
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const GlobalId me = particles.id[i];
+    const auto h = static_cast<std::size_t>(
+        std::lower_bound(history.owner.begin(), history.owner.end(), me) - history.owner.begin());
+    std::size_t h_end = h;
+    while (h_end < history.size() && history.owner[h_end] == me) ++h_end;
+    merge_rows(i, h, h_end, particles, history, list, springs, bridges);
   }
 }
 

@@ -15,14 +15,20 @@
 namespace screendem {
 
 struct ContactHistory {
-  // sorted by (owner, partner); only pairs with a spring that is not zero or a bridge, each in
-  // both orientations
+  // only pairs with a spring that is not zero or a bridge, each in both orientations; sorted by
+  // (owner, partner), or (by_export_index) grouped by owner in the storage order of the export,
+  // each owner's rows by partner id
   std::vector<GlobalId> owner, partner;
   std::vector<double> shear_x, shear_y, shear_z;
   std::vector<std::uint8_t> bridged;  // 1: the pair holds a liquid bridge
+  // by_export_index: the rows of the particle stored at index i at the export are
+  // first_row[i] .. first_row[i + 1] - 1 (ParticleStore::index_at_export says where that is now)
+  bool by_export_index = false;
+  std::vector<std::uint32_t> first_row;
   std::size_t size() const { return owner.size(); }
   std::size_t allocated_bytes() const {
-    return screendem::allocated_bytes(owner, partner, shear_x, shear_y, shear_z, bridged);
+    return screendem::allocated_bytes(owner, partner, shear_x, shear_y, shear_z, bridged,
+                                      first_row);
   }
   void clear();
   void reserve(std::size_t rows);  // with slack (capacity.hpp)
@@ -45,6 +51,13 @@ enum class SpringHolders {
 // sorted by (owner id, partner id).
 void export_history(const ParticleStore& particles, const NeighbourList& list,
                     ContactHistory& history, SpringHolders holders);
+// The same rows for every_entry without a sort, grouped by owner in storage order
+// (history.by_export_index), each particle's index noted in particles.index_at_export: for a rank
+// that keeps its particles to the next import (no migration), which then finds each particle's
+// rows without a search (the export above sorts the particles by id, the import binary-searches
+// each).
+void export_history_by_index(ParticleStore& particles, const NeighbourList& list,
+                             ContactHistory& history);
 // Sets each list entry's spring from the history (zero where the pair has none), and its bridge
 // where list.bridged is sized.
 void import_history(const ParticleStore& particles, const ContactHistory& history,

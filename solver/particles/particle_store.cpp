@@ -9,9 +9,10 @@
 namespace screendem {
 namespace {
 
-// Every per-particle array of s (a const store gives const arrays).
+// Every per-particle array of s that a particle takes along to another rank or into a checkpoint
+// (a const store gives const arrays).
 template <class Store, class Fn>
-void for_each_array(Store& s, Fn&& fn) {
+void for_each_packed_array(Store& s, Fn&& fn) {
   for (auto* a : {&s.x,           &s.y,
                   &s.z,           &s.vx,
                   &s.vy,          &s.vz,
@@ -34,6 +35,13 @@ void for_each_array(Store& s, Fn&& fn) {
   fn(s.deck_level);
   fn(s.body);
   fn(s.view);
+}
+
+// Every per-particle array: the packed ones and those that only follow the particles on this rank.
+template <class Store, class Fn>
+void for_each_array(Store& s, Fn&& fn) {
+  for_each_packed_array(s, fn);
+  fn(s.index_at_export);
 }
 
 // Arrays with `stride` values per particle.
@@ -138,7 +146,7 @@ void ParticleStore::pack(std::size_t i, std::vector<std::byte>& bytes) const {
     bytes.resize(at + size);
     std::memcpy(bytes.data() + at, data, size);
   };
-  for_each_array(*this, [&](auto& a) { put(&a[i], sizeof(a[i])); });
+  for_each_packed_array(*this, [&](auto& a) { put(&a[i], sizeof(a[i])); });
   for_each_strided(*this, [&](auto& a, std::size_t stride) {
     if (stride) put(&a[i * stride], stride * sizeof(a[0]));
   });
@@ -153,7 +161,7 @@ std::size_t ParticleStore::allocated_bytes() const {
 
 std::size_t ParticleStore::packed_size() const {
   std::size_t bytes = 0;
-  for_each_array(*this, [&](auto& a) { bytes += sizeof(a[0]); });
+  for_each_packed_array(*this, [&](auto& a) { bytes += sizeof(a[0]); });
   for_each_strided(*this, [&](auto& a, std::size_t stride) { bytes += stride * sizeof(a[0]); });
   return bytes;
 }
@@ -161,7 +169,7 @@ std::size_t ParticleStore::packed_size() const {
 const std::byte* ParticleStore::unpack(const std::byte* bytes) {
   const std::size_t k = size();
   resize(k + 1);
-  for_each_array(*this, [&](auto& a) {
+  for_each_packed_array(*this, [&](auto& a) {
     std::memcpy(&a[k], bytes, sizeof(a[k]));
     bytes += sizeof(a[k]);
   });

@@ -64,6 +64,11 @@ struct ParticleStore {
 
   HotVector<PartnerView> view;  // one per particle, see PartnerView
 
+  // Where each particle was in storage when the springs were last exported by index
+  // (contact_history.hpp): it follows the particle through removals and the cell sort, so that the
+  // import finds its springs without a search. Not sent to other ranks nor checkpointed.
+  HotVector<std::uint32_t> index_at_export;
+
   // With several ranks the first `first_owned` entries are ghosts: copies of particles that other
   // ranks own, within one cutoff of this rank's slab (only id, mass, radius, position and view are
   // kept up to date). The particles this rank owns and integrates are [first_owned, size()).

@@ -150,6 +150,38 @@ TEST(NeighbourSearch, HistoryHeldByOneSideReachesBothAfterARebuild) {
   expect_history_survives_reorder(true);
 }
 
+// One rank's export without a sort: each particle notes where its rows are, and the note follows
+// it through removals and reorders to the import.
+TEST(NeighbourSearch, HistoryExportedByIndexFollowsRemovalsAndReorders) {
+  CellBox box{{0, 0, 0}, {0.02, 0.02, 0.02}, {false, false, false}};
+  ParticleStore p = random_particles(400, box, 0.0008, 0.0012, 4);
+  NeighbourSearch search(box, 0.0005, 0.0012);
+  NeighbourList list;
+  search.rebuild(p, list, 1.0);
+  for (std::uint32_t e = 0; e < list.entries(); ++e)
+    list.shear_x[e] = encoded_spring(p.id[list.owner[e]], p.id[list.partner[e]]);
+  ContactHistory history, sorted;
+  export_history_by_index(p, list, history);
+  export_history(p, list, sorted, SpringHolders::every_entry);
+  ASSERT_TRUE(history.by_export_index);
+  ASSERT_EQ(history.size(), sorted.size());
+  // every seventh particle removed, the rest shuffled, then the cell sort of the rebuild
+  std::vector<std::uint8_t> keep(p.size());
+  for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = i % 7 != 3;
+  p.compact(keep);
+  std::vector<std::uint32_t> order(p.size());
+  for (std::uint32_t k = 0; k < order.size(); ++k)
+    order[k] = (k * 37) % static_cast<std::uint32_t>(order.size());
+  p.permute(order);
+  search.rebuild(p, list, 1.0);
+  import_history(p, history, list);
+  std::size_t checked = 0;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e, ++checked)
+      ASSERT_EQ(list.shear_x[e], encoded_spring(p.id[i], p.id[list.partner[e]]));
+  EXPECT_GT(checked, 100u);
+}
+
 TEST(NeighbourSearch, KeepsOnlyTheHistoryTheLawsAskFor) {
   CellBox box{{0, 0, 0}, {0.02, 0.02, 0.02}, {false, false, false}};
   ParticleStore p = random_particles(400, box, 0.0008, 0.0012, 5);
