@@ -50,7 +50,10 @@ add_executable(validation_tests
   validation/hertz_test.cpp
   validation/cohesion_test.cpp
   validation/interactions_test.cpp)
-target_link_libraries(validation_tests PRIVATE screendem_test_support GTest::gtest_main)
+# (restart_test crafts damaged checkpoints with HDF5's C API and io/hdf5_handle.hpp)
+target_link_libraries(validation_tests PRIVATE screendem_test_support HDF5::HDF5 MPI::MPI_C
+                      GTest::gtest_main)
+target_include_directories(validation_tests PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(validation_tests TEST_PREFIX "validation." DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS validation)
 

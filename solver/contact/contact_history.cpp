@@ -17,7 +17,6 @@ void ContactHistory::reserve(std::size_t rows) {
 }
 
 void ContactHistory::clear() {
-  by_export_index = false;
   first_row.clear();
   owner.clear();
   partner.clear();
@@ -209,7 +208,6 @@ void export_history_by_index(ParticleStore& particles, const NeighbourList& list
   history.reserve(kept.rows());
   reserve_with_slack(history.first_row, std::size_t{owners} + 1);
   history.first_row.resize(std::size_t{owners} + 1);
-  history.by_export_index = true;
   for (std::uint32_t i = 0; i < owners; ++i) {
     particles.index_at_export[i] = i;
     history.first_row[i] = static_cast<std::uint32_t>(history.size());
@@ -228,7 +226,7 @@ void import_history(const ParticleStore& particles, const ContactHistory& histor
   if (bridges) std::fill(list.bridged.begin(), list.bridged.end(), std::uint8_t{0});
   if (history.size() == 0) return;
   const auto n = static_cast<std::uint32_t>(particles.size());
-  if (history.by_export_index) {
+  if (history.by_export_index()) {
     const std::size_t exported = history.first_row.size() - 1;
     for (std::uint32_t i = 0; i < n; ++i) {
       const std::uint32_t was = particles.index_at_export[i];

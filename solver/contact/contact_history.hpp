@@ -16,15 +16,16 @@ namespace screendem {
 
 struct ContactHistory {
   // only pairs with a spring that is not zero or a bridge, each in both orientations; sorted by
-  // (owner, partner), or (by_export_index) grouped by owner in the storage order of the export,
+  // (owner, partner), or (by_export_index()) grouped by owner in the storage order of the export,
   // each owner's rows by partner id
   std::vector<GlobalId> owner, partner;
   std::vector<double> shear_x, shear_y, shear_z;
   std::vector<std::uint8_t> bridged;  // 1: the pair holds a liquid bridge
-  // by_export_index: the rows of the particle stored at index i at the export are
-  // first_row[i] .. first_row[i + 1] - 1 (ParticleStore::index_at_export says where that is now)
-  bool by_export_index = false;
+  // by_export_index(): the rows of the particle stored at index i at the export are
+  // first_row[i] .. first_row[i + 1] - 1 (ParticleStore::index_at_export says where that is now);
+  // empty when the rows are sorted
   std::vector<std::uint32_t> first_row;
+  bool by_export_index() const { return !first_row.empty(); }
   std::size_t size() const { return owner.size(); }
   std::size_t allocated_bytes() const {
     return screendem::allocated_bytes(owner, partner, shear_x, shear_y, shear_z, bridged,
@@ -52,7 +53,7 @@ enum class SpringHolders {
 void export_history(const ParticleStore& particles, const NeighbourList& list,
                     ContactHistory& history, SpringHolders holders);
 // The same rows for every_entry without a sort, grouped by owner in storage order
-// (history.by_export_index), each particle's index noted in particles.index_at_export: for a rank
+// (history.by_export_index()), each particle's index noted in particles.index_at_export: for a rank
 // that keeps its particles to the next import (no migration), which then finds each particle's
 // rows without a search (the export above sorts the particles by id, the import binary-searches
 // each).

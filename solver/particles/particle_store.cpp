@@ -89,34 +89,40 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   }
   const std::uint32_t* walk = permute_walk.data();
   const std::size_t steps = permute_walk.size();
-  auto walk_cycles = [&](auto& a, std::size_t stride) {
+  // along each cycle: hold(first), move(to, from) for each next, restore(last)
+  auto walk_cycles = [walk, steps](auto hold, auto move, auto restore) {
+    for (std::size_t t = 0; t < steps;) {
+      std::uint32_t j = walk[t++] & index_bits;
+      hold(j);
+      for (; t < steps && walk[t] < starts_cycle; j = walk[t++]) move(j, walk[t]);
+      restore(j);
+    }
+  };
+  auto permute_array = [&](auto& a, std::size_t stride) {
     using T = typename std::remove_reference_t<decltype(a)>::value_type;
     static_assert(std::is_trivially_copyable_v<T>);
     if (a.empty()) return;
     if (stride == 1) {  // the common case, typed: a copy of one value, not a call
       T* values = a.data();
-      for (std::size_t t = 0; t < steps;) {
-        std::uint32_t j = walk[t++] & index_bits;
-        const T first = values[j];
-        for (; t < steps && walk[t] < starts_cycle; j = walk[t++]) values[j] = values[walk[t]];
-        values[j] = first;
-      }
+      T first{};
+      walk_cycles([&](std::size_t j) { first = values[j]; },
+                  [values](std::size_t to, std::size_t from) { values[to] = values[from]; },
+                  [&](std::size_t j) { values[j] = first; });
       return;
     }
     const std::size_t row = stride * sizeof(T);
     reserve_with_slack(permute_row, row);
     permute_row.resize(row);
+    std::byte* held = permute_row.data();
     auto* rows = reinterpret_cast<std::byte*>(a.data());
-    for (std::size_t t = 0; t < steps;) {
-      std::uint32_t j = walk[t++] & index_bits;
-      std::memcpy(permute_row.data(), rows + j * row, row);
-      for (; t < steps && walk[t] < starts_cycle; j = walk[t++])
-        std::memcpy(rows + j * row, rows + std::size_t{walk[t]} * row, row);
-      std::memcpy(rows + j * row, permute_row.data(), row);
-    }
+    walk_cycles([&](std::size_t j) { std::memcpy(held, rows + j * row, row); },
+                [&](std::size_t to, std::size_t from) {
+                  std::memcpy(rows + to * row, rows + from * row, row);
+                },
+                [&](std::size_t j) { std::memcpy(rows + j * row, held, row); });
   };
-  for_each_array(*this, [&walk_cycles](auto& a) { walk_cycles(a, 1); });
-  for_each_strided(*this, walk_cycles);
+  for_each_array(*this, [&permute_array](auto& a) { permute_array(a, 1); });
+  for_each_strided(*this, permute_array);
 }
 
 void ParticleStore::compact(const std::vector<std::uint8_t>& keep) {

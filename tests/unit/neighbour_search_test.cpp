@@ -112,6 +112,23 @@ double encoded_spring(GlobalId i, GlobalId j) {
          (1.0 + 1e-3 * static_cast<double>((i + j) % 97));
 }
 
+// A storage order that scatters the particles: k -> 37 k mod n, a permutation while 37 does not
+// divide n.
+std::vector<std::uint32_t> shuffled_order(std::size_t n) {
+  std::vector<std::uint32_t> order(n);
+  for (std::uint32_t k = 0; k < n; ++k) order[k] = (k * 37) % static_cast<std::uint32_t>(n);
+  return order;
+}
+
+// Every entry, both sides, holds its pair's encoded spring.
+void expect_springs_encoded(const ParticleStore& p, const NeighbourList& list) {
+  std::size_t checked = 0;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e, ++checked)
+      ASSERT_EQ(list.shear_x[e], encoded_spring(p.id[i], p.id[list.partner[e]]));
+  EXPECT_GT(checked, 100u);
+}
+
 void expect_history_survives_reorder(bool only_one_side) {
   CellBox box{{0, 0, 0}, {0.02, 0.02, 0.02}, {false, false, false}};
   ParticleStore p = random_particles(400, box, 0.0008, 0.0012, 4);
@@ -129,17 +146,10 @@ void expect_history_survives_reorder(bool only_one_side) {
   export_history(p, list, history,
                  only_one_side ? SpringHolders::later_partner : SpringHolders::every_entry);
   // shuffle the storage order, rebuild, import: every entry, both sides, gets its spring back
-  std::vector<std::uint32_t> order(p.size());
-  for (std::uint32_t k = 0; k < order.size(); ++k)
-    order[k] = (k * 37) % static_cast<std::uint32_t>(order.size());
-  p.permute(order);
+  p.permute(shuffled_order(p.size()));
   search.rebuild(p, list, 1.0);
   import_history(p, history, list);
-  std::size_t checked = 0;
-  for (std::uint32_t i = 0; i < p.size(); ++i)
-    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e, ++checked)
-      ASSERT_EQ(list.shear_x[e], encoded_spring(p.id[i], p.id[list.partner[e]]));
-  EXPECT_GT(checked, 100u);
+  expect_springs_encoded(p, list);
 }
 
 TEST(NeighbourSearch, HistorySurvivesARebuildThatReordersParticles) {
@@ -163,23 +173,16 @@ TEST(NeighbourSearch, HistoryExportedByIndexFollowsRemovalsAndReorders) {
   ContactHistory history, sorted;
   export_history_by_index(p, list, history);
   export_history(p, list, sorted, SpringHolders::every_entry);
-  ASSERT_TRUE(history.by_export_index);
+  ASSERT_TRUE(history.by_export_index());
   ASSERT_EQ(history.size(), sorted.size());
   // every seventh particle removed, the rest shuffled, then the cell sort of the rebuild
   std::vector<std::uint8_t> keep(p.size());
   for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = i % 7 != 3;
   p.compact(keep);
-  std::vector<std::uint32_t> order(p.size());
-  for (std::uint32_t k = 0; k < order.size(); ++k)
-    order[k] = (k * 37) % static_cast<std::uint32_t>(order.size());
-  p.permute(order);
+  p.permute(shuffled_order(p.size()));
   search.rebuild(p, list, 1.0);
   import_history(p, history, list);
-  std::size_t checked = 0;
-  for (std::uint32_t i = 0; i < p.size(); ++i)
-    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e, ++checked)
-      ASSERT_EQ(list.shear_x[e], encoded_spring(p.id[i], p.id[list.partner[e]]));
-  EXPECT_GT(checked, 100u);
+  expect_springs_encoded(p, list);
 }
 
 TEST(NeighbourSearch, KeepsOnlyTheHistoryTheLawsAskFor) {
@@ -203,10 +206,7 @@ TEST(NeighbourSearch, KeepsOnlyTheHistoryTheLawsAskFor) {
   export_history(p, list, history, SpringHolders::every_entry);
   ASSERT_GT(history.size(), 0u);
   for (std::size_t h = 0; h < history.size(); ++h) ASSERT_EQ(history.shear_x[h], 0.0);
-  std::vector<std::uint32_t> order(p.size());
-  for (std::uint32_t k = 0; k < order.size(); ++k)
-    order[k] = (k * 37) % static_cast<std::uint32_t>(order.size());
-  p.permute(order);
+  p.permute(shuffled_order(p.size()));
   search.rebuild(p, list, 1.0);
   for (std::uint32_t e = 0; e < list.entries(); ++e) ASSERT_EQ(list.bridged[e], 0);
   import_history(p, history, list);

@@ -4,14 +4,17 @@
 // refused.
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdint>
 #include <fstream>
 #include <thread>
 
+#include "io/hdf5_handle.hpp"
 #include "screendem_process.hpp"
 
 namespace screendem::testing {
@@ -135,6 +138,62 @@ TEST(Restart, AnEarlierFormatContinuesBitForBit) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(digest(resumed), digest(whole));
   EXPECT_EQ(file_text(resumed / "final_state.csv"), file_text(whole / "final_state.csv"));
+}
+
+// The bytes of the checkpoint's dataset `name` (every dataset of a checkpoint is one-dimensional).
+std::vector<std::uint8_t> dataset_bytes(const std::filesystem::path& path, const char* name) {
+  Hdf5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open");
+  Hdf5Handle set(H5Dopen2(file, name, H5P_DEFAULT), H5Dclose, "open a dataset");
+  Hdf5Handle space(H5Dget_space(set), H5Sclose, "get a dataspace");
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+  if (H5Dread(set, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) < 0)
+    throw std::runtime_error("HDF5: cannot read a dataset");
+  return bytes;
+}
+
+// Replaces the checkpoint's dataset `name` by `values` (of HDF5 type `type`): a crafted checkpoint.
+template <class T>
+void rewrite_dataset(const std::filesystem::path& path, const char* name, hid_t type,
+                     const std::vector<T>& values) {
+  Hdf5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "open");
+  if (H5Ldelete(file, name, H5P_DEFAULT) < 0) throw std::runtime_error("HDF5: cannot delete");
+  const hsize_t size = values.size();
+  Hdf5Handle space(H5Screate_simple(1, &size, nullptr), H5Sclose, "make a dataspace");
+  Hdf5Handle set(H5Dcreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                 H5Dclose, "create a dataset");
+  if (H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
+    throw std::runtime_error("HDF5: cannot write a dataset");
+}
+
+// The format 3 checkpoint of AnEarlierFormatContinuesBitForBit, made unreadable two ways: a format
+// number this version does not read, and particle rows that do not divide into the particle count
+// (the conversion of formats 2 and 3 cuts each row).
+TEST(Restart, CheckpointsOfAnotherFormatOrWithUnevenRowsAreRefused) {
+  const std::filesystem::path dir =
+      std::filesystem::path(SCREENDEM_SOURCE_DIR) / "tests" / "configs" / "checkpoint_format3";
+  const std::string config = (dir / "pile.toml").string();
+  const auto crafted = fresh_output_dir("format_refused");
+  auto refused = [&](const std::filesystem::path& checkpoint, const std::string& reason) {
+    const auto r = run_screendem({"run", config, "--out", (crafted / "out").string(), "--quiet",
+                                  "--restart", checkpoint.string()});
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("--restart"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(checkpoint.filename().string() + ": " + reason), std::string::npos)
+        << r.output;
+  };
+  for (const std::int64_t format : {1, 5}) {
+    const auto checkpoint = crafted / ("format" + std::to_string(format) + ".h5");
+    std::filesystem::copy_file(dir / "checkpoint.h5", checkpoint);
+    rewrite_dataset(checkpoint, "format", H5T_NATIVE_INT64, std::vector<std::int64_t>{format});
+    refused(checkpoint, "its format is not one this version reads (formats 2 to 4)");
+  }
+  const auto uneven = crafted / "uneven_rows.h5";
+  std::filesystem::copy_file(dir / "checkpoint.h5", uneven);
+  auto particles = dataset_bytes(uneven, "particles");
+  ASSERT_GT(particles.size(), 1000u);
+  particles.pop_back();
+  rewrite_dataset(uneven, "particles", H5T_NATIVE_UINT8, particles);
+  refused(uneven, "its particles are damaged");
 }
 
 TEST(Restart, ForeignAndDamagedCheckpointsAreRefused) {
