@@ -104,19 +104,27 @@ struct KeptHistory {
   }
 };
 
+// Which columns a row fills: all of them (rows sorted by id, what migration and a checkpoint
+// read), or (rows by export index, read only by the next import) the partner and what the list
+// keeps.
+enum class Columns { all, kept };
+
 // Appends particle i's rows (its entries that hold a history, in partner-id order).
 void append_rows(std::uint32_t i, const ParticleStore& particles, const KeptHistory& kept,
-                 ContactHistory& history) {
+                 ContactHistory& history, Columns columns) {
   const NeighbourList& list = kept.list;
+  const bool all = columns == Columns::all;
   for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
     if (!kept.holds(e)) continue;
-    history.owner.push_back(particles.id[i]);
+    if (all) history.owner.push_back(particles.id[i]);
     history.partner.push_back(particles.id[list.partner[e]]);
-    const std::array<double, 3> s = kept.spring(e);
-    history.shear_x.push_back(s[0]);
-    history.shear_y.push_back(s[1]);
-    history.shear_z.push_back(s[2]);
-    history.bridged.push_back(kept.bridge(e));
+    if (all || kept.springs) {
+      const std::array<double, 3> s = kept.spring(e);
+      history.shear_x.push_back(s[0]);
+      history.shear_y.push_back(s[1]);
+      history.shear_z.push_back(s[2]);
+    }
+    if (all || kept.bridges) history.bridged.push_back(kept.bridge(e));
   }
 }
 
@@ -161,7 +169,7 @@ void export_history(const ParticleStore& particles, const NeighbourList& list,
     std::sort(by_id.begin(), by_id.end(), [&particles](std::uint32_t a, std::uint32_t b) {
       return particles.id[a] < particles.id[b];
     });
-    for (const std::uint32_t i : by_id) append_rows(i, particles, kept, history);
+    for (const std::uint32_t i : by_id) append_rows(i, particles, kept, history, Columns::all);
     return;
   }
   // one side holds each spring: both orientations from it (the partner's is the exact negative);
@@ -205,13 +213,25 @@ void export_history_by_index(ParticleStore& particles, const NeighbourList& list
   if (list.offset.size() != particles.size() + 1) return;  // no list yet
   const KeptHistory kept(list);
   const auto owners = static_cast<std::uint32_t>(particles.size());
-  history.reserve(kept.rows());
+  // only the columns these rows fill hold memory (a restored checkpoint filled them all once)
+  const std::size_t rows = kept.rows();
+  auto reserve_or_release = [rows](auto& column, bool filled) {
+    if (filled)
+      reserve_with_slack(column, rows);
+    else
+      column.shrink_to_fit();  // empty: frees whatever it held
+  };
+  reserve_or_release(history.owner, false);
+  reserve_or_release(history.partner, true);
+  for (auto* v : {&history.shear_x, &history.shear_y, &history.shear_z})
+    reserve_or_release(*v, kept.springs);
+  reserve_or_release(history.bridged, kept.bridges);
   reserve_with_slack(history.first_row, std::size_t{owners} + 1);
   history.first_row.resize(std::size_t{owners} + 1);
   for (std::uint32_t i = 0; i < owners; ++i) {
     particles.index_at_export[i] = i;
     history.first_row[i] = static_cast<std::uint32_t>(history.size());
-    append_rows(i, particles, kept, history);
+    append_rows(i, particles, kept, history, Columns::kept);
   }
   history.first_row[owners] = static_cast<std::uint32_t>(history.size());
 }
@@ -228,13 +248,14 @@ void import_history(const ParticleStore& particles, const ContactHistory& histor
   const auto n = static_cast<std::uint32_t>(particles.size());
   if (history.by_export_index()) {
     const std::size_t exported = history.first_row.size() - 1;
+    if ((springs && history.shear_x.size() != history.size()) ||
+        (bridges && history.bridged.size() != history.size()))
+      throw std::logic_error("contact history: the list keeps more than was exported");
     for (std::uint32_t i = 0; i < n; ++i) {
       const std::uint32_t was = particles.index_at_export[i];
       if (was >= exported)
         throw std::logic_error("contact history: a particle that was not there at the export");
       const std::size_t h = history.first_row[was], h_end = history.first_row[was + 1];
-      if (h < h_end && history.owner[h] != particles.id[i])
-        throw std::logic_error("contact history: a particle's index at the export is another's");
       merge_rows(i, h, h_end, particles, history, list, springs, bridges);
     }
     return;

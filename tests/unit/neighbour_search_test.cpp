@@ -175,6 +175,9 @@ TEST(NeighbourSearch, HistoryExportedByIndexFollowsRemovalsAndReorders) {
   export_history(p, list, sorted, SpringHolders::every_entry);
   ASSERT_TRUE(history.by_export_index());
   ASSERT_EQ(history.size(), sorted.size());
+  // no owner column (first_row says it) and no bridges (the list keeps none)
+  EXPECT_TRUE(history.owner.empty() && history.bridged.empty());
+  EXPECT_EQ(history.shear_x.size(), history.size());
   // every seventh particle removed, the rest shuffled, then the cell sort of the rebuild
   std::vector<std::uint8_t> keep(p.size());
   for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = i % 7 != 3;
@@ -210,8 +213,19 @@ TEST(NeighbourSearch, KeepsOnlyTheHistoryTheLawsAskFor) {
   search.rebuild(p, list, 1.0);
   for (std::uint32_t e = 0; e < list.entries(); ++e) ASSERT_EQ(list.bridged[e], 0);
   import_history(p, history, list);
-  for (std::uint32_t e = 0; e < list.entries(); ++e)
-    ASSERT_EQ(list.bridged[e], (p.id[list.owner[e]] + p.id[list.partner[e]]) % 3 == 0 ? 1 : 0);
+  auto expect_bridges = [&p, &list] {
+    for (std::uint32_t e = 0; e < list.entries(); ++e)
+      ASSERT_EQ(list.bridged[e], (p.id[list.owner[e]] + p.id[list.partner[e]]) % 3 == 0 ? 1 : 0);
+  };
+  expect_bridges();
+  // by export index: the bridges alone, no spring columns
+  export_history_by_index(p, list, history);
+  EXPECT_TRUE(history.shear_x.empty() && history.shear_y.empty() && history.shear_z.empty());
+  EXPECT_EQ(history.bridged.size(), history.size());
+  p.permute(shuffled_order(p.size()));
+  search.rebuild(p, list, 1.0);
+  import_history(p, history, list);
+  expect_bridges();
 }
 
 // keep_of(i): whether particle i (storage index after the rebuild) stays
