@@ -22,15 +22,7 @@ namespace screendem {
 
 namespace {
 
-// Every deck's panels, end and sink depth, for one pass over the particles of all decks. level[d]
-// is d, but read at run time: with the levels as constants the compiler turned the choice between
-// two decks' values into an indexed load, and the loop did not vectorise.
-struct DeckStackColumns {
-  static constexpr int most = Scene::most_lower_decks + 1;
-  std::array<PanelColumns, most> decks{};
-  std::array<double, most> x_end{}, sink_depth{};
-  std::array<int, most> level{};
-};
+static_assert(DeckStackColumns::most == Scene::most_lower_decks + 1);
 
 // After the drift, every particle on its own deck in one pass that vectorises: entry onto the
 // top deck and where the centre last went below its deck (the path length along the panel below
@@ -139,13 +131,10 @@ void Simulation::set_up_lower_decks(double max_radius, const ScreenLayout& top_l
   }
 }
 
-bool Simulation::track_deck_levels(double t, const DeckPose& pose) {
-  auto& p = particles_;
-  const int last = decks() - 1;
-  passes_.clear();
-  DeckStackColumns columns;
-  int panels = 1;
-  for (int k = 0; k <= last; ++k) {
+void Simulation::set_up_deck_columns() {
+  DeckStackColumns& columns = deck_columns_;
+  columns = {};
+  for (int k = 0; k < decks(); ++k) {
     const DeckPath& path = path_of_deck(k);
     PanelColumns& c = columns.decks[k];
     c = path.columns;
@@ -154,11 +143,19 @@ bool Simulation::track_deck_levels(double t, const DeckPose& pose) {
     columns.x_end[k] = path.x_end();
     columns.sink_depth[k] = sink_depth_of_deck(k);
     columns.level[k] = k;
-    panels = std::max(panels, c.count);
+    columns.most_panels = std::max(columns.most_panels, c.count);
+    columns.any_framed |= contacts_of_deck(k).framed;
   }
+}
+
+bool Simulation::track_deck_levels(double t, const DeckPose& pose) {
+  auto& p = particles_;
+  const int last = decks() - 1;
+  passes_.clear();
+  const DeckStackColumns& columns = deck_columns_;
+  const int panels = columns.most_panels;
   // some particle is past its deck's end or through it
-  bool plain = !pose.rocks;
-  for (int k = 0; k <= last; ++k) plain &= !contacts_of_deck(k).framed;
+  const bool plain = !pose.rocks && !columns.any_framed;
   auto track_plain = [&](auto decks) {
     return track_on_plain_decks<decltype(decks)::value>(p, columns, t, pose.shift_x, pose.shift_z);
   };

@@ -155,6 +155,7 @@ void Simulation::set_up_screen(double skin, double max_radius) {
   layout.block_duration = scene_.analysis.block_duration;
   record_.emplace(layout);
   set_up_lower_decks(max_radius, layout);
+  set_up_deck_columns();
   // the farthest the rocking moves a point of any deck (below the top one by its sinks too)
   double below = sink_depth_, x_end = 0.0;
   for (int k = 0; k < decks(); ++k) {

@@ -23,6 +23,7 @@
 #include "solver/contact/deck_contact.hpp"
 #include "solver/contact/pair_contact.hpp"
 #include "solver/contact/wall_contact.hpp"
+#include "solver/geometry/deck_stack.hpp"
 #include "solver/geometry/plane_wall.hpp"
 #include "solver/integrator.hpp"
 #include "solver/memory_use.hpp"
@@ -215,6 +216,7 @@ class Simulation {
   // (and, off a banana deck or several, whether it does where the removal box cannot see it).
   void set_up_lower_decks(double max_radius, const ScreenLayout& top_layout);
   bool track_deck_levels(double t, const DeckPose& pose);
+  void set_up_deck_columns();  // deck_columns_, once the decks are set up
   bool leaves_its_deck(std::size_t i, const DeckPose& pose) const;
   void classify_on_its_deck(std::size_t i, const DeckPose& pose, RemovalEvent& e) const;
   // where the deck is at t (its stroke and rocking)
@@ -325,6 +327,7 @@ class Simulation {
     ScreeningRecord record;
   };
   std::vector<LowerDeck> lower_decks_;
+  DeckStackColumns deck_columns_;  // every deck's facts for track_deck_levels
   // a particle of deck j whose centre is below this height in the deck frame at rest touches no
   // deck above it (the lowest point of deck j - 1, its feed plate's too, less two reaches);
   // [0] unused

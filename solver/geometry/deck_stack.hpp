@@ -6,12 +6,26 @@
 // other. A one-deck screen is its top deck alone, exactly.
 
 #include <algorithm>
+#include <array>
 #include <vector>
 
 #include "solver/geometry/deck_path.hpp"
 #include "solver/geometry/screen_deck.hpp"
 
 namespace screendem {
+
+// Every deck's panels, end and sink depth, for one pass over the particles of all decks (set up
+// once: Simulation::set_up_deck_columns). level[d] is d, but read at run time: with the levels as
+// constants the compiler turned the choice between two decks' values into an indexed load, and
+// the loop did not vectorise.
+struct DeckStackColumns {
+  static constexpr int most = 4;  // the top deck and Scene::most_lower_decks
+  std::array<PanelColumns, most> decks{};
+  std::array<double, most> x_end{}, sink_depth{};
+  std::array<int, most> level{};
+  int most_panels = 1;      // of any deck
+  bool any_framed = false;  // a deck whose panels are not one plane (DeckConstants::framed)
+};
 
 inline std::vector<DeckPath> deck_paths(const ScreenSpec& top,
                                         const std::vector<ScreenSpec>& lower) {
