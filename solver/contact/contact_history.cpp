@@ -18,6 +18,7 @@ void ContactHistory::reserve(std::size_t rows) {
 
 void ContactHistory::clear() {
   first_row.clear();
+  partner_at_export.clear();
   owner.clear();
   partner.clear();
   shear_x.clear();
@@ -105,8 +106,8 @@ struct KeptHistory {
 };
 
 // Which columns a row fills: all of them (rows sorted by id, what migration and a checkpoint
-// read), or (rows by export index, read only by the next import) the partner and what the list
-// keeps.
+// read), or (rows by export index, read only by the next import) the partner's index at the
+// export and what the list keeps.
 enum class Columns { all, kept };
 
 // Appends particle i's rows (its entries that hold a history, in partner-id order).
@@ -116,8 +117,12 @@ void append_rows(std::uint32_t i, const ParticleStore& particles, const KeptHist
   const bool all = columns == Columns::all;
   for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
     if (!kept.holds(e)) continue;
-    if (all) history.owner.push_back(particles.id[i]);
-    history.partner.push_back(particles.id[list.partner[e]]);
+    if (all) {
+      history.owner.push_back(particles.id[i]);
+      history.partner.push_back(particles.id[list.partner[e]]);
+    } else {
+      history.partner_at_export.push_back(list.partner[e]);  // at the export: its index now
+    }
     if (all || kept.springs) {
       const std::array<double, 3> s = kept.spring(e);
       history.shear_x.push_back(s[0]);
@@ -126,6 +131,17 @@ void append_rows(std::uint32_t i, const ParticleStore& particles, const KeptHist
     }
     if (all || kept.bridges) history.bridged.push_back(kept.bridge(e));
   }
+}
+
+// List entry e takes row h's spring and bridge (what the list keeps of them).
+void take_row(std::uint32_t e, std::size_t h, const ContactHistory& history, NeighbourList& list,
+              bool springs, bool bridges) {
+  if (springs) {
+    list.shear_x[e] = history.shear_x[h];
+    list.shear_y[e] = history.shear_y[h];
+    list.shear_z[e] = history.shear_z[h];
+  }
+  if (bridges) list.bridged[e] = history.bridged[h];
 }
 
 // Sets the list entries of particle i from its rows h .. h_end - 1: both run in ascending partner
@@ -139,15 +155,28 @@ void merge_rows(std::uint32_t i, std::size_t h, std::size_t h_end, const Particl
     } else if (history.partner[h] > partner) {
       ++e;
     } else {
-      if (springs) {
-        list.shear_x[e] = history.shear_x[h];
-        list.shear_y[e] = history.shear_y[h];
-        list.shear_z[e] = history.shear_z[h];
-      }
-      if (bridges) list.bridged[e] = history.bridged[h];
+      take_row(e, h, history, list, springs, bridges);
       ++e;
       ++h;
     }
+  }
+}
+
+// The same for rows by export index, which name the partner by its index then: the rows and the
+// entries still run in the same order (ascending partner id), so each entry looks for its partner
+// from the row after the last match on; the rows it passes are pairs no longer listed. (Rows per
+// particle are few: the bed has 4.3.)
+void match_rows_by_index(std::uint32_t i, std::size_t h, std::size_t h_end,
+                         const ParticleStore& particles, const ContactHistory& history,
+                         NeighbourList& list, bool springs, bool bridges) {
+  for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1] && h < h_end; ++e) {
+    const std::uint32_t was = particles.index_at_export[list.partner[e]];
+    for (std::size_t r = h; r < h_end; ++r)
+      if (history.partner_at_export[r] == was) {
+        take_row(e, r, history, list, springs, bridges);
+        h = r + 1;
+        break;
+      }
   }
 }
 
@@ -222,7 +251,8 @@ void export_history_by_index(ParticleStore& particles, const NeighbourList& list
       column.shrink_to_fit();  // empty: frees whatever it held
   };
   reserve_or_release(history.owner, false);
-  reserve_or_release(history.partner, true);
+  reserve_or_release(history.partner, false);
+  reserve_or_release(history.partner_at_export, true);
   for (auto* v : {&history.shear_x, &history.shear_y, &history.shear_z})
     reserve_or_release(*v, kept.springs);
   reserve_or_release(history.bridged, kept.bridges);
@@ -256,7 +286,7 @@ void import_history(const ParticleStore& particles, const ContactHistory& histor
       if (was >= exported)
         throw std::logic_error("contact history: a particle that was not there at the export");
       const std::size_t h = history.first_row[was], h_end = history.first_row[was + 1];
-      merge_rows(i, h, h_end, particles, history, list, springs, bridges);
+      match_rows_by_index(i, h, h_end, particles, history, list, springs, bridges);
     }
     return;
   }

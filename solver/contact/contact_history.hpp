@@ -23,14 +23,15 @@ struct ContactHistory {
   std::vector<std::uint8_t> bridged;  // 1: the pair holds a liquid bridge
   // by_export_index(): the rows of the particle stored at index i at the export are
   // first_row[i] .. first_row[i + 1] - 1 (ParticleStore::index_at_export says where that is now);
-  // empty when the rows are sorted. Such rows have no owner column (first_row says it), and only
-  // the columns the list keeps (no springs without friction, no bridges without cohesion).
-  std::vector<std::uint32_t> first_row;
+  // empty when the rows are sorted. Such rows have no owner column (first_row says it), name the
+  // partner by its index at the export (partner_at_export; partner is empty), and have only the
+  // columns the list keeps (no springs without friction, no bridges without cohesion).
+  std::vector<std::uint32_t> first_row, partner_at_export;
   bool by_export_index() const { return !first_row.empty(); }
-  std::size_t size() const { return partner.size(); }
+  std::size_t size() const { return by_export_index() ? partner_at_export.size() : partner.size(); }
   std::size_t allocated_bytes() const {
-    return screendem::allocated_bytes(owner, partner, shear_x, shear_y, shear_z, bridged,
-                                      first_row);
+    return screendem::allocated_bytes(owner, partner, shear_x, shear_y, shear_z, bridged, first_row,
+                                      partner_at_export);
   }
   void clear();
   void reserve(std::size_t rows);  // with slack (capacity.hpp)

@@ -175,8 +175,10 @@ TEST(NeighbourSearch, HistoryExportedByIndexFollowsRemovalsAndReorders) {
   export_history(p, list, sorted, SpringHolders::every_entry);
   ASSERT_TRUE(history.by_export_index());
   ASSERT_EQ(history.size(), sorted.size());
-  // no owner column (first_row says it) and no bridges (the list keeps none)
-  EXPECT_TRUE(history.owner.empty() && history.bridged.empty());
+  // no owner column (first_row says it), the partner by its index at the export and no bridges
+  // (the list keeps none)
+  EXPECT_TRUE(history.owner.empty() && history.partner.empty() && history.bridged.empty());
+  EXPECT_EQ(history.partner_at_export.size(), history.size());
   EXPECT_EQ(history.shear_x.size(), history.size());
   // every seventh particle removed, the rest shuffled, then the cell sort of the rebuild
   std::vector<std::uint8_t> keep(p.size());
