@@ -1,6 +1,7 @@
 #pragma once
 // The tangential springs of all active particle-particle contacts and the pairs' liquid bridges,
-// keyed by the pair of global ids.
+// keyed by the pair of global ids (or, exported by index on one rank, by the owner's and the
+// partner's storage index at the export: export_history_by_index).
 // A neighbour-list rebuild exports the history here and imports it into the new list, so it
 // survives re-sorting, removals and migration between ranks; it is also what a checkpoint
 // stores.
