@@ -25,8 +25,6 @@ Decomposition::Decomposition(Slabs slabs, double ghost_width, Communicator comm,
 
 void Decomposition::migrate(ParticleStore& p, ContactHistory& history,
                             const std::vector<double>& rank_x) {
-  if (history.by_export_index())
-    throw std::logic_error("decomposition: the history to migrate is not sorted by id");
   const int me = rank();
   std::vector<std::vector<std::byte>> outgoing(static_cast<std::size_t>(ranks()));
   std::vector<std::uint8_t> keep(p.size(), 1);

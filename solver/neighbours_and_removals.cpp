@@ -12,6 +12,17 @@
 
 namespace screendem {
 
+namespace {
+
+// The history in form H, switched to it (empty) if it held the other form.
+template <class H, class Variant>
+H& held_as(Variant& history) {
+  if (!std::holds_alternative<H>(history)) history.template emplace<H>();
+  return std::get<H>(history);
+}
+
+}  // namespace
+
 void Simulation::record_removals(const std::vector<std::uint8_t>& keep, std::size_t first) {
   // in id order, so that sums over removals do not depend on the storage order
   removed_.clear();
@@ -53,9 +64,9 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
   // every particle stays, so each can note where its springs are (no sort, no search)
   if (keeps_history()) {
     if (!decomposition_ && spring_holders() == SpringHolders::every_entry)
-      export_history_by_index(particles_, list_, history_);
+      export_history_by_index(particles_, list_, held_as<ContactHistoryByIndex>(history_));
     else
-      export_history(particles_, list_, history_, spring_holders());
+      export_history(particles_, list_, held_as<ContactHistory>(history_), spring_holders());
   }
   if (decomposition_) rebalance();       // needs the old list (its costs)
   particles_.drop_ghosts();              // keep is indexed over the owned particles
@@ -74,7 +85,7 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
     for (std::size_t i = 0; i < particles_.size(); ++i)
       rank_x_[i] =
           particles_.body[i] != 0 ? bodies_[particles_.body[i] - 1].position.x() : particles_.x[i];
-    decomposition_->migrate(particles_, history_, rank_x_);
+    decomposition_->migrate(particles_, std::get<ContactHistory>(history_), rank_x_);
     if (clumps_) migrate_bodies();
   }
   search_.prepare(particles_);
@@ -106,7 +117,8 @@ void Simulation::remove_in_place(const std::vector<std::uint8_t>& keep) {
 
 void Simulation::build_list() {
   search_.build(particles_, list_, pair_damping());
-  if (keeps_history()) import_history(particles_, history_, list_);
+  if (keeps_history())
+    std::visit([this](const auto& h) { import_history(particles_, h, list_); }, history_);
 }
 
 RemovalEvent Simulation::removal_of(std::uint32_t i) const {

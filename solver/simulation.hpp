@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "analysis/fixed_point.hpp"
@@ -294,7 +295,8 @@ class Simulation {
   std::int64_t step_ = 0;
   ParticleStore particles_;
   NeighbourList list_;
-  ContactHistory history_;
+  // by ids, or by export index on one rank when every entry holds its spring (rebuild_neighbours)
+  std::variant<ContactHistory, ContactHistoryByIndex> history_;
   NeighbourSearch search_;
   std::vector<PlaneWall> walls_;
   double particle_damping_ = 0.0;     // gamma_n per sqrt(m*) between particles

@@ -17,10 +17,17 @@ void ContactHistory::reserve(std::size_t rows) {
 }
 
 void ContactHistory::clear() {
-  first_row.clear();
-  partner_at_export.clear();
   owner.clear();
   partner.clear();
+  shear_x.clear();
+  shear_y.clear();
+  shear_z.clear();
+  bridged.clear();
+}
+
+void ContactHistoryByIndex::clear() {
+  first_row.clear();
+  partner_at_export.clear();
   shear_x.clear();
   shear_y.clear();
   shear_z.clear();
@@ -105,36 +112,50 @@ struct KeptHistory {
   }
 };
 
-// Which columns a row fills: all of them (rows sorted by id, what migration and a checkpoint
-// read), or (rows by export index, read only by the next import) the partner's index at the
-// export and what the list keeps.
-enum class Columns { all, kept };
-
-// Appends particle i's rows (its entries that hold a history, in partner-id order).
+// Appends particle i's rows by id (its entries that hold a history, in partner-id order): every
+// column, what migration and a checkpoint read.
 void append_rows(std::uint32_t i, const ParticleStore& particles, const KeptHistory& kept,
-                 ContactHistory& history, Columns columns) {
+                 ContactHistory& history) {
   const NeighbourList& list = kept.list;
-  const bool all = columns == Columns::all;
   for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
     if (!kept.holds(e)) continue;
-    if (all) {
-      history.owner.push_back(particles.id[i]);
-      history.partner.push_back(particles.id[list.partner[e]]);
-    } else {
-      history.partner_at_export.push_back(list.partner[e]);  // at the export: its index now
-    }
-    if (all || kept.springs) {
-      const std::array<double, 3> s = kept.spring(e);
-      history.shear_x.push_back(s[0]);
-      history.shear_y.push_back(s[1]);
-      history.shear_z.push_back(s[2]);
-    }
-    if (all || kept.bridges) history.bridged.push_back(kept.bridge(e));
+    history.owner.push_back(particles.id[i]);
+    history.partner.push_back(particles.id[list.partner[e]]);
+    const std::array<double, 3> s = kept.spring(e);
+    history.shear_x.push_back(s[0]);
+    history.shear_y.push_back(s[1]);
+    history.shear_z.push_back(s[2]);
+    history.bridged.push_back(kept.bridge(e));
   }
 }
 
+// The same rows by export index: the partner's index at the export and what the list keeps.
+void append_rows(std::uint32_t i, const KeptHistory& kept, ContactHistoryByIndex& history) {
+  const NeighbourList& list = kept.list;
+  for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
+    if (!kept.holds(e)) continue;
+    history.partner_at_export.push_back(list.partner[e]);  // at the export: its index now
+    if (kept.springs) {
+      history.shear_x.push_back(list.shear_x[e]);
+      history.shear_y.push_back(list.shear_y[e]);
+      history.shear_z.push_back(list.shear_z[e]);
+    }
+    if (kept.bridges) history.bridged.push_back(list.bridged[e]);
+  }
+}
+
+// Zeroes the list's springs and bridges before an import (the columns it does not keep are
+// empty).
+void zero_history(NeighbourList& list) {
+  std::fill(list.shear_x.begin(), list.shear_x.end(), 0.0);
+  std::fill(list.shear_y.begin(), list.shear_y.end(), 0.0);
+  std::fill(list.shear_z.begin(), list.shear_z.end(), 0.0);
+  std::fill(list.bridged.begin(), list.bridged.end(), std::uint8_t{0});
+}
+
 // List entry e takes row h's spring and bridge (what the list keeps of them).
-void take_row(std::uint32_t e, std::size_t h, const ContactHistory& history, NeighbourList& list,
+template <class History>
+void take_row(std::uint32_t e, std::size_t h, const History& history, NeighbourList& list,
               bool springs, bool bridges) {
   if (springs) {
     list.shear_x[e] = history.shear_x[h];
@@ -167,7 +188,7 @@ void merge_rows(std::uint32_t i, std::size_t h, std::size_t h_end, const Particl
 // from the row after the last match on; the rows it passes are pairs no longer listed. (Rows per
 // particle are few: the bed has 4.3.)
 void match_rows_by_index(std::uint32_t i, std::size_t h, std::size_t h_end,
-                         const ParticleStore& particles, const ContactHistory& history,
+                         const ParticleStore& particles, const ContactHistoryByIndex& history,
                          NeighbourList& list, bool springs, bool bridges) {
   for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1] && h < h_end; ++e) {
     const std::uint32_t was = particles.index_at_export[list.partner[e]];
@@ -198,7 +219,7 @@ void export_history(const ParticleStore& particles, const NeighbourList& list,
     std::sort(by_id.begin(), by_id.end(), [&particles](std::uint32_t a, std::uint32_t b) {
       return particles.id[a] < particles.id[b];
     });
-    for (const std::uint32_t i : by_id) append_rows(i, particles, kept, history, Columns::all);
+    for (const std::uint32_t i : by_id) append_rows(i, particles, kept, history);
     return;
   }
   // one side holds each spring: both orientations from it (the partner's is the exact negative);
@@ -237,66 +258,59 @@ void export_history(const ParticleStore& particles, const NeighbourList& list,
 }
 
 void export_history_by_index(ParticleStore& particles, const NeighbourList& list,
-                             ContactHistory& history) {
+                             ContactHistoryByIndex& history) {
   history.clear();
   if (list.offset.size() != particles.size() + 1) return;  // no list yet
   const KeptHistory kept(list);
   const auto owners = static_cast<std::uint32_t>(particles.size());
-  // only the columns these rows fill hold memory (a restored checkpoint filled them all once)
   const std::size_t rows = kept.rows();
-  auto reserve_or_release = [rows](auto& column, bool filled) {
-    if (filled)
-      reserve_with_slack(column, rows);
-    else
-      column.shrink_to_fit();  // empty: frees whatever it held
-  };
-  reserve_or_release(history.owner, false);
-  reserve_or_release(history.partner, false);
-  reserve_or_release(history.partner_at_export, true);
-  for (auto* v : {&history.shear_x, &history.shear_y, &history.shear_z})
-    reserve_or_release(*v, kept.springs);
-  reserve_or_release(history.bridged, kept.bridges);
+  reserve_with_slack(history.partner_at_export, rows);
+  if (kept.springs)
+    for (auto* v : {&history.shear_x, &history.shear_y, &history.shear_z})
+      reserve_with_slack(*v, rows);
+  if (kept.bridges) reserve_with_slack(history.bridged, rows);
   reserve_with_slack(history.first_row, std::size_t{owners} + 1);
   history.first_row.resize(std::size_t{owners} + 1);
   for (std::uint32_t i = 0; i < owners; ++i) {
     particles.index_at_export[i] = i;
     history.first_row[i] = static_cast<std::uint32_t>(history.size());
-    append_rows(i, particles, kept, history, Columns::kept);
+    append_rows(i, kept, history);
   }
   history.first_row[owners] = static_cast<std::uint32_t>(history.size());
 }
 
 void import_history(const ParticleStore& particles, const ContactHistory& history,
                     NeighbourList& list) {
-  std::fill(list.shear_x.begin(), list.shear_x.end(), 0.0);
-  std::fill(list.shear_y.begin(), list.shear_y.end(), 0.0);
-  std::fill(list.shear_z.begin(), list.shear_z.end(), 0.0);
-  const bool springs = list.shear_x.size() == list.entries();
-  const bool bridges = list.bridged.size() == list.entries();
-  if (bridges) std::fill(list.bridged.begin(), list.bridged.end(), std::uint8_t{0});
+  zero_history(list);
   if (history.size() == 0) return;
+  const KeptHistory kept(list);
   const auto n = static_cast<std::uint32_t>(particles.size());
-  if (history.by_export_index()) {
-    const std::size_t exported = history.first_row.size() - 1;
-    if ((springs && history.shear_x.size() != history.size()) ||
-        (bridges && history.bridged.size() != history.size()))
-      throw std::logic_error("contact history: the list keeps more than was exported");
-    for (std::uint32_t i = 0; i < n; ++i) {
-      const std::uint32_t was = particles.index_at_export[i];
-      if (was >= exported)
-        throw std::logic_error("contact history: a particle that was not there at the export");
-      const std::size_t h = history.first_row[was], h_end = history.first_row[was + 1];
-      match_rows_by_index(i, h, h_end, particles, history, list, springs, bridges);
-    }
-    return;
-  }
   for (std::uint32_t i = 0; i < n; ++i) {
     const GlobalId me = particles.id[i];
     const auto h = static_cast<std::size_t>(
         std::lower_bound(history.owner.begin(), history.owner.end(), me) - history.owner.begin());
     std::size_t h_end = h;
     while (h_end < history.size() && history.owner[h_end] == me) ++h_end;
-    merge_rows(i, h, h_end, particles, history, list, springs, bridges);
+    merge_rows(i, h, h_end, particles, history, list, kept.springs, kept.bridges);
+  }
+}
+
+void import_history(const ParticleStore& particles, const ContactHistoryByIndex& history,
+                    NeighbourList& list) {
+  zero_history(list);
+  if (history.size() == 0) return;
+  const KeptHistory kept(list);
+  if ((kept.springs && history.shear_x.size() != history.size()) ||
+      (kept.bridges && history.bridged.size() != history.size()))
+    throw std::logic_error("contact history: the list keeps more than was exported");
+  const std::size_t exported = history.first_row.size() - 1;
+  const auto n = static_cast<std::uint32_t>(particles.size());
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t was = particles.index_at_export[i];
+    if (was >= exported)
+      throw std::logic_error("contact history: a particle that was not there at the export");
+    const std::size_t h = history.first_row[was], h_end = history.first_row[was + 1];
+    match_rows_by_index(i, h, h_end, particles, history, list, kept.springs, kept.bridges);
   }
 }
 

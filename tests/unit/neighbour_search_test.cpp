@@ -170,14 +170,15 @@ TEST(NeighbourSearch, HistoryExportedByIndexFollowsRemovalsAndReorders) {
   search.rebuild(p, list, 1.0);
   for (std::uint32_t e = 0; e < list.entries(); ++e)
     list.shear_x[e] = encoded_spring(p.id[list.owner[e]], p.id[list.partner[e]]);
-  ContactHistory history, sorted;
+  ContactHistoryByIndex history;
+  ContactHistory sorted;
   export_history_by_index(p, list, history);
   export_history(p, list, sorted, SpringHolders::every_entry);
-  ASSERT_TRUE(history.by_export_index());
   ASSERT_EQ(history.size(), sorted.size());
-  // no owner column (first_row says it), the partner by its index at the export and no bridges
-  // (the list keeps none)
-  EXPECT_TRUE(history.owner.empty() && history.partner.empty() && history.bridged.empty());
+  // one first row per particle and the end, the partner by its index at the export, and no
+  // bridges (the list keeps none)
+  EXPECT_EQ(history.first_row.size(), p.size() + 1);
+  EXPECT_TRUE(history.bridged.empty());
   EXPECT_EQ(history.partner_at_export.size(), history.size());
   EXPECT_EQ(history.shear_x.size(), history.size());
   // every seventh particle removed, the rest shuffled, then the cell sort of the rebuild
@@ -221,12 +222,13 @@ TEST(NeighbourSearch, KeepsOnlyTheHistoryTheLawsAskFor) {
   };
   expect_bridges();
   // by export index: the bridges alone, no spring columns
-  export_history_by_index(p, list, history);
-  EXPECT_TRUE(history.shear_x.empty() && history.shear_y.empty() && history.shear_z.empty());
-  EXPECT_EQ(history.bridged.size(), history.size());
+  ContactHistoryByIndex by_index;
+  export_history_by_index(p, list, by_index);
+  EXPECT_TRUE(by_index.shear_x.empty() && by_index.shear_y.empty() && by_index.shear_z.empty());
+  EXPECT_EQ(by_index.bridged.size(), by_index.size());
   p.permute(shuffled_order(p.size()));
   search.rebuild(p, list, 1.0);
-  import_history(p, history, list);
+  import_history(p, by_index, list);
   expect_bridges();
 }
 
