@@ -8,11 +8,10 @@
 namespace screendem {
 namespace {
 
-// What a ghost carries: enough to find it as a partner and to compute a pair with it (the mass
-// its contacts see: a clump member's is the whole clump's; the material that picks the pair's law).
+// What a ghost carries: enough to find it as a partner and to compute a pair with it (the view
+// holds the mass its contacts see; the material picks the pair's law).
 struct GhostRecord {
   GlobalId id;
-  double contact_mass;
   PartnerView view;
   std::uint16_t material;
 };
@@ -72,8 +71,7 @@ void Decomposition::gather_ghosts(ParticleStore& p) {
   to_lower_.clear();
   to_upper_.clear();
   for (std::size_t i = p.first_owned; i < p.size(); ++i) {
-    const GhostRecord g{p.id[i], p.contact_mass[i] > 0.0 ? p.contact_mass[i] : p.mass[i], p.view[i],
-                        p.material[i]};
+    const GhostRecord g{p.id[i], p.view[i], p.material[i]};
     const bool to_lower = has_lower && p.x[i] < lower + ghost_width_;
     if (to_lower) {
       send_lower_.push_back(static_cast<std::uint32_t>(i));
@@ -99,7 +97,7 @@ void Decomposition::gather_ghosts(ParticleStore& p) {
     for (const std::byte* in = bytes->data(); in < bytes->data() + bytes->size(); ++k) {
       const auto g = read_bytes<GhostRecord>(in);
       p.id[k] = g.id;
-      p.mass[k] = g.contact_mass;
+      p.mass[k] = g.view.contact_mass;
       p.material[k] = g.material;
       p.view[k] = g.view;
       p.x[k] = g.view.x, p.y[k] = g.view.y, p.z[k] = g.view.z;

@@ -77,6 +77,10 @@ void Simulation::restore(const CheckpointState& s) {
     });
   }
   particles_ = std::move(all);
+  // the views' masses (a checkpoint written before the view held them has 0 there; the rest of
+  // each view is as it was saved)
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    particles_.view[i].contact_mass = particles_.mass_in_contacts(i);
   bodies_ = std::move(bodies);
   history_ = s.history;
   // the totals live on rank 0 (the sums over ranks at the end add the others' increments)

@@ -37,7 +37,6 @@ std::vector<ArrayBytes> Simulation::memory_use() const {
              {
                  {"list: offsets", allocated_bytes(l.offset)},
                  {"list: owner, partner, mirror", allocated_bytes(l.owner, l.partner, l.mirror)},
-                 {"list: damping", allocated_bytes(l.damping)},
                  {"list: springs", allocated_bytes(l.shear_x, l.shear_y, l.shear_z)},
                  {"list: bridges", allocated_bytes(l.bridged)},
                  {"history across rebuilds",

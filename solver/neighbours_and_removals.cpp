@@ -116,7 +116,7 @@ void Simulation::remove_in_place(const std::vector<std::uint8_t>& keep) {
 }
 
 void Simulation::build_list() {
-  search_.build(particles_, list_, pair_damping());
+  search_.build(particles_, list_);
   if (keeps_history())
     std::visit([this](const auto& h) { import_history(particles_, h, list_); }, history_);
 }

@@ -31,14 +31,6 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart, Commu
   // the history the laws keep per pair: springs where one has friction, bridges where they form
   list_.kept = {variant_.friction, scene.cohesion.bridges()};
   particle_damping_ = damping_per_sqrt_mass(scene.particle_law);
-  if (scene.pair_laws.several()) {
-    // each pair of materials its law's damping; the kernel its law's constants (pair_contact.hpp)
-    const std::size_t m = scene.pair_laws.materials;
-    pair_damping_.resize(m * m);
-    for (std::size_t a = 0; a < m; ++a)
-      for (std::size_t b = 0; b < m; ++b)
-        pair_damping_[a * m + b] = damping_per_sqrt_mass(scene.pair_laws.between(a, b));
-  }
   cohesion_ = CohesionConstants(scene.cohesion);
 
   gravity_ = scene.screen ? scene.screen->deck_gravity(scene.gravity) : scene.gravity;

@@ -299,12 +299,7 @@ class Simulation {
   std::variant<ContactHistory, ContactHistoryByIndex> history_;
   NeighbourSearch search_;
   std::vector<PlaneWall> walls_;
-  double particle_damping_ = 0.0;     // gamma_n per sqrt(m*) between particles
-  std::vector<double> pair_damping_;  // ... per pair of materials (several laws), or empty
-  PairDamping pair_damping() const {
-    if (pair_damping_.empty()) return particle_damping_;
-    return {pair_damping_.data(), scene_.pair_laws.materials};
-  }
+  double particle_damping_ = 0.0;  // gamma_n per sqrt(m*) between particles (pair_force.hpp)
   std::vector<double> wall_damping_by_material_;  // gamma_n per sqrt(m) against walls, by material
   PhaseTimes times_;
   std::int64_t rebuilds_ = 0, particle_steps_ = 0;

@@ -20,13 +20,12 @@ namespace screendem {
 // Where pass 2 reads and writes. The springs are read at the entries' list positions and written
 // at k (the caller puts them back); partner torques only WithPartner.
 struct EntryForceArrays {
-  const double* damping;                      // per list entry
   const double *shear_x, *shear_y, *shear_z;  // per list entry
   double *fx, *fy, *fz, *tx, *ty, *tz, *ptx, *pty, *ptz, *ex, *ey, *ez, *excess, *sx, *sy, *sz;
   // the same, with the outputs from position k on
   EntryForceArrays from(std::uint32_t k) const {
-    return {damping, shear_x, shear_y, shear_z, fx + k, fy + k, fz + k,     tx + k, ty + k, tz + k,
-            ptx + k, pty + k, ptz + k, ex + k,  ey + k, ez + k, excess + k, sx + k, sy + k, sz + k};
+    return {shear_x, shear_y, shear_z, fx + k, fy + k, fz + k,     tx + k, ty + k, tz + k, ptx + k,
+            pty + k, ptz + k, ex + k,  ey + k, ez + k, excess + k, sx + k, sy + k, sz + k};
   }
 };
 
@@ -38,7 +37,6 @@ inline void entry_forces_portable(const PartnerView* __restrict view,
                                   const std::uint32_t* __restrict entry, std::uint32_t begin,
                                   std::uint32_t count, const PairConstants& c,
                                   const EntryForceArrays& a) {
-  const double* __restrict damping = a.damping;
   const double* __restrict shear_x = a.shear_x, * __restrict shear_y = a.shear_y, * __restrict shear_z = a.shear_z;
   double* __restrict fx = a.fx, * __restrict fy = a.fy, * __restrict fz = a.fz;
   double* __restrict tx = a.tx, * __restrict ty = a.ty, * __restrict tz = a.tz;
@@ -51,8 +49,9 @@ inline void entry_forces_portable(const PartnerView* __restrict view,
     const std::uint32_t e = entry[k];
     double sx = 0.0, sy = 0.0, sz = 0.0;
     if constexpr (Friction) sx = shear_x[e], sy = shear_y[e], sz = shear_z[e];
+    const PartnerView &vi = view[owner[e]], &vj = view[partner[e]];
     const PairResult<double> r = pair_force<Friction, Rolling, Hertz>(
-        view[owner[e]], view[partner[e]], damping[e], sx, sy, sz, c);
+        vi, vj, pair_damping(vi.contact_mass, vj.contact_mass, c), sx, sy, sz, c);
     fx[k] = r.fx, fy[k] = r.fy, fz[k] = r.fz;
     tx[k] = r.tx, ty[k] = r.ty, tz[k] = r.tz;
     ex[k] = r.ex, ey[k] = r.ey, ez[k] = r.ez;
@@ -79,7 +78,7 @@ template <int W>
   s.vx = column[0], s.vy = column[1], s.vz = column[2], s.wx = column[3];
   for (int l = 0; l < W; ++l) row[l] = _mm256_loadu_pd(&view[l]->wy);
   transpose_rows(row, column);
-  s.wy = column[0], s.wz = column[1], s.inv_inertia = column[2];
+  s.wy = column[0], s.wz = column[1], s.inv_inertia = column[2], s.contact_mass = column[3];
   return s;
 }
 
@@ -102,8 +101,8 @@ inline void entry_forces_lanes(const PartnerView* __restrict view,
     if constexpr (Friction)
       sx = gather_lanes<W>(a.shear_x, e), sy = gather_lanes<W>(a.shear_y, e),
       sz = gather_lanes<W>(a.shear_z, e);
-    const PairResult<Lane> r =
-        pair_force<Friction, Rolling, Hertz>(pi, pj, gather_lanes<W>(a.damping, e), sx, sy, sz, c);
+    const PairResult<Lane> r = pair_force<Friction, Rolling, Hertz>(
+        pi, pj, pair_damping(pi.contact_mass, pj.contact_mass, c), sx, sy, sz, c);
     store_lanes(a.fx + k, r.fx), store_lanes(a.fy + k, r.fy), store_lanes(a.fz + k, r.fz);
     store_lanes(a.tx + k, r.tx), store_lanes(a.ty + k, r.ty), store_lanes(a.tz + k, r.tz);
     store_lanes(a.ex + k, r.ex), store_lanes(a.ey + k, r.ey), store_lanes(a.ez + k, r.ez);

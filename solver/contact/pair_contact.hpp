@@ -78,13 +78,13 @@ struct PairBlockScratch {
                     &partner_tx, &partner_ty, &partner_tz})
       v->resize(n);
   }
-  // pass 2's arrays: the damping and springs of list, the results here
+  // pass 2's arrays: the springs of list, the results here
   EntryForceArrays arrays(const NeighbourList& list) {
-    return {list.damping.data(), list.shear_x.data(), list.shear_y.data(), list.shear_z.data(),
-            fx.data(),           fy.data(),           fz.data(),           tx.data(),
-            ty.data(),           tz.data(),           partner_tx.data(),   partner_ty.data(),
-            partner_tz.data(),   ex.data(),           ey.data(),           ez.data(),
-            excess.data(),       sx.data(),           sy.data(),           sz.data()};
+    return {
+        list.shear_x.data(), list.shear_y.data(), list.shear_z.data(), fx.data(), fy.data(),
+        fz.data(),           tx.data(),           ty.data(),           tz.data(), partner_tx.data(),
+        partner_ty.data(),   partner_tz.data(),   ex.data(),           ey.data(), ez.data(),
+        excess.data(),       sx.data(),           sy.data(),           sz.data()};
   }
 };
 
@@ -143,6 +143,7 @@ inline void entry_forces_by_law(const PartnerView* view, const std::uint32_t* ow
     if (run == 0) continue;
     PairConstants with_law = c;
     with_law.law = laws.laws[g];
+    with_law.damping_per_sqrt_mass = damping_per_sqrt_mass(with_law.law);
     if (with_law.law.hertz())
       entry_forces<Friction, Rolling, WithPartner, true>(view, owner, partner, entry + first, run,
                                                          with_law, a.from(first));

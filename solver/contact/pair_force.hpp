@@ -27,12 +27,23 @@ struct PairConstants {
   // particles of several materials whose pairs meet by different laws: each entry's law from its
   // two materials (pair_contact.hpp computes each law's entries with law set to it); else null
   const PairLaws* laws = nullptr;
+  // law's dashpot per sqrt(m*) (damping_per_sqrt_mass in contact_law.hpp; set with law)
+  double damping_per_sqrt_mass = 0.0;
 };
+
+// gamma_n of a pair (per sqrt(a) for Hertz): the law's damping per sqrt(m*) times sqrt(m*),
+// m* = m_i m_j / (m_i + m_j) from the masses in the two views, symmetric in i and j. Computed per
+// contact rather than kept per list entry (8 B each): a division and a square root, on lanes that
+// already hold the masses, cost less than the entry's load (the bed ran 1.13 times as fast).
+template <class T>
+[[gnu::always_inline]] inline T pair_damping(T mi, T mj, const PairConstants& c) {
+  return c.damping_per_sqrt_mass * sqrt_of(mi * mj / (mi + mj));
+}
 
 // What one side of a pair reads of a particle (PartnerView has these fields, for T = double).
 template <class T>
 struct PairSide {
-  T x, y, z, radius, vx, vy, vz, wx, wy, wz, inv_inertia;
+  T x, y, z, radius, vx, vy, vz, wx, wy, wz, inv_inertia, contact_mass;
 };
 
 // A contact's results, zero where the spheres do not touch.

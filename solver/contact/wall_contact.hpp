@@ -85,9 +85,7 @@ inline void surface_contact(std::uint32_t i, double nx, double ny, double nz, do
   const double rz = (own.vz - uz) - a * (wx * ny - wy * nx);
   const double vn = rx * nx + ry * ny + rz * nz;
   const double damping =
-      c.own_damping ? c.damping_per_sqrt_mass *
-                          std::sqrt(p.contact_mass[i] > 0.0 ? p.contact_mass[i] : p.mass[i])
-                    : p.wall_damping[i];
+      c.own_damping ? c.damping_per_sqrt_mass * std::sqrt(own.contact_mass) : p.wall_damping[i];
   // Hertz: R* = r, the surface flat or, for a wire, taken as flat (as DEM codes treat mesh walls)
   const auto law = [&] {
     if constexpr (Hertz)

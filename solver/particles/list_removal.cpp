@@ -70,7 +70,6 @@ void remove_from_list(NeighbourList& list, const std::vector<std::uint8_t>& keep
     if (k == gone) continue;
     list.partner[k] = new_index[list.partner[e]];
     list.mirror[k] = list.mirror[e];
-    list.damping[k] = list.damping[e];
     if (springs) carry_spring(e, k);
     if (bridges) list.bridged[k] = list.bridged[e];
   }
@@ -78,7 +77,6 @@ void remove_from_list(NeighbourList& list, const std::vector<std::uint8_t>& keep
   list.offset.resize(kept + 1);
   set_owners_from_offsets(list, first_row);  // the rows before it were all kept
   for (auto* v : {&list.owner, &list.partner, &list.mirror}) v->resize(out);
-  list.damping.resize(out);
   if (springs)
     for (auto* v : {&list.shear_x, &list.shear_y, &list.shear_z}) v->resize(out);
   if (bridges) list.bridged.resize(out);

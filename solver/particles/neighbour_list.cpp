@@ -99,10 +99,9 @@ void NeighbourSearch::build_half_stencil(int cx, int cy, int cz) {
   }
 }
 
-void NeighbourSearch::rebuild(ParticleStore& p, NeighbourList& list,
-                              PairDamping damping_per_sqrt_mass) {
+void NeighbourSearch::rebuild(ParticleStore& p, NeighbourList& list) {
   prepare(p);
-  build(p, list, damping_per_sqrt_mass);
+  build(p, list);
 }
 
 void NeighbourSearch::prepare(ParticleStore& p) {
@@ -216,8 +215,7 @@ void NeighbourSearch::find_pairs(const ParticleStore& p, NeighbourList& list) {
   }
 }
 
-void NeighbourSearch::build(ParticleStore& p, NeighbourList& list,
-                            PairDamping damping_per_sqrt_mass) {
+void NeighbourSearch::build(ParticleStore& p, NeighbourList& list) {
   const std::size_t n = p.size();
   const auto first_owned = static_cast<std::uint32_t>(p.first_owned);
   // every particle, ghosts included, bucketed by cell (the store itself is not reordered here)
@@ -228,26 +226,15 @@ void NeighbourSearch::build(ParticleStore& p, NeighbourList& list,
     reserve_with_slack(*v, entries);
     v->resize(entries);
   }
-  reserve_with_slack(list.damping, entries);
-  list.damping.resize(entries);
   const std::uint32_t* partner = list.partner.data();
   set_owners_from_offsets(list, first_owned);
-  // a clump's members meet others with the whole clump's mass (0: not set, a free sphere's own)
-  const auto damping_between = [&](std::uint32_t i, std::uint32_t j) {
-    const double mi = p.contact_mass[i] > 0 ? p.contact_mass[i] : p.mass[i];
-    const double mj = p.contact_mass[j] > 0 ? p.contact_mass[j] : p.mass[j];
-    const double reduced_mass = mi * mj / (mi + mj);
-    return damping_per_sqrt_mass.between(p.material[i], p.material[j]) * std::sqrt(reduced_mass);
-  };
   // the mirrors: the partner's list runs in ascending id too, so a binary search finds i in it;
-  // each pair of owned particles searched and its damping computed once, from the lower index
-  // (both orders give the same bits: the products, sum and law table are symmetric)
+  // each pair of owned particles searched once, from the lower index
   for (std::uint32_t i = first_owned; i < n; ++i)
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
       const std::uint32_t j = partner[e];
       if (j < first_owned) {
         list.mirror[e] = NeighbourList::no_mirror;
-        list.damping[e] = damping_between(i, j);
         continue;
       }
       if (j < i) continue;  // set from j's row
@@ -260,7 +247,6 @@ void NeighbourSearch::build(ParticleStore& p, NeighbourList& list,
       const auto f = static_cast<std::uint32_t>(found - partner);
       list.mirror[e] = f;
       list.mirror[f] = e;
-      list.damping[e] = list.damping[f] = damping_between(i, j);
     }
   const std::size_t springs = list.kept.springs ? list.entries() : 0;
   for (auto* v : {&list.shear_x, &list.shear_y, &list.shear_z}) {

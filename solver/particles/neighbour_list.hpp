@@ -43,7 +43,6 @@ struct NeighbourList {
   // the partner's entry for the same pair, or no_mirror when the partner is a ghost (no list)
   HotVector<std::uint32_t> mirror;
   static constexpr std::uint32_t no_mirror = 0xffffffffu;
-  HotVector<double> damping;  // gamma_n of the pair, N s/m
   // tangential spring displacement, m (history; sized only where kept.springs)
   HotVector<double> shear_x, shear_y, shear_z;
   // 1 where the pair holds a liquid bridge (history; sized only where kept.bridges)
@@ -73,19 +72,6 @@ inline bool holds_history(double shear_x, double shear_y, double shear_z, std::u
 void remove_from_list(NeighbourList& list, const std::vector<std::uint8_t>& keep,
                       std::vector<std::uint32_t>& new_index);
 
-// gamma_n per sqrt(m*) of a pair: one value, or one per pair of materials (several laws between
-// particle materials; by_materials[a * materials + b]).
-struct PairDamping {
-  double single = 0.0;
-  const double* by_materials = nullptr;
-  std::size_t materials = 0;
-  PairDamping(double d) : single(d) {}  // implicit: a plain number is the one-law case
-  PairDamping(const double* table, std::size_t count) : by_materials(table), materials(count) {}
-  double between(std::uint16_t a, std::uint16_t b) const {
-    return by_materials ? by_materials[a * materials + b] : single;
-  }
-};
-
 class NeighbourSearch {
  public:
   NeighbourSearch(CellBox box, double skin, double max_radius, double reach = 0.0);
@@ -94,9 +80,8 @@ class NeighbourSearch {
   // of the state: a restart must rebuild exactly where the uninterrupted run did), sorts the
   // particles by cell and rebuilds the list
   // (history not carried: see contact_history.hpp; the arrays list.kept asks for are sized, the
-  // bridges cleared). gamma_n of a pair is
-  // damping_per_sqrt_mass * sqrt(m*), m* the pair's effective mass.
-  void rebuild(ParticleStore& particles, NeighbourList& list, PairDamping damping_per_sqrt_mass);
+  // bridges cleared).
+  void rebuild(ParticleStore& particles, NeighbourList& list);
   // The two halves of rebuild, for several ranks (ghosts arrive in between): wrap, sort by cell and
   // take the reference positions (no ghosts present) ...
   void prepare(ParticleStore& particles);
@@ -106,7 +91,7 @@ class NeighbourSearch {
   // Sorts by cell only: positions, views and reference positions keep their bits (a restart).
   void sort(ParticleStore& particles) { sort_by_cell(particles); }
   // ... then the lists of the owned particles, whose partners may be ghosts.
-  void build(ParticleStore& particles, NeighbourList& list, PairDamping damping_per_sqrt_mass);
+  void build(ParticleStore& particles, NeighbourList& list);
 
   double skin() const { return skin_; }
   std::size_t allocated_bytes() const {

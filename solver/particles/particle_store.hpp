@@ -20,7 +20,8 @@ struct PartnerView {
   double x, y, z, radius;
   double vx, vy, vz;  // velocity predicted at the end of the step (its only copy)
   double wx, wy, wz;  // angular velocity predicted at the end of the step (its only copy)
-  double inv_inertia, pad;
+  double inv_inertia;
+  double contact_mass;  // ParticleStore::mass_in_contacts: the pair's dashpot reads it here
 };
 
 struct ParticleStore {
@@ -81,11 +82,16 @@ struct ParticleStore {
   std::vector<std::byte> permute_row;
 
   std::size_t size() const { return id.size(); }
-  // Copies position, radius and inverse inertia of particle i into view[i] (the integrator
-  // writes the position there after each drift).
+  // The mass particle i's contacts see: a clump member's is its clump's, a free sphere's its own.
+  double mass_in_contacts(std::size_t i) const {
+    return contact_mass[i] > 0.0 ? contact_mass[i] : mass[i];
+  }
+  // Copies position, radius, inverse inertia and the mass its contacts see of particle i into
+  // view[i] (the integrator writes the position there after each drift).
   void refresh_view_geometry(std::size_t i) {
     PartnerView& v = view[i];
     v.x = x[i], v.y = y[i], v.z = z[i], v.radius = radius[i], v.inv_inertia = inv_inertia[i];
+    v.contact_mass = mass_in_contacts(i);
   }
   // The velocities predicted at the end of the step (what the dashpot and the friction spring
   // see) live in the view only: the integrator writes them there, the contacts read them there.

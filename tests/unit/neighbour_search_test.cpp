@@ -51,7 +51,7 @@ void expect_same_as_brute_force(ParticleStore p, const CellBox& box, double skin
   const PairSet expected = brute_force(p, box, skin);
   NeighbourSearch search(box, skin, r_max);
   NeighbourList list;
-  search.rebuild(p, list, 1.0);
+  search.rebuild(p, list);
   PairSet found;
   for (std::uint32_t i = 0; i < p.size(); ++i) {
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
@@ -59,16 +59,14 @@ void expect_same_as_brute_force(ParticleStore p, const CellBox& box, double skin
         EXPECT_LT(p.id[list.partner[e - 1]], p.id[list.partner[e]]) << "not in id order";
       }
       found.insert({p.id[i], p.id[list.partner[e]]});
-      // the entry knows its owner and its mirror, and the pair's damping is one value
+      // the entry knows its owner and its mirror, and the view the mass the dashpot sees
       ASSERT_EQ(list.owner[e], i);
       const std::uint32_t m = list.mirror[e];
       ASSERT_LT(m, list.entries());
       EXPECT_EQ(list.mirror[m], e);
       EXPECT_EQ(list.owner[m], list.partner[e]);
       EXPECT_EQ(list.partner[m], i);
-      const double mi = p.mass[i], mj = p.mass[list.partner[e]];
-      EXPECT_EQ(list.damping[e], std::sqrt(mi * mj / (mi + mj)));
-      EXPECT_EQ(list.damping[m], list.damping[e]);
+      EXPECT_EQ(p.view[list.partner[e]].contact_mass, p.mass[list.partner[e]]);
     }
   }
   EXPECT_EQ(found, expected);
@@ -134,7 +132,7 @@ void expect_history_survives_reorder(bool only_one_side) {
   ParticleStore p = random_particles(400, box, 0.0008, 0.0012, 4);
   NeighbourSearch search(box, 0.0005, 0.0012);
   NeighbourList list;
-  search.rebuild(p, list, 1.0);
+  search.rebuild(p, list);
   for (std::uint32_t i = 0; i < p.size(); ++i)
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
       // with canonical_order = false only the side that computes the pair holds its spring; the
@@ -147,7 +145,7 @@ void expect_history_survives_reorder(bool only_one_side) {
                  only_one_side ? SpringHolders::later_partner : SpringHolders::every_entry);
   // shuffle the storage order, rebuild, import: every entry, both sides, gets its spring back
   p.permute(shuffled_order(p.size()));
-  search.rebuild(p, list, 1.0);
+  search.rebuild(p, list);
   import_history(p, history, list);
   expect_springs_encoded(p, list);
 }
@@ -167,7 +165,7 @@ TEST(NeighbourSearch, HistoryExportedByIndexFollowsRemovalsAndReorders) {
   ParticleStore p = random_particles(400, box, 0.0008, 0.0012, 4);
   NeighbourSearch search(box, 0.0005, 0.0012);
   NeighbourList list;
-  search.rebuild(p, list, 1.0);
+  search.rebuild(p, list);
   for (std::uint32_t e = 0; e < list.entries(); ++e)
     list.shear_x[e] = encoded_spring(p.id[list.owner[e]], p.id[list.partner[e]]);
   ContactHistoryByIndex history;
@@ -186,7 +184,7 @@ TEST(NeighbourSearch, HistoryExportedByIndexFollowsRemovalsAndReorders) {
   for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = i % 7 != 3;
   p.compact(keep);
   p.permute(shuffled_order(p.size()));
-  search.rebuild(p, list, 1.0);
+  search.rebuild(p, list);
   import_history(p, history, list);
   expect_springs_encoded(p, list);
 }
@@ -196,13 +194,13 @@ TEST(NeighbourSearch, KeepsOnlyTheHistoryTheLawsAskFor) {
   ParticleStore p = random_particles(400, box, 0.0008, 0.0012, 5);
   NeighbourSearch search(box, 0.0005, 0.0012);
   NeighbourList list;
-  search.rebuild(p, list, 1.0);  // by default a list keeps springs and no bridges
+  search.rebuild(p, list);  // by default a list keeps springs and no bridges
   EXPECT_EQ(list.shear_x.size(), list.entries());
   EXPECT_TRUE(list.bridged.empty());
 
   // frictionless liquid bridges: no springs at all, and the bridges survive a reordering rebuild
   list.kept = {false, true};
-  search.rebuild(p, list, 1.0);
+  search.rebuild(p, list);
   ASSERT_GT(list.entries(), 100u);
   EXPECT_TRUE(list.shear_x.empty() && list.shear_y.empty() && list.shear_z.empty());
   ASSERT_EQ(list.bridged.size(), list.entries());
@@ -213,7 +211,7 @@ TEST(NeighbourSearch, KeepsOnlyTheHistoryTheLawsAskFor) {
   ASSERT_GT(history.size(), 0u);
   for (std::size_t h = 0; h < history.size(); ++h) ASSERT_EQ(history.shear_x[h], 0.0);
   p.permute(shuffled_order(p.size()));
-  search.rebuild(p, list, 1.0);
+  search.rebuild(p, list);
   for (std::uint32_t e = 0; e < list.entries(); ++e) ASSERT_EQ(list.bridged[e], 0);
   import_history(p, history, list);
   auto expect_bridges = [&p, &list] {
@@ -227,7 +225,7 @@ TEST(NeighbourSearch, KeepsOnlyTheHistoryTheLawsAskFor) {
   EXPECT_TRUE(by_index.shear_x.empty() && by_index.shear_y.empty() && by_index.shear_z.empty());
   EXPECT_EQ(by_index.bridged.size(), by_index.size());
   p.permute(shuffled_order(p.size()));
-  search.rebuild(p, list, 1.0);
+  search.rebuild(p, list);
   import_history(p, by_index, list);
   expect_bridges();
 }
@@ -240,7 +238,7 @@ void expect_removal_in_place_as_a_rebuild(KeepOf keep_of) {
   NeighbourSearch search(box, 0.0005, 0.0012);
   NeighbourList list;
   list.kept = {true, true};
-  search.rebuild(p, list, 1.0);
+  search.rebuild(p, list);
   for (std::uint32_t e = 0; e < list.entries(); ++e) {
     const GlobalId a = p.id[list.owner[e]], b = p.id[list.partner[e]];
     list.shear_x[e] = encoded_spring(a, b);
@@ -268,7 +266,7 @@ void expect_removal_in_place_as_a_rebuild(KeepOf keep_of) {
       }
       ASSERT_EQ(list.owner[list.mirror[e]], j);
       ASSERT_EQ(list.partner[list.mirror[e]], i);
-      EXPECT_EQ(list.damping[e], std::sqrt(p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j])));
+      EXPECT_EQ(p.view[j].contact_mass, p.mass[j]);  // moved with its particle
       EXPECT_EQ(list.bridged[e], (a + b) % 3 == 0 ? 1 : 0);
       if ((a + b) % 5 == 0 && (a + b) % 3 != 0) {
         // what a rebuild carries over: a zero spring without a bridge comes back +0

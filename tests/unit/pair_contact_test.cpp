@@ -20,15 +20,17 @@ struct Pair {
   ParticleStore p;
   NeighbourList list;
   PairConstants constants{};
+  // masses 2 and 2: m* = 1, so that gamma_n is damping itself
   Pair(double kn, double kt, double mu, double damping) {
     p.resize(2);
     p.id = {10, 20};
+    p.mass = {2.0, 2.0};
     list.offset = {0, 1, 2};
     list.owner = {0, 1};
     list.partner = {1, 0};
-    list.damping = {damping, damping};
     list.shear_x = list.shear_y = list.shear_z = {0.0, 0.0};
     constants.law = ContactLaw{kn, 1.0, kt, mu, 0.0};
+    constants.damping_per_sqrt_mass = damping;
     constants.dt = 1e-6;
     constants.box.length = {1, 1, 1};
     constants.box.inv_length = {0, 0, 0};
@@ -58,6 +60,21 @@ TEST(PairContact, NormalSpringAndDashpotByHand) {
   EXPECT_NEAR(s.fx, -(1e5 * 1e-4 + 2.0 * 0.5), 1e-12);
   EXPECT_DOUBLE_EQ(s.fy, 0.0);
   EXPECT_FALSE(s.runaway);  // 5 % of the radius
+}
+
+// gamma_n = damping per sqrt(m*) times sqrt(m*), m* from the masses the contacts see: a clump
+// member's is its clump's (contact_mass), carried in the partner view.
+TEST(PairContact, TheDashpotSeesTheReducedMassOfWhatMeets) {
+  Pair pair(1e5, 0.0, 0.0, 2.0);
+  pair.p.mass = {3.0, 1.0};
+  pair.p.contact_mass = {0.0, 6.0};  // particle 1: a member of a clump of 6 kg; m* = 3 6 / 9 = 2
+  pair.place(0, 0.0, 0.0, 0.0, 0.002);
+  pair.place(1, 0.0039, 0.0, 0.0, 0.002);
+  pair.p.view[0].vx = 0.5;
+  const ContactSum s = pair.on(0, false);
+  EXPECT_NEAR(s.fx, -(1e5 * 1e-4 + 2.0 * std::sqrt(2.0) * 0.5), 1e-12);
+  const ContactSum other = pair.on(1, false);
+  EXPECT_EQ(other.fx, -s.fx);
 }
 
 TEST(PairContact, ANewContactGetsItsEdgeCorrectionByHand) {

@@ -12,8 +12,14 @@
 
 namespace screendem {
 namespace {
+
 using test_support::Packing;
 using test_support::random_packing;
+
+// gamma_n of the pair (i, j) as the kernel computes it, from the masses in the views
+double damping_of(const Packing& k, std::uint32_t i, std::uint32_t j, const PairConstants& c) {
+  return pair_damping(k.p.view[i].contact_mass, k.p.view[j].contact_mass, c);
+}
 
 template <bool Friction, bool Rolling, bool Once>
 std::vector<ContactSum> sums_in_blocks(Packing& k, std::uint32_t block) {
@@ -69,7 +75,8 @@ TEST(PairOnce, EdgeSumsAndRunawaysAreThoseOfAPlainLoopOverEveryEntry) {
       double sx = before.list.shear_x[e], sy = before.list.shear_y[e], sz = before.list.shear_z[e];
       const PairResult<double> r =
           pair_force<true, false>(before.p.view[i], before.p.view[before.list.partner[e]],
-                                  before.list.damping[e], sx, sy, sz, before.constants);
+                                  damping_of(before, i, before.list.partner[e], before.constants),
+                                  sx, sy, sz, before.constants);
       ex += r.ex, ey += r.ey, ez += r.ez;
       runaway |= r.excess > 0.0;
     }
@@ -111,9 +118,10 @@ TEST(PairOnce, SeveralLawsGiveEachEntryItsPairsLaw) {
       PairConstants c = before.constants;
       const std::uint8_t law = laws.index(before.p.material[i], before.p.material[j]);
       c.law = laws.laws[law];
+      c.damping_per_sqrt_mass = damping_per_sqrt_mass(c.law);
       double sx = before.list.shear_x[e], sy = before.list.shear_y[e], sz = before.list.shear_z[e];
-      const PairResult<double> r = pair_force<true, true>(before.p.view[i], before.p.view[j],
-                                                          before.list.damping[e], sx, sy, sz, c);
+      const PairResult<double> r = pair_force<true, true>(
+          before.p.view[i], before.p.view[j], damping_of(before, i, j, c), sx, sy, sz, c);
       if (r.fx == 0.0 && r.fy == 0.0 && r.fz == 0.0) continue;  // not touching
       ++by_law[law];
       fx += r.fx, fy += r.fy, fz += r.fz, tx += r.tx, ty += r.ty, tz += r.tz;

@@ -34,7 +34,7 @@ inline Packing random_packing(std::size_t n, std::uint64_t seed) {
     k.p.set_predicted_velocity(i, v[0], v[1], v[2], v[3], v[4], v[5]);
   }
   NeighbourSearch search(box, 0.0003, 0.0012);
-  search.rebuild(k.p, k.list, 0.3);
+  search.rebuild(k.p, k.list);
   for (std::uint32_t i = 0; i < k.p.size(); ++i)
     for (std::uint32_t e = k.list.offset[i]; e < k.list.offset[i + 1]; ++e) {
       const std::uint32_t j = k.list.partner[e], m = k.list.mirror[e];
@@ -44,6 +44,7 @@ inline Packing random_packing(std::size_t n, std::uint64_t seed) {
       k.list.shear_z[e] = 1e-5 * (u(rng) - 0.5), k.list.shear_z[m] = -k.list.shear_z[e];
     }
   k.constants.law = ContactLaw{1e4, 0.5, 2.0 / 7.0 * 1e4, 0.5, 0.05};
+  k.constants.damping_per_sqrt_mass = 0.3;
   k.constants.dt = 1e-6;
   k.constants.box.length = {side, side, side};
   k.constants.box.inv_length = search.inv_length();
