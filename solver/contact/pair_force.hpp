@@ -34,7 +34,7 @@ struct PairConstants {
 // gamma_n of a pair (per sqrt(a) for Hertz): the law's damping per sqrt(m*) times sqrt(m*),
 // m* = m_i m_j / (m_i + m_j) from the masses in the two views, symmetric in i and j. Computed per
 // contact rather than kept per list entry (8 B each): a division and a square root, on lanes that
-// already hold the masses, cost less than the entry's load (the bed ran 1.13 times as fast).
+// already hold the masses, cost no more than the entry's load (README, Memory).
 template <class T>
 [[gnu::always_inline]] inline T pair_damping(T mi, T mj, const PairConstants& c) {
   return c.damping_per_sqrt_mass * sqrt_of(mi * mj / (mi + mj));
