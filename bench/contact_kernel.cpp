@@ -26,8 +26,11 @@ void contact_kernel(benchmark::State& state) {
   ParticleStore particles = settled_bed().particles();
   NeighbourList list = settled_bed().neighbours();
   const Scene scene = bench::bed_scene(4);
-  const PairConstants c{
-      scene.particle_law, 1e-5, {{0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}}};
+  const PairConstants c{scene.particle_law,
+                        1e-5,
+                        {{0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}},
+                        nullptr,
+                        damping_per_sqrt_mass(scene.particle_law)};
   PairBlockScratch scratch;
   const auto block = static_cast<std::uint32_t>(state.range(0));
   std::vector<ContactSum> sums(block);
@@ -91,9 +94,12 @@ void entry_forces_bed(benchmark::State& state) {
   const auto count = static_cast<std::uint32_t>(list.entries());
   std::vector<std::uint32_t> touches(count), entry(count + 16);
   NeighbourList springs = list;
-  const PairConstants c{bench::bed_scene(4).particle_law,
+  const ContactLaw law = bench::bed_scene(4).particle_law;
+  const PairConstants c{law,
                         1e-5,
-                        {{0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}}};
+                        {{0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}},
+                        nullptr,
+                        damping_per_sqrt_mass(law)};
   touch_test_portable<true>(particles.view.data(), list.owner.data(), list.partner.data(), count,
                             c.box, touches.data(), springs.shear_x.data(), springs.shear_y.data(),
                             springs.shear_z.data());
