@@ -21,16 +21,21 @@ const Simulation& settled_bed() {
   return sim;
 }
 
+// The bed's pair constants: its law, the step, the periodic box of bench::bed_scene(4).
+PairConstants bed_constants() {
+  const ContactLaw law = bench::bed_scene(4).particle_law;
+  return {law,
+          1e-5,
+          {{0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}},
+          nullptr,
+          damping_per_sqrt_mass(law)};
+}
+
 template <bool Friction, bool Once = true>
 void contact_kernel(benchmark::State& state) {
   ParticleStore particles = settled_bed().particles();
   NeighbourList list = settled_bed().neighbours();
-  const Scene scene = bench::bed_scene(4);
-  const PairConstants c{scene.particle_law,
-                        1e-5,
-                        {{0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}},
-                        nullptr,
-                        damping_per_sqrt_mass(scene.particle_law)};
+  const PairConstants c = bed_constants();
   PairBlockScratch scratch;
   const auto block = static_cast<std::uint32_t>(state.range(0));
   std::vector<ContactSum> sums(block);
@@ -94,12 +99,7 @@ void entry_forces_bed(benchmark::State& state) {
   const auto count = static_cast<std::uint32_t>(list.entries());
   std::vector<std::uint32_t> touches(count), entry(count + 16);
   NeighbourList springs = list;
-  const ContactLaw law = bench::bed_scene(4).particle_law;
-  const PairConstants c{law,
-                        1e-5,
-                        {{0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}},
-                        nullptr,
-                        damping_per_sqrt_mass(law)};
+  const PairConstants c = bed_constants();
   touch_test_portable<true>(particles.view.data(), list.owner.data(), list.partner.data(), count,
                             c.box, touches.data(), springs.shear_x.data(), springs.shear_y.data(),
                             springs.shear_z.data());

@@ -32,8 +32,7 @@ std::size_t Simulation::append_particle(const NewParticle& n) {
   p.contact_mass[i] = n.contact_mass;
   p.inv_mass[i] = n.inv_mass;
   p.inv_inertia[i] = n.inv_inertia;
-  p.wall_damping[i] = wall_damping_by_material_[n.material] *
-                      std::sqrt(n.contact_mass > 0.0 ? n.contact_mass : n.mass);
+  p.wall_damping[i] = wall_damping_by_material_[n.material] * std::sqrt(p.mass_in_contacts(i));
   p.material[i] = static_cast<std::uint16_t>(n.material);
   p.size_class[i] = static_cast<std::uint16_t>(n.size_class);
   p.entry_time[i] = n.entry_time;

@@ -31,6 +31,9 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart, Commu
   // the history the laws keep per pair: springs where one has friction, bridges where they form
   list_.kept = {variant_.friction, scene.cohesion.bridges()};
   particle_damping_ = damping_per_sqrt_mass(scene.particle_law);
+  if (scene.pair_laws.several())
+    for (const ContactLaw& law : scene.pair_laws.laws)
+      law_damping_.push_back(damping_per_sqrt_mass(law));
   cohesion_ = CohesionConstants(scene.cohesion);
 
   gravity_ = scene.screen ? scene.screen->deck_gravity(scene.gravity) : scene.gravity;

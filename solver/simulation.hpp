@@ -299,7 +299,8 @@ class Simulation {
   std::variant<ContactHistory, ContactHistoryByIndex> history_;
   NeighbourSearch search_;
   std::vector<PlaneWall> walls_;
-  double particle_damping_ = 0.0;  // gamma_n per sqrt(m*) between particles (pair_force.hpp)
+  double particle_damping_ = 0.0;    // gamma_n per sqrt(m*) between particles (pair_force.hpp)
+  std::vector<double> law_damping_;  // ... by law of scene_.pair_laws, where there are several
   std::vector<double> wall_damping_by_material_;  // gamma_n per sqrt(m) against walls, by material
   PhaseTimes times_;
   std::int64_t rebuilds_ = 0, particle_steps_ = 0;

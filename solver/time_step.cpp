@@ -56,7 +56,8 @@ void Simulation::advance_variant(std::int64_t steps) {
                            dt_,
                            {{box.length(0), box.length(1), box.length(2)}, search_.inv_length()},
                            scene_.pair_laws.several() ? &scene_.pair_laws : nullptr,
-                           particle_damping_};
+                           particle_damping_,
+                           law_damping_.data()};
   wall_state_.resize(walls_.size());
 
   // steps == 0 computes the forces of the current state only (start-up); otherwise each pass is

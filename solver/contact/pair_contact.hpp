@@ -143,7 +143,7 @@ inline void entry_forces_by_law(const PartnerView* view, const std::uint32_t* ow
     if (run == 0) continue;
     PairConstants with_law = c;
     with_law.law = laws.laws[g];
-    with_law.damping_per_sqrt_mass = damping_per_sqrt_mass(with_law.law);
+    with_law.damping_per_sqrt_mass = c.law_damping[g];
     if (with_law.law.hertz())
       entry_forces<Friction, Rolling, WithPartner, true>(view, owner, partner, entry + first, run,
                                                          with_law, a.from(first));

@@ -27,8 +27,10 @@ struct PairConstants {
   // particles of several materials whose pairs meet by different laws: each entry's law from its
   // two materials (pair_contact.hpp computes each law's entries with law set to it); else null
   const PairLaws* laws = nullptr;
-  // law's dashpot per sqrt(m*) (damping_per_sqrt_mass in contact_law.hpp; set with law)
+  // law's dashpot per sqrt(m*) (damping_per_sqrt_mass in contact_law.hpp; set with law), and
+  // with several laws each one's, by the law's index in laws (set up once per run)
   double damping_per_sqrt_mass = 0.0;
+  const double* law_damping = nullptr;
 };
 
 // gamma_n of a pair (per sqrt(a) for Hertz): the law's damping per sqrt(m*) times sqrt(m*),

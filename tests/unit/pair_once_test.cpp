@@ -106,6 +106,9 @@ TEST(PairOnce, SeveralLawsGiveEachEntryItsPairsLaw) {
                ContactLaw{2e4, 0.8, 4e3, 0.2, 0.0}};
   laws.law_of = {0, 1, 1, 2};
   k.constants.laws = &laws;
+  std::vector<double> law_damping;  // as Simulation sets it up
+  for (const ContactLaw& law : laws.laws) law_damping.push_back(damping_per_sqrt_mass(law));
+  k.constants.law_damping = law_damping.data();
   const Packing before = k;
   Packing every = k;
   const std::vector<ContactSum> sums = sums_in_blocks<true, true, true>(k, 1024);
