@@ -31,9 +31,10 @@ using namespace screendem;
 double touching_per_particle(const Simulation& sim) {
   const auto& p = sim.particles();
   const auto& list = sim.neighbours();
+  const std::vector<std::uint32_t> owner = owners_of_entries(list);
   std::size_t touching = 0;
   for (std::size_t e = 0; e < list.entries(); ++e) {
-    const auto i = list.owner[e], j = list.partner[e];
+    const auto i = owner[e], j = list.partner[e];
     double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
     const double dz = p.z[i] - p.z[j];
     dx -= 0.198 * std::nearbyint(dx / 0.198);

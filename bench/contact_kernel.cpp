@@ -58,26 +58,27 @@ void touch_test_bed(benchmark::State& state) {
   const ParticleStore& particles = settled_bed().particles();
   NeighbourList list = settled_bed().neighbours();
   const auto count = static_cast<std::uint32_t>(list.entries());
+  const std::vector<std::uint32_t> owner = owners_of_entries(list);
   std::vector<std::uint32_t> touches(count);
   const PeriodicBox box{{0.198, 0.198, 0.1}, {1.0 / 0.198, 1.0 / 0.198, 0.0}};
   for (auto _ : state) {
 #if defined(__AVX512F__)
     if constexpr (Lanes == 8)
-      touch_test_lanes<8, true>(particles.view.data(), list.owner.data(), list.partner.data(),
-                                count, box, touches.data(), list.shear_x.data(),
-                                list.shear_y.data(), list.shear_z.data());
+      touch_test_lanes<8, true>(particles.view.data(), owner.data(), list.partner.data(), count,
+                                box, touches.data(), list.shear_x.data(), list.shear_y.data(),
+                                list.shear_z.data());
     else
 #endif
 #if defined(__AVX2__)
         if constexpr (Lanes == 4)
-      touch_test_lanes<4, true>(particles.view.data(), list.owner.data(), list.partner.data(),
-                                count, box, touches.data(), list.shear_x.data(),
-                                list.shear_y.data(), list.shear_z.data());
+      touch_test_lanes<4, true>(particles.view.data(), owner.data(), list.partner.data(), count,
+                                box, touches.data(), list.shear_x.data(), list.shear_y.data(),
+                                list.shear_z.data());
     else
 #endif
-      touch_test_portable<true>(particles.view.data(), list.owner.data(), list.partner.data(),
-                                count, box, touches.data(), list.shear_x.data(),
-                                list.shear_y.data(), list.shear_z.data());
+      touch_test_portable<true>(particles.view.data(), owner.data(), list.partner.data(), count,
+                                box, touches.data(), list.shear_x.data(), list.shear_y.data(),
+                                list.shear_z.data());
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * particles.size()));
@@ -97,30 +98,31 @@ void entry_forces_bed(benchmark::State& state) {
   const ParticleStore& particles = settled_bed().particles();
   const NeighbourList& list = settled_bed().neighbours();
   const auto count = static_cast<std::uint32_t>(list.entries());
+  const std::vector<std::uint32_t> owner = owners_of_entries(list);
   std::vector<std::uint32_t> touches(count), entry(count + 16);
   NeighbourList springs = list;
   const PairConstants c = bed_constants();
-  touch_test_portable<true>(particles.view.data(), list.owner.data(), list.partner.data(), count,
-                            c.box, touches.data(), springs.shear_x.data(), springs.shear_y.data(),
+  touch_test_portable<true>(particles.view.data(), owner.data(), list.partner.data(), count, c.box,
+                            touches.data(), springs.shear_x.data(), springs.shear_y.data(),
                             springs.shear_z.data());
   const std::uint32_t touching = compact_flagged(touches.data(), count, 0, entry.data());
   PairBlockScratch results;
   results.reserve(touching);
-  const EntryForceArrays a = results.arrays(springs);
+  const EntryForceArrays a = results.arrays(springs, 0);
   for (auto _ : state) {
 #if defined(__AVX512F__)
     if constexpr (Lanes == 8)
-      entry_forces_lanes<8, true, false, true>(particles.view.data(), list.owner.data(),
+      entry_forces_lanes<8, true, false, true>(particles.view.data(), owner.data(),
                                                list.partner.data(), entry.data(), touching, c, a);
     else
 #endif
 #if defined(__AVX2__)
         if constexpr (Lanes == 4)
-      entry_forces_lanes<4, true, false, true>(particles.view.data(), list.owner.data(),
+      entry_forces_lanes<4, true, false, true>(particles.view.data(), owner.data(),
                                                list.partner.data(), entry.data(), touching, c, a);
     else
 #endif
-      entry_forces_portable<true, false, true>(particles.view.data(), list.owner.data(),
+      entry_forces_portable<true, false, true>(particles.view.data(), owner.data(),
                                                list.partner.data(), entry.data(), 0, touching, c,
                                                a);
     benchmark::ClobberMemory();

@@ -36,7 +36,7 @@ std::vector<ArrayBytes> Simulation::memory_use() const {
   use.insert(use.end(),
              {
                  {"list: offsets", allocated_bytes(l.offset)},
-                 {"list: owner, partner, mirror", allocated_bytes(l.owner, l.partner, l.mirror)},
+                 {"list: partner, mirror", allocated_bytes(l.partner, l.mirror)},
                  {"list: springs", allocated_bytes(l.shear_x, l.shear_y, l.shear_z)},
                  {"list: bridges", allocated_bytes(l.bridged)},
                  {"history across rebuilds",

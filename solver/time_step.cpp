@@ -305,7 +305,7 @@ void Simulation::compute_forces(const PairConstants& pair) {
         pair_contacts_block<V::friction, V::rolling, true, V::hertz>(
             first, last, p, list_, pair, pair_scratch_, block_sums_.data());
         if (variant_.cohesion)
-          cohesion_block(first, last, p, list_, cohesion_, pair.box, pair_scratch_.touches.data(),
+          cohesion_block(first, last, p, list_, cohesion_, pair.box, pair_scratch_,
                          cohesion_scratch_, block_sums_.data());
         const auto walls_start = std::chrono::steady_clock::now();
         finish_block<V>(first, last, wall_state_, deck, block_sums_.data());
@@ -335,8 +335,8 @@ void Simulation::compute_forces(const PairConstants& pair) {
       if (variant_.cohesion) {
         // while the block's touch flags are at hand; added to what the pairs scattered
         std::fill(block_sums_.begin(), block_sums_.begin() + (last - first), ContactSum{});
-        cohesion_block(first, last, p, list_, cohesion_, pair.box, pair_scratch_.touches.data(),
-                       cohesion_scratch_, block_sums_.data());
+        cohesion_block(first, last, p, list_, cohesion_, pair.box, pair_scratch_, cohesion_scratch_,
+                       block_sums_.data());
         for (std::uint32_t i = first; i < last; ++i)
           p.fx[i] += block_sums_[i - first].fx, p.fy[i] += block_sums_[i - first].fy,
               p.fz[i] += block_sums_[i - first].fz;

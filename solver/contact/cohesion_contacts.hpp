@@ -33,30 +33,32 @@ struct CohesionScratch {
   }
 };
 
-// Particles first .. last-1 (sums[0] is first's), right after their contacts: touching, the
-// contacts' pass 1 flags per entry of the block (PairBlockScratch::touches). With liquid bridges
-// the list's flags are updated (list.bridged has one per entry).
+// Particles first .. last-1 (sums[0] is first's), right after their contacts (pair_contacts_block
+// or pair_contacts_scatter over the same block): their pass 1 flags per entry of the block and the
+// entries' owners are in `contacts`. Entries are numbered within the block, as there. With liquid
+// bridges the list's flags are updated (list.bridged has one per entry).
 inline void cohesion_block(std::uint32_t first, std::uint32_t last, const ParticleStore& p,
                            NeighbourList& list, const CohesionConstants& c, const PeriodicBox& box,
-                           const std::uint32_t* touching, CohesionScratch& o, ContactSum* sums) {
+                           const PairBlockScratch& contacts, CohesionScratch& o, ContactSum* sums) {
   const std::uint32_t begin = list.offset[first], count = list.offset[last] - begin;
   o.reserve(count);
   const PartnerView* __restrict view = p.view.data();
-  const std::uint32_t* __restrict owner = list.owner.data();
-  const std::uint32_t* __restrict partner = list.partner.data();
+  const std::uint32_t* __restrict touching = contacts.touches.data();
+  const std::uint32_t* __restrict owner = contacts.owner.data();
+  const std::uint32_t* __restrict partner = list.partner.data() + begin;
   std::uint32_t* __restrict entry = o.entry.data();
   // pass 1: the touching entries, and (bridges) those bridged before and not yet past the
   // rupture distance; their flags after the step
   std::uint32_t n = 0;
   if (c.model != CohesionModel::liquid_bridge) {
-    n = compact_flagged(touching, count, begin, entry);
+    n = compact_flagged(touching, count, 0, entry);
   } else {
     std::uint8_t* __restrict bridged = list.bridged.data() + begin;
     std::uint32_t* __restrict candidate = o.attracts.data();
 #pragma omp simd
     for (std::uint32_t k = 0; k < count; ++k)
       candidate[k] = touching[k] | static_cast<std::uint32_t>(bridged[k] != 0);
-    const std::uint32_t candidates = compact_flagged(candidate, count, begin, entry);
+    const std::uint32_t candidates = compact_flagged(candidate, count, 0, entry);
     // (branch-free: whether a bridged pair touches is no better than a coin toss)
     std::uint32_t* __restrict holds = o.holds.data();
 #pragma omp simd
@@ -67,11 +69,11 @@ inline void cohesion_block(std::uint32_t first, std::uint32_t last, const Partic
       double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
       minimum_image(dx, dy, dz, box);
       const double apart = (pi.radius + pj.radius) + c.reach;
-      holds[q] = touching[e - begin] |
-                 static_cast<std::uint32_t>(dx * dx + dy * dy + dz * dz < apart * apart);
+      holds[q] =
+          touching[e] | static_cast<std::uint32_t>(dx * dx + dy * dy + dz * dz < apart * apart);
     }
     for (std::uint32_t q = 0; q < candidates; ++q) {
-      bridged[entry[q] - begin] = static_cast<std::uint8_t>(holds[q]);
+      bridged[entry[q]] = static_cast<std::uint8_t>(holds[q]);
       entry[n] = entry[q];  // in place: n <= q
       n += holds[q];
     }

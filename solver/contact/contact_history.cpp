@@ -225,29 +225,31 @@ void export_history(const ParticleStore& particles, const NeighbourList& list,
   // one side holds each spring: both orientations from it (the partner's is the exact negative);
   // which entry that is can change with the storage order at the next rebuild
   std::size_t rows_held = 0;
-  for (std::uint32_t e = 0; e < list.entries(); ++e)
-    if (list.partner[e] > list.owner[e] && kept.holds(e)) rows_held += 2;
+  for (std::uint32_t i = 0; i < owners; ++i)
+    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
+      if (list.partner[e] > i && kept.holds(e)) rows_held += 2;
   history.reserve(rows_held);
   struct Spring {
     GlobalId owner, partner;
     double x, y, z;
     std::uint8_t bridged;
   };
-  thread_local std::vector<Spring> rows;
-  rows.clear();
-  reserve_with_slack(rows, rows_held);
-  for (std::uint32_t e = 0; e < list.entries(); ++e) {
-    if (list.partner[e] < list.owner[e] || !kept.holds(e)) continue;
-    const GlobalId owner = particles.id[list.owner[e]], partner = particles.id[list.partner[e]];
-    const std::uint8_t b = kept.bridge(e);
-    const std::array<double, 3> s = kept.spring(e);
-    rows.push_back({owner, partner, s[0], s[1], s[2], b});
-    rows.push_back({partner, owner, -s[0], -s[1], -s[2], b});
-  }
-  std::sort(rows.begin(), rows.end(), [](const Spring& a, const Spring& b) {
+  thread_local std::vector<Spring> springs;
+  springs.clear();
+  reserve_with_slack(springs, rows_held);
+  for (std::uint32_t i = 0; i < owners; ++i)
+    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
+      if (list.partner[e] < i || !kept.holds(e)) continue;
+      const GlobalId owner = particles.id[i], partner = particles.id[list.partner[e]];
+      const std::uint8_t b = kept.bridge(e);
+      const std::array<double, 3> s = kept.spring(e);
+      springs.push_back({owner, partner, s[0], s[1], s[2], b});
+      springs.push_back({partner, owner, -s[0], -s[1], -s[2], b});
+    }
+  std::sort(springs.begin(), springs.end(), [](const Spring& a, const Spring& b) {
     return a.owner != b.owner ? a.owner < b.owner : a.partner < b.partner;
   });
-  for (const Spring& s : rows) {
+  for (const Spring& s : springs) {
     history.owner.push_back(s.owner);
     history.partner.push_back(s.partner);
     history.shear_x.push_back(s.x);

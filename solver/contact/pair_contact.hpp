@@ -34,8 +34,10 @@ enum class PairSelection {
 };
 
 // Work space of the pair kernels: the entries of a block of particles that are computed, compacted,
-// and their results. Sized once for the largest block; reused every step.
+// and their results. Sized once for the largest block; reused every step. Entries are numbered
+// within the block: e is list entry offset[first] + e.
 struct PairBlockScratch {
+  std::vector<std::uint32_t> owner;         // per entry of the block: the particle it belongs to
   std::vector<std::uint32_t> entry;         // entries computed: see compute_touching_entries
   std::vector<std::uint32_t> all_touching;  // every touching entry, in list order (canonical)
   std::vector<std::uint32_t> touches;       // per entry of the block: 1 if it touches
@@ -51,7 +53,8 @@ struct PairBlockScratch {
   // runaway overlap (flags, then their positions), and the edge corrections to add
   std::vector<std::uint32_t> rare, rare_entry;
   struct EdgeTerm {
-    std::uint32_t entry, particle;  // list entry (its position orders the sum), storage index
+    // entry of the block (its position orders the sum), storage index
+    std::uint32_t entry, particle;
     double x, y, z;
   };
   std::vector<EdgeTerm> edges;
@@ -59,8 +62,8 @@ struct PairBlockScratch {
   std::vector<std::uint8_t> law_of_entry;
   std::vector<std::uint32_t> by_law;
   std::size_t allocated_bytes() const {
-    return screendem::allocated_bytes(entry, all_touching, touches, in_block, crossing, slot, fx,
-                                      fy, fz, tx, ty, tz, ex, ey, ez, excess, sx, sy, sz,
+    return screendem::allocated_bytes(owner, entry, all_touching, touches, in_block, crossing, slot,
+                                      fx, fy, fz, tx, ty, tz, ex, ey, ez, excess, sx, sy, sz,
                                       partner_tx, partner_ty, partner_tz, rare, rare_entry, edges,
                                       law_of_entry, by_law);
   }
@@ -69,7 +72,7 @@ struct PairBlockScratch {
     // room for a whole vector of entries past the last (the compaction)
     entry.resize(n + 16);
     all_touching.resize(n + 16);
-    for (auto* v : {&touches, &in_block, &crossing, &slot, &rare}) v->resize(n);
+    for (auto* v : {&owner, &touches, &in_block, &crossing, &slot, &rare}) v->resize(n);
     rare_entry.resize(n + 16);
     law_of_entry.resize(n);
     by_law.resize(n);
@@ -78,13 +81,18 @@ struct PairBlockScratch {
                     &partner_tx, &partner_ty, &partner_tz})
       v->resize(n);
   }
-  // pass 2's arrays: the springs of list, the results here
-  EntryForceArrays arrays(const NeighbourList& list) {
+  // pass 2's arrays: the springs of the list's entries from `begin` on (none without friction),
+  // the results here
+  EntryForceArrays arrays(const NeighbourList& list, std::uint32_t begin) {
+    const bool springs = !list.shear_x.empty();
+    const double* sx0 = springs ? list.shear_x.data() + begin : nullptr;
+    const double* sy0 = springs ? list.shear_y.data() + begin : nullptr;
+    const double* sz0 = springs ? list.shear_z.data() + begin : nullptr;
     return {
-        list.shear_x.data(), list.shear_y.data(), list.shear_z.data(), fx.data(), fy.data(),
-        fz.data(),           tx.data(),           ty.data(),           tz.data(), partner_tx.data(),
-        partner_ty.data(),   partner_tz.data(),   ex.data(),           ey.data(), ez.data(),
-        excess.data(),       sx.data(),           sy.data(),           sz.data()};
+        sx0,       sy0,       sz0,       fx.data(),         fy.data(),         fz.data(),
+        tx.data(), ty.data(), tz.data(), partner_tx.data(), partner_ty.data(), partner_tz.data(),
+        ex.data(), ey.data(), ez.data(), excess.data(),     sx.data(),         sy.data(),
+        sz.data()};
   }
 };
 
@@ -173,19 +181,18 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
                                                 const PairConstants& c, PairBlockScratch& o) {
   constexpr bool with_partner = Select != PairSelection::every;
   const PartnerView* __restrict view = p.view.data();
-  const std::uint32_t* __restrict partner = list.partner.data();
-  o.reserve(list.offset[last] - list.offset[first] + 1);
+  const std::uint32_t entries_begin = list.offset[first], entries_end = list.offset[last];
+  const std::uint32_t block_entries = entries_end - entries_begin;
+  o.reserve(block_entries + 1);
+  owners_of_rows(list, first, last, o.owner.data());
 
   // pass 1: the touch test over the block's entries (releasing the springs of those that do not
   // touch), the selection from the flags, then a branch-free compaction
-  const std::uint32_t* __restrict owner = list.owner.data();
-  const std::uint32_t entries_begin = list.offset[first], entries_end = list.offset[last];
   std::uint32_t* __restrict touches = o.touches.data();
   std::uint32_t* __restrict in_block = o.in_block.data();
   std::uint32_t* __restrict crossing = o.crossing.data();
-  const std::uint32_t* __restrict block_owner = owner + entries_begin;
-  const std::uint32_t* __restrict block_partner = partner + entries_begin;
-  const std::uint32_t block_entries = entries_end - entries_begin;
+  const std::uint32_t* __restrict block_owner = o.owner.data();
+  const std::uint32_t* __restrict block_partner = list.partner.data() + entries_begin;
   // the springs of the block's entries (none kept without friction)
   double* block_sx = nullptr;
   double* block_sy = nullptr;
@@ -211,23 +218,21 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
   ComputedEntries computed;
   std::uint32_t* __restrict selected = o.entry.data();
   if constexpr (Select == PairSelection::every) {
-    computed.total = computed.touching =
-        compact_flagged(touches, block_entries, entries_begin, selected);
+    computed.total = computed.touching = compact_flagged(touches, block_entries, 0, selected);
   } else if constexpr (Select == PairSelection::later_partner) {
-    computed.total = compact_flagged(in_block, block_entries, entries_begin, selected);
+    computed.total = compact_flagged(in_block, block_entries, 0, selected);
   } else {
-    computed.in_block = compact_flagged(in_block, block_entries, entries_begin, selected);
-    computed.total = computed.in_block + compact_flagged(crossing, block_entries, entries_begin,
-                                                         selected + computed.in_block);
-    computed.touching =
-        compact_flagged(touches, block_entries, entries_begin, o.all_touching.data());
+    computed.in_block = compact_flagged(in_block, block_entries, 0, selected);
+    computed.total = computed.in_block +
+                     compact_flagged(crossing, block_entries, 0, selected + computed.in_block);
+    computed.touching = compact_flagged(touches, block_entries, 0, o.all_touching.data());
   }
   const std::uint32_t touching_count = computed.total;
 
   // pass 2
-  const EntryForceArrays arrays = o.arrays(list);
+  const EntryForceArrays arrays = o.arrays(list, entries_begin);
   if (c.laws == nullptr) {
-    entry_forces<Friction, Rolling, with_partner, Hertz>(view, owner, partner, selected,
+    entry_forces<Friction, Rolling, with_partner, Hertz>(view, block_owner, block_partner, selected,
                                                          touching_count, c, arrays);
   } else {
     // the entries in list order kept for the sums (once_in_block has them already), then each
@@ -235,20 +240,19 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
     if constexpr (Select != PairSelection::once_in_block)
       std::copy(selected, selected + touching_count, o.all_touching.data());
     const std::uint32_t inside = Select == PairSelection::once_in_block ? computed.in_block : 0;
-    entry_forces_by_law<Friction, Rolling, with_partner>(view, owner, partner, p.material.data(),
-                                                         selected, 0, inside, c, arrays, o);
     entry_forces_by_law<Friction, Rolling, with_partner>(
-        view, owner, partner, p.material.data(), selected, inside, touching_count, c, arrays, o);
+        view, block_owner, block_partner, p.material.data(), selected, 0, inside, c, arrays, o);
+    entry_forces_by_law<Friction, Rolling, with_partner>(view, block_owner, block_partner,
+                                                         p.material.data(), selected, inside,
+                                                         touching_count, c, arrays, o);
   }
   const std::uint32_t* __restrict touching_entry = selected;
   if constexpr (Friction) {
     // the springs back into the list: plain stores (a vector scatter costs more on some machines)
-    double *__restrict shear_x = list.shear_x.data(), *__restrict shear_y = list.shear_y.data(),
-           *__restrict shear_z = list.shear_z.data();
     const double* __restrict osx = o.sx.data(), * __restrict osy = o.sy.data(), * __restrict osz = o.sz.data();
     for (std::uint32_t k = 0; k < touching_count; ++k) {
       const std::uint32_t e = touching_entry[k];
-      shear_x[e] = osx[k], shear_y[e] = osy[k], shear_z[e] = osz[k];
+      block_sx[e] = osx[k], block_sy[e] = osy[k], block_sz[e] = osz[k];
     }
   }
   return computed;
@@ -278,9 +282,9 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
   // in list order: with several laws the computed entries are grouped by law
   const std::uint32_t* __restrict touching_entry =
       Once || c.laws != nullptr ? o.all_touching.data() : entry;
-  const std::uint32_t* __restrict owner = list.owner.data();
-  const std::uint32_t* __restrict partner = list.partner.data();
-  const std::uint32_t* __restrict mirror = list.mirror.data();
+  const std::uint32_t* __restrict owner = o.owner.data();
+  const std::uint32_t* __restrict partner = list.partner.data() + entries_begin;
+  const std::uint32_t* __restrict mirror = list.mirror.data() + entries_begin;
   if constexpr (Once) {
     // the partners' forces and torques after the computed ones (through pointers of their own:
     // indexed as at + k in unsigned arithmetic, which may wrap, GCC cannot tell the stores are
@@ -299,7 +303,7 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
     double *__restrict shear_x = list.shear_x.data(), *__restrict shear_y = list.shear_y.data(),
            *__restrict shear_z = list.shear_z.data();
     for (std::uint32_t k = 0; k < n; ++k) {
-      const std::uint32_t e = entry[k], m = mirror[e];
+      const std::uint32_t m = mirror[entry[k]];  // a list entry (of the block: a pair inside it)
       slot[m - entries_begin] = at + k;
       if constexpr (Friction) {
         // 0 - s, not -s: a released spring stays +0 on both sides
@@ -307,7 +311,7 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
       }
     }
   }
-  for (std::uint32_t k = 0; k < computed.total; ++k) slot[entry[k] - entries_begin] = k;
+  for (std::uint32_t k = 0; k < computed.total; ++k) slot[entry[k]] = k;
 
   // pass 3: the forces and torques (the sums in locals: GCC cannot tell that sums does not alias
   // the results and would keep them in memory, one store-to-load round trip per addition)
@@ -315,7 +319,7 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
   for (std::uint32_t i = first; i < last; ++i) {
     double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
     for (; k < computed.touching && owner[touching_entry[k]] == i; ++k) {
-      const std::uint32_t r = slot[touching_entry[k] - entries_begin];
+      const std::uint32_t r = slot[touching_entry[k]];
       fx += ofx[r], fy += ofy[r], fz += ofz[r];
       if constexpr (Friction || Rolling) tx += otx[r], ty += oty[r], tz += otz[r];
     }
@@ -342,7 +346,8 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
     }
     if (oex[q] == 0.0 && oey[q] == 0.0 && oez[q] == 0.0) continue;
     o.edges[edge_count++] = {e, owner[e], oex[q], oey[q], oez[q]};
-    if (mirrored) o.edges[edge_count++] = {mirror[e], partner[e], -oex[q], -oey[q], -oez[q]};
+    if (mirrored)
+      o.edges[edge_count++] = {mirror[e] - entries_begin, partner[e], -oex[q], -oey[q], -oez[q]};
   }
   std::sort(o.edges.begin(), o.edges.begin() + edge_count,
             [](const PairBlockScratch::EdgeTerm& a, const PairBlockScratch::EdgeTerm& b) {
@@ -372,9 +377,10 @@ inline bool pair_contacts_scatter(std::uint32_t first, std::uint32_t last, const
           first, last, p, list, c, o)
           .total;
   bool runaway = false;
+  const std::uint32_t* __restrict partner = list.partner.data() + list.offset[first];
   auto scatter = [&](std::uint32_t k) {
     const std::uint32_t e = o.entry[k];
-    const std::uint32_t i = list.owner[e], j = list.partner[e];
+    const std::uint32_t i = o.owner[e], j = partner[e];
     f.fx[i] += o.fx[k], f.fy[i] += o.fy[k], f.fz[i] += o.fz[k];
     f.fx[j] -= o.fx[k], f.fy[j] -= o.fy[k], f.fz[j] -= o.fz[k];
     if constexpr (Friction || Rolling) {
@@ -389,10 +395,8 @@ inline bool pair_contacts_scatter(std::uint32_t first, std::uint32_t last, const
     for (std::uint32_t k = 0; k < touching_count; ++k) scatter(k);
   } else {
     // several laws: the results are grouped by law, added in list order all the same
-    const std::uint32_t entries_begin = list.offset[first];
-    for (std::uint32_t k = 0; k < touching_count; ++k) o.slot[o.entry[k] - entries_begin] = k;
-    for (std::uint32_t q = 0; q < touching_count; ++q)
-      scatter(o.slot[o.all_touching[q] - entries_begin]);
+    for (std::uint32_t k = 0; k < touching_count; ++k) o.slot[o.entry[k]] = k;
+    for (std::uint32_t q = 0; q < touching_count; ++q) scatter(o.slot[o.all_touching[q]]);
   }
   return runaway;
 }

@@ -1,7 +1,5 @@
 // remove_from_list: the list without the particles that left, in place (neighbour_list.hpp).
 
-#include <algorithm>
-
 #include "solver/particles/neighbour_list.hpp"
 
 namespace screendem {
@@ -15,33 +13,6 @@ void remove_from_list(NeighbourList& list, const std::vector<std::uint8_t>& keep
     new_index[i] = kept;
     kept += keep[i];
   }
-  // The entries before the first that goes stay where they are. It is in the row of the first
-  // particle that goes, or earlier: an entry of an earlier row whose partner goes, which is the
-  // mirror of one of the partner's entries (a ghost has no row to find its partners by, but the
-  // ghosts come first: when one goes, every row may change).
-  constexpr std::uint32_t gone = NeighbourList::no_mirror;
-  const auto first_gone =
-      static_cast<std::size_t>(std::find(keep.begin(), keep.end(), 0) - keep.begin());
-  std::uint32_t first_changed = list.offset[first_gone];
-  for (std::size_t i = first_gone; i < n; ++i)
-    if (!keep[i])
-      for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
-        if (list.mirror[e] != NeighbourList::no_mirror)
-          first_changed = std::min(first_changed, list.mirror[e]);
-  const std::size_t first_row =
-      first_changed < list.offset[first_gone] ? list.owner[first_changed] : first_gone;
-  const std::uint32_t start = list.offset[first_row];
-  // from start on, each entry's new place, held in owner[] meanwhile (owners are rebuilt from the
-  // ranges below; an entry goes where either side left), and the new ranges (offset[i + 1] read
-  // before a new range start can overwrite it)
-  std::uint32_t out = start, begin = start;
-  for (std::size_t i = first_row; i < n; ++i) {
-    const std::uint32_t end = list.offset[i + 1];
-    if (keep[i]) list.offset[new_index[i]] = out;
-    for (std::uint32_t e = begin; e < end; ++e)
-      list.owner[e] = keep[i] && keep[list.partner[e]] ? out++ : gone;
-    begin = end;
-  }
   const std::size_t entries = list.entries();
   const bool springs = list.shear_x.size() == entries;
   const bool bridges = list.bridged.size() == entries;
@@ -53,30 +24,38 @@ void remove_from_list(NeighbourList& list, const std::vector<std::uint8_t>& keep
     list.shear_y[to] = carried ? list.shear_y[from] : 0.0;
     list.shear_z[to] = carried ? list.shear_z[from] : 0.0;
   };
-  // the mirrors by the new places (a kept entry's mirror is kept: the same two particles); before
-  // start, only the indices change
-  for (std::uint32_t e = 0; e < start; ++e) {
-    if (list.mirror[e] != NeighbourList::no_mirror && list.mirror[e] >= start)
-      list.mirror[e] = list.owner[list.mirror[e]];
-    list.partner[e] = new_index[list.partner[e]];
-    if (springs) carry_spring(e, e);
-  }
-  for (std::uint32_t e = start; e < entries; ++e)
-    if (list.owner[e] != gone && list.mirror[e] != NeighbourList::no_mirror &&
-        list.mirror[e] >= start)
-      list.mirror[e] = list.owner[list.mirror[e]];
-  for (std::uint32_t e = start; e < entries; ++e) {
-    const std::uint32_t k = list.owner[e];
-    if (k == gone) continue;
-    list.partner[k] = new_index[list.partner[e]];
-    list.mirror[k] = list.mirror[e];
-    if (springs) carry_spring(e, k);
-    if (bridges) list.bridged[k] = list.bridged[e];
+  // One pass in storage order: each kept entry moves to its new place `out` (out <= e, so nothing
+  // unread is overwritten) and its partner takes its new index. A pair's two entries go or stay
+  // together (the same two particles). The earlier of the two, once moved, leaves its new place
+  // in the later one's mirror slot, which is read only when the later one moves and links both.
+  // The new ranges: offset[i + 1] is read before a new range start can overwrite it.
+  constexpr std::uint32_t no_mirror = NeighbourList::no_mirror;
+  std::uint32_t out = 0, begin = list.offset[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t end = list.offset[i + 1];
+    if (keep[i]) list.offset[new_index[i]] = out;
+    for (std::uint32_t e = begin; e < end; ++e) {
+      const std::uint32_t j = list.partner[e];
+      if (!keep[i] || !keep[j]) continue;
+      const std::uint32_t m = list.mirror[e];
+      if (m == no_mirror) {
+        list.mirror[out] = no_mirror;
+      } else if (j > i) {
+        list.mirror[m] = out;  // the later entry learns where this one went
+      } else {
+        list.mirror[out] = m;  // m: where the earlier entry went
+        list.mirror[m] = out;
+      }
+      list.partner[out] = new_index[j];
+      if (springs) carry_spring(e, out);
+      if (bridges) list.bridged[out] = list.bridged[e];
+      ++out;
+    }
+    begin = end;
   }
   list.offset[kept] = out;
   list.offset.resize(kept + 1);
-  set_owners_from_offsets(list, first_row);  // the rows before it were all kept
-  for (auto* v : {&list.owner, &list.partner, &list.mirror}) v->resize(out);
+  for (auto* v : {&list.partner, &list.mirror}) v->resize(out);
   if (springs)
     for (auto* v : {&list.shear_x, &list.shear_y, &list.shear_z}) v->resize(out);
   if (bridges) list.bridged.resize(out);

@@ -162,11 +162,12 @@ void NeighbourSearch::find_pairs(const ParticleStore& p, NeighbourList& list) {
   const Finder near_of = finders[4 * box_.periodic[0] + 2 * box_.periodic[1] + box_.periodic[2]];
   const std::size_t n = p.size();
   const auto first_owned = static_cast<std::uint32_t>(p.first_owned);
-  // the pairs (a, b) go into owner and mirror, which the rows overwrite after: no scratch of
-  // their own; each owned particle's partners counted into offset[i + 1]
+  // the pairs (a, b) go into the mirror column, which the mirrors overwrite after: no scratch of
+  // their own. The b of members_[m] = a are mirror[pairs_from_[m] .. pairs_from_[m + 1]); each
+  // owned particle's partners counted into offset[i + 1]
   list.offset.assign(n + 1, 0u);
-  list.owner.clear();
   list.mirror.clear();
+  pairs_from_.resize(members_.size() + 1);
   for (std::uint32_t c = 0; c + 1 < cell_start_.size(); ++c) {
     if (cell_start_[c] == cell_start_[c + 1]) continue;
     const int cz = static_cast<int>(c) % cells_[2],
@@ -180,30 +181,33 @@ void NeighbourSearch::find_pairs(const ParticleStore& p, NeighbourList& list) {
       const std::uint32_t found = (this->*near_of)(p, m);
       const std::uint32_t a = members_[m];
       const bool a_owned = a >= first_owned;
-      const std::size_t needed = list.owner.size() + found;
-      reserve_with_slack(list.owner, needed);
-      reserve_with_slack(list.mirror, needed);
+      pairs_from_[m] = static_cast<std::uint32_t>(list.mirror.size());
+      // a pair takes one or two entries, so the pairs fit where the entries will
+      reserve_with_slack(list.mirror, list.mirror.size() + found);
       for (std::uint32_t k = 0; k < found; ++k) {
         const std::uint32_t b = candidates_[k];
         const bool b_owned = b >= first_owned;
         if (!a_owned && !b_owned) continue;  // between two ghosts: no row lists it
-        list.owner.push_back(a);
         list.mirror.push_back(b);
         list.offset[a + 1] += a_owned;
         list.offset[b + 1] += b_owned;
       }
     }
   }
+  pairs_from_[members_.size()] = static_cast<std::uint32_t>(list.mirror.size());
   for (std::size_t i = 1; i <= n; ++i) list.offset[i] += list.offset[i - 1];
   // each pair into both rows (an owned particle's), then each row in ascending partner id
   const std::size_t entries = list.offset[n];
   reserve_with_slack(list.partner, entries);
   list.partner.resize(entries);
   fill_.assign(list.offset.begin(), list.offset.end() - 1);
-  for (std::size_t k = 0; k < list.owner.size(); ++k) {
-    const std::uint32_t a = list.owner[k], b = list.mirror[k];
-    if (a >= first_owned) list.partner[fill_[a]++] = b;
-    if (b >= first_owned) list.partner[fill_[b]++] = a;
+  for (std::size_t m = 0; m < members_.size(); ++m) {
+    const std::uint32_t a = members_[m];
+    for (std::uint32_t k = pairs_from_[m]; k < pairs_from_[m + 1]; ++k) {
+      const std::uint32_t b = list.mirror[k];
+      if (a >= first_owned) list.partner[fill_[a]++] = b;
+      if (b >= first_owned) list.partner[fill_[b]++] = a;
+    }
   }
   for (std::uint32_t i = first_owned; i < n; ++i) {
     const std::uint32_t begin = list.offset[i], end = list.offset[i + 1];
@@ -221,13 +225,9 @@ void NeighbourSearch::build(ParticleStore& p, NeighbourList& list) {
   // every particle, ghosts included, bucketed by cell (the store itself is not reordered here)
   bucket_by_cell(p, members_);
   find_pairs(p, list);
-  const std::size_t entries = list.entries();
-  for (auto* v : {&list.owner, &list.mirror}) {
-    reserve_with_slack(*v, entries);
-    v->resize(entries);
-  }
+  reserve_with_slack(list.mirror, list.entries());
+  list.mirror.resize(list.entries());
   const std::uint32_t* partner = list.partner.data();
-  set_owners_from_offsets(list, first_owned);
   // the mirrors: the partner's list runs in ascending id too, so a binary search finds i in it;
   // each pair of owned particles searched once, from the lower index
   for (std::uint32_t i = first_owned; i < n; ++i)

@@ -36,9 +36,9 @@ struct PairHistoryKept {
 struct NeighbourList {
   PairHistoryKept kept;  // set once by the owner; build sizes the history arrays by it
 
-  // CSR: partners of particle i are entries offset[i] .. offset[i+1]-1.
+  // CSR: partners of particle i are entries offset[i] .. offset[i+1]-1 (an entry's owner is not
+  // stored: the kernels take it from the ranges per block, owners_of_rows).
   HotVector<std::uint32_t> offset;
-  HotVector<std::uint32_t> owner;    // storage index of the particle the entry belongs to
   HotVector<std::uint32_t> partner;  // storage index of the partner (sorted by its id, the key)
   // the partner's entry for the same pair, or no_mirror when the partner is a ghost (no list)
   HotVector<std::uint32_t> mirror;
@@ -51,11 +51,20 @@ struct NeighbourList {
   std::size_t entries() const { return partner.size(); }
 };
 
-// owner[e] from the rows' ranges, for the rows from `first` on (list build and removal).
-inline void set_owners_from_offsets(NeighbourList& list, std::size_t first) {
-  for (std::size_t i = first; i + 1 < list.offset.size(); ++i)
-    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
-      list.owner[e] = static_cast<std::uint32_t>(i);
+// The owner of each entry of rows first .. last-1, from the rows' ranges: out[e - offset[first]]
+// is the storage index of the particle entry e belongs to.
+inline void owners_of_rows(const NeighbourList& list, std::uint32_t first, std::uint32_t last,
+                           std::uint32_t* out) {
+  const std::uint32_t begin = list.offset[first];
+  for (std::uint32_t i = first; i < last; ++i)
+    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) out[e - begin] = i;
+}
+// The same for the whole list (tests and benchmarks).
+inline std::vector<std::uint32_t> owners_of_entries(const NeighbourList& list) {
+  std::vector<std::uint32_t> owner(list.entries());
+  if (!owner.empty())
+    owners_of_rows(list, 0, static_cast<std::uint32_t>(list.offset.size() - 1), owner.data());
+  return owner;
 }
 
 // Whether a pair has history to carry over a rebuild: a spring that is not zero (either sign of
@@ -96,7 +105,7 @@ class NeighbourSearch {
   double skin() const { return skin_; }
   std::size_t allocated_bytes() const {
     return screendem::allocated_bytes(cell_start_, cell_of_particle_, order_, stencil_, runs_,
-                                      candidates_, by_id_, members_, fill_);
+                                      candidates_, by_id_, members_, fill_, pairs_from_);
   }
   const CellBox& box() const { return box_; }
   // 1/L on periodic axes and 0 on the others: d -= L * round(d * inv_length) is the minimum image.
@@ -122,7 +131,7 @@ class NeighbourSearch {
   template <bool PeriodicX, bool PeriodicY, bool PeriodicZ>
   std::uint32_t find_near(const ParticleStore& particles, std::uint32_t m);
   // Every pair within listing reach of which one is owned, into both rows of the list (partner
-  // and offset; owner and mirror left as scratch), each row in ascending partner id.
+  // and offset; mirror left as scratch), each row in ascending partner id.
   void find_pairs(const ParticleStore& particles, NeighbourList& list);
 
   CellBox box_;
@@ -139,6 +148,8 @@ class NeighbourSearch {
   std::vector<std::uint32_t> candidates_;                  // one particle's, as build finds them
   std::vector<std::pair<GlobalId, std::uint32_t>> by_id_;  // the same, with their ids, sorted
   std::vector<std::uint32_t> members_;                     // particle indices bucketed by cell
+  // where the pairs found from members_[m] begin in find_pairs' scratch (the list's mirror column)
+  std::vector<std::uint32_t> pairs_from_;
 };
 
 }  // namespace screendem

@@ -35,7 +35,8 @@ Results entry_results(const test_support::Packing& k, const std::vector<std::uin
   const EntryForceArrays a = r.arrays(k.list);
   const auto n = static_cast<std::uint32_t>(entry.size());
   const PartnerView* view = k.p.view.data();
-  const std::uint32_t *owner = k.list.owner.data(), *partner = k.list.partner.data();
+  const std::vector<std::uint32_t> owners = owners_of_entries(k.list);
+  const std::uint32_t *owner = owners.data(), *partner = k.list.partner.data();
   if (width == Width::portable)
     entry_forces_portable<Friction, Rolling, true>(view, owner, partner, entry.data(), 0, n,
                                                    k.constants, a);

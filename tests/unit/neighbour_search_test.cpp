@@ -53,18 +53,19 @@ void expect_same_as_brute_force(ParticleStore p, const CellBox& box, double skin
   NeighbourList list;
   search.rebuild(p, list);
   PairSet found;
+  const std::vector<std::uint32_t> owner = owners_of_entries(list);
   for (std::uint32_t i = 0; i < p.size(); ++i) {
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
       if (e > list.offset[i]) {
         EXPECT_LT(p.id[list.partner[e - 1]], p.id[list.partner[e]]) << "not in id order";
       }
       found.insert({p.id[i], p.id[list.partner[e]]});
-      // the entry knows its owner and its mirror, and the view the mass the dashpot sees
-      ASSERT_EQ(list.owner[e], i);
+      // the entry knows its mirror (in the partner's row), and the view the mass the dashpot sees
+      ASSERT_EQ(owner[e], i);
       const std::uint32_t m = list.mirror[e];
       ASSERT_LT(m, list.entries());
       EXPECT_EQ(list.mirror[m], e);
-      EXPECT_EQ(list.owner[m], list.partner[e]);
+      EXPECT_EQ(owner[m], list.partner[e]);
       EXPECT_EQ(list.partner[m], i);
       EXPECT_EQ(p.view[list.partner[e]].contact_mass, p.mass[list.partner[e]]);
     }
@@ -166,8 +167,9 @@ TEST(NeighbourSearch, HistoryExportedByIndexFollowsRemovalsAndReorders) {
   NeighbourSearch search(box, 0.0005, 0.0012);
   NeighbourList list;
   search.rebuild(p, list);
+  const std::vector<std::uint32_t> owner = owners_of_entries(list);
   for (std::uint32_t e = 0; e < list.entries(); ++e)
-    list.shear_x[e] = encoded_spring(p.id[list.owner[e]], p.id[list.partner[e]]);
+    list.shear_x[e] = encoded_spring(p.id[owner[e]], p.id[list.partner[e]]);
   ContactHistoryByIndex history;
   ContactHistory sorted;
   export_history_by_index(p, list, history);
@@ -204,8 +206,9 @@ TEST(NeighbourSearch, KeepsOnlyTheHistoryTheLawsAskFor) {
   ASSERT_GT(list.entries(), 100u);
   EXPECT_TRUE(list.shear_x.empty() && list.shear_y.empty() && list.shear_z.empty());
   ASSERT_EQ(list.bridged.size(), list.entries());
+  const std::vector<std::uint32_t> owner = owners_of_entries(list);
   for (std::uint32_t e = 0; e < list.entries(); ++e)
-    list.bridged[e] = (p.id[list.owner[e]] + p.id[list.partner[e]]) % 3 == 0;
+    list.bridged[e] = (p.id[owner[e]] + p.id[list.partner[e]]) % 3 == 0;
   ContactHistory history;
   export_history(p, list, history, SpringHolders::every_entry);
   ASSERT_GT(history.size(), 0u);
@@ -215,8 +218,9 @@ TEST(NeighbourSearch, KeepsOnlyTheHistoryTheLawsAskFor) {
   for (std::uint32_t e = 0; e < list.entries(); ++e) ASSERT_EQ(list.bridged[e], 0);
   import_history(p, history, list);
   auto expect_bridges = [&p, &list] {
+    const std::vector<std::uint32_t> owner_now = owners_of_entries(list);
     for (std::uint32_t e = 0; e < list.entries(); ++e)
-      ASSERT_EQ(list.bridged[e], (p.id[list.owner[e]] + p.id[list.partner[e]]) % 3 == 0 ? 1 : 0);
+      ASSERT_EQ(list.bridged[e], (p.id[owner_now[e]] + p.id[list.partner[e]]) % 3 == 0 ? 1 : 0);
   };
   expect_bridges();
   // by export index: the bridges alone, no spring columns
@@ -239,8 +243,9 @@ void expect_removal_in_place_as_a_rebuild(KeepOf keep_of) {
   NeighbourList list;
   list.kept = {true, true};
   search.rebuild(p, list);
+  const std::vector<std::uint32_t> owner_before = owners_of_entries(list);
   for (std::uint32_t e = 0; e < list.entries(); ++e) {
-    const GlobalId a = p.id[list.owner[e]], b = p.id[list.partner[e]];
+    const GlobalId a = p.id[owner_before[e]], b = p.id[list.partner[e]];
     list.shear_x[e] = encoded_spring(a, b);
     list.shear_y[e] = (a + b) % 5 == 0 ? -0.0 : 1.0;  // a spring all zero but for its sign
     list.shear_z[e] = (a + b) % 5 == 0 ? -0.0 : -encoded_spring(a, b);
@@ -255,16 +260,16 @@ void expect_removal_in_place_as_a_rebuild(KeepOf keep_of) {
 
   ASSERT_EQ(list.offset.size(), p.size() + 1);
   PairSet found;
+  const std::vector<std::uint32_t> owner = owners_of_entries(list);
   for (std::uint32_t i = 0; i < p.size(); ++i)
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
       const std::uint32_t j = list.partner[e];
       const GlobalId a = p.id[i], b = p.id[j];
       found.insert({a, b});
-      ASSERT_EQ(list.owner[e], i);
       if (e > list.offset[i]) {
         ASSERT_LT(p.id[list.partner[e - 1]], b) << "not in id order";
       }
-      ASSERT_EQ(list.owner[list.mirror[e]], j);
+      ASSERT_EQ(owner[list.mirror[e]], j);
       ASSERT_EQ(list.partner[list.mirror[e]], i);
       EXPECT_EQ(p.view[j].contact_mass, p.mass[j]);  // moved with its particle
       EXPECT_EQ(list.bridged[e], (a + b) % 3 == 0 ? 1 : 0);

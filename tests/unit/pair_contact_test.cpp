@@ -26,7 +26,6 @@ struct Pair {
     p.id = {10, 20};
     p.mass = {2.0, 2.0};
     list.offset = {0, 1, 2};
-    list.owner = {0, 1};
     list.partner = {1, 0};
     list.shear_x = list.shear_y = list.shear_z = {0.0, 0.0};
     constants.law = ContactLaw{kn, 1.0, kt, mu, 0.0};

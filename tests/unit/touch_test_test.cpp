@@ -18,9 +18,10 @@ namespace {
 template <class TouchTest>
 std::vector<std::uint32_t> flags_of(test_support::Packing& k, TouchTest touch_test) {
   const auto count = static_cast<std::uint32_t>(k.list.entries());
+  const std::vector<std::uint32_t> owner = owners_of_entries(k.list);
   std::vector<std::uint32_t> flags(count, 7);
   for (std::uint32_t start = 0; start < 8; ++start)
-    touch_test(k.p.view.data(), k.list.owner.data() + start, k.list.partner.data() + start,
+    touch_test(k.p.view.data(), owner.data() + start, k.list.partner.data() + start,
                count - 2 * start, k.constants.box, flags.data() + start,
                k.list.shear_x.data() + start, k.list.shear_y.data() + start,
                k.list.shear_z.data() + start);
@@ -53,8 +54,9 @@ TEST(TouchTest, EveryWidthGivesThePortableFlagsAndSprings) {
   EXPECT_GT(touching, count / 10);
   EXPECT_GT(released, count / 10);
   const ParticleStore& p = a.p;
+  const std::vector<std::uint32_t> owner = owners_of_entries(a.list);
   for (std::uint32_t e = 8; e + 8 < count; ++e) {
-    const std::uint32_t i = a.list.owner[e], j = a.list.partner[e];
+    const std::uint32_t i = owner[e], j = a.list.partner[e];
     double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
     minimum_image(dx, dy, dz, a.constants.box);
     const bool touches = std::sqrt(dx * dx + dy * dy + dz * dz) < p.radius[i] + p.radius[j];
