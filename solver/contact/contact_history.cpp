@@ -129,11 +129,12 @@ void append_rows(std::uint32_t i, const ParticleStore& particles, const KeptHist
   }
 }
 
-// The same rows by export index: the partner's index at the export and what the list keeps.
-void append_rows(std::uint32_t i, const KeptHistory& kept, ContactHistoryByIndex& history) {
+// The same rows by export index, each pair's once: those of particle i's entries whose partner
+// comes later in storage, with the partner's index at the export and what the list keeps.
+void append_later_rows(std::uint32_t i, const KeptHistory& kept, ContactHistoryByIndex& history) {
   const NeighbourList& list = kept.list;
   for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
-    if (!kept.holds(e)) continue;
+    if (list.partner[e] < i || !kept.holds(e)) continue;
     history.partner_at_export.push_back(list.partner[e]);  // at the export: its index now
     if (kept.springs) {
       history.shear_x.push_back(list.shear_x[e]);
@@ -183,21 +184,47 @@ void merge_rows(std::uint32_t i, std::size_t h, std::size_t h_end, const Particl
   }
 }
 
-// The same for rows by export index, which name the partner by its index then: the rows and the
-// entries still run in the same order (ascending partner id), so each entry looks for its partner
-// from the row after the last match on; the rows it passes are pairs no longer listed. (Rows per
-// particle are few: the bed has 4.3.)
-void match_rows_by_index(std::uint32_t i, std::size_t h, std::size_t h_end,
-                         const ParticleStore& particles, const ContactHistoryByIndex& history,
-                         NeighbourList& list, bool springs, bool bridges) {
-  for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1] && h < h_end; ++e) {
+// List entry e takes the exact negative of row h's spring (the row is its partner's) and its
+// bridge. 0 - s, not -s: what the pair kernel gives the later side of a pair computed once
+// (pair_contact.hpp). A pair that both sides computed (across blocks) may have held a zero
+// component of the other sign there, as it may on another rank count: no sum sees the sign.
+void take_partners_row(std::uint32_t e, std::size_t h, const ContactHistoryByIndex& history,
+                       NeighbourList& list, bool springs, bool bridges) {
+  if (springs) {
+    list.shear_x[e] = 0.0 - history.shear_x[h];
+    list.shear_y[e] = 0.0 - history.shear_y[h];
+    list.shear_z[e] = 0.0 - history.shear_z[h];
+  }
+  if (bridges) list.bridged[e] = history.bridged[h];
+}
+
+// The same for rows by export index, which name the partner by its index then and hold each pair
+// once, in the rows of the side that came first at the export. That side's entries and its rows
+// still run in the same order (ascending partner id), so each entry looks for its partner from the
+// row after the last match on; the rows it passes are pairs no longer listed. The other side looks
+// in the partner's rows (rows per particle are few: the bed has 2.2).
+void match_rows_by_index(std::uint32_t i, const ParticleStore& particles,
+                         const ContactHistoryByIndex& history, NeighbourList& list, bool springs,
+                         bool bridges) {
+  const std::uint32_t me = particles.index_at_export[i];
+  std::size_t h = history.first_row[me];
+  const std::size_t h_end = history.first_row[me + 1];
+  for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
     const std::uint32_t was = particles.index_at_export[list.partner[e]];
-    for (std::size_t r = h; r < h_end; ++r)
-      if (history.partner_at_export[r] == was) {
-        take_row(e, r, history, list, springs, bridges);
-        h = r + 1;
-        break;
-      }
+    if (was > me) {
+      for (std::size_t r = h; r < h_end; ++r)
+        if (history.partner_at_export[r] == was) {
+          take_row(e, r, history, list, springs, bridges);
+          h = r + 1;
+          break;
+        }
+    } else {
+      for (std::size_t r = history.first_row[was]; r < history.first_row[was + 1]; ++r)
+        if (history.partner_at_export[r] == me) {
+          take_partners_row(e, r, history, list, springs, bridges);
+          break;
+        }
+    }
   }
 }
 
@@ -265,7 +292,10 @@ void export_history_by_index(ParticleStore& particles, const NeighbourList& list
   if (list.offset.size() != particles.size() + 1) return;  // no list yet
   const KeptHistory kept(list);
   const auto owners = static_cast<std::uint32_t>(particles.size());
-  const std::size_t rows = kept.rows();
+  std::size_t rows = 0;
+  for (std::uint32_t i = 0; i < owners; ++i)
+    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
+      rows += list.partner[e] > i && kept.holds(e);
   reserve_with_slack(history.partner_at_export, rows);
   if (kept.springs)
     for (auto* v : {&history.shear_x, &history.shear_y, &history.shear_z})
@@ -276,7 +306,7 @@ void export_history_by_index(ParticleStore& particles, const NeighbourList& list
   for (std::uint32_t i = 0; i < owners; ++i) {
     particles.index_at_export[i] = i;
     history.first_row[i] = static_cast<std::uint32_t>(history.size());
-    append_rows(i, kept, history);
+    append_later_rows(i, kept, history);
   }
   history.first_row[owners] = static_cast<std::uint32_t>(history.size());
 }
@@ -307,13 +337,11 @@ void import_history(const ParticleStore& particles, const ContactHistoryByIndex&
     throw std::logic_error("contact history: the list keeps more than was exported");
   const std::size_t exported = history.first_row.size() - 1;
   const auto n = static_cast<std::uint32_t>(particles.size());
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const std::uint32_t was = particles.index_at_export[i];
-    if (was >= exported)
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (particles.index_at_export[i] >= exported)
       throw std::logic_error("contact history: a particle that was not there at the export");
-    const std::size_t h = history.first_row[was], h_end = history.first_row[was + 1];
-    match_rows_by_index(i, h, h_end, particles, history, list, kept.springs, kept.bridges);
-  }
+  for (std::uint32_t i = 0; i < n; ++i)
+    match_rows_by_index(i, particles, history, list, kept.springs, kept.bridges);
 }
 
 }  // namespace screendem

@@ -36,11 +36,12 @@ struct ContactHistory {
   void sort();
 };
 
-// The same rows for a rank that keeps its particles to the next import (no migration), grouped by
-// owner in the storage order of the export, each owner's rows by partner id: the rows of the
-// particle stored at index i then are first_row[i] .. first_row[i + 1] - 1
-// (ParticleStore::index_at_export says where that particle is now). No owner column (first_row
-// says it), the partner named by its index at the export, and only the columns the list keeps (no
+// The same pairs for a rank that keeps its particles to the next import (no migration), each
+// once: in the rows of the side stored first at the export, grouped by that owner in the storage
+// order of the export, each owner's rows by partner id. The rows of the particle stored at index i
+// then are first_row[i] .. first_row[i + 1] - 1 (ParticleStore::index_at_export says where that
+// particle is now); its partner's side takes the exact negative. No owner column (first_row says
+// it), the partner named by its index at the export, and only the columns the list keeps (no
 // springs without friction, no bridges without cohesion).
 struct ContactHistoryByIndex {
   std::vector<std::uint32_t> first_row, partner_at_export;
@@ -65,7 +66,8 @@ enum class SpringHolders {
 // sorted by (owner id, partner id).
 void export_history(const ParticleStore& particles, const NeighbourList& list,
                     ContactHistory& history, SpringHolders holders);
-// The same rows for every_entry without a sort, by export index, each particle's index noted in
+// The same pairs for every_entry without a sort, by export index and each once (the partner's
+// orientation is the exact negative, as the pair kernel keeps it), each particle's index noted in
 // particles.index_at_export: the next import then finds each particle's rows without a search
 // (the export above sorts the particles by id, the import binary-searches each).
 void export_history_by_index(ParticleStore& particles, const NeighbourList& list,

@@ -163,8 +163,8 @@ void NeighbourSearch::find_pairs(const ParticleStore& p, NeighbourList& list) {
   const std::size_t n = p.size();
   const auto first_owned = static_cast<std::uint32_t>(p.first_owned);
   // the pairs (a, b) go into the mirror column, which the mirrors overwrite after: no scratch of
-  // their own. The b of members_[m] = a are mirror[pairs_from_[m] .. pairs_from_[m + 1]); each
-  // owned particle's partners counted into offset[i + 1]
+  // their own. The partners b found from members_[m] = a are mirror[pairs_from_[m] ..
+  // pairs_from_[m + 1]); each owned particle's partners counted into offset[i + 1]
   list.offset.assign(n + 1, 0u);
   list.mirror.clear();
   pairs_from_.resize(members_.size() + 1);

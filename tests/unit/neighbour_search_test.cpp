@@ -174,7 +174,8 @@ TEST(NeighbourSearch, HistoryExportedByIndexFollowsRemovalsAndReorders) {
   ContactHistory sorted;
   export_history_by_index(p, list, history);
   export_history(p, list, sorted, SpringHolders::every_entry);
-  ASSERT_EQ(history.size(), sorted.size());
+  // each pair once (the sorted export holds both orientations)
+  ASSERT_EQ(2 * history.size(), sorted.size());
   // one first row per particle and the end, the partner by its index at the export, and no
   // bridges (the list keeps none)
   EXPECT_EQ(history.first_row.size(), p.size() + 1);
