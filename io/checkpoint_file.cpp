@@ -16,26 +16,44 @@ namespace screendem {
 namespace {
 
 // 2: clumps' bodies; 3: liquid bridges; 4: the predicted velocities no longer a particle array of
-// their own (they are in the partner view, which every format stores)
-constexpr std::int64_t format_version = 4;
+// their own (they are in the partner view, which every format stores); 5: no inverse mass nor wall
+// damping per particle (computed where they are used, from the mass, the body and the view)
+constexpr std::int64_t format_version = 5;
 
-// A format 2 or 3 particle row holds the six predicted velocities after the angular velocity
-// (bytes 72 to 120: position, velocity, angular velocity come first); they are dropped, the view
-// later in the row has the same values.
-std::vector<std::byte> rows_without_predicted_velocities(const std::vector<std::uint8_t>& bytes,
-                                                         std::uint64_t particles) {
-  constexpr std::size_t at = 9 * sizeof(double), size = 6 * sizeof(double);
+// Each particle row of `bytes` without the byte ranges [begin, end) of `cuts` (ascending, within a
+// row): an earlier format's row made the current one's.
+std::vector<std::byte> rows_without(const std::vector<std::byte>& bytes, std::uint64_t particles,
+                                    const std::vector<std::pair<std::size_t, std::size_t>>& cuts) {
+  std::size_t cut = 0;
+  for (const auto& [begin, end] : cuts) cut += end - begin;
   const std::size_t row = particles > 0 ? bytes.size() / particles : 0;
-  if (particles > 0 && (row * particles != bytes.size() || row < at + size))
+  if (particles > 0 && (row * particles != bytes.size() || row < cuts.back().second))
     throw std::runtime_error("its particles are damaged");
-  std::vector<std::byte> out(bytes.size() - particles * size);
+  std::vector<std::byte> out(bytes.size() - particles * cut);
+  std::byte* to = out.data();
   for (std::size_t k = 0; k < particles; ++k) {
-    const std::uint8_t* in = bytes.data() + k * row;
-    std::byte* to = out.data() + k * (row - size);
-    std::memcpy(to, in, at);
-    std::memcpy(to + at, in + at + size, row - at - size);
+    const std::byte* in = bytes.data() + k * row;
+    std::size_t from = 0;
+    for (const auto& [begin, end] : cuts) {
+      to = std::copy(in + from, in + begin, to);
+      from = end;
+    }
+    to = std::copy(in + from, in + row, to);
   }
   return out;
+}
+
+// The particle rows of a checkpoint of an earlier format as the current format's. A row begins
+// with the doubles position, velocity, angular velocity (0 to 8), then in formats 2 and 3 the six
+// predicted velocities (dropped: the view later in the row has the same values); from there as
+// format 4: force, torque, edge correction, positions at the rebuild (9 to 20), radius, mass,
+// inverse mass (23, dropped), inverse inertia, wall damping (25, dropped), ...
+std::vector<std::byte> rows_of_format(std::int64_t format, std::vector<std::byte> rows,
+                                      std::uint64_t particles) {
+  constexpr std::size_t d = sizeof(double);
+  if (format < 4) rows = rows_without(rows, particles, {{9 * d, 15 * d}});
+  if (format < 5) rows = rows_without(rows, particles, {{23 * d, 24 * d}, {25 * d, 26 * d}});
+  return rows;
 }
 
 template <class T>
@@ -208,12 +226,9 @@ CheckpointState read_checkpoint(const std::filesystem::path& path, const std::st
     s.time_step = dt[0];
     s.feeder_inserted = get<std::int64_t>(file, "feeder_inserted");
     const auto particles = get<std::uint8_t>(file, "particles");
-    if (format[0] < 4) {
-      s.particles = rows_without_predicted_velocities(particles, s.particle_count);
-    } else {
-      s.particles.resize(particles.size());
-      if (!particles.empty()) std::memcpy(s.particles.data(), particles.data(), particles.size());
-    }
+    std::vector<std::byte> particle_rows(particles.size());
+    if (!particles.empty()) std::memcpy(particle_rows.data(), particles.data(), particles.size());
+    s.particles = rows_of_format(format[0], std::move(particle_rows), s.particle_count);
     s.history.owner = get<std::uint64_t>(file, "history_owner");
     s.history.partner = get<std::uint64_t>(file, "history_partner");
     s.history.shear_x = get<double>(file, "history_shear_x");

@@ -22,11 +22,13 @@ inline void kick_drift(ParticleStore& p, double dt, double gx, double gy, double
     double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict z = p.z.data();
     double* __restrict vx = p.vx.data(), * __restrict vy = p.vy.data(), * __restrict vz = p.vz.data();
     const double* __restrict fx = p.fx.data(), * __restrict fy = p.fy.data(), * __restrict fz = p.fz.data();
-    const double* __restrict inv_mass = p.inv_mass.data();
+    const double* __restrict mass = p.mass.data();
+    const std::int32_t* __restrict body = p.body.data();
 #pragma omp simd
     for (std::size_t i = first; i < n; ++i) {
-      const double ax = fx[i] * inv_mass[i] + gx, ay = fy[i] * inv_mass[i] + gy,
-                   az = fz[i] * inv_mass[i] + gz;
+      const double inv_mass = inverse_mass(mass[i], body[i]);
+      const double ax = fx[i] * inv_mass + gx, ay = fy[i] * inv_mass + gy,
+                   az = fz[i] * inv_mass + gz;
       vx[i] += half * ax, vy[i] += half * ay, vz[i] += half * az;
       x[i] += dt * vx[i], y[i] += dt * vy[i], z[i] += dt * vz[i];
       view[i].x = x[i], view[i].y = y[i], view[i].z = z[i];
@@ -56,13 +58,14 @@ inline void kick(ParticleStore& p, double dt, double gx, double gy, double gz) {
   const double* __restrict fx = p.fx.data(), * __restrict fy = p.fy.data(), * __restrict fz = p.fz.data();
   const double* __restrict ex = p.ex.data(), * __restrict ey = p.ey.data(), * __restrict ez = p.ez.data();
   const double* __restrict tx = p.tx.data(), * __restrict ty = p.ty.data(), * __restrict tz = p.tz.data();
-  const double* __restrict inv_mass = p.inv_mass.data(), * __restrict inv_inertia =
-                                                             p.inv_inertia.data();
+  const double* __restrict mass = p.mass.data(), * __restrict inv_inertia = p.inv_inertia.data();
+  const std::int32_t* __restrict body = p.body.data();
 #pragma omp simd
   for (std::size_t i = first; i < n; ++i) {
-    vx[i] += half * ((fx[i] + ex[i]) * inv_mass[i] + gx);
-    vy[i] += half * ((fy[i] + ey[i]) * inv_mass[i] + gy);
-    vz[i] += half * ((fz[i] + ez[i]) * inv_mass[i] + gz);
+    const double inv_mass = inverse_mass(mass[i], body[i]);
+    vx[i] += half * ((fx[i] + ex[i]) * inv_mass + gx);
+    vy[i] += half * ((fy[i] + ey[i]) * inv_mass + gy);
+    vz[i] += half * ((fz[i] + ez[i]) * inv_mass + gz);
     wx[i] += half * tx[i] * inv_inertia[i];
     wy[i] += half * ty[i] * inv_inertia[i];
     wz[i] += half * tz[i] * inv_inertia[i];

@@ -30,9 +30,7 @@ std::size_t Simulation::append_particle(const NewParticle& n) {
   p.radius[i] = n.radius;
   p.mass[i] = n.mass;
   p.contact_mass[i] = n.contact_mass;
-  p.inv_mass[i] = n.inv_mass;
   p.inv_inertia[i] = n.inv_inertia;
-  p.wall_damping[i] = wall_damping_by_material_[n.material] * std::sqrt(p.mass_in_contacts(i));
   p.material[i] = static_cast<std::uint16_t>(n.material);
   p.size_class[i] = static_cast<std::uint16_t>(n.size_class);
   p.entry_time[i] = n.entry_time;
@@ -52,7 +50,6 @@ NewParticle Simulation::free_sphere(GlobalId id, const Eigen::Vector3d& x, const
   n.velocity = v;
   n.radius = radius;
   n.mass = mass;
-  n.inv_mass = 1.0 / mass;
   n.inv_inertia = 1.0 / (0.4 * mass * radius * radius);
   return n;
 }

@@ -91,25 +91,20 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart, Commu
 
 void Simulation::set_up_surface_laws() {
   const int materials = static_cast<int>(scene_.materials.size());
-  // a particle's dashpot against the surfaces is its wall_damping, from [contact.wall]'s law for
-  // its material; a surface whose own law damps otherwise says so (own_damping)
-  wall_damping_by_material_.clear();
-  for (int m = 0; m < materials; ++m)
-    wall_damping_by_material_.push_back(damping_per_sqrt_mass(scene_.wall_law_for(m)));
-  auto constants = [&](const ContactLaw& law, int m) {
-    const double damping = damping_per_sqrt_mass(law);
-    return WallConstants{law, dt_, damping != wall_damping_by_material_[m], damping};
+  // each surface's dashpot per material, from its law (WallConstants)
+  auto constants = [&](const ContactLaw& law) {
+    return WallConstants{law, dt_, damping_per_sqrt_mass(law)};
   };
   // per surface, one per material: [[walls]] first, then the deck's own walls (set_up_screen)
   wall_constants_.clear();
   for (std::size_t w = 0; w < walls_.size(); ++w)
     for (int m = 0; m < materials; ++m)
-      wall_constants_.push_back(constants(
-          w < scene_.walls.size() ? scene_.law_of_wall(w, m) : scene_.law_of_deck(0, m), m));
+      wall_constants_.push_back(
+          constants(w < scene_.walls.size() ? scene_.law_of_wall(w, m) : scene_.law_of_deck(0, m)));
   deck_constants_.clear();
   for (std::size_t k = 0; k < scene_.decks(); ++k)
     for (int m = 0; m < materials; ++m)
-      deck_constants_.push_back(constants(scene_.law_of_deck(k, m), m));
+      deck_constants_.push_back(constants(scene_.law_of_deck(k, m)));
 }
 
 void Simulation::set_up_screen(double skin, double max_radius) {

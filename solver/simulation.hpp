@@ -73,11 +73,11 @@ struct ClumpBody {
 };
 
 // What a particle starts with: a free sphere, or a clump's member (body != 0, contact_mass the
-// whole clump's, inv_mass = inv_inertia = 0 as its body moves it).
+// whole clump's, inv_inertia = 0 as its body moves it).
 struct NewParticle {
   GlobalId id = 0;
   Eigen::Vector3d position{0, 0, 0}, velocity{0, 0, 0}, angular_velocity{0, 0, 0};
-  double radius = 0.0, mass = 0.0, contact_mass = 0.0, inv_mass = 0.0, inv_inertia = 0.0;
+  double radius = 0.0, mass = 0.0, contact_mass = 0.0, inv_inertia = 0.0;
   int material = 0, size_class = 0;
   double entry_time = std::numeric_limits<double>::quiet_NaN();  // NaN: not yet on the deck
   std::int32_t body = 0;
@@ -301,7 +301,6 @@ class Simulation {
   std::vector<PlaneWall> walls_;
   double particle_damping_ = 0.0;    // gamma_n per sqrt(m*) between particles (pair_force.hpp)
   std::vector<double> law_damping_;  // ... by law of scene_.pair_laws, where there are several
-  std::vector<double> wall_damping_by_material_;  // gamma_n per sqrt(m) against walls, by material
   PhaseTimes times_;
   std::int64_t rebuilds_ = 0, particle_steps_ = 0;
   std::int64_t restored_particle_steps_ = 0;  // particle_steps_ as a checkpoint left it

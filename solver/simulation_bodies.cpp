@@ -256,7 +256,7 @@ bool Simulation::add_clump(ClumpBody b, const ClumpTemplate& shape, int material
     n.angular_velocity = w;
     n.radius = member.radius;
     n.mass = mass_kg(units / count + (k < units % count ? 1 : 0));
-    n.contact_mass = b.mass;  // inv_mass = inv_inertia = 0: moved by its body
+    n.contact_mass = b.mass;  // inv_inertia = 0 (and no inverse mass): moved by its body
     n.material = material;
     n.size_class = size_class;
     n.entry_time = entry_time;

@@ -19,13 +19,12 @@
 
 namespace screendem {
 
-// A surface's law against the particles. Its dashpot is the particles' wall_damping (from
-// contact.wall's law, kept per particle), unless the surface's own law damps otherwise
-// ([[interactions]]): then gamma_n = damping_per_sqrt_mass sqrt(m), the same expression.
+// A surface's law against the particles of one material: [contact.wall]'s, or the surface's own
+// ([[interactions]]). Its dashpot: gamma_n = damping_per_sqrt_mass sqrt(m), m the mass the
+// particle's contacts see (its clump's for a member; PartnerView::contact_mass).
 struct WallConstants {
   ContactLaw law;
   double dt;
-  bool own_damping = false;
   double damping_per_sqrt_mass = 0.0;
 };
 
@@ -84,8 +83,7 @@ inline void surface_contact(std::uint32_t i, double nx, double ny, double nz, do
   const double ry = (own.vy - uy) - a * (wz * nx - wx * nz);
   const double rz = (own.vz - uz) - a * (wx * ny - wy * nx);
   const double vn = rx * nx + ry * ny + rz * nz;
-  const double damping =
-      c.own_damping ? c.damping_per_sqrt_mass * std::sqrt(own.contact_mass) : p.wall_damping[i];
+  const double damping = c.damping_per_sqrt_mass * std::sqrt(own.contact_mass);
   // Hertz: R* = r, the surface flat or, for a wire, taken as flat (as DEM codes treat mesh walls)
   const auto law = [&] {
     if constexpr (Hertz)

@@ -24,6 +24,12 @@ struct PartnerView {
   double contact_mass;  // ParticleStore::mass_in_contacts: the pair's dashpot reads it here
 };
 
+// What the integrator multiplies a particle's force by: a free sphere's 1 / mass; 0 for a clump's
+// member (body != 0), which its body moves.
+inline double inverse_mass(double mass, std::int32_t body) {
+  return body == 0 ? 1.0 / mass : 0.0;
+}
+
 struct ParticleStore {
   // state
   HotVector<double> x, y, z;     // position, m
@@ -36,8 +42,10 @@ struct ParticleStore {
   // positions at the last neighbour-list rebuild (for the skin criterion)
   HotVector<double> ref_x, ref_y, ref_z;
   // properties
-  HotVector<double> radius, mass, inv_mass, inv_inertia;  // inv_inertia = 0: rotation locked
-  HotVector<double> wall_damping;                         // gamma_n against walls (m* = m), N s/m
+  // inv_inertia = 0: rotation locked (a clump's member: its body turns it). No inverse mass
+  // (inverse_mass, from mass and body) nor damping against the walls (WallConstants, from the
+  // view's contact mass): what is computed where it is used is not stored.
+  HotVector<double> radius, mass, inv_inertia;
   HotVector<GlobalId> id;
   HotVector<std::uint16_t> material;
   // clumps: 1 + the index of the body a member sphere belongs to (0: a free sphere), and the mass
@@ -86,6 +94,7 @@ struct ParticleStore {
   double mass_in_contacts(std::size_t i) const {
     return contact_mass[i] > 0.0 ? contact_mass[i] : mass[i];
   }
+
   // Copies position, radius, inverse inertia and the mass its contacts see of particle i into
   // view[i] (the integrator writes the position there after each drift).
   void refresh_view_geometry(std::size_t i) {

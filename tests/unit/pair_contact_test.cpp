@@ -193,7 +193,7 @@ TEST(WallContact, PlaneSpringDashpotAgainstAMovingWall) {
   p.resize(1);
   p.x = {0.0}, p.y = {0.0}, p.z = {0.0019};
   p.radius = {0.002};
-  p.wall_damping = {3.0};
+  p.view[0].contact_mass = 4.0;  // with 1.5 per sqrt(kg) below: gamma_n = 3
   p.view[0].vz = -0.2;
   PlaneWall wall;
   // velocity at t = 0: A 2 pi f = 0.0628 m/s up
@@ -201,7 +201,7 @@ TEST(WallContact, PlaneSpringDashpotAgainstAMovingWall) {
   const std::vector<WallState> state{WallState::at(wall, 0.0)};
   ContactSum s;
   double overlap = 0.0;
-  const WallConstants law{ContactLaw{1e5, 0.5, 0.0, 0.0, 0.0}, 1e-6};
+  const WallConstants law{ContactLaw{1e5, 0.5, 0.0, 0.0, 0.0}, 1e-6, 1.5};
   wall_contacts<false, false>(0, 1, state, p, &law, 1, &overlap, &s);
   const double vn = -0.2 - 0.001 * 2.0 * M_PI * 10.0;
   EXPECT_NEAR(s.fz, 1e5 * 1e-4 - 3.0 * vn, 1e-12);
@@ -222,13 +222,13 @@ TEST(DeckContact, ARoundWireOfAMovingDeckPushesAlongTheLineOfCentres) {
   p.resize(1);
   p.x = {0.006}, p.y = {dy}, p.z = {dz};  // between the cross wires at x = 0 and 0.012
   p.radius = {r};
-  p.wall_damping = {3.0};
+  p.view[0].contact_mass = 4.0;  // with 1.5 per sqrt(kg) below: gamma_n = 3
   p.view[0].vz = -0.1;
   ContactSum s;
   std::uint32_t used = 0;
   deck_contacts<false, false, false>(0, deck, DeckPose::at(screen.motion, Rocking{}, 0.0), p,
-                                     WallConstants{ContactLaw{1e5, 0.5, 0.0, 0.0, 0.0}, 1e-6}, s,
-                                     used);
+                                     WallConstants{ContactLaw{1e5, 0.5, 0.0, 0.0, 0.0}, 1e-6, 1.5},
+                                     s, used);
   const double ny = dy / distance, nz = dz / distance;
   const double u = 0.001 * 2.0 * M_PI * 10.0 * std::sqrt(0.5);  // the deck's velocity along x, z
   const double vn = (-0.1 - u) * nz;

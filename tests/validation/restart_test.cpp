@@ -122,15 +122,16 @@ TEST(Restart, AKillDuringACheckpointWriteLeavesThePreviousOneValid) {
   for (const auto& f : compared) EXPECT_EQ(file_text(resumed / f), file_text(whole / f)) << f;
 }
 
-// A checkpoint of format 3 (written by 98ebcef, before the predicted velocities left the particle
-// rows: tests/configs/checkpoint_format3, the pile at 0.04 s) continues to the same bits as a run
-// from the start; the frozen copy of the pile's config is what the checkpoint was written with.
-TEST(Restart, AnEarlierFormatContinuesBitForBit) {
+// The frozen checkpoint of an earlier format in tests/configs/checkpoint_format<format> (the
+// pile at 0.04 s, with the frozen copy of the pile's config it was written with) continues to the
+// same bits as a run from the start.
+void expect_the_earlier_format_to_continue_bit_for_bit(int format) {
+  const std::string name = "checkpoint_format" + std::to_string(format);
   const std::filesystem::path dir =
-      std::filesystem::path(SCREENDEM_SOURCE_DIR) / "tests" / "configs" / "checkpoint_format3";
+      std::filesystem::path(SCREENDEM_SOURCE_DIR) / "tests" / "configs" / name;
   const std::string config = (dir / "pile.toml").string();
-  const auto whole = fresh_output_dir("format3_whole"),
-             resumed = fresh_output_dir("format3_resumed");
+  const auto whole = fresh_output_dir(name + "_whole"),
+             resumed = fresh_output_dir(name + "_resumed");
   auto r = run_screendem({"run", config, "--out", whole.string(), "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = run_screendem({"run", config, "--out", resumed.string(), "--quiet", "--restart",
@@ -138,6 +139,18 @@ TEST(Restart, AnEarlierFormatContinuesBitForBit) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(digest(resumed), digest(whole));
   EXPECT_EQ(file_text(resumed / "final_state.csv"), file_text(whole / "final_state.csv"));
+}
+
+// Format 3 was written by 98ebcef, before the predicted velocities left the particle rows.
+TEST(Restart, AnEarlierFormatContinuesBitForBit) {
+  expect_the_earlier_format_to_continue_bit_for_bit(3);
+}
+
+// Format 4 was written by bebae15, before the inverse mass and the wall damping left the particle
+// rows: the pile's spheres touch its five walls, whose dashpot is now computed from the view's
+// mass instead of read from the row.
+TEST(Restart, AFormat4CheckpointContinuesBitForBit) {
+  expect_the_earlier_format_to_continue_bit_for_bit(4);
 }
 
 // The bytes of the checkpoint's dataset `name` (every dataset of a checkpoint is one-dimensional).
@@ -181,11 +194,11 @@ TEST(Restart, CheckpointsOfAnotherFormatOrWithUnevenRowsAreRefused) {
     EXPECT_NE(r.output.find(checkpoint.filename().string() + ": " + reason), std::string::npos)
         << r.output;
   };
-  for (const std::int64_t format : {1, 5}) {
+  for (const std::int64_t format : {1, 6}) {
     const auto checkpoint = crafted / ("format" + std::to_string(format) + ".h5");
     std::filesystem::copy_file(dir / "checkpoint.h5", checkpoint);
     rewrite_dataset(checkpoint, "format", H5T_NATIVE_INT64, std::vector<std::int64_t>{format});
-    refused(checkpoint, "its format is not one this version reads (formats 2 to 4)");
+    refused(checkpoint, "its format is not one this version reads (formats 2 to 5)");
   }
   const auto uneven = crafted / "uneven_rows.h5";
   std::filesystem::copy_file(dir / "checkpoint.h5", uneven);
