@@ -72,7 +72,8 @@ struct PairBlockScratch {
     // room for a whole vector of entries past the last (the compaction)
     entry.resize(n + 16);
     all_touching.resize(n + 16);
-    for (auto* v : {&owner, &touches, &in_block, &crossing, &slot, &rare}) v->resize(n);
+    owner.resize(n + 16);  // owners_of_rows writes past the last
+    for (auto* v : {&touches, &in_block, &crossing, &slot, &rare}) v->resize(n);
     rare_entry.resize(n + 16);
     law_of_entry.resize(n);
     by_law.resize(n);

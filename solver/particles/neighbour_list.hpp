@@ -53,17 +53,24 @@ struct NeighbourList {
 
 // The owner of each entry of rows first .. last-1, from the rows' ranges: out[e - offset[first]]
 // is the storage index of the particle entry e belongs to.
+// out has room for 8 values past the rows' last entry: each row is written eight at a time (one
+// vector store for most rows of a bed), the next row overwriting what ran past the end of this one.
 inline void owners_of_rows(const NeighbourList& list, std::uint32_t first, std::uint32_t last,
                            std::uint32_t* out) {
   const std::uint32_t begin = list.offset[first];
-  for (std::uint32_t i = first; i < last; ++i)
-    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) out[e - begin] = i;
+  for (std::uint32_t i = first; i < last; ++i) {
+    std::uint32_t* row = out + (list.offset[i] - begin);
+    const std::uint32_t length = list.offset[i + 1] - list.offset[i];
+    for (std::uint32_t k = 0; k < length; k += 8)
+      for (std::uint32_t l = 0; l < 8; ++l) row[k + l] = i;
+  }
 }
 // The same for the whole list (tests and benchmarks).
 inline std::vector<std::uint32_t> owners_of_entries(const NeighbourList& list) {
-  std::vector<std::uint32_t> owner(list.entries());
-  if (!owner.empty())
+  std::vector<std::uint32_t> owner(list.entries() + 8);
+  if (list.entries() > 0)
     owners_of_rows(list, 0, static_cast<std::uint32_t>(list.offset.size() - 1), owner.data());
+  owner.resize(list.entries());
   return owner;
 }
 
