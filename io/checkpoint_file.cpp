@@ -24,10 +24,10 @@ constexpr std::int64_t format_version = 5;
 // row): an earlier format's row made the current one's.
 std::vector<std::byte> rows_without(const std::vector<std::byte>& bytes, std::uint64_t particles,
                                     const std::vector<std::pair<std::size_t, std::size_t>>& cuts) {
-  std::size_t cut = 0;
-  for (const auto& [begin, end] : cuts) cut += end - begin;
+  std::size_t cut = 0, reach = 0;
+  for (const auto& [begin, end] : cuts) cut += end - begin, reach = end;
   const std::size_t row = particles > 0 ? bytes.size() / particles : 0;
-  if (particles > 0 && (row * particles != bytes.size() || row < cuts.back().second))
+  if (particles > 0 && (row * particles != bytes.size() || row < reach))
     throw std::runtime_error("its particles are damaged");
   std::vector<std::byte> out(bytes.size() - particles * cut);
   std::byte* to = out.data();

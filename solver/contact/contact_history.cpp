@@ -104,6 +104,19 @@ struct KeptHistory {
     const std::array<double, 3> s = spring(e);
     return holds_history(s[0], s[1], s[2], bridge(e));
   }
+  // Whether entry e of particle i's row holds a pair's history that its side exports when each
+  // pair is exported once: the side stored first.
+  bool holds_as_first(std::uint32_t i, std::uint32_t e) const {
+    return list.partner[e] > i && holds(e);
+  }
+  // how many entries do
+  std::size_t rows_as_first() const {
+    std::size_t held = 0;
+    for (std::uint32_t i = 0; i + 1 < list.offset.size(); ++i)
+      for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
+        held += holds_as_first(i, e);
+    return held;
+  }
   // the rows every_entry exports, so that the history holds no more than an eighth of slack
   std::size_t rows() const {
     std::size_t held = 0;
@@ -134,7 +147,7 @@ void append_rows(std::uint32_t i, const ParticleStore& particles, const KeptHist
 void append_later_rows(std::uint32_t i, const KeptHistory& kept, ContactHistoryByIndex& history) {
   const NeighbourList& list = kept.list;
   for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
-    if (list.partner[e] < i || !kept.holds(e)) continue;
+    if (!kept.holds_as_first(i, e)) continue;
     history.partner_at_export.push_back(list.partner[e]);  // at the export: its index now
     if (kept.springs) {
       history.shear_x.push_back(list.shear_x[e]);
@@ -154,14 +167,27 @@ void zero_history(NeighbourList& list) {
   std::fill(list.bridged.begin(), list.bridged.end(), std::uint8_t{0});
 }
 
-// List entry e takes row h's spring and bridge (what the list keeps of them).
+// Whose orientation a row has: the entry's own, or its partner's (rows by export index hold each
+// pair once).
+enum class Orientation { own, partners };
+
+// List entry e takes row h's spring and bridge (what the list keeps of them). A partner's row gives
+// the exact negative, 0 - s, not -s: what the pair kernel hands the later side of a pair computed
+// once (pair_contact.hpp). A pair that both sides computed (across blocks) may have held a zero
+// component of the other sign there, as it may on another rank count: no sum sees the sign.
 template <class History>
 void take_row(std::uint32_t e, std::size_t h, const History& history, NeighbourList& list,
-              bool springs, bool bridges) {
+              bool springs, bool bridges, Orientation orientation = Orientation::own) {
   if (springs) {
-    list.shear_x[e] = history.shear_x[h];
-    list.shear_y[e] = history.shear_y[h];
-    list.shear_z[e] = history.shear_z[h];
+    if (orientation == Orientation::own) {
+      list.shear_x[e] = history.shear_x[h];
+      list.shear_y[e] = history.shear_y[h];
+      list.shear_z[e] = history.shear_z[h];
+    } else {
+      list.shear_x[e] = 0.0 - history.shear_x[h];
+      list.shear_y[e] = 0.0 - history.shear_y[h];
+      list.shear_z[e] = 0.0 - history.shear_z[h];
+    }
   }
   if (bridges) list.bridged[e] = history.bridged[h];
 }
@@ -182,20 +208,6 @@ void merge_rows(std::uint32_t i, std::size_t h, std::size_t h_end, const Particl
       ++h;
     }
   }
-}
-
-// List entry e takes the exact negative of row h's spring (the row is its partner's) and its
-// bridge. 0 - s, not -s: what the pair kernel gives the later side of a pair computed once
-// (pair_contact.hpp). A pair that both sides computed (across blocks) may have held a zero
-// component of the other sign there, as it may on another rank count: no sum sees the sign.
-void take_partners_row(std::uint32_t e, std::size_t h, const ContactHistoryByIndex& history,
-                       NeighbourList& list, bool springs, bool bridges) {
-  if (springs) {
-    list.shear_x[e] = 0.0 - history.shear_x[h];
-    list.shear_y[e] = 0.0 - history.shear_y[h];
-    list.shear_z[e] = 0.0 - history.shear_z[h];
-  }
-  if (bridges) list.bridged[e] = history.bridged[h];
 }
 
 // The same for rows by export index, which name the partner by its index then and hold each pair
@@ -221,7 +233,7 @@ void match_rows_by_index(std::uint32_t i, const ParticleStore& particles,
     } else {
       for (std::size_t r = history.first_row[was]; r < history.first_row[was + 1]; ++r)
         if (history.partner_at_export[r] == me) {
-          take_partners_row(e, r, history, list, springs, bridges);
+          take_row(e, r, history, list, springs, bridges, Orientation::partners);
           break;
         }
     }
@@ -251,10 +263,7 @@ void export_history(const ParticleStore& particles, const NeighbourList& list,
   }
   // one side holds each spring: both orientations from it (the partner's is the exact negative);
   // which entry that is can change with the storage order at the next rebuild
-  std::size_t rows_held = 0;
-  for (std::uint32_t i = 0; i < owners; ++i)
-    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
-      if (list.partner[e] > i && kept.holds(e)) rows_held += 2;
+  const std::size_t rows_held = 2 * kept.rows_as_first();
   history.reserve(rows_held);
   struct Spring {
     GlobalId owner, partner;
@@ -266,7 +275,7 @@ void export_history(const ParticleStore& particles, const NeighbourList& list,
   reserve_with_slack(springs, rows_held);
   for (std::uint32_t i = 0; i < owners; ++i)
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
-      if (list.partner[e] < i || !kept.holds(e)) continue;
+      if (!kept.holds_as_first(i, e)) continue;
       const GlobalId owner = particles.id[i], partner = particles.id[list.partner[e]];
       const std::uint8_t b = kept.bridge(e);
       const std::array<double, 3> s = kept.spring(e);
@@ -292,10 +301,7 @@ void export_history_by_index(ParticleStore& particles, const NeighbourList& list
   if (list.offset.size() != particles.size() + 1) return;  // no list yet
   const KeptHistory kept(list);
   const auto owners = static_cast<std::uint32_t>(particles.size());
-  std::size_t rows = 0;
-  for (std::uint32_t i = 0; i < owners; ++i)
-    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
-      rows += list.partner[e] > i && kept.holds(e);
+  const std::size_t rows = kept.rows_as_first();
   reserve_with_slack(history.partner_at_export, rows);
   if (kept.springs)
     for (auto* v : {&history.shear_x, &history.shear_y, &history.shear_z})

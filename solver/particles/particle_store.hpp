@@ -94,7 +94,6 @@ struct ParticleStore {
   double mass_in_contacts(std::size_t i) const {
     return contact_mass[i] > 0.0 ? contact_mass[i] : mass[i];
   }
-
   // Copies position, radius, inverse inertia and the mass its contacts see of particle i into
   // view[i] (the integrator writes the position there after each drift).
   void refresh_view_geometry(std::size_t i) {
