@@ -64,21 +64,18 @@ void touch_test_bed(benchmark::State& state) {
   for (auto _ : state) {
 #if defined(__AVX512F__)
     if constexpr (Lanes == 8)
-      touch_test_lanes<8, true>(particles.view.data(), owner.data(), list.partner.data(), count,
-                                box, touches.data(), list.shear_x.data(), list.shear_y.data(),
-                                list.shear_z.data());
+      touch_test_lanes<8>(particles.view.data(), owner.data(), list.partner.data(), count, box,
+                          touches.data());
     else
 #endif
 #if defined(__AVX2__)
         if constexpr (Lanes == 4)
-      touch_test_lanes<4, true>(particles.view.data(), owner.data(), list.partner.data(), count,
-                                box, touches.data(), list.shear_x.data(), list.shear_y.data(),
-                                list.shear_z.data());
+      touch_test_lanes<4>(particles.view.data(), owner.data(), list.partner.data(), count, box,
+                          touches.data());
     else
 #endif
-      touch_test_portable<true>(particles.view.data(), owner.data(), list.partner.data(), count,
-                                box, touches.data(), list.shear_x.data(), list.shear_y.data(),
-                                list.shear_z.data());
+      touch_test_portable(particles.view.data(), owner.data(), list.partner.data(), count, box,
+                          touches.data());
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * particles.size()));
@@ -102,9 +99,12 @@ void entry_forces_bed(benchmark::State& state) {
   std::vector<std::uint32_t> touches(count), entry(count + 16);
   NeighbourList springs = list;
   const PairConstants c = bed_constants();
-  touch_test_portable<true>(particles.view.data(), owner.data(), list.partner.data(), count, c.box,
-                            touches.data(), springs.shear_x.data(), springs.shear_y.data(),
-                            springs.shear_z.data());
+  touch_test_portable(particles.view.data(), owner.data(), list.partner.data(), count, c.box,
+                      touches.data());
+  PairBlockScratch release;
+  release.reserve(count);
+  release_springs(touches.data(), owner.data(), list.partner.data(), 0, springs.pair.data(), count,
+                  springs, release);
   const std::uint32_t touching = compact_flagged(touches.data(), count, 0, entry.data());
   PairBlockScratch results;
   results.reserve(touching);

@@ -92,22 +92,21 @@ struct KeptHistory {
   const NeighbourList& list;
   bool springs, bridges;
   explicit KeptHistory(const NeighbourList& l)
-      : list(l),
-        springs(l.shear_x.size() == l.entries()),
-        bridges(l.bridged.size() == l.entries()) {}
+      : list(l), springs(l.keeps_springs()), bridges(l.bridged.size() == l.entries()) {}
   std::uint8_t bridge(std::uint32_t e) const { return bridges ? list.bridged[e] : 0; }
-  std::array<double, 3> spring(std::uint32_t e) const {
+  // as entry e of particle i sees it
+  std::array<double, 3> spring(std::uint32_t i, std::uint32_t e) const {
     if (!springs) return {0.0, 0.0, 0.0};
-    return {list.shear_x[e], list.shear_y[e], list.shear_z[e]};
+    return spring_of(list, i, e);
   }
-  bool holds(std::uint32_t e) const {
-    const std::array<double, 3> s = spring(e);
+  bool holds(std::uint32_t i, std::uint32_t e) const {
+    const std::array<double, 3> s = spring(i, e);
     return holds_history(s[0], s[1], s[2], bridge(e));
   }
   // Whether entry e of particle i's row holds a pair's history that its side exports when each
   // pair is exported once: the side stored first.
   bool holds_as_first(std::uint32_t i, std::uint32_t e) const {
-    return list.partner[e] > i && holds(e);
+    return list.partner[e] > i && holds(i, e);
   }
   // how many entries do
   std::size_t rows_as_first() const {
@@ -120,7 +119,8 @@ struct KeptHistory {
   // the rows every_entry exports, so that the history holds no more than an eighth of slack
   std::size_t rows() const {
     std::size_t held = 0;
-    for (std::uint32_t e = 0; e < list.entries(); ++e) held += holds(e);
+    for (std::uint32_t i = 0; i + 1 < list.offset.size(); ++i)
+      for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) held += holds(i, e);
     return held;
   }
 };
@@ -131,10 +131,10 @@ void append_rows(std::uint32_t i, const ParticleStore& particles, const KeptHist
                  ContactHistory& history) {
   const NeighbourList& list = kept.list;
   for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
-    if (!kept.holds(e)) continue;
+    if (!kept.holds(i, e)) continue;
     history.owner.push_back(particles.id[i]);
     history.partner.push_back(particles.id[list.partner[e]]);
-    const std::array<double, 3> s = kept.spring(e);
+    const std::array<double, 3> s = kept.spring(i, e);
     history.shear_x.push_back(s[0]);
     history.shear_y.push_back(s[1]);
     history.shear_z.push_back(s[2]);
@@ -150,9 +150,10 @@ void append_later_rows(std::uint32_t i, const KeptHistory& kept, ContactHistoryB
     if (!kept.holds_as_first(i, e)) continue;
     history.partner_at_export.push_back(list.partner[e]);  // at the export: its index now
     if (kept.springs) {
-      history.shear_x.push_back(list.shear_x[e]);
-      history.shear_y.push_back(list.shear_y[e]);
-      history.shear_z.push_back(list.shear_z[e]);
+      const std::array<double, 3> s = kept.spring(i, e);
+      history.shear_x.push_back(s[0]);
+      history.shear_y.push_back(s[1]);
+      history.shear_z.push_back(s[2]);
     }
     if (kept.bridges) history.bridged.push_back(list.bridged[e]);
   }
@@ -171,23 +172,19 @@ void zero_history(NeighbourList& list) {
 // pair once).
 enum class Orientation { own, partners };
 
-// List entry e takes row h's spring and bridge (what the list keeps of them). A partner's row gives
-// the exact negative, 0 - s, not -s: what the pair kernel hands the later side of a pair computed
-// once (pair_contact.hpp). A pair that both sides computed (across blocks) may have held a zero
-// component of the other sign there, as it may on another rank count: no sum sees the sign.
+// List entry e of particle i takes row h's spring and bridge (what the list keeps of them); the
+// entry that sets its pair's spring (sets_pair) sets it. A partner's row gives the exact negative,
+// 0 - s, not -s, as the other side of a pair reads its spring (reads_negated). A zero component
+// may so change its sign, as it may on another rank count: no sum sees the sign.
 template <class History>
-void take_row(std::uint32_t e, std::size_t h, const History& history, NeighbourList& list,
-              bool springs, bool bridges, Orientation orientation = Orientation::own) {
-  if (springs) {
-    if (orientation == Orientation::own) {
-      list.shear_x[e] = history.shear_x[h];
-      list.shear_y[e] = history.shear_y[h];
-      list.shear_z[e] = history.shear_z[h];
-    } else {
-      list.shear_x[e] = 0.0 - history.shear_x[h];
-      list.shear_y[e] = 0.0 - history.shear_y[h];
-      list.shear_z[e] = 0.0 - history.shear_z[h];
-    }
+void take_row(std::uint32_t i, std::uint32_t e, std::size_t h, const History& history,
+              NeighbourList& list, bool springs, bool bridges,
+              Orientation orientation = Orientation::own) {
+  if (springs && sets_pair(list, i, e)) {
+    const bool partners = orientation == Orientation::partners;
+    set_spring(list, i, e,
+               {as_seen(history.shear_x[h], partners), as_seen(history.shear_y[h], partners),
+                as_seen(history.shear_z[h], partners)});
   }
   if (bridges) list.bridged[e] = history.bridged[h];
 }
@@ -203,7 +200,7 @@ void merge_rows(std::uint32_t i, std::size_t h, std::size_t h_end, const Particl
     } else if (history.partner[h] > partner) {
       ++e;
     } else {
-      take_row(e, h, history, list, springs, bridges);
+      take_row(i, e, h, history, list, springs, bridges);
       ++e;
       ++h;
     }
@@ -222,18 +219,19 @@ void match_rows_by_index(std::uint32_t i, const ParticleStore& particles,
   std::size_t h = history.first_row[me];
   const std::size_t h_end = history.first_row[me + 1];
   for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
+    if (!bridges && !sets_pair(list, i, e)) continue;  // its partner's entry sets the spring
     const std::uint32_t was = particles.index_at_export[list.partner[e]];
     if (was > me) {
       for (std::size_t r = h; r < h_end; ++r)
         if (history.partner_at_export[r] == was) {
-          take_row(e, r, history, list, springs, bridges);
+          take_row(i, e, r, history, list, springs, bridges);
           h = r + 1;
           break;
         }
     } else {
       for (std::size_t r = history.first_row[was]; r < history.first_row[was + 1]; ++r)
         if (history.partner_at_export[r] == me) {
-          take_row(e, r, history, list, springs, bridges, Orientation::partners);
+          take_row(i, e, r, history, list, springs, bridges, Orientation::partners);
           break;
         }
     }
@@ -278,7 +276,7 @@ void export_history(const ParticleStore& particles, const NeighbourList& list,
       if (!kept.holds_as_first(i, e)) continue;
       const GlobalId owner = particles.id[i], partner = particles.id[list.partner[e]];
       const std::uint8_t b = kept.bridge(e);
-      const std::array<double, 3> s = kept.spring(e);
+      const std::array<double, 3> s = kept.spring(i, e);
       springs.push_back({owner, partner, s[0], s[1], s[2], b});
       springs.push_back({partner, owner, -s[0], -s[1], -s[2], b});
     }

@@ -58,8 +58,8 @@ struct ContactHistoryByIndex {
 // Which list entries hold a pair's spring.
 enum class SpringHolders {
   every_entry,   // both sides (simulation.canonical_order): each entry gives its own orientation
-  later_partner  // only the side whose partner comes later in storage (the one that computes the
-                 // pair with canonical_order = false; the other side's spring is stale)
+  later_partner  // the side whose partner comes later in storage (the one that computes the
+                 // pair with canonical_order = false), its partner's row the negative, -s
 };
 
 // Collects the non-zero springs and the bridges of the list (list.bridged, where it is sized),

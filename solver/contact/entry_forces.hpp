@@ -13,19 +13,22 @@
 #include <cstdint>
 
 #include "solver/contact/pair_force.hpp"
+#include "solver/particles/neighbour_list.hpp"
 #include "solver/particles/particle_store.hpp"
 
 namespace screendem {
 
-// Where pass 2 reads and writes. The springs are read at the entries' list positions and written
-// at k (the caller puts them back); partner torques only WithPartner.
+// Where pass 2 reads and writes. Each entry reads its pair's spring (pair: per entry, as the
+// entry indices count; the springs per pair, as the list keeps them, reads_negated) and writes it
+// as it sees it at k (the caller puts them back); partner torques only WithPartner.
 struct EntryForceArrays {
-  const double *shear_x, *shear_y, *shear_z;  // per list entry
+  const std::uint32_t* pair;
+  const double *shear_x, *shear_y, *shear_z;
   double *fx, *fy, *fz, *tx, *ty, *tz, *ptx, *pty, *ptz, *ex, *ey, *ez, *excess, *sx, *sy, *sz;
   // the same, with the outputs from position k on
   EntryForceArrays from(std::uint32_t k) const {
-    return {shear_x, shear_y, shear_z, fx + k, fy + k, fz + k,     tx + k, ty + k, tz + k, ptx + k,
-            pty + k, ptz + k, ex + k,  ey + k, ez + k, excess + k, sx + k, sy + k, sz + k};
+    return {pair,    shear_x, shear_y, shear_z, fx + k, fy + k, fz + k,     tx + k, ty + k, tz + k,
+            ptx + k, pty + k, ptz + k, ex + k,  ey + k, ez + k, excess + k, sx + k, sy + k, sz + k};
   }
 };
 
@@ -37,6 +40,7 @@ inline void entry_forces_portable(const PartnerView* __restrict view,
                                   const std::uint32_t* __restrict entry, std::uint32_t begin,
                                   std::uint32_t count, const PairConstants& c,
                                   const EntryForceArrays& a) {
+  const std::uint32_t* __restrict pair = a.pair;
   const double* __restrict shear_x = a.shear_x, * __restrict shear_y = a.shear_y, * __restrict shear_z = a.shear_z;
   double* __restrict fx = a.fx, * __restrict fy = a.fy, * __restrict fz = a.fz;
   double* __restrict tx = a.tx, * __restrict ty = a.ty, * __restrict tz = a.tz;
@@ -48,7 +52,13 @@ inline void entry_forces_portable(const PartnerView* __restrict view,
   for (std::uint32_t k = begin; k < count; ++k) {
     const std::uint32_t e = entry[k];
     double sx = 0.0, sy = 0.0, sz = 0.0;
-    if constexpr (Friction) sx = shear_x[e], sy = shear_y[e], sz = shear_z[e];
+    if constexpr (Friction) {
+      const std::uint32_t q = pair[e];
+      const bool negated = reads_negated(owner[e], partner[e]);
+      sx = as_seen(shear_x[q], negated);
+      sy = as_seen(shear_y[q], negated);
+      sz = as_seen(shear_z[q], negated);
+    }
     const PartnerView &vi = view[owner[e]], &vj = view[partner[e]];
     const PairResult<double> r = pair_force<Friction, Rolling, Hertz>(
         vi, vj, pair_damping(vi.contact_mass, vj.contact_mass, c), sx, sy, sz, c);
@@ -82,6 +92,22 @@ template <int W>
   return s;
 }
 
+// The springs of W entries as each sees them (as_seen, in lanes).
+template <int W>
+[[gnu::always_inline]] inline void gather_springs(const EntryForceArrays& a,
+                                                  const std::uint32_t* owner,
+                                                  const std::uint32_t* partner,
+                                                  const std::uint32_t* e, Lanes<W>& sx,
+                                                  Lanes<W>& sy, Lanes<W>& sz) {
+  std::uint32_t q[W], negated[W];
+  for (int l = 0; l < W; ++l)
+    q[l] = a.pair[e[l]], negated[l] = reads_negated(owner[e[l]], partner[e[l]]);
+  const Lanes<W> b = gather_lanes<W>(seen_base, negated), m = gather_lanes<W>(seen_sign, negated);
+  sx = b + m * gather_lanes<W>(a.shear_x, q);
+  sy = b + m * gather_lanes<W>(a.shear_y, q);
+  sz = b + m * gather_lanes<W>(a.shear_z, q);
+}
+
 // W entries at a time (W = 4 with AVX2, 8 with AVX-512), the rest four at a time and one by one.
 template <int W, bool Friction, bool Rolling, bool WithPartner, bool Hertz = false>
 inline void entry_forces_lanes(const PartnerView* __restrict view,
@@ -98,9 +124,7 @@ inline void entry_forces_lanes(const PartnerView* __restrict view,
     for (int l = 0; l < W; ++l) vi[l] = &view[owner[e[l]]], vj[l] = &view[partner[e[l]]];
     const PairSide<Lane> pi = load_sides<W>(vi), pj = load_sides<W>(vj);
     Lane sx = {}, sy = {}, sz = {};
-    if constexpr (Friction)
-      sx = gather_lanes<W>(a.shear_x, e), sy = gather_lanes<W>(a.shear_y, e),
-      sz = gather_lanes<W>(a.shear_z, e);
+    if constexpr (Friction) gather_springs<W>(a, owner, partner, e, sx, sy, sz);
     const PairResult<Lane> r = pair_force<Friction, Rolling, Hertz>(
         pi, pj, pair_damping(pi.contact_mass, pj.contact_mass, c), sx, sy, sz, c);
     store_lanes(a.fx + k, r.fx), store_lanes(a.fy + k, r.fy), store_lanes(a.fz + k, r.fz);

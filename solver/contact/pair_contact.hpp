@@ -41,6 +41,8 @@ struct PairBlockScratch {
   std::vector<std::uint32_t> entry;         // entries computed: see compute_touching_entries
   std::vector<std::uint32_t> all_touching;  // every touching entry, in list order (canonical)
   std::vector<std::uint32_t> touches;       // per entry of the block: 1 if it touches
+  // per entry of the block: 1 if its pair's spring is released here; those entries
+  std::vector<std::uint32_t> apart, released;
   // ... and is computed first: a pair inside the block (later_partner: any later partner) / the
   // others this side computes (once_in_block)
   std::vector<std::uint32_t> in_block, crossing;
@@ -62,10 +64,10 @@ struct PairBlockScratch {
   std::vector<std::uint8_t> law_of_entry;
   std::vector<std::uint32_t> by_law;
   std::size_t allocated_bytes() const {
-    return screendem::allocated_bytes(owner, entry, all_touching, touches, in_block, crossing, slot,
-                                      fx, fy, fz, tx, ty, tz, ex, ey, ez, excess, sx, sy, sz,
-                                      partner_tx, partner_ty, partner_tz, rare, rare_entry, edges,
-                                      law_of_entry, by_law);
+    return screendem::allocated_bytes(owner, entry, all_touching, touches, apart, released,
+                                      in_block, crossing, slot, fx, fy, fz, tx, ty, tz, ex, ey, ez,
+                                      excess, sx, sy, sz, partner_tx, partner_ty, partner_tz, rare,
+                                      rare_entry, edges, law_of_entry, by_law);
   }
   void reserve(std::size_t n) {
     if (entry.size() >= n + 16) return;
@@ -73,7 +75,8 @@ struct PairBlockScratch {
     entry.resize(n + 16);
     all_touching.resize(n + 16);
     owner.resize(n + 16);  // owners_of_rows writes past the last
-    for (auto* v : {&touches, &in_block, &crossing, &slot, &rare}) v->resize(n);
+    released.resize(n + 16);
+    for (auto* v : {&touches, &apart, &in_block, &crossing, &slot, &rare}) v->resize(n);
     rare_entry.resize(n + 16);
     law_of_entry.resize(n);
     by_law.resize(n);
@@ -82,18 +85,30 @@ struct PairBlockScratch {
                     &partner_tx, &partner_ty, &partner_tz})
       v->resize(n);
   }
-  // pass 2's arrays: the springs of the list's entries from `begin` on (none without friction),
-  // the results here
+  // pass 2's arrays: the pairs of the list's entries from `begin` on and their springs (none
+  // without friction), the results here
   EntryForceArrays arrays(const NeighbourList& list, std::uint32_t begin) {
-    const bool springs = !list.shear_x.empty();
-    const double* sx0 = springs ? list.shear_x.data() + begin : nullptr;
-    const double* sy0 = springs ? list.shear_y.data() + begin : nullptr;
-    const double* sz0 = springs ? list.shear_z.data() + begin : nullptr;
-    return {
-        sx0,       sy0,       sz0,       fx.data(),         fy.data(),         fz.data(),
-        tx.data(), ty.data(), tz.data(), partner_tx.data(), partner_ty.data(), partner_tz.data(),
-        ex.data(), ey.data(), ez.data(), excess.data(),     sx.data(),         sy.data(),
-        sz.data()};
+    const std::uint32_t* pair = list.keeps_springs() ? list.pair.data() + begin : nullptr;
+    return {pair,
+            list.shear_x.data(),
+            list.shear_y.data(),
+            list.shear_z.data(),
+            fx.data(),
+            fy.data(),
+            fz.data(),
+            tx.data(),
+            ty.data(),
+            tz.data(),
+            partner_tx.data(),
+            partner_ty.data(),
+            partner_tz.data(),
+            ex.data(),
+            ey.data(),
+            ez.data(),
+            excess.data(),
+            sx.data(),
+            sy.data(),
+            sz.data()};
   }
 };
 
@@ -162,6 +177,32 @@ inline void entry_forces_by_law(const PartnerView* view, const std::uint32_t* ow
   }
 }
 
+// Releases the springs (sets them to +0) of the block's pairs that do not touch (touches[k] = 0;
+// owner, partner, pair: the block's), each from the side that numbers it (sets_pair: a partner
+// stored later, or a ghost, stored before the first owned particle), whose pairs follow each other
+// in the list's spring arrays; every pair has that side, which is tested every step. The entries to
+// release are compacted first: about half the entries of a resting bed do not touch, in no
+// predictable pattern (a branch per entry made the bed a third slower).
+inline void release_springs(const std::uint32_t* __restrict touches,
+                            const std::uint32_t* __restrict owner,
+                            const std::uint32_t* __restrict partner, std::uint32_t first_owned,
+                            const std::uint32_t* __restrict pair, std::uint32_t count,
+                            NeighbourList& list, PairBlockScratch& o) {
+  std::uint32_t* __restrict apart = o.apart.data();
+#pragma omp simd
+  for (std::uint32_t k = 0; k < count; ++k)
+    apart[k] = (touches[k] ^ 1u) &
+               static_cast<std::uint32_t>((partner[k] > owner[k]) | (partner[k] < first_owned));
+  std::uint32_t* __restrict released = o.released.data();
+  const std::uint32_t n = compact_flagged(apart, count, 0, released);
+  double *__restrict sx = list.shear_x.data(), *__restrict sy = list.shear_y.data(),
+         *__restrict sz = list.shear_z.data();
+  for (std::uint32_t r = 0; r < n; ++r) {
+    const std::uint32_t q = pair[released[r]];
+    sx[q] = 0.0, sy[q] = 0.0, sz[q] = 0.0;
+  }
+}
+
 // How many entries compute_touching_entries computed: o.entry[0, in_block) are pairs inside the
 // block (with once_in_block: their partners' entries are not computed), o.entry[in_block, total)
 // the others; touching counts every touching entry (in o.all_touching, in list order: with
@@ -175,7 +216,11 @@ struct ComputedEntries {
 //    others;
 // 2. compute the selected touching entries of the whole block (entry_forces); unless the
 //    selection is every, the partner's torque too. The results are in o, in the order of o.entry
-//    (ComputedEntries).
+//    (ComputedEntries), and the springs back in the list.
+// A pair's spring is written once per step, by the side that computes it last: a pair inside the
+// block computed once, else the entry that reads it negated (its partner was stored first: in an
+// earlier block, which has read the old spring already, or a ghost). The touch test is the same
+// from both sides, so either may release a spring.
 template <bool Friction, bool Rolling, PairSelection Select, bool Hertz = false>
 inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32_t last,
                                                 const ParticleStore& p, NeighbourList& list,
@@ -187,22 +232,21 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
   o.reserve(block_entries + 1);
   owners_of_rows(list, first, last, o.owner.data());
 
-  // pass 1: the touch test over the block's entries (releasing the springs of those that do not
-  // touch), the selection from the flags, then a branch-free compaction
+  // pass 1: the touch test over the block's entries, the springs of those that do not touch
+  // released, the selection from the flags, then a branch-free compaction
   std::uint32_t* __restrict touches = o.touches.data();
   std::uint32_t* __restrict in_block = o.in_block.data();
   std::uint32_t* __restrict crossing = o.crossing.data();
   const std::uint32_t* __restrict block_owner = o.owner.data();
   const std::uint32_t* __restrict block_partner = list.partner.data() + entries_begin;
-  // the springs of the block's entries (none kept without friction)
-  double* block_sx = nullptr;
-  double* block_sy = nullptr;
-  double* block_sz = nullptr;
-  if constexpr (Friction)
-    block_sx = list.shear_x.data() + entries_begin, block_sy = list.shear_y.data() + entries_begin,
-    block_sz = list.shear_z.data() + entries_begin;
-  touch_test<Friction>(view, block_owner, block_partner, block_entries, c.box, touches, block_sx,
-                       block_sy, block_sz);
+  touch_test(view, block_owner, block_partner, block_entries, c.box, touches);
+  // the block's pairs (none kept without friction)
+  const std::uint32_t* __restrict block_pair = nullptr;
+  if constexpr (Friction) {
+    block_pair = list.pair.data() + entries_begin;
+    release_springs(touches, block_owner, block_partner, static_cast<std::uint32_t>(p.first_owned),
+                    block_pair, block_entries, list, o);
+  }
   if constexpr (Select == PairSelection::once_in_block) {
 #pragma omp simd
     for (std::uint32_t k = 0; k < block_entries; ++k) {
@@ -247,13 +291,29 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
                                                          p.material.data(), selected, inside,
                                                          touching_count, c, arrays, o);
   }
-  const std::uint32_t* __restrict touching_entry = selected;
   if constexpr (Friction) {
-    // the springs back into the list: plain stores (a vector scatter costs more on some machines)
+    // the springs back into the list, each by its writer (above): plain stores (a vector scatter
+    // costs more on some machines). First those always written, which never read negated (pairs
+    // inside the block, computed from the earlier side; with later_partner every computed entry);
+    // then the others, written where they read negated, into the discarded spring elsewhere.
+    const std::uint32_t written_by_all =
+        Select == PairSelection::later_partner ? touching_count : computed.in_block;
+    const std::uint32_t discard = list.discard();
     const double* __restrict osx = o.sx.data(), * __restrict osy = o.sy.data(), * __restrict osz = o.sz.data();
-    for (std::uint32_t k = 0; k < touching_count; ++k) {
-      const std::uint32_t e = touching_entry[k];
-      block_sx[e] = osx[k], block_sy[e] = osy[k], block_sz[e] = osz[k];
+    double *__restrict shear_x = list.shear_x.data(), *__restrict shear_y = list.shear_y.data(),
+           *__restrict shear_z = list.shear_z.data();
+    for (std::uint32_t k = 0; k < written_by_all; ++k) {
+      const std::uint32_t q = block_pair[selected[k]];
+      shear_x[q] = osx[k], shear_y[q] = osy[k], shear_z[q] = osz[k];
+    }
+    for (std::uint32_t k = written_by_all; k < touching_count; ++k) {
+      const std::uint32_t e = selected[k];
+      const std::uint32_t writes = reads_negated(block_owner[e], block_partner[e]);
+      // (GCC makes a branch of a ?: here)
+      const std::uint32_t q = discard ^ ((discard ^ block_pair[e]) & (0u - writes));
+      shear_x[q] = as_seen(osx[k], true);
+      shear_y[q] = as_seen(osy[k], true);
+      shear_z[q] = as_seen(osz[k], true);
     }
   }
   return computed;
@@ -261,11 +321,11 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
 
 // Contact sums of particles first .. last-1 against all their partners, in list order, i.e. the
 // partners' global-id order. Once = true (the time loop) computes a pair of two particles of the
-// block once and gives the partner's entry the negated result with the partner's torque (and the
-// spring, negated): bit for bit what the partner would compute, as the pair computation is
-// odd-symmetric (pair_force.hpp), so the sums do not depend on which side computed a pair. Pairs
-// that leave the block are computed by both sides. Once = false computes every entry (single
-// calls). Then 3. add each particle's results one by one in list order.
+// block once and gives the partner's entry the negated result with the partner's torque (the
+// partner reads the pair's spring negated): bit for bit what the partner would compute, as the pair
+// computation is odd-symmetric (pair_force.hpp), so the sums do not depend on which side computed a
+// pair. Pairs that leave the block are computed by both sides. Once = false computes every entry
+// (single calls). Then 3. add each particle's results one by one in list order.
 template <bool Friction, bool Rolling, bool Once = true, bool Hertz = false>
 inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const ParticleStore& p,
                                 NeighbourList& list, const PairConstants& c, PairBlockScratch& o,
@@ -300,16 +360,9 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
       mfx[k] = -ofx[k], mfy[k] = -ofy[k], mfz[k] = -ofz[k];
       mtx[k] = optx[k], mty[k] = opty[k], mtz[k] = optz[k];
     }
-    const double* __restrict osx = o.sx.data(), * __restrict osy = o.sy.data(), * __restrict osz = o.sz.data();
-    double *__restrict shear_x = list.shear_x.data(), *__restrict shear_y = list.shear_y.data(),
-           *__restrict shear_z = list.shear_z.data();
     for (std::uint32_t k = 0; k < n; ++k) {
       const std::uint32_t m = mirror[entry[k]];  // a list entry (of the block: a pair inside it)
       slot[m - entries_begin] = at + k;
-      if constexpr (Friction) {
-        // 0 - s, not -s: a released spring stays +0 on both sides
-        shear_x[m] = 0.0 - osx[k], shear_y[m] = 0.0 - osy[k], shear_z[m] = 0.0 - osz[k];
-      }
     }
   }
   for (std::uint32_t k = 0; k < computed.total; ++k) slot[entry[k]] = k;

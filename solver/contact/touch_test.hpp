@@ -1,6 +1,6 @@
 #pragma once
 // Pass 1 of the pair kernel: which list entries of a block touch (centre distance below the sum of
-// the radii), and the springs of the others released (set to +0).
+// the radii; the pair kernel releases the springs of the others).
 //
 // Implementations with the same bits: a portable loop that the compiler vectorises (it emulates
 // the gathers from the packed PartnerView with one scalar load per field and lane), and one over
@@ -10,7 +10,6 @@
 // identical.
 
 #include <array>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -39,14 +38,11 @@ inline void minimum_image(T& dx, T& dy, T& dz, const PeriodicBox& b) {
 }
 
 // The entries k < count of a block (owner[k], partner[k] index view): touches[k] = 1 if they touch,
-// else 0; with Friction, the springs (sx, sy, sz)[k] of those that do not are set to +0.
-template <bool Friction>
+// else 0.
 inline void touch_test_portable(const PartnerView* __restrict view,
                                 const std::uint32_t* __restrict owner,
                                 const std::uint32_t* __restrict partner, std::uint32_t count,
-                                const PeriodicBox& b, std::uint32_t* __restrict touches,
-                                double* __restrict sx, double* __restrict sy,
-                                double* __restrict sz) {
+                                const PeriodicBox& b, std::uint32_t* __restrict touches) {
 #pragma omp simd
   for (std::uint32_t k = 0; k < count; ++k) {
     const PartnerView& pi = view[owner[k]];
@@ -56,28 +52,16 @@ inline void touch_test_portable(const PartnerView* __restrict view,
     const double reach = pi.radius + pj.radius;
     touches[k] = dx * dx + dy * dy + dz * dz < reach * reach;
   }
-  if constexpr (Friction) {
-    // a mask, not a branch: about half the entries of a resting bed do not touch, in no
-    // predictable pattern
-#pragma omp simd
-    for (std::uint32_t k = 0; k < count; ++k) {
-      const std::uint64_t mask = 0 - static_cast<std::uint64_t>(touches[k]);
-      sx[k] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(sx[k]) & mask);
-      sy[k] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(sy[k]) & mask);
-      sz[k] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(sz[k]) & mask);
-    }
-  }
 }
 
 #if defined(__AVX2__)
 // W entries at a time (W = 4 with AVX2, 8 with AVX-512; GCC's vector operations on the lanes, see
 // lanes.hpp), the rest four at a time and one by one.
-template <int W, bool Friction>
+template <int W>
 inline void touch_test_lanes(const PartnerView* __restrict view,
                              const std::uint32_t* __restrict owner,
                              const std::uint32_t* __restrict partner, std::uint32_t count,
-                             const PeriodicBox& b, std::uint32_t* __restrict touches,
-                             double* __restrict sx, double* __restrict sy, double* __restrict sz) {
+                             const PeriodicBox& b, std::uint32_t* __restrict touches) {
   using Lane = Lanes<W>;
   typedef std::uint32_t Flags __attribute__((vector_size(4 * W)));
   std::uint32_t k = 0;
@@ -96,34 +80,23 @@ inline void touch_test_lanes(const PartnerView* __restrict view,
     const auto touching = dx * dx + dy * dy + dz * dz < column[3] * column[3];
     const Flags flags = __builtin_convertvector(touching & 1, Flags);
     std::memcpy(touches + k, &flags, sizeof flags);
-    if constexpr (Friction)
-      for (double* s : {sx, sy, sz}) {
-        const Lane v = load_lanes<Lane>(s + k);
-        const auto released = reinterpret_cast<decltype(touching)>(v) & touching;
-        store_lanes(s + k, reinterpret_cast<Lane>(released));
-      }
   }
-  // without friction the list keeps no springs (null: no offset taken)
-  if constexpr (Friction) sx += k, sy += k, sz += k;
   if constexpr (W > 4)
-    touch_test_lanes<4, Friction>(view, owner + k, partner + k, count - k, b, touches + k, sx, sy,
-                                  sz);
+    touch_test_lanes<4>(view, owner + k, partner + k, count - k, b, touches + k);
   else
-    touch_test_portable<Friction>(view, owner + k, partner + k, count - k, b, touches + k, sx, sy,
-                                  sz);
+    touch_test_portable(view, owner + k, partner + k, count - k, b, touches + k);
 }
 #endif
 
-template <bool Friction>
 inline void touch_test(const PartnerView* view, const std::uint32_t* owner,
                        const std::uint32_t* partner, std::uint32_t count, const PeriodicBox& b,
-                       std::uint32_t* touches, double* sx, double* sy, double* sz) {
+                       std::uint32_t* touches) {
 #if defined(__AVX512F__)
-  touch_test_lanes<8, Friction>(view, owner, partner, count, b, touches, sx, sy, sz);
+  touch_test_lanes<8>(view, owner, partner, count, b, touches);
 #elif defined(__AVX2__)
-  touch_test_lanes<4, Friction>(view, owner, partner, count, b, touches, sx, sy, sz);
+  touch_test_lanes<4>(view, owner, partner, count, b, touches);
 #else
-  touch_test_portable<Friction>(view, owner, partner, count, b, touches, sx, sy, sz);
+  touch_test_portable(view, owner, partner, count, b, touches);
 #endif
 }
 

@@ -14,12 +14,13 @@ void remove_from_list(NeighbourList& list, const std::vector<std::uint8_t>& keep
     kept += keep[i];
   }
   const std::size_t entries = list.entries();
-  const bool springs = list.shear_x.size() == entries;
+  const bool springs = list.keeps_springs();
   const bool bridges = list.bridged.size() == entries;
-  // as a rebuild carries a spring over: without history it comes back +0
-  const auto carry_spring = [&](std::uint32_t from, std::uint32_t to) {
-    const bool carried = holds_history(list.shear_x[from], list.shear_y[from], list.shear_z[from],
-                                       bridges ? list.bridged[from] : std::uint8_t{0});
+  // pair `from`'s spring moves to `to` (to <= from: the pairs keep their order), as a rebuild
+  // carries a spring over: without history it comes back +0
+  const auto carry_spring = [&](std::uint32_t from, std::uint32_t to, std::uint8_t bridged) {
+    const bool carried =
+        holds_history(list.shear_x[from], list.shear_y[from], list.shear_z[from], bridged);
     list.shear_x[to] = carried ? list.shear_x[from] : 0.0;
     list.shear_y[to] = carried ? list.shear_y[from] : 0.0;
     list.shear_z[to] = carried ? list.shear_z[from] : 0.0;
@@ -28,9 +29,11 @@ void remove_from_list(NeighbourList& list, const std::vector<std::uint8_t>& keep
   // unread is overwritten) and its partner takes its new index. A pair's two entries go or stay
   // together (the same two particles). The earlier of the two, once moved, leaves its new place
   // in the later one's mirror slot, which is read only when the later one moves and links both.
+  // The pairs are renumbered in the same pass: the entry that numbers a pair (sets_pair) comes
+  // first and gives the later one the new number.
   // The new ranges: offset[i + 1] is read before a new range start can overwrite it.
   constexpr std::uint32_t no_mirror = NeighbourList::no_mirror;
-  std::uint32_t out = 0, begin = list.offset[0];
+  std::uint32_t out = 0, begin = list.offset[0], pairs = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t end = list.offset[i + 1];
     if (keep[i]) list.offset[new_index[i]] = out;
@@ -38,6 +41,15 @@ void remove_from_list(NeighbourList& list, const std::vector<std::uint8_t>& keep
       const std::uint32_t j = list.partner[e];
       if (!keep[i] || !keep[j]) continue;
       const std::uint32_t m = list.mirror[e];
+      if (springs) {
+        if (j > i || m == no_mirror) {
+          carry_spring(list.pair[e], pairs, bridges ? list.bridged[e] : std::uint8_t{0});
+          if (m != no_mirror) list.pair[m] = pairs;  // the later entry has not moved yet
+          list.pair[out] = pairs++;
+        } else {
+          list.pair[out] = list.pair[e];  // numbered by the earlier entry
+        }
+      }
       if (m == no_mirror) {
         list.mirror[out] = no_mirror;
       } else if (j > i) {
@@ -47,7 +59,6 @@ void remove_from_list(NeighbourList& list, const std::vector<std::uint8_t>& keep
         list.mirror[m] = out;
       }
       list.partner[out] = new_index[j];
-      if (springs) carry_spring(e, out);
       if (bridges) list.bridged[out] = list.bridged[e];
       ++out;
     }
@@ -56,8 +67,10 @@ void remove_from_list(NeighbourList& list, const std::vector<std::uint8_t>& keep
   list.offset[kept] = out;
   list.offset.resize(kept + 1);
   for (auto* v : {&list.partner, &list.mirror}) v->resize(out);
-  if (springs)
-    for (auto* v : {&list.shear_x, &list.shear_y, &list.shear_z}) v->resize(out);
+  if (springs) {
+    list.pair.resize(out);
+    for (auto* v : {&list.shear_x, &list.shear_y, &list.shear_z}) v->resize(pairs + 1u);
+  }
   if (bridges) list.bridged.resize(out);
 }
 

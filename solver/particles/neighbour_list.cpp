@@ -219,6 +219,36 @@ void NeighbourSearch::find_pairs(const ParticleStore& p, NeighbourList& list) {
   }
 }
 
+namespace {
+
+// Where the list keeps springs: each pair's index, in the order in which its first entry comes in
+// the list (an entry that sets_pair), and room for the springs (their values are left to the
+// history's import).
+void number_pairs(NeighbourList& list, std::uint32_t first_owned) {
+  if (!list.kept.springs) {
+    for (auto* v : {&list.shear_x, &list.shear_y, &list.shear_z}) v->clear();
+    list.pair.clear();
+    return;
+  }
+  reserve_with_slack(list.pair, list.entries());
+  list.pair.resize(list.entries());
+  std::uint32_t pairs = 0;
+  const auto n = static_cast<std::uint32_t>(list.offset.size() - 1);
+  for (std::uint32_t i = first_owned; i < n; ++i)
+    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
+      if (!sets_pair(list, i, e)) continue;  // numbered from the partner's row
+      list.pair[e] = pairs;
+      if (list.mirror[e] != NeighbourList::no_mirror) list.pair[list.mirror[e]] = pairs;
+      ++pairs;
+    }
+  for (auto* v : {&list.shear_x, &list.shear_y, &list.shear_z}) {
+    reserve_with_slack(*v, pairs + std::size_t{1});
+    v->resize(pairs + std::size_t{1});  // and the discarded one
+  }
+}
+
+}  // namespace
+
 void NeighbourSearch::build(ParticleStore& p, NeighbourList& list) {
   const std::size_t n = p.size();
   const auto first_owned = static_cast<std::uint32_t>(p.first_owned);
@@ -248,11 +278,7 @@ void NeighbourSearch::build(ParticleStore& p, NeighbourList& list) {
       list.mirror[e] = f;
       list.mirror[f] = e;
     }
-  const std::size_t springs = list.kept.springs ? list.entries() : 0;
-  for (auto* v : {&list.shear_x, &list.shear_y, &list.shear_z}) {
-    reserve_with_slack(*v, springs);
-    v->resize(springs);
-  }
+  number_pairs(list, first_owned);
   reserve_with_slack(list.bridged, list.kept.bridges ? list.entries() : 0);
   list.bridged.assign(list.kept.bridges ? list.entries() : 0, 0);
 }

@@ -43,13 +43,57 @@ struct NeighbourList {
   // the partner's entry for the same pair, or no_mirror when the partner is a ghost (no list)
   HotVector<std::uint32_t> mirror;
   static constexpr std::uint32_t no_mirror = 0xffffffffu;
-  // tangential spring displacement, m (history; sized only where kept.springs)
+  // Where kept.springs: the pair's index per entry (both entries of a pair name it), and the
+  // tangential spring displacement per pair, m (history), as the pair's particle stored first
+  // sees it (reads_negated: the other side reads 0 - s). One more spring past the pairs: the pair
+  // kernel writes there what it discards (a store without a branch).
+  HotVector<std::uint32_t> pair;
   HotVector<double> shear_x, shear_y, shear_z;
   // 1 where the pair holds a liquid bridge (history; sized only where kept.bridges)
   HotVector<std::uint8_t> bridged;
 
   std::size_t entries() const { return partner.size(); }
+  std::size_t pairs() const { return shear_x.empty() ? 0 : shear_x.size() - 1; }
+  bool keeps_springs() const { return !shear_x.empty(); }
+  // where pair_kernel writes a spring it discards
+  std::uint32_t discard() const { return static_cast<std::uint32_t>(pairs()); }
 };
+
+// Whether particle i's entry with this partner reads its pair's spring negated (as 0 - s): the
+// list keeps each spring as the particle stored first sees it (for a pair with a ghost, which is
+// stored before the owned particles, the ghost).
+inline bool reads_negated(std::uint32_t i, std::uint32_t partner) {
+  return partner < i;
+}
+// A spring component as a side sees it: s, or 0 - s where it reads_negated (not -s: a released
+// spring, +0, stays +0 on both sides). Without a branch: b + m s with (b, m) = (-0, 1) gives s
+// exactly and (+0, -1) gives 0 - s (the pair kernel's lanes use the same two tables).
+inline constexpr double seen_base[2] = {-0.0, 0.0}, seen_sign[2] = {1.0, -1.0};
+inline double as_seen(double s, bool negated) {
+  return seen_base[negated] + seen_sign[negated] * s;
+}
+// Whether entry e of particle i is the one that sets its pair's spring when a history is imported
+// or carried over (each pair once): the side stored first, or the only side (a ghost's partner).
+inline bool sets_pair(const NeighbourList& list, std::uint32_t i, std::uint32_t e) {
+  return list.partner[e] > i || list.mirror[e] == NeighbourList::no_mirror;
+}
+// The spring that entry e of particle i sees (the list keeps springs).
+inline std::array<double, 3> spring_of(const NeighbourList& list, std::uint32_t i,
+                                       std::uint32_t e) {
+  const std::uint32_t k = list.pair[e];
+  const bool negated = reads_negated(i, list.partner[e]);
+  return {as_seen(list.shear_x[k], negated), as_seen(list.shear_y[k], negated),
+          as_seen(list.shear_z[k], negated)};
+}
+// Sets the pair's spring to s as entry e of particle i sees it.
+inline void set_spring(NeighbourList& list, std::uint32_t i, std::uint32_t e,
+                       const std::array<double, 3>& s) {
+  const std::uint32_t k = list.pair[e];
+  const bool negated = reads_negated(i, list.partner[e]);
+  list.shear_x[k] = as_seen(s[0], negated);  // the same rule both ways
+  list.shear_y[k] = as_seen(s[1], negated);
+  list.shear_z[k] = as_seen(s[2], negated);
+}
 
 // The owner of each entry of rows first .. last-1, from the rows' ranges: out[e - offset[first]]
 // is the storage index of the particle entry e belongs to.

@@ -18,11 +18,11 @@ struct Results {
     for (auto& a : v) a.assign(n, 7.0);
   }
   EntryForceArrays arrays(const NeighbourList& list) {
-    return {list.shear_x.data(), list.shear_y.data(), list.shear_z.data(), v[0].data(),
-            v[1].data(),         v[2].data(),         v[3].data(),         v[4].data(),
-            v[5].data(),         v[6].data(),         v[7].data(),         v[8].data(),
-            v[9].data(),         v[10].data(),        v[11].data(),        v[12].data(),
-            v[13].data(),        v[14].data(),        v[15].data()};
+    return {list.pair.data(), list.shear_x.data(), list.shear_y.data(), list.shear_z.data(),
+            v[0].data(),      v[1].data(),         v[2].data(),         v[3].data(),
+            v[4].data(),      v[5].data(),         v[6].data(),         v[7].data(),
+            v[8].data(),      v[9].data(),         v[10].data(),        v[11].data(),
+            v[12].data(),     v[13].data(),        v[14].data(),        v[15].data()};
   }
 };
 

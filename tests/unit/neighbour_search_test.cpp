@@ -45,6 +45,27 @@ PairSet brute_force(const ParticleStore& p, const CellBox& box, double skin) {
   return pairs;
 }
 
+// Each pair has one spring, numbered in the order of the entries that set it (the first side's),
+// and both of its entries name it.
+void expect_pairs_numbered(const NeighbourList& list) {
+  std::uint32_t next = 0;
+  for (std::uint32_t i = 0; i + 1 < list.offset.size(); ++i)
+    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
+      const std::uint32_t m = list.mirror[e];
+      if (sets_pair(list, i, e)) {
+        ASSERT_EQ(list.pair[e], next++) << "entry " << e;
+      } else {
+        ASSERT_LT(list.pair[e], next) << "entry " << e;
+      }
+      if (m != NeighbourList::no_mirror) {
+        ASSERT_EQ(list.pair[m], list.pair[e]) << "entry " << e;
+      }
+    }
+  EXPECT_EQ(next, list.pairs());
+  EXPECT_EQ(list.shear_x.size(), list.pairs() + 1);  // and the discarded one
+  EXPECT_EQ(list.pair.size(), list.entries());
+}
+
 void expect_same_as_brute_force(ParticleStore p, const CellBox& box, double skin) {
   double r_max = 0.0;
   for (double r : p.radius) r_max = std::max(r_max, r);
@@ -72,6 +93,8 @@ void expect_same_as_brute_force(ParticleStore p, const CellBox& box, double skin
   }
   EXPECT_EQ(found, expected);
   EXPECT_GT(expected.size(), 0u);
+  expect_pairs_numbered(list);
+  EXPECT_EQ(2 * list.pairs(), list.entries());  // one rank: every pair has two entries
 }
 
 TEST(NeighbourSearch, PolydisperseBoxMatchesBruteForce) {
@@ -124,7 +147,7 @@ void expect_springs_encoded(const ParticleStore& p, const NeighbourList& list) {
   std::size_t checked = 0;
   for (std::uint32_t i = 0; i < p.size(); ++i)
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e, ++checked)
-      ASSERT_EQ(list.shear_x[e], encoded_spring(p.id[i], p.id[list.partner[e]]));
+      ASSERT_EQ(spring_of(list, i, e)[0], encoded_spring(p.id[i], p.id[list.partner[e]]));
   EXPECT_GT(checked, 100u);
 }
 
@@ -136,11 +159,9 @@ void expect_history_survives_reorder(bool only_one_side) {
   search.rebuild(p, list);
   for (std::uint32_t i = 0; i < p.size(); ++i)
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
-      // with canonical_order = false only the side that computes the pair holds its spring; the
-      // other side's is stale and must not be exported
-      list.shear_x[e] = only_one_side && list.partner[e] < i
-                            ? 12345.0
-                            : encoded_spring(p.id[i], p.id[list.partner[e]]);
+      if (sets_pair(list, i, e))
+        set_spring(list, i, e, {encoded_spring(p.id[i], p.id[list.partner[e]]), 0.0, 0.0});
+  // with canonical_order = false the side that computes the pair exports both orientations
   ContactHistory history;
   export_history(p, list, history,
                  only_one_side ? SpringHolders::later_partner : SpringHolders::every_entry);
@@ -167,9 +188,10 @@ TEST(NeighbourSearch, HistoryExportedByIndexFollowsRemovalsAndReorders) {
   NeighbourSearch search(box, 0.0005, 0.0012);
   NeighbourList list;
   search.rebuild(p, list);
-  const std::vector<std::uint32_t> owner = owners_of_entries(list);
-  for (std::uint32_t e = 0; e < list.entries(); ++e)
-    list.shear_x[e] = encoded_spring(p.id[owner[e]], p.id[list.partner[e]]);
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
+      if (sets_pair(list, i, e))
+        set_spring(list, i, e, {encoded_spring(p.id[i], p.id[list.partner[e]]), 0.0, 0.0});
   ContactHistoryByIndex history;
   ContactHistory sorted;
   export_history_by_index(p, list, history);
@@ -198,7 +220,8 @@ TEST(NeighbourSearch, KeepsOnlyTheHistoryTheLawsAskFor) {
   NeighbourSearch search(box, 0.0005, 0.0012);
   NeighbourList list;
   search.rebuild(p, list);  // by default a list keeps springs and no bridges
-  EXPECT_EQ(list.shear_x.size(), list.entries());
+  EXPECT_EQ(list.pair.size(), list.entries());
+  EXPECT_EQ(list.shear_x.size(), list.entries() / 2 + 1);  // each pair's and the discarded one
   EXPECT_TRUE(list.bridged.empty());
 
   // frictionless liquid bridges: no springs at all, and the bridges survive a reordering rebuild
@@ -206,6 +229,7 @@ TEST(NeighbourSearch, KeepsOnlyTheHistoryTheLawsAskFor) {
   search.rebuild(p, list);
   ASSERT_GT(list.entries(), 100u);
   EXPECT_TRUE(list.shear_x.empty() && list.shear_y.empty() && list.shear_z.empty());
+  EXPECT_TRUE(list.pair.empty());
   ASSERT_EQ(list.bridged.size(), list.entries());
   const std::vector<std::uint32_t> owner = owners_of_entries(list);
   for (std::uint32_t e = 0; e < list.entries(); ++e)
@@ -246,12 +270,14 @@ void expect_removal_in_place_as_a_rebuild(KeepOf keep_of) {
   search.rebuild(p, list);
   const std::vector<std::uint32_t> owner_before = owners_of_entries(list);
   for (std::uint32_t e = 0; e < list.entries(); ++e) {
-    const GlobalId a = p.id[owner_before[e]], b = p.id[list.partner[e]];
-    list.shear_x[e] = encoded_spring(a, b);
-    list.shear_y[e] = (a + b) % 5 == 0 ? -0.0 : 1.0;  // a spring all zero but for its sign
-    list.shear_z[e] = (a + b) % 5 == 0 ? -0.0 : -encoded_spring(a, b);
-    if ((a + b) % 5 == 0) list.shear_x[e] = -0.0;
+    const std::uint32_t i = owner_before[e];
+    const GlobalId a = p.id[i], b = p.id[list.partner[e]];
     list.bridged[e] = (a + b) % 3 == 0;
+    if (!sets_pair(list, i, e)) continue;
+    if ((a + b) % 5 == 0)
+      set_spring(list, i, e, {-0.0, -0.0, -0.0});  // a spring all zero but for its sign
+    else
+      set_spring(list, i, e, {encoded_spring(a, b), 1.0, -encoded_spring(a, b)});
   }
   std::vector<std::uint8_t> keep(p.size());
   for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = keep_of(i);
@@ -274,15 +300,17 @@ void expect_removal_in_place_as_a_rebuild(KeepOf keep_of) {
       ASSERT_EQ(list.partner[list.mirror[e]], i);
       EXPECT_EQ(p.view[j].contact_mass, p.mass[j]);  // moved with its particle
       EXPECT_EQ(list.bridged[e], (a + b) % 3 == 0 ? 1 : 0);
+      const std::array<double, 3> s = spring_of(list, i, e);
       if ((a + b) % 5 == 0 && (a + b) % 3 != 0) {
         // what a rebuild carries over: a zero spring without a bridge comes back +0
-        EXPECT_FALSE(std::signbit(list.shear_x[e]) || std::signbit(list.shear_y[e]) ||
-                     std::signbit(list.shear_z[e]));
+        EXPECT_FALSE(std::signbit(s[0]) || std::signbit(s[1]) || std::signbit(s[2]));
+        EXPECT_FALSE(std::signbit(list.shear_x[list.pair[e]]));  // as stored, too
       } else if ((a + b) % 5 != 0) {
-        EXPECT_EQ(list.shear_x[e], encoded_spring(a, b));
-        EXPECT_EQ(list.shear_z[e], -encoded_spring(a, b));
+        EXPECT_EQ(s[0], encoded_spring(a, b));
+        EXPECT_EQ(s[2], -encoded_spring(a, b));
       }
     }
+  expect_pairs_numbered(list);
   EXPECT_EQ(found, brute_force(p, box, 0.0005));
   EXPECT_GT(found.size(), 200u);
 }

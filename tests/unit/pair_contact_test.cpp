@@ -27,6 +27,9 @@ struct Pair {
     p.mass = {2.0, 2.0};
     list.offset = {0, 1, 2};
     list.partner = {1, 0};
+    list.mirror = {1, 0};
+    list.pair = {0, 0};
+    // the pair's spring as particle 0 sees it, and the one the kernel discards
     list.shear_x = list.shear_y = list.shear_z = {0.0, 0.0};
     constants.law = ContactLaw{kn, 1.0, kt, mu, 0.0};
     constants.damping_per_sqrt_mass = damping;
@@ -45,6 +48,13 @@ struct Pair {
       pair_contacts<true, false>(i, p, list, constants, s);
     else
       pair_contacts<false, false>(i, p, list, constants, s);
+    return s;
+  }
+  // One step of both sides, one call each (particle 1's, whose entry reads the spring negated,
+  // writes it): particle 0's sums.
+  ContactSum step(bool friction) {
+    const ContactSum s = on(0, friction);
+    on(1, friction);
     return s;
   }
 };
@@ -106,8 +116,8 @@ TEST(PairContact, SeparatedPairContributesExactlyNothing) {
   pair.place(0, 0.0, 0.0, 0.0, 0.002);
   pair.place(1, 0.0041, 0.0, 0.0, 0.002);
   pair.p.view[0].vy = 1.0;
-  pair.list.shear_y = {1e-5, -1e-5};
-  const ContactSum s = pair.on(0, true);
+  pair.list.shear_y = {1e-5, 0.0};
+  const ContactSum s = pair.step(true);
   EXPECT_EQ(s.fx, 0.0);
   EXPECT_EQ(s.fy, 0.0);
   EXPECT_EQ(s.tz, 0.0);
@@ -120,7 +130,7 @@ TEST(PairContact, TangentialSpringStuckAndSliding) {
   pair.place(0, 0.0, 0.0, 0.0, 0.002);
   pair.place(1, 0.0039, 0.0, 0.0, 0.002);
   pair.p.view[0].vy = 0.1;  // sliding along +y, no spin
-  ContactSum s = pair.on(0, true);
+  ContactSum s = pair.step(true);
   // stuck (the staggered spring, linear_spring_dashpot.hpp): from a history of 0 the spring now is
   // xi = v_t dt/2, F_t = -k_t xi, and the history half a step ahead xi + v_t dt/2 = v_t dt;
   // torque on i = (-a_i n) x F_t, a_i = r - delta/2
@@ -130,12 +140,12 @@ TEST(PairContact, TangentialSpringStuckAndSliding) {
   // n = -x, F_t = f y: (-a n) x F_t = (a x) x (f y) = a f z
   EXPECT_NEAR(s.tz, a * (-kt * 0.05 * dt), 1e-18);
   // the next step: the spring of the step before plus the mean v_t dt
-  s = pair.on(0, true);
+  s = pair.step(true);
   EXPECT_NEAR(s.fy, -kt * 0.15 * dt, 1e-15);
   EXPECT_NEAR(pair.list.shear_y[0], 0.2 * dt, 1e-18);
   // sliding: a spring beyond mu |F_n| is cut back to it, the history half a step on from there
   pair.list.shear_y[0] = 1.0;
-  s = pair.on(0, true);
+  s = pair.step(true);
   EXPECT_NEAR(std::fabs(s.fy), 0.5 * kn * 1e-4, 1e-12);
   EXPECT_NEAR(pair.list.shear_y[0], 0.5 * kn * 1e-4 / kt + 0.05 * dt, 1e-12);
 }
@@ -143,6 +153,7 @@ TEST(PairContact, TangentialSpringStuckAndSliding) {
 TEST(PairContact, BothSidesComputeExactlyOppositeForces) {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
+  PairBlockScratch scratch;
   for (int trial = 0; trial < 1000; ++trial) {
     Pair pair(1e5, 0.3e5, 0.4, 1.7);
     pair.place(0, 1e-3 * u(rng), 1e-3 * u(rng), 1e-3 * u(rng), 0.002 + 0.001 * u(rng));
@@ -155,15 +166,24 @@ TEST(PairContact, BothSidesComputeExactlyOppositeForces) {
                    &PartnerView::wy, &PartnerView::wz})
       pair.p.view[0].*a = u(rng), pair.p.view[1].*a = 10 * u(rng);
     const double sx = 1e-5 * u(rng), sy = 1e-5 * u(rng), sz = 1e-5 * u(rng);
-    pair.list.shear_x = {sx, -sx};
-    pair.list.shear_y = {sy, -sy};
-    pair.list.shear_z = {sz, -sz};
+    pair.list.shear_x = {sx, 0.0};
+    pair.list.shear_y = {sy, 0.0};
+    pair.list.shear_z = {sz, 0.0};
+    // the pair computed once, from particle 0's side (its spring as 0 computes it) ...
+    pair.p.refresh_view_geometry(0);
+    pair.p.refresh_view_geometry(1);
+    Pair once = pair;
+    ContactSum both[2];
+    pair_contacts_block<true, false>(0, 2, once.p, once.list, once.constants, scratch, both);
+    // ... and from each side (particle 1 writes the spring, as it computes it, negated)
     const ContactSum a = pair.on(0, true), b = pair.on(1, true);
     ASSERT_EQ(a.fx, -b.fx);
     ASSERT_EQ(a.fy, -b.fy);
     ASSERT_EQ(a.fz, -b.fz);
-    ASSERT_EQ(pair.list.shear_x[0], -pair.list.shear_x[1]);
-    ASSERT_EQ(pair.list.shear_z[0], -pair.list.shear_z[1]);
+    ASSERT_EQ(both[0].fx, a.fx);
+    ASSERT_EQ(both[1].fx, b.fx);
+    ASSERT_EQ(once.list.shear_x[0], pair.list.shear_x[0]);
+    ASSERT_EQ(once.list.shear_z[0], pair.list.shear_z[0]);
   }
 }
 

@@ -52,10 +52,10 @@ void expect_once_equals_both_sides(std::uint32_t block) {
     ASSERT_EQ(a[i].runaway, b[i].runaway) << "particle " << i;
     touching += a[i].fx != 0.0;
   }
-  for (std::size_t e = 0; e < every.list.entries(); ++e) {
-    ASSERT_EQ(every.list.shear_x[e], once.list.shear_x[e]) << "entry " << e;
-    ASSERT_EQ(every.list.shear_y[e], once.list.shear_y[e]);
-    ASSERT_EQ(every.list.shear_z[e], once.list.shear_z[e]);
+  for (std::size_t q = 0; q < every.list.pairs(); ++q) {
+    ASSERT_EQ(every.list.shear_x[q], once.list.shear_x[q]) << "pair " << q;
+    ASSERT_EQ(every.list.shear_y[q], once.list.shear_y[q]);
+    ASSERT_EQ(every.list.shear_z[q], once.list.shear_z[q]);
   }
   EXPECT_GT(touching, a.size() / 2);  // the packing is dense: the test sees contacts
 }
@@ -72,7 +72,7 @@ TEST(PairOnce, EdgeSumsAndRunawaysAreThoseOfAPlainLoopOverEveryEntry) {
     double ex = 0.0, ey = 0.0, ez = 0.0;
     bool runaway = false;
     for (std::uint32_t e = before.list.offset[i]; e < before.list.offset[i + 1]; ++e) {
-      double sx = before.list.shear_x[e], sy = before.list.shear_y[e], sz = before.list.shear_z[e];
+      auto [sx, sy, sz] = spring_of(before.list, i, e);
       const PairResult<double> r =
           pair_force<true, false>(before.p.view[i], before.p.view[before.list.partner[e]],
                                   damping_of(before, i, before.list.partner[e], before.constants),
@@ -122,15 +122,16 @@ TEST(PairOnce, SeveralLawsGiveEachEntryItsPairsLaw) {
       const std::uint8_t law = laws.index(before.p.material[i], before.p.material[j]);
       c.law = laws.laws[law];
       c.damping_per_sqrt_mass = damping_per_sqrt_mass(c.law);
-      double sx = before.list.shear_x[e], sy = before.list.shear_y[e], sz = before.list.shear_z[e];
+      auto [sx, sy, sz] = spring_of(before.list, i, e);
       const PairResult<double> r = pair_force<true, true>(
           before.p.view[i], before.p.view[j], damping_of(before, i, j, c), sx, sy, sz, c);
       if (r.fx == 0.0 && r.fy == 0.0 && r.fz == 0.0) continue;  // not touching
       ++by_law[law];
       fx += r.fx, fy += r.fy, fz += r.fz, tx += r.tx, ty += r.ty, tz += r.tz;
-      ASSERT_EQ(sx, k.list.shear_x[e]) << "entry " << e;
-      ASSERT_EQ(sy, k.list.shear_y[e]);
-      ASSERT_EQ(sz, k.list.shear_z[e]);
+      const std::array<double, 3> kernel = spring_of(k.list, i, e);
+      ASSERT_EQ(sx, kernel[0]) << "entry " << e;
+      ASSERT_EQ(sy, kernel[1]);
+      ASSERT_EQ(sz, kernel[2]);
     }
     for (const auto& [mine, kernel] :
          {std::pair{fx, sums[i].fx}, std::pair{fy, sums[i].fy}, std::pair{fz, sums[i].fz},

@@ -37,11 +37,9 @@ inline Packing random_packing(std::size_t n, std::uint64_t seed) {
   search.rebuild(k.p, k.list);
   for (std::uint32_t i = 0; i < k.p.size(); ++i)
     for (std::uint32_t e = k.list.offset[i]; e < k.list.offset[i + 1]; ++e) {
-      const std::uint32_t j = k.list.partner[e], m = k.list.mirror[e];
-      if (j < i) continue;
-      k.list.shear_x[e] = 1e-5 * (u(rng) - 0.5), k.list.shear_x[m] = -k.list.shear_x[e];
-      k.list.shear_y[e] = 1e-5 * (u(rng) - 0.5), k.list.shear_y[m] = -k.list.shear_y[e];
-      k.list.shear_z[e] = 1e-5 * (u(rng) - 0.5), k.list.shear_z[m] = -k.list.shear_z[e];
+      if (!sets_pair(k.list, i, e)) continue;  // each pair once (the other side reads -s)
+      const double sx = 1e-5 * (u(rng) - 0.5), sy = 1e-5 * (u(rng) - 0.5);
+      set_spring(k.list, i, e, {sx, sy, 1e-5 * (u(rng) - 0.5)});
     }
   k.constants.law = ContactLaw{1e4, 0.5, 2.0 / 7.0 * 1e4, 0.5, 0.05};
   k.constants.damping_per_sqrt_mass = 0.3;
