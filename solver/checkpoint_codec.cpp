@@ -52,7 +52,7 @@ void Simulation::restore(const CheckpointState& s) {
   // every particle, then this rank's slab, cut by the checkpoint's own particles
   ParticleStore all;
   all.walls = particles_.walls = walls_.size();
-  all.deck_slots = particles_.deck_slots;
+  all.set_deck_slots(particles_.deck_slots());
   if (s.particles.size() != s.particle_count * all.packed_size())
     throw std::invalid_argument(fmt::format(
         "the checkpoint holds {} bytes for {} particles, this scene stores {} per particle",

@@ -133,7 +133,7 @@ void Simulation::set_up_screen(double skin, double max_radius) {
       slots = std::max(slots, DeckConstants::slots_for(lower, max_radius));
   }
   deck_ = DeckConstants::of(s, slots);
-  particles_.deck_slots = deck_.slots;
+  particles_.set_deck_slots(deck_.slots);
   sink_depth_ = s.largest_depth() + max_radius;
   ScreenLayout layout;
   if (scene_.feed)
@@ -174,7 +174,7 @@ void Simulation::sample_screen() {
 ParticleStore Simulation::gather_particles() const {
   ParticleStore all;
   all.walls = particles_.walls;
-  all.deck_slots = particles_.deck_slots;
+  all.set_deck_slots(particles_.deck_slots());
   if (!decomposition_) {
     all = particles_;
     return all;

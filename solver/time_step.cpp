@@ -117,7 +117,7 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
         for (std::uint32_t k = 0; k < n; ++k) {
           std::uint32_t used = 0;  // the deck slots that hold a contact of this step
           contacts_with(deck_, framed, k, 0, used);
-          release_unused_deck_slots<V::friction>(first + k, deck_.slots, p, used);
+          release_unused_deck_slots<V::friction>(first + k, p, used);
         }
       };
       if (!lower_decks_.empty()) {
@@ -173,7 +173,7 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
         // the deck above, from below
         for (std::uint32_t q = 0; q < lower_count; ++q) with_deck(level[lower[q]] - 1, lower[q]);
         for (std::uint32_t k = 0; k < n; ++k)
-          release_unused_deck_slots<V::friction>(first + k, deck_.slots, p, used[k]);
+          release_unused_deck_slots<V::friction>(first + k, p, used[k]);
       } else if (deck_.framed) {
         one_deck(std::true_type{});
       } else {

@@ -5,8 +5,10 @@
 // wall law of wall_contact.hpp against a body moving rigidly with the deck. On a banana deck the
 // lookup runs in the frame of the one panel the centre belongs to (geometry/deck_path.hpp).
 //
-// A wire contact's tangential spring lives in one of the particle's deck slots, keyed by the wire
-// (3 * index + kind, plus k key_stride on panel k), so it follows the contact from step to step.
+// A wire contact's tangential spring lives in one of the slots of the particle's block of deck
+// springs (particles/deck_spring_pool.hpp: taken at its first contact, given back after its last),
+// keyed by the wire (3 * index + kind, plus k key_stride on panel k), so it follows the contact
+// from step to step.
 
 #include <algorithm>
 #include <array>
@@ -272,8 +274,13 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckPos
   // a lower deck's plate lies in its first panel's plane: over that panel, out of the mesh's
   // reach is out of the plate's
   if (!near_mesh && (d.plate_framed ? below == 0 : !near_plane)) return;
-  std::int32_t* keys = Friction ? &p.deck_key[i * d.slots] : nullptr;
-  double* springs = Friction ? &p.deck_shear[3 * i * d.slots] : nullptr;
+  // the particle's springs (none before its first contact: a block is taken then)
+  std::int32_t* keys = nullptr;
+  double* springs = nullptr;
+  if constexpr (Friction) {
+    if (const std::uint32_t block = p.deck_block[i]; block != DeckSpringPool::no_block)
+      keys = p.deck_springs.keys(block), springs = p.deck_springs.springs(block);
+  }
   // the panel of a banana deck being looked at (none: the first, whose frame is the deck's), the
   // centre's height above it and that panel's top
   const PanelFrame* turned = nullptr;
@@ -308,6 +315,10 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckPos
     double scratch[3] = {0.0, 0.0, 0.0};
     double* spring = scratch;
     if constexpr (Friction) {
+      if (!keys) {  // its first contact (with this deck or the one above it, this step)
+        const std::uint32_t block = p.deck_block[i] = p.deck_springs.take();
+        keys = p.deck_springs.keys(block), springs = p.deck_springs.springs(block);
+      }
       std::uint32_t q = 0;
       while (q < d.slots && keys[q] != key) ++q;
       if (q == d.slots) {  // a new contact takes a free slot
@@ -426,20 +437,27 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckPos
   }
 }
 
-// After every deck's contacts of particle i: the springs of the contacts that ended are freed, and
-// the slots used this step are the ones it holds.
+// After every deck's contacts of particle i: the springs of the contacts that ended are freed (the
+// whole block, back to the pool, when none is left), and the slots used this step are the ones it
+// holds. Inlined: a call per particle (the pool's free list made it too big for the compiler to
+// inline by itself) cost the flat deck 3 % (perf record of bench_screen).
 template <bool Friction>
-inline void release_unused_deck_slots(std::uint32_t i, std::uint32_t slots, ParticleStore& p,
-                                      std::uint32_t used) {
+[[gnu::always_inline]] inline void release_unused_deck_slots(std::uint32_t i, ParticleStore& p,
+                                                             std::uint32_t used) {
   if constexpr (Friction) {
     std::uint32_t& held = p.deck_held[i];
     if (std::uint32_t ended = held & ~used; ended != 0) {
-      std::int32_t* keys = &p.deck_key[i * slots];
-      double* springs = &p.deck_shear[3 * i * slots];
+      std::uint32_t& block = p.deck_block[i];
+      std::int32_t* keys = p.deck_springs.keys(block);
+      double* springs = p.deck_springs.springs(block);
       for (; ended != 0; ended &= ended - 1) {
         const int q = std::countr_zero(ended);
         keys[q] = 0;
         springs[3 * q] = springs[3 * q + 1] = springs[3 * q + 2] = 0.0;
+      }
+      if (used == 0) {  // its slots all free now
+        p.deck_springs.give_back(block);
+        block = DeckSpringPool::no_block;
       }
     }
     held = used;

@@ -34,13 +34,13 @@ void for_each_array(Store& s, Fn&& fn) {
   fn(s.index_at_export);
 }
 
-// Arrays with `stride` values per particle.
+// Arrays with `stride` values per particle (the deck's only where it has slots).
 template <class Store, class Fn>
 void for_each_strided(Store& s, Fn&& fn) {
   fn(s.wall_shear, 3 * s.walls);
-  fn(s.deck_key, s.deck_slots);
-  fn(s.deck_shear, 3 * s.deck_slots);
-  fn(s.deck_held, std::size_t{s.deck_slots > 0 ? 1u : 0u});
+  const std::size_t on_deck = s.deck_slots() > 0 ? 1 : 0;
+  fn(s.deck_block, on_deck);
+  fn(s.deck_held, on_deck);
 }
 
 }  // namespace
@@ -119,6 +119,10 @@ void ParticleStore::compact(const std::vector<std::uint8_t>& keep) {
   // the particles before the first that goes stay where they are
   const auto first_gone =
       static_cast<std::size_t>(std::find(keep.begin(), keep.end(), 0) - keep.begin());
+  if (deck_slots() > 0)
+    for (std::size_t k = first_gone; k < keep.size(); ++k)
+      if (!keep[k] && deck_block[k] != DeckSpringPool::no_block)
+        deck_springs.clear_and_give_back(deck_block[k]);
   for_each_array(*this, [&keep, first_gone](auto& a) {
     std::size_t out = first_gone;
     for (std::size_t k = first_gone; k < a.size(); ++k)
@@ -143,23 +147,34 @@ void ParticleStore::pack(std::size_t i, std::vector<std::byte>& bytes) const {
     std::memcpy(bytes.data() + at, data, size);
   };
   for_each_packed_array(*this, [&](auto& a) { put(&a[i], sizeof(a[i])); });
-  for_each_strided(*this, [&](auto& a, std::size_t stride) {
-    if (stride) put(&a[i * stride], stride * sizeof(a[0]));
-  });
+  if (walls > 0) put(&wall_shear[i * 3 * walls], 3 * walls * sizeof(double));
+  if (const std::size_t slots = deck_slots(); slots > 0) {
+    const std::size_t at = bytes.size();
+    bytes.resize(at + slots * (sizeof(std::int32_t) + 3 * sizeof(double)), std::byte{0});
+    if (const std::uint32_t block = deck_block[i]; block != DeckSpringPool::no_block) {
+      std::memcpy(bytes.data() + at, deck_springs.keys(block), slots * sizeof(std::int32_t));
+      std::memcpy(bytes.data() + at + slots * sizeof(std::int32_t), deck_springs.springs(block),
+                  3 * slots * sizeof(double));
+    }
+    put(&deck_held[i], sizeof(std::uint32_t));
+  }
 }
 
 std::size_t ParticleStore::allocated_bytes() const {
   std::size_t bytes = 0;
   for_each_array(*this, [&](auto& a) { bytes += screendem::allocated_bytes(a); });
   for_each_strided(*this, [&](auto& a, std::size_t) { bytes += screendem::allocated_bytes(a); });
-  return bytes + screendem::allocated_bytes(permute_seen, permute_walk, permute_row);
+  return bytes + deck_springs.allocated_bytes() +
+         screendem::allocated_bytes(permute_seen, permute_walk, permute_row);
 }
 
 std::size_t ParticleStore::packed_size() const {
   std::size_t bytes = 0;
   for_each_packed_array(*this, [&](auto& a) { bytes += sizeof(a[0]); });
-  for_each_strided(*this, [&](auto& a, std::size_t stride) { bytes += stride * sizeof(a[0]); });
-  return bytes;
+  const std::size_t slots = deck_slots();
+  return bytes + 3 * walls * sizeof(double) +
+         (slots > 0 ? slots * (sizeof(std::int32_t) + 3 * sizeof(double)) + sizeof(std::uint32_t)
+                    : 0);
 }
 
 const std::byte* ParticleStore::unpack(const std::byte* bytes) {
@@ -169,11 +184,20 @@ const std::byte* ParticleStore::unpack(const std::byte* bytes) {
     std::memcpy(&a[k], bytes, sizeof(a[k]));
     bytes += sizeof(a[k]);
   });
-  for_each_strided(*this, [&](auto& a, std::size_t stride) {
-    if (!stride) return;
-    std::memcpy(&a[k * stride], bytes, stride * sizeof(a[0]));
-    bytes += stride * sizeof(a[0]);
-  });
+  if (walls > 0) std::memcpy(&wall_shear[k * 3 * walls], bytes, 3 * walls * sizeof(double));
+  bytes += 3 * walls * sizeof(double);
+  if (const std::size_t slots = deck_slots(); slots > 0) {
+    const std::byte* keys = bytes;
+    const std::byte* springs = keys + slots * sizeof(std::int32_t);
+    bytes = springs + 3 * slots * sizeof(double);
+    std::memcpy(&deck_held[k], bytes, sizeof(std::uint32_t));
+    bytes += sizeof(std::uint32_t);
+    if (deck_held[k] != 0) {  // a particle that touches the deck (it holds a contact)
+      const std::uint32_t block = deck_block[k] = deck_springs.take();
+      std::memcpy(deck_springs.keys(block), keys, slots * sizeof(std::int32_t));
+      std::memcpy(deck_springs.springs(block), springs, 3 * slots * sizeof(double));
+    }
+  }
   return bytes;
 }
 

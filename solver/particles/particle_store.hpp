@@ -7,6 +7,7 @@
 #include <cstring>
 #include <vector>
 
+#include "solver/particles/deck_spring_pool.hpp"
 #include "solver/particles/staggered_allocator.hpp"
 
 namespace screendem {
@@ -63,13 +64,12 @@ struct ParticleStore {
   // a multi-deck screen: the deck a particle is on (0 the top one; it moves down one when its
   // centre passes through the deck it is on; time and x above are then that deck's)
   HotVector<std::uint8_t> deck_level;
-  // springs against the deck's wires: deck_slots per particle, key 0 = free (deck_contact.hpp)
-  HotVector<std::int32_t> deck_key;
-  HotVector<double> deck_shear;  // 3 per slot, m
-  // bit q: deck slot q holds a contact (its key is not 0); one per particle where deck_slots > 0,
-  // so that a particle whose slots are all free frees none without reading its keys
+  // springs against the deck's wires: the block of the pool a particle holds while it touches the
+  // deck (DeckSpringPool::no_block while not), and bit q: slot q of its block holds a contact (its
+  // key is not 0). One of each per particle where the deck has slots.
+  HotVector<std::uint32_t> deck_block;
   HotVector<std::uint32_t> deck_held;
-  std::size_t deck_slots = 0;
+  DeckSpringPool deck_springs;
 
   HotVector<PartnerView> view;  // one per particle, see PartnerView
 
@@ -90,6 +90,9 @@ struct ParticleStore {
   std::vector<std::byte> permute_row;
 
   std::size_t size() const { return id.size(); }
+  // Deck spring slots per particle (those of the deck that needs most); set on an empty store.
+  std::size_t deck_slots() const { return deck_springs.slots(); }
+  void set_deck_slots(std::size_t slots) { deck_springs = DeckSpringPool(slots); }
   // The mass particle i's contacts see: a clump member's is its clump's, a free sphere's its own.
   double mass_in_contacts(std::size_t i) const {
     return contact_mass[i] > 0.0 ? contact_mass[i] : mass[i];
@@ -113,9 +116,11 @@ struct ParticleStore {
   void resize(std::size_t n);
   // Reorders every array so that new position k holds what was at old position order[k].
   void permute(const std::vector<std::uint32_t>& order);
-  // Keeps the particles whose keep flag is set, in order.
+  // Keeps the particles whose keep flag is set, in order (the deck springs of the others go back
+  // to the pool).
   void compact(const std::vector<std::uint8_t>& keep);
-  // Appends every value of particle i to bytes (migration to another rank).
+  // Appends every value of particle i to bytes (migration to another rank), its deck springs as
+  // a full block (zeros where it holds none).
   void pack(std::size_t i, std::vector<std::byte>& bytes) const;
   // Bytes pack writes per particle.
   std::size_t packed_size() const;

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <random>
 
@@ -258,6 +259,55 @@ TEST(DeckContact, ARoundWireOfAMovingDeckPushesAlongTheLineOfCentres) {
   EXPECT_NEAR(s.fz, fn * nz, 1e-12);
 }
 
+// A sphere sliding over a round wire: its first contact takes a block of springs from the pool,
+// the next step finds its spring there, and when it leaves the wire the block goes back, all zeros,
+// for the next particle to take.
+TEST(DeckContact, ASpringBlockIsHeldFromTheFirstContactToTheLast) {
+  ScreenSpec screen;
+  screen.aperture = 0.01, screen.wire_diameter = 0.002, screen.width = 0.12;
+  screen.motion = HarmonicMotion::linear(0.001, 10.0, {std::sqrt(0.5), 0.0, std::sqrt(0.5)});
+  const double r = 0.004;
+  const std::uint32_t slots = DeckConstants::slots_for(screen, r);
+  const DeckConstants deck = DeckConstants::of(screen, slots);
+  const DeckPose at_rest = DeckPose::at(screen.motion, Rocking{}, 0.0);
+  const WallConstants law{ContactLaw{1e5, 0.5, 2e4, 0.5, 0.0}, 1e-6};
+  ParticleStore p;
+  p.set_deck_slots(slots);
+  p.resize(1);
+  p.x = {0.006}, p.y = {0.0}, p.z = {r + screen.wire_radius() - 1e-4};  // on the wire at y = 0
+  p.radius = {r};
+  p.view[0].contact_mass = 4.0;
+  p.view[0].vx = 0.05;
+  auto step = [&] {
+    ContactSum s;
+    std::uint32_t used = 0;
+    deck_contacts<true, false, false>(0, deck, at_rest, p, law, s, used);
+    release_unused_deck_slots<true>(0, p, used);
+    return s;
+  };
+  step();
+  const std::uint32_t block = p.deck_block[0];
+  ASSERT_NE(block, DeckSpringPool::no_block);
+  EXPECT_EQ(p.deck_springs.blocks_in_use(), 1u);
+  ASSERT_EQ(std::popcount(p.deck_held[0]), 1);
+  const int q = std::countr_zero(p.deck_held[0]);
+  EXPECT_EQ(p.deck_springs.keys(block)[q], 1);  // the wire along x at y = 0: 3 * 0 + 1
+  const double first = p.deck_springs.springs(block)[3 * q];
+  EXPECT_NE(first, 0.0);
+  step();  // the same contact: its spring grows in the same slot
+  EXPECT_EQ(p.deck_block[0], block);
+  EXPECT_NEAR(p.deck_springs.springs(block)[3 * q], 2.0 * first, 1e-3 * std::abs(first));
+  p.z[0] += 1e-3;  // off the wire
+  step();
+  EXPECT_EQ(p.deck_block[0], DeckSpringPool::no_block);
+  EXPECT_EQ(p.deck_held[0], 0u);
+  EXPECT_EQ(p.deck_springs.blocks_in_use(), 0u);
+  const std::uint32_t again = p.deck_springs.take();
+  EXPECT_EQ(again, block);
+  for (std::uint32_t k = 0; k < slots; ++k) EXPECT_EQ(p.deck_springs.keys(again)[k], 0);
+  for (std::uint32_t k = 0; k < 3 * slots; ++k) EXPECT_EQ(p.deck_springs.springs(again)[k], 0.0);
+}
+
 // A banana deck's joint (two 12 cm panels, ten pitches each, at 20 and 10 deg): a sphere on the
 // cross wire where they meet touches it under one key whether its centre belongs to the panel
 // before the joint or the one after, so that the contact keeps its friction spring across the
@@ -281,7 +331,7 @@ TEST(DeckContact, TheWireAtABananaJointIsOneContactFromEitherPanel) {
   for (int side = 0; side < 2; ++side) {
     const double e = switch_at + (side == 0 ? -1e-5 : 1e-5);
     ParticleStore p;
-    p.deck_slots = slots;
+    p.set_deck_slots(slots);
     p.resize(1);
     p.x = {after.origin_x - d * std::sin(half_turn) + e * std::cos(half_turn)};
     p.y = {0.5 * screen.pitch_y()};  // halfway between two wires along x: out of their reach
@@ -297,8 +347,10 @@ TEST(DeckContact, TheWireAtABananaJointIsOneContactFromEitherPanel) {
     deck_contacts<true, false, true>(0, deck, at_rest, p,
                                      WallConstants{ContactLaw{1e5, 0.5, 2e4, 0.5, 0.0}, 1e-6}, s,
                                      used, panel, height);
+    ASSERT_NE(p.deck_block[0], DeckSpringPool::no_block);
     for (std::uint32_t q = 0; q < slots; ++q)
-      if (p.deck_key[q] != 0) keys[side].push_back(p.deck_key[q]);
+      if (const std::int32_t key = p.deck_springs.keys(p.deck_block[0])[q]; key != 0)
+        keys[side].push_back(key);
     EXPECT_GT(s.fz, 0.0) << "side " << side;
   }
   EXPECT_EQ(belongs[0], 0u);  // before the switch, on the first panel

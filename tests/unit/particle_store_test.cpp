@@ -16,10 +16,15 @@ double tag(std::size_t particle, std::size_t value) {
   return static_cast<double>(particle) + 1e-3 * static_cast<double>(value + 1);
 }
 
+// Every third particle touches the deck: it holds a block of three deck springs, all in use.
+bool on_deck(std::size_t i) {
+  return i % 3 == 1;
+}
+
 ParticleStore tagged_store(std::size_t n) {
   ParticleStore p;
   p.walls = 2;
-  p.deck_slots = 3;
+  p.set_deck_slots(3);
   p.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     p.x[i] = tag(i, 0);
@@ -28,28 +33,35 @@ ParticleStore tagged_store(std::size_t n) {
     p.size_class[i] = static_cast<std::uint16_t>(i);
     p.view[i].wy = tag(i, 2);
     for (std::size_t c = 0; c < 6; ++c) p.wall_shear[6 * i + c] = tag(i, 3 + c);
+    if (!on_deck(i)) continue;
+    const std::uint32_t block = p.deck_block[i] = p.deck_springs.take();
     for (std::size_t c = 0; c < 3; ++c)
-      p.deck_key[3 * i + c] = static_cast<std::int32_t>(10 * i + c);
-    for (std::size_t c = 0; c < 9; ++c) p.deck_shear[9 * i + c] = tag(i, 9 + c);
-    p.deck_held[i] = static_cast<std::uint32_t>(i * 3);
+      p.deck_springs.keys(block)[c] = static_cast<std::int32_t>(10 * i + c + 1);
+    for (std::size_t c = 0; c < 9; ++c) p.deck_springs.springs(block)[c] = tag(i, 9 + c);
+    p.deck_held[i] = 7;
   }
   return p;
 }
 
+// Particle k of p is what particle i of tagged_store was.
+void expect_particle(const ParticleStore& p, std::size_t k, std::size_t i) {
+  ASSERT_EQ(p.x[k], tag(i, 0));
+  ASSERT_EQ(p.vz[k], tag(i, 1));
+  ASSERT_EQ(p.id[k], 100 + i);
+  ASSERT_EQ(p.size_class[k], static_cast<std::uint16_t>(i));
+  ASSERT_EQ(p.view[k].wy, tag(i, 2));
+  for (std::size_t c = 0; c < 6; ++c) ASSERT_EQ(p.wall_shear[6 * k + c], tag(i, 3 + c));
+  const std::uint32_t block = p.deck_block[k];
+  ASSERT_EQ(block != DeckSpringPool::no_block, on_deck(i)) << i;
+  ASSERT_EQ(p.deck_held[k], on_deck(i) ? 7u : 0u);
+  if (!on_deck(i)) return;
+  for (std::size_t c = 0; c < 3; ++c)
+    ASSERT_EQ(p.deck_springs.keys(block)[c], static_cast<std::int32_t>(10 * i + c + 1));
+  for (std::size_t c = 0; c < 9; ++c) ASSERT_EQ(p.deck_springs.springs(block)[c], tag(i, 9 + c));
+}
+
 void expect_permuted(const ParticleStore& p, const std::vector<std::uint32_t>& order) {
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    const std::size_t i = order[k];
-    ASSERT_EQ(p.x[k], tag(i, 0));
-    ASSERT_EQ(p.vz[k], tag(i, 1));
-    ASSERT_EQ(p.id[k], 100 + i);
-    ASSERT_EQ(p.size_class[k], static_cast<std::uint16_t>(i));
-    ASSERT_EQ(p.view[k].wy, tag(i, 2));
-    for (std::size_t c = 0; c < 6; ++c) ASSERT_EQ(p.wall_shear[6 * k + c], tag(i, 3 + c));
-    for (std::size_t c = 0; c < 3; ++c)
-      ASSERT_EQ(p.deck_key[3 * k + c], static_cast<std::int32_t>(10 * i + c));
-    for (std::size_t c = 0; c < 9; ++c) ASSERT_EQ(p.deck_shear[9 * k + c], tag(i, 9 + c));
-    ASSERT_EQ(p.deck_held[k], static_cast<std::uint32_t>(i * 3));
-  }
+  for (std::size_t k = 0; k < order.size(); ++k) expect_particle(p, k, order[k]);
 }
 
 TEST(ParticleStore, PermuteInPlaceGivesWhatAGatherGives) {
@@ -69,6 +81,38 @@ TEST(ParticleStore, PermuteInPlaceGivesWhatAGatherGives) {
   p.permute(second);
   for (std::size_t k = 0; k < n; ++k) both[k] = order[second[k]];
   expect_permuted(p, both);
+}
+
+// The deck springs travel whole with a particle to another rank (a block where it has one, and
+// only there), and a removed particle's block goes back to the pool for the next to take.
+TEST(ParticleStore, DeckSpringsFollowTheirParticleAndGoBackToThePool) {
+  const std::size_t n = 30;
+  ParticleStore p = tagged_store(n);
+  std::vector<std::byte> bytes;
+  for (std::size_t i = 0; i < n; ++i) p.pack(i, bytes);
+  ASSERT_EQ(bytes.size(), n * p.packed_size());
+  ParticleStore other;
+  other.walls = 2;
+  other.set_deck_slots(3);
+  for (const std::byte* in = bytes.data(); in < bytes.data() + bytes.size();) in = other.unpack(in);
+  ASSERT_EQ(other.size(), n);
+  for (std::size_t i = 0; i < n; ++i) expect_particle(other, i, i);
+  EXPECT_EQ(other.deck_springs.blocks_in_use(), n / 3);
+
+  // the first ten go: their blocks are free again, all zeros, and taken before any new one
+  std::vector<std::uint8_t> keep(n, 1);
+  std::fill(keep.begin(), keep.begin() + 10, 0);
+  other.compact(keep);
+  for (std::size_t k = 0; k < n - 10; ++k) expect_particle(other, k, k + 10);
+  EXPECT_EQ(other.deck_springs.blocks_in_use(), n / 3 - 3);
+  const std::size_t allocated = other.deck_springs.allocated_bytes();
+  for (int b = 0; b < 3; ++b) {
+    const std::uint32_t block = other.deck_springs.take();
+    for (std::size_t c = 0; c < 3; ++c) EXPECT_EQ(other.deck_springs.keys(block)[c], 0);
+    for (std::size_t c = 0; c < 9; ++c) EXPECT_EQ(other.deck_springs.springs(block)[c], 0.0);
+  }
+  EXPECT_EQ(other.deck_springs.allocated_bytes(), allocated);
+  EXPECT_EQ(other.deck_springs.blocks_in_use(), n / 3);
 }
 
 }  // namespace
