@@ -448,13 +448,8 @@ template <bool Friction>
     std::uint32_t& held = p.deck_held[i];
     if (std::uint32_t ended = held & ~used; ended != 0) {
       std::uint32_t& block = p.deck_block[i];
-      std::int32_t* keys = p.deck_springs.keys(block);
-      double* springs = p.deck_springs.springs(block);
-      for (; ended != 0; ended &= ended - 1) {
-        const int q = std::countr_zero(ended);
-        keys[q] = 0;
-        springs[3 * q] = springs[3 * q + 1] = springs[3 * q + 2] = 0.0;
-      }
+      for (; ended != 0; ended &= ended - 1)
+        p.deck_springs.free_slot(block, static_cast<std::size_t>(std::countr_zero(ended)));
       if (used == 0) {  // its slots all free now
         p.deck_springs.give_back(block);
         block = DeckSpringPool::no_block;

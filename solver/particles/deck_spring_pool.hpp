@@ -31,14 +31,21 @@ class DeckSpringPool {
   }
   // Puts a block whose slots are all free back in the pool.
   void give_back(std::uint32_t block) { free_.push_back(block); }
+  // Frees slot q of the block (key 0, spring zero).
+  void free_slot(std::uint32_t block, std::size_t q) {
+    keys(block)[q] = 0;
+    double* s = springs(block) + 3 * q;
+    s[0] = s[1] = s[2] = 0.0;
+  }
   // Frees every slot of the block and puts it back (a particle that leaves: its slots in use are
   // not known here).
   void clear_and_give_back(std::uint32_t block) {
-    std::int32_t* k = keys(block);
-    double* s = springs(block);
-    for (std::size_t q = 0; q < slots_; ++q) k[q] = 0, s[3 * q] = s[3 * q + 1] = s[3 * q + 2] = 0.0;
+    for (std::size_t q = 0; q < slots_; ++q) free_slot(block, q);
     give_back(block);
   }
+  // Bytes of one block's keys and springs (what a particle carries to another rank or into a
+  // checkpoint, ParticleStore::pack).
+  std::size_t block_bytes() const { return slots_ * (sizeof(std::int32_t) + 3 * sizeof(double)); }
   // The block's keys (slots of them) and springs (3 per slot, m).
   std::int32_t* keys(std::uint32_t block) { return &key_[(block - 1) * slots_]; }
   double* springs(std::uint32_t block) { return &shear_[3 * (block - 1) * slots_]; }

@@ -150,7 +150,7 @@ void ParticleStore::pack(std::size_t i, std::vector<std::byte>& bytes) const {
   if (walls > 0) put(&wall_shear[i * 3 * walls], 3 * walls * sizeof(double));
   if (const std::size_t slots = deck_slots(); slots > 0) {
     const std::size_t at = bytes.size();
-    bytes.resize(at + slots * (sizeof(std::int32_t) + 3 * sizeof(double)), std::byte{0});
+    bytes.resize(at + deck_springs.block_bytes(), std::byte{0});
     if (const std::uint32_t block = deck_block[i]; block != DeckSpringPool::no_block) {
       std::memcpy(bytes.data() + at, deck_springs.keys(block), slots * sizeof(std::int32_t));
       std::memcpy(bytes.data() + at + slots * sizeof(std::int32_t), deck_springs.springs(block),
@@ -171,10 +171,8 @@ std::size_t ParticleStore::allocated_bytes() const {
 std::size_t ParticleStore::packed_size() const {
   std::size_t bytes = 0;
   for_each_packed_array(*this, [&](auto& a) { bytes += sizeof(a[0]); });
-  const std::size_t slots = deck_slots();
   return bytes + 3 * walls * sizeof(double) +
-         (slots > 0 ? slots * (sizeof(std::int32_t) + 3 * sizeof(double)) + sizeof(std::uint32_t)
-                    : 0);
+         (deck_slots() > 0 ? deck_springs.block_bytes() + sizeof(std::uint32_t) : 0);
 }
 
 const std::byte* ParticleStore::unpack(const std::byte* bytes) {
@@ -189,7 +187,7 @@ const std::byte* ParticleStore::unpack(const std::byte* bytes) {
   if (const std::size_t slots = deck_slots(); slots > 0) {
     const std::byte* keys = bytes;
     const std::byte* springs = keys + slots * sizeof(std::int32_t);
-    bytes = springs + 3 * slots * sizeof(double);
+    bytes += deck_springs.block_bytes();
     std::memcpy(&deck_held[k], bytes, sizeof(std::uint32_t));
     bytes += sizeof(std::uint32_t);
     if (deck_held[k] != 0) {  // a particle that touches the deck (it holds a contact)
