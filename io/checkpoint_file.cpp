@@ -17,8 +17,9 @@ namespace {
 
 // 2: clumps' bodies; 3: liquid bridges; 4: the predicted velocities no longer a particle array of
 // their own (they are in the partner view, which every format stores); 5: no inverse mass nor wall
-// damping per particle (computed where they are used, from the mass, the body and the view)
-constexpr std::int64_t format_version = 5;
+// damping per particle (computed where they are used, from the mass, the body and the view); 6: no
+// contact-edge corrections (they act within the step that computes them)
+constexpr std::int64_t format_version = 6;
 
 // Each particle row of `bytes` without the byte ranges [begin, end) of `cuts` (ascending, within a
 // row): an earlier format's row made the current one's.
@@ -46,13 +47,15 @@ std::vector<std::byte> rows_without(const std::vector<std::byte>& bytes, std::ui
 // The particle rows of a checkpoint of an earlier format as the current format's. A row begins
 // with the doubles position, velocity, angular velocity (0 to 8), then in formats 2 and 3 the six
 // predicted velocities (dropped: the view later in the row has the same values); from there as
-// format 4: force, torque, edge correction, positions at the rebuild (9 to 20), radius, mass,
-// inverse mass (23, dropped), inverse inertia, wall damping (25, dropped), ...
+// format 4: force, torque (9 to 14), edge correction (15 to 17, dropped in format 6), positions at
+// the rebuild (18 to 20), radius, mass, inverse mass (23, dropped), inverse inertia, wall damping
+// (25, dropped), ...
 std::vector<std::byte> rows_of_format(std::int64_t format, std::vector<std::byte> rows,
                                       std::uint64_t particles) {
   constexpr std::size_t d = sizeof(double);
   if (format < 4) rows = rows_without(rows, particles, {{9 * d, 15 * d}});
   if (format < 5) rows = rows_without(rows, particles, {{23 * d, 24 * d}, {25 * d, 26 * d}});
+  if (format < 6) rows = rows_without(rows, particles, {{15 * d, 18 * d}});
   return rows;
 }
 

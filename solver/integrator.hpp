@@ -48,27 +48,30 @@ inline void kick_drift(ParticleStore& p, double dt, double gx, double gy, double
   }
 }
 
-// Second half: v += a dt/2 with the new forces (plus the contact-edge correction, which acts in
-// this half only).
-inline void kick(ParticleStore& p, double dt, double gx, double gy, double gz) {
+// Second half of particles first .. last-1, whose forces are final: v += a dt/2 with the new
+// forces plus the contact-edge correction (e, from particle first on), which acts in this half
+// only.
+inline void kick(ParticleStore& p, std::size_t first, std::size_t last, const double* __restrict ex,
+                 const double* __restrict ey, const double* __restrict ez, double dt, double gx,
+                 double gy, double gz) {
   const double half = 0.5 * dt;
-  const std::size_t first = p.first_owned, n = p.size();
-  double* __restrict vx = p.vx.data(), * __restrict vy = p.vy.data(), * __restrict vz = p.vz.data();
-  double* __restrict wx = p.wx.data(), * __restrict wy = p.wy.data(), * __restrict wz = p.wz.data();
-  const double* __restrict fx = p.fx.data(), * __restrict fy = p.fy.data(), * __restrict fz = p.fz.data();
-  const double* __restrict ex = p.ex.data(), * __restrict ey = p.ey.data(), * __restrict ez = p.ez.data();
-  const double* __restrict tx = p.tx.data(), * __restrict ty = p.ty.data(), * __restrict tz = p.tz.data();
-  const double* __restrict mass = p.mass.data(), * __restrict inv_inertia = p.inv_inertia.data();
-  const std::int32_t* __restrict body = p.body.data();
+  const std::size_t n = last - first;
+  const auto at = [first](auto& a) { return a.data() + first; };
+  double* __restrict vx = at(p.vx), * __restrict vy = at(p.vy), * __restrict vz = at(p.vz);
+  double* __restrict wx = at(p.wx), * __restrict wy = at(p.wy), * __restrict wz = at(p.wz);
+  const double* __restrict fx = at(p.fx), * __restrict fy = at(p.fy), * __restrict fz = at(p.fz);
+  const double* __restrict tx = at(p.tx), * __restrict ty = at(p.ty), * __restrict tz = at(p.tz);
+  const double* __restrict mass = at(p.mass), * __restrict inv_inertia = at(p.inv_inertia);
+  const std::int32_t* __restrict body = at(p.body);
 #pragma omp simd
-  for (std::size_t i = first; i < n; ++i) {
-    const double inv_mass = inverse_mass(mass[i], body[i]);
-    vx[i] += half * ((fx[i] + ex[i]) * inv_mass + gx);
-    vy[i] += half * ((fy[i] + ey[i]) * inv_mass + gy);
-    vz[i] += half * ((fz[i] + ez[i]) * inv_mass + gz);
-    wx[i] += half * tx[i] * inv_inertia[i];
-    wy[i] += half * ty[i] * inv_inertia[i];
-    wz[i] += half * tz[i] * inv_inertia[i];
+  for (std::size_t k = 0; k < n; ++k) {
+    const double inv_mass = inverse_mass(mass[k], body[k]);
+    vx[k] += half * ((fx[k] + ex[k]) * inv_mass + gx);
+    vy[k] += half * ((fy[k] + ey[k]) * inv_mass + gy);
+    vz[k] += half * ((fz[k] + ez[k]) * inv_mass + gz);
+    wx[k] += half * tx[k] * inv_inertia[k];
+    wy[k] += half * ty[k] * inv_inertia[k];
+    wz[k] += half * tz[k] * inv_inertia[k];
   }
 }
 

@@ -14,7 +14,6 @@ std::vector<ArrayBytes> Simulation::memory_use() const {
       {"particles: position, velocity, angular velocity",
        allocated_bytes(p.x, p.y, p.z, p.vx, p.vy, p.vz, p.wx, p.wy, p.wz)},
       {"particles: force, torque", allocated_bytes(p.fx, p.fy, p.fz, p.tx, p.ty, p.tz)},
-      {"particles: contact-edge corrections", allocated_bytes(p.ex, p.ey, p.ez)},
       {"particles: positions at the last rebuild", allocated_bytes(p.ref_x, p.ref_y, p.ref_z)},
       {"particles: radius, masses, inverse inertia",
        allocated_bytes(p.radius, p.mass, p.inv_inertia, p.contact_mass)},
@@ -41,6 +40,9 @@ std::vector<ArrayBytes> Simulation::memory_use() const {
                  {"history across rebuilds",
                   std::visit([](const auto& h) { return h.allocated_bytes(); }, history_)},
                  {"cell search", search_.allocated_bytes()},
+                 // one block's, or one per particle (each pair once, or clumps)
+                 {"contact-edge corrections of the step",
+                  allocated_bytes(edge_x_, edge_y_, edge_z_), !edges_per_particle_},
                  {"pair kernel work space (per block of 1024 particles)",
                   pair_scratch_.allocated_bytes(), true},
                  {"removals, ranks, clumps",

@@ -54,6 +54,7 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart, Commu
   search_ = NeighbourSearch(box, skin, max_radius, reach);
   set_up_surface_laws();
   clumps_ = scene_has_clumps(scene);
+  edges_per_particle_ = !variant_.canonical || clumps_;
   clump_reach_ = clump_reach(scene);
   if (comm_.size() > 1) {
     set_up_decomposition(cutoff);

@@ -255,9 +255,13 @@ class Simulation {
   // Agreed on every rank: the particles outside removed, the list rebuilt, or the ghosts
   // refreshed.
   void update_neighbours(DriftCheck drift, const RemovalBox& removal);
-  // Pair, wall, deck contacts (and the bodies' sums) of the current state.
+  // Pair, wall, deck contacts (and the bodies' sums) of the current state; with then_kick, each
+  // block of particles takes its second half-kick as soon as its forces are final (kick_block).
   template <class V>
-  void compute_forces(const PairConstants& pair);
+  void compute_forces(const PairConstants& pair, bool then_kick);
+  // The second half-kick of particles first .. last-1, their forces final.
+  void kick_block(std::uint32_t first, std::uint32_t last);
+  // The bodies' second half (the spheres took theirs block by block in compute_forces).
   void integrate_second_half();
   // The feed's insertions due now and the screen's samples.
   void feed_and_sample();
@@ -377,6 +381,17 @@ class Simulation {
   // of the bed's touching entries pair inside a block of 1024)
   static constexpr std::uint32_t pair_block = 1024;
   std::vector<ContactSum> block_sums_ = std::vector<ContactSum>(pair_block);
+  // The contact-edge corrections of the step's forces (contact/contact_edges.hpp), which act in the
+  // second half-kick only. A block takes that kick as soon as its forces are final, so one block's
+  // are enough, unless something reads them later: one per particle (ghosts too) when the pairs are
+  // scattered once (into both particles) or the scene has clumps (their bodies sum their
+  // members'). Not part of the state between steps.
+  HotVector<double> edge_x_, edge_y_, edge_z_;
+  bool edges_per_particle_ = false;
+  // Where particle first's correction is.
+  std::size_t edge_row(std::uint32_t first) const { return edges_per_particle_ ? first : 0; }
+  // Sizes the corrections for this step's particles.
+  void size_edges();
   std::vector<double> wall_overlap_ = std::vector<double>(pair_block);
   // a block's panel and height over each framed deck (locate_over_deck), pair_block per deck
   static constexpr std::size_t most_decks = 1 + Scene::most_lower_decks;

@@ -214,7 +214,7 @@ void Simulation::bodies_collect_forces() {
     for (std::size_t k = 0; k < b.members.size(); ++k) {  // in member id order
       const std::uint32_t i = index_of_id_[b.members[k]];
       const Eigen::Vector3d arm = r * b.offsets[k];
-      const Eigen::Vector3d f(p.fx[i], p.fy[i], p.fz[i]), e(p.ex[i], p.ey[i], p.ez[i]);
+      const Eigen::Vector3d f(p.fx[i], p.fy[i], p.fz[i]), e(edge_x_[i], edge_y_[i], edge_z_[i]);
       b.force += f;
       b.torque += arm.cross(f) + Eigen::Vector3d(p.tx[i], p.ty[i], p.tz[i]);
       b.edge_force += e;

@@ -47,7 +47,8 @@ void Simulation::advance(std::int64_t steps) {
 
 // The time step (velocity Verlet, PHYSICS.md §1) as its verbs, in the order LAMMPS's Verlet::run
 // has them: integrate the first half, decide and update the neighbours (removals, rebuild or ghost
-// refresh), compute the forces, integrate the second half, then feed and sample.
+// refresh), compute the forces (each block of spheres then takes its second half-kick while its
+// forces are in cache), integrate the bodies' second half, then feed and sample.
 template <class V>
 void Simulation::advance_variant(std::int64_t steps) {
   RemovalBox removal = removal_box();
@@ -69,7 +70,7 @@ void Simulation::advance_variant(std::int64_t steps) {
       const DriftCheck drift = integrate_first_half<V>(removal);
       update_neighbours(drift, removal);
     }
-    compute_forces<V>(pair);
+    compute_forces<V>(pair, pass > 0);
     if (pass > 0) {
       integrate_second_half();
       if constexpr (V::screen) feed_and_sample();
@@ -191,9 +192,9 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
   double* __restrict tx = p.tx.data() + first;
   double* __restrict ty = p.ty.data() + first;
   double* __restrict tz = p.tz.data() + first;
-  double* __restrict ex = p.ex.data() + first;
-  double* __restrict ey = p.ey.data() + first;
-  double* __restrict ez = p.ez.data() + first;
+  double* __restrict ex = edge_x_.data() + edge_row(first);
+  double* __restrict ey = edge_y_.data() + edge_row(first);
+  double* __restrict ez = edge_z_.data() + edge_row(first);
   bool bad = false;
   for (std::uint32_t k = 0; k < n; ++k) {
     const ContactSum& sum = sums[k];
@@ -285,11 +286,28 @@ DriftCheck Simulation::integrate_first_half(RemovalBox& removal) {
   return drift;
 }
 
+void Simulation::size_edges() {
+  const std::size_t rows = edges_per_particle_ ? particles_.size() : pair_block;
+  for (auto* e : {&edge_x_, &edge_y_, &edge_z_}) {
+    reserve_with_slack(*e, rows);
+    e->resize(rows);
+  }
+}
+
+void Simulation::kick_block(std::uint32_t first, std::uint32_t last) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t e = edge_row(first);
+  kick(particles_, first, last, edge_x_.data() + e, edge_y_.data() + e, edge_z_.data() + e, dt_,
+       gravity_.x(), gravity_.y(), gravity_.z());
+  times_.integration += seconds_since(start);
+}
+
 template <class V>
-void Simulation::compute_forces(const PairConstants& pair) {
+void Simulation::compute_forces(const PairConstants& pair, bool then_kick) {
   auto& p = particles_;
   const auto start = std::chrono::steady_clock::now();
   const double t = time();
+  size_edges();
   for (std::size_t w = 0; w < walls_.size(); ++w)
     wall_state_[w] = WallState::at(walls_[w], V::moving_walls ? t : 0.0);
   DeckPose deck;
@@ -310,6 +328,7 @@ void Simulation::compute_forces(const PairConstants& pair) {
         const auto walls_start = std::chrono::steady_clock::now();
         finish_block<V>(first, last, wall_state_, deck, block_sums_.data());
         walls += std::chrono::steady_clock::now() - walls_start;
+        if (then_kick) kick_block(first, last);
       }
     } catch (const NumericalFailure& failure) {
       if (!decomposition_) throw;
@@ -323,10 +342,10 @@ void Simulation::compute_forces(const PairConstants& pair) {
     }
   } else {
     // each pair once, scattered to both particles; then walls and deck
-    for (auto* a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz, &p.ex, &p.ey, &p.ez})
+    for (auto* a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz, &edge_x_, &edge_y_, &edge_z_})
       std::fill(a->begin(), a->end(), 0.0);
-    const ForceArrays f{p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(),
-                        p.tz.data(), p.ex.data(), p.ey.data(), p.ez.data()};
+    const ForceArrays f{p.fx.data(), p.fy.data(),    p.fz.data(),    p.tx.data(),   p.ty.data(),
+                        p.tz.data(), edge_x_.data(), edge_y_.data(), edge_z_.data()};
     bool runaway = false;
     for (std::uint32_t first = 0; first < n; first += block) {
       const std::uint32_t last = std::min(n, first + block);
@@ -346,10 +365,13 @@ void Simulation::compute_forces(const PairConstants& pair) {
     for (std::uint32_t first = 0; first < n; first += block) {
       const std::uint32_t last = std::min(n, first + block);
       for (std::uint32_t i = first; i < last; ++i)
-        block_sums_[i - first] = {
-            p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i],
-            p.tz[i], p.ex[i], p.ey[i], p.ez[i], runaway && pair_overlap_runs_away(i, pair)};
+        block_sums_[i - first] = {p.fx[i],    p.fy[i],
+                                  p.fz[i],    p.tx[i],
+                                  p.ty[i],    p.tz[i],
+                                  edge_x_[i], edge_y_[i],
+                                  edge_z_[i], runaway && pair_overlap_runs_away(i, pair)};
       finish_block<V>(first, last, wall_state_, deck, block_sums_.data());
+      if (then_kick) kick_block(first, last);
     }
     times_.wall_contacts += seconds_since(walls_start);
   }
@@ -358,10 +380,9 @@ void Simulation::compute_forces(const PairConstants& pair) {
 }
 
 void Simulation::integrate_second_half() {
+  if (bodies_.empty()) return;
   const auto start = std::chrono::steady_clock::now();
-  const double gx = gravity_.x(), gy = gravity_.y(), gz = gravity_.z();
-  kick(particles_, dt_, gx, gy, gz);
-  if (!bodies_.empty()) bodies_second_half(gx, gy, gz);
+  bodies_second_half(gravity_.x(), gravity_.y(), gravity_.z());
   times_.integration += seconds_since(start);
 }
 

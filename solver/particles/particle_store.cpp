@@ -13,11 +13,10 @@ namespace {
 // (a const store gives const arrays).
 template <class Store, class Fn>
 void for_each_packed_array(Store& s, Fn&& fn) {
-  for (auto* a :
-       {&s.x,      &s.y,    &s.z,           &s.vx,         &s.vy,      &s.vz,          &s.wx,
-        &s.wy,     &s.wz,   &s.fx,          &s.fy,         &s.fz,      &s.tx,          &s.ty,
-        &s.tz,     &s.ex,   &s.ey,          &s.ez,         &s.ref_x,   &s.ref_y,       &s.ref_z,
-        &s.radius, &s.mass, &s.inv_inertia, &s.entry_time, &s.cross_x, &s.contact_mass})
+  for (auto* a : {&s.x,      &s.y,    &s.z,           &s.vx,         &s.vy,      &s.vz,
+                  &s.wx,     &s.wy,   &s.wz,          &s.fx,         &s.fy,      &s.fz,
+                  &s.tx,     &s.ty,   &s.tz,          &s.ref_x,      &s.ref_y,   &s.ref_z,
+                  &s.radius, &s.mass, &s.inv_inertia, &s.entry_time, &s.cross_x, &s.contact_mass})
     fn(*a);
   fn(s.id);
   fn(s.material);

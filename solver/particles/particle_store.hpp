@@ -38,8 +38,6 @@ struct ParticleStore {
   HotVector<double> wx, wy, wz;  // angular velocity, rad/s
   HotVector<double> fx, fy, fz;  // contact force, N
   HotVector<double> tx, ty, tz;  // contact torque, N m
-  // onset/release correction, applied in the second half-kick only (see contact/contact_edges.hpp)
-  HotVector<double> ex, ey, ez;  // N
   // positions at the last neighbour-list rebuild (for the skin criterion)
   HotVector<double> ref_x, ref_y, ref_z;
   // properties

@@ -153,6 +153,11 @@ TEST(Restart, AFormat4CheckpointContinuesBitForBit) {
   expect_the_earlier_format_to_continue_bit_for_bit(4);
 }
 
+// Format 5 was written by f453388, before the contact-edge corrections left the particle rows.
+TEST(Restart, AFormat5CheckpointContinuesBitForBit) {
+  expect_the_earlier_format_to_continue_bit_for_bit(5);
+}
+
 // The bytes of the checkpoint's dataset `name` (every dataset of a checkpoint is one-dimensional).
 std::vector<std::uint8_t> dataset_bytes(const std::filesystem::path& path, const char* name) {
   Hdf5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open");
@@ -194,11 +199,11 @@ TEST(Restart, CheckpointsOfAnotherFormatOrWithUnevenRowsAreRefused) {
     EXPECT_NE(r.output.find(checkpoint.filename().string() + ": " + reason), std::string::npos)
         << r.output;
   };
-  for (const std::int64_t format : {1, 6}) {
+  for (const std::int64_t format : {1, 7}) {
     const auto checkpoint = crafted / ("format" + std::to_string(format) + ".h5");
     std::filesystem::copy_file(dir / "checkpoint.h5", checkpoint);
     rewrite_dataset(checkpoint, "format", H5T_NATIVE_INT64, std::vector<std::int64_t>{format});
-    refused(checkpoint, "its format is not one this version reads (formats 2 to 5)");
+    refused(checkpoint, "its format is not one this version reads (formats 2 to 6)");
   }
   const auto uneven = crafted / "uneven_rows.h5";
   std::filesystem::copy_file(dir / "checkpoint.h5", uneven);
