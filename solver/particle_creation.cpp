@@ -59,7 +59,7 @@ bool Simulation::owns(double x) const {
 }
 
 void Simulation::create_particles(const Scene& scene) {
-  particles_.walls = walls_.size();
+  particles_.set_walls(walls_.size());
   // explicit particles have no size class of the feed: they get the class count
   const int no_class = scene.feed ? static_cast<int>(scene.feed->classes.size()) : 0;
   auto add_sphere = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& v,

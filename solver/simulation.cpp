@@ -174,7 +174,7 @@ void Simulation::sample_screen() {
 
 ParticleStore Simulation::gather_particles() const {
   ParticleStore all;
-  all.walls = particles_.walls;
+  all.set_walls(particles_.walls());
   all.set_deck_slots(particles_.deck_slots());
   if (!decomposition_) {
     all = particles_;

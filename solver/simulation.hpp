@@ -393,6 +393,7 @@ class Simulation {
   // Sizes the corrections for this step's particles.
   void size_edges();
   std::vector<double> wall_overlap_ = std::vector<double>(pair_block);
+  std::vector<std::uint8_t> wall_touched_ = std::vector<std::uint8_t>(pair_block);
   // a block's panel and height over each framed deck (locate_over_deck), pair_block per deck
   static constexpr std::size_t most_decks = 1 + Scene::most_lower_decks;
   std::vector<std::int32_t> over_panel_ = std::vector<std::int32_t>(most_decks * pair_block);

@@ -88,7 +88,7 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
   auto walls = [&](auto turning) {
     wall_contacts<V::friction, V::rolling, V::hertz, decltype(turning)::value>(
         first, last, wall_state, p, wall_constants_.data(), scene_.materials.size(),
-        wall_overlap_.data(), sums);
+        wall_overlap_.data(), wall_touched_.data(), sums);
   };
   if (V::screen && deck.rocks)
     walls(std::true_type{});

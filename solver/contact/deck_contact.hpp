@@ -6,7 +6,7 @@
 // lookup runs in the frame of the one panel the centre belongs to (geometry/deck_path.hpp).
 //
 // A wire contact's tangential spring lives in one of the slots of the particle's block of deck
-// springs (particles/deck_spring_pool.hpp: taken at its first contact, given back after its last),
+// springs (particles/spring_pool.hpp: taken at its first contact, given back after its last),
 // keyed by the wire (3 * index + kind, plus k key_stride on panel k), so it follows the contact
 // from step to step.
 
@@ -278,7 +278,7 @@ inline void deck_contacts(std::uint32_t i, const DeckConstants& d, const DeckPos
   std::int32_t* keys = nullptr;
   double* springs = nullptr;
   if constexpr (Friction) {
-    if (const std::uint32_t block = p.deck_block[i]; block != DeckSpringPool::no_block)
+    if (const std::uint32_t block = p.deck_block[i]; block != SpringPool::no_block)
       keys = p.deck_springs.keys(block), springs = p.deck_springs.springs(block);
   }
   // the panel of a banana deck being looked at (none: the first, whose frame is the deck's), the
@@ -452,7 +452,7 @@ template <bool Friction>
         p.deck_springs.free_slot(block, static_cast<std::size_t>(std::countr_zero(ended)));
       if (used == 0) {  // its slots all free now
         p.deck_springs.give_back(block);
-        block = DeckSpringPool::no_block;
+        block = SpringPool::no_block;
       }
     }
     held = used;

@@ -125,29 +125,39 @@ template <bool Friction, bool Rolling, bool Hertz>
 
 // The contacts of particles first .. last-1 with every plane wall, as the time step runs them:
 // each wall's overlaps for the whole block in one loop that vectorises, then the few that touch
-// one by one, adding into sums[k] for particle first + k (walls in order). A wall that no longer
-// touches forgets the particle's spring. c: each wall's law against each of the scene's
-// `materials` (c[w * materials + m]); overlap: scratch for last - first values. Turning: the
-// scene's deck rocks, so its walls turn (WallState::spin; chosen once per block, as the deck's
-// contacts are: a scene without it has no per-contact test of it).
+// one by one, adding into sums[k] for particle first + k (walls in order). A particle's first wall
+// contact takes a block of springs from the pool (ParticleStore::wall_springs); a wall that no
+// longer touches forgets its spring, and a particle that touches none gives its block back. c:
+// each wall's law against each of the scene's `materials` (c[w * materials + m]); overlap and
+// touched: scratch for last - first values. Turning: the scene's deck rocks, so its walls turn
+// (WallState::spin; chosen once per block, as the deck's contacts are: a scene without it has no
+// per-contact test of it).
 template <bool Friction, bool Rolling, bool Hertz = false, bool Turning = false>
 inline void wall_contacts(std::uint32_t first, std::uint32_t last,
                           const std::vector<WallState>& walls, ParticleStore& p,
                           const WallConstants* c, std::size_t materials, double* __restrict overlap,
-                          ContactSum* sums) {
+                          std::uint8_t* __restrict touched, ContactSum* sums) {
+  if (walls.empty()) return;
   const std::uint32_t n = last - first;
   const double* __restrict x = p.x.data() + first;
   const double* __restrict y = p.y.data() + first;
   const double* __restrict z = p.z.data() + first;
   const double* __restrict radius = p.radius.data() + first;
+  [[maybe_unused]] std::uint32_t* block = p.wall_block.data() + first;
+  if constexpr (Friction) std::fill(touched, touched + n, std::uint8_t{0});
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const WallState& s = walls[w];
 #pragma omp simd
     for (std::uint32_t k = 0; k < n; ++k)
       overlap[k] = radius[k] - ((x[k] - s.px) * s.nx + (y[k] - s.py) * s.ny + (z[k] - s.pz) * s.nz);
     for (std::uint32_t k = 0; k < n; ++k) {
-      double* shear = Friction ? &p.wall_shear[3 * ((first + k) * p.walls + w)] : nullptr;
       if (overlap[k] > 0.0) {
+        double* shear = nullptr;
+        if constexpr (Friction) {
+          if (block[k] == SpringPool::no_block) block[k] = p.wall_springs.take();
+          shear = p.wall_springs.springs(block[k]) + 3 * w;
+          touched[k] = 1;
+        }
         double ux = s.ux, uz = s.uz;
         if constexpr (Turning) {  // at the point touched (spin 0 on a wall that does not turn)
           const double arm = radius[k] - 0.5 * overlap[k];
@@ -158,7 +168,13 @@ inline void wall_contacts(std::uint32_t first, std::uint32_t last,
             first + k, s.nx, s.ny, s.nz, overlap[k], ux, s.uy, uz, shear, p,
             c[w * materials + p.material[first + k]], sums[k]);
       } else if constexpr (Friction) {
-        shear[0] = shear[1] = shear[2] = 0.0;
+        if (block[k] != SpringPool::no_block) {
+          p.wall_springs.free_slot(block[k], w);
+          if (w + 1 == walls.size() && touched[k] == 0) {  // it touches none: its slots all free
+            p.wall_springs.give_back(block[k]);
+            block[k] = SpringPool::no_block;
+          }
+        }
       }
     }
   }

@@ -33,10 +33,11 @@ void for_each_array(Store& s, Fn&& fn) {
   fn(s.index_at_export);
 }
 
-// Arrays with `stride` values per particle (the deck's only where it has slots).
+// Arrays with `stride` values per particle (the walls' only where there are walls, the deck's only
+// where it has slots).
 template <class Store, class Fn>
 void for_each_strided(Store& s, Fn&& fn) {
-  fn(s.wall_shear, 3 * s.walls);
+  fn(s.wall_block, s.walls() > 0 ? 1 : 0);
   const std::size_t on_deck = s.deck_slots() > 0 ? 1 : 0;
   fn(s.deck_block, on_deck);
   fn(s.deck_held, on_deck);
@@ -118,10 +119,13 @@ void ParticleStore::compact(const std::vector<std::uint8_t>& keep) {
   // the particles before the first that goes stay where they are
   const auto first_gone =
       static_cast<std::size_t>(std::find(keep.begin(), keep.end(), 0) - keep.begin());
-  if (deck_slots() > 0)
-    for (std::size_t k = first_gone; k < keep.size(); ++k)
-      if (!keep[k] && deck_block[k] != DeckSpringPool::no_block)
-        deck_springs.clear_and_give_back(deck_block[k]);
+  for (std::size_t k = first_gone; k < keep.size(); ++k) {
+    if (keep[k]) continue;
+    if (walls() > 0 && wall_block[k] != SpringPool::no_block)
+      wall_springs.clear_and_give_back(wall_block[k]);
+    if (deck_slots() > 0 && deck_block[k] != SpringPool::no_block)
+      deck_springs.clear_and_give_back(deck_block[k]);
+  }
   for_each_array(*this, [&keep, first_gone](auto& a) {
     std::size_t out = first_gone;
     for (std::size_t k = first_gone; k < a.size(); ++k)
@@ -146,11 +150,16 @@ void ParticleStore::pack(std::size_t i, std::vector<std::byte>& bytes) const {
     std::memcpy(bytes.data() + at, data, size);
   };
   for_each_packed_array(*this, [&](auto& a) { put(&a[i], sizeof(a[i])); });
-  if (walls > 0) put(&wall_shear[i * 3 * walls], 3 * walls * sizeof(double));
+  if (walls() > 0) {
+    const std::size_t at = bytes.size(), size = 3 * walls() * sizeof(double);
+    bytes.resize(at + size, std::byte{0});
+    if (const std::uint32_t block = wall_block[i]; block != SpringPool::no_block)
+      std::memcpy(bytes.data() + at, wall_springs.springs(block), size);
+  }
   if (const std::size_t slots = deck_slots(); slots > 0) {
     const std::size_t at = bytes.size();
     bytes.resize(at + deck_springs.block_bytes(), std::byte{0});
-    if (const std::uint32_t block = deck_block[i]; block != DeckSpringPool::no_block) {
+    if (const std::uint32_t block = deck_block[i]; block != SpringPool::no_block) {
       std::memcpy(bytes.data() + at, deck_springs.keys(block), slots * sizeof(std::int32_t));
       std::memcpy(bytes.data() + at + slots * sizeof(std::int32_t), deck_springs.springs(block),
                   3 * slots * sizeof(double));
@@ -163,14 +172,14 @@ std::size_t ParticleStore::allocated_bytes() const {
   std::size_t bytes = 0;
   for_each_array(*this, [&](auto& a) { bytes += screendem::allocated_bytes(a); });
   for_each_strided(*this, [&](auto& a, std::size_t) { bytes += screendem::allocated_bytes(a); });
-  return bytes + deck_springs.allocated_bytes() +
+  return bytes + wall_springs.allocated_bytes() + deck_springs.allocated_bytes() +
          screendem::allocated_bytes(permute_seen, permute_walk, permute_row);
 }
 
 std::size_t ParticleStore::packed_size() const {
   std::size_t bytes = 0;
   for_each_packed_array(*this, [&](auto& a) { bytes += sizeof(a[0]); });
-  return bytes + 3 * walls * sizeof(double) +
+  return bytes + 3 * walls() * sizeof(double) +
          (deck_slots() > 0 ? deck_springs.block_bytes() + sizeof(std::uint32_t) : 0);
 }
 
@@ -181,8 +190,15 @@ const std::byte* ParticleStore::unpack(const std::byte* bytes) {
     std::memcpy(&a[k], bytes, sizeof(a[k]));
     bytes += sizeof(a[k]);
   });
-  if (walls > 0) std::memcpy(&wall_shear[k * 3 * walls], bytes, 3 * walls * sizeof(double));
-  bytes += 3 * walls * sizeof(double);
+  if (const std::size_t size = 3 * walls() * sizeof(double); size > 0) {
+    // a particle whose springs are not all zero bits takes a block (one touching a wall with a
+    // zero spring takes a fresh one, all zeros, at its next contact: the same values)
+    if (std::any_of(bytes, bytes + size, [](std::byte b) { return b != std::byte{0}; })) {
+      const std::uint32_t block = wall_block[k] = wall_springs.take();
+      std::memcpy(wall_springs.springs(block), bytes, size);
+    }
+    bytes += size;
+  }
   if (const std::size_t slots = deck_slots(); slots > 0) {
     const std::byte* keys = bytes;
     const std::byte* springs = keys + slots * sizeof(std::int32_t);

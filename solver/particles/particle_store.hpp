@@ -7,7 +7,7 @@
 #include <cstring>
 #include <vector>
 
-#include "solver/particles/deck_spring_pool.hpp"
+#include "solver/particles/spring_pool.hpp"
 #include "solver/particles/staggered_allocator.hpp"
 
 namespace screendem {
@@ -51,9 +51,11 @@ struct ParticleStore {
   // its contacts see (the whole clump's; 0 for a free sphere, whose own mass is used)
   HotVector<std::int32_t> body;
   HotVector<double> contact_mass;
-  // tangential spring against each plane wall, 3 * walls values per particle, m
-  HotVector<double> wall_shear;
-  std::size_t walls = 0;
+  // springs against the plane walls: the block of the pool a particle holds while it touches one
+  // (SpringPool::no_block while it touches none), wall w's spring in slot w, m. One per particle
+  // where the scene has walls.
+  HotVector<std::uint32_t> wall_block;
+  SpringPool wall_springs;
   // screen scenes: size class (feed order; explicit particles get the class count), time of the
   // first crossing of x = 0 (NaN before), deck-frame x where the centre last went below z = 0 (NaN
   // while above)
@@ -63,11 +65,11 @@ struct ParticleStore {
   // centre passes through the deck it is on; time and x above are then that deck's)
   HotVector<std::uint8_t> deck_level;
   // springs against the deck's wires: the block of the pool a particle holds while it touches the
-  // deck (DeckSpringPool::no_block while not), and bit q: slot q of its block holds a contact (its
+  // deck (SpringPool::no_block while not), and bit q: slot q of its block holds a contact (its
   // key is not 0). One of each per particle where the deck has slots.
   HotVector<std::uint32_t> deck_block;
   HotVector<std::uint32_t> deck_held;
-  DeckSpringPool deck_springs;
+  SpringPool deck_springs;
 
   HotVector<PartnerView> view;  // one per particle, see PartnerView
 
@@ -88,9 +90,12 @@ struct ParticleStore {
   std::vector<std::byte> permute_row;
 
   std::size_t size() const { return id.size(); }
+  // The scene's plane walls (a spring slot each); set on an empty store.
+  std::size_t walls() const { return wall_springs.slots(); }
+  void set_walls(std::size_t walls) { wall_springs = SpringPool(walls); }
   // Deck spring slots per particle (those of the deck that needs most); set on an empty store.
   std::size_t deck_slots() const { return deck_springs.slots(); }
-  void set_deck_slots(std::size_t slots) { deck_springs = DeckSpringPool(slots); }
+  void set_deck_slots(std::size_t slots) { deck_springs = SpringPool(slots); }
   // The mass particle i's contacts see: a clump member's is its clump's, a free sphere's its own.
   double mass_in_contacts(std::size_t i) const {
     return contact_mass[i] > 0.0 ? contact_mass[i] : mass[i];
@@ -114,11 +119,11 @@ struct ParticleStore {
   void resize(std::size_t n);
   // Reorders every array so that new position k holds what was at old position order[k].
   void permute(const std::vector<std::uint32_t>& order);
-  // Keeps the particles whose keep flag is set, in order (the deck springs of the others go back
-  // to the pool).
+  // Keeps the particles whose keep flag is set, in order (the wall and deck springs of the others
+  // go back to their pools).
   void compact(const std::vector<std::uint8_t>& keep);
-  // Appends every value of particle i to bytes (migration to another rank), its deck springs as
-  // a full block (zeros where it holds none).
+  // Appends every value of particle i to bytes (migration to another rank), its wall springs
+  // (3 per wall) and its deck springs as full blocks (zeros where it holds none).
   void pack(std::size_t i, std::vector<std::byte>& bytes) const;
   // Bytes pack writes per particle.
   std::size_t packed_size() const;

@@ -210,7 +210,7 @@ TEST(PairContact, RollingResistanceOpposesTheRollingVelocity) {
 
 TEST(WallContact, PlaneSpringDashpotAgainstAMovingWall) {
   ParticleStore p;
-  p.walls = 1;
+  p.set_walls(1);
   p.resize(1);
   p.x = {0.0}, p.y = {0.0}, p.z = {0.0019};
   p.radius = {0.002};
@@ -222,10 +222,55 @@ TEST(WallContact, PlaneSpringDashpotAgainstAMovingWall) {
   const std::vector<WallState> state{WallState::at(wall, 0.0)};
   ContactSum s;
   double overlap = 0.0;
+  std::uint8_t touched = 0;
   const WallConstants law{ContactLaw{1e5, 0.5, 0.0, 0.0, 0.0}, 1e-6, 1.5};
-  wall_contacts<false, false>(0, 1, state, p, &law, 1, &overlap, &s);
+  wall_contacts<false, false>(0, 1, state, p, &law, 1, &overlap, &touched, &s);
   const double vn = -0.2 - 0.001 * 2.0 * M_PI * 10.0;
   EXPECT_NEAR(s.fz, 1e5 * 1e-4 - 3.0 * vn, 1e-12);
+}
+
+// A sphere sliding over the second of two walls: its first contact takes a block of springs from
+// the pool, its spring in the wall's slot; the next step finds the spring there, and when the
+// sphere leaves the wall the block goes back, all zeros.
+TEST(WallContact, ASpringBlockIsHeldFromTheFirstContactToTheLast) {
+  ParticleStore p;
+  p.set_walls(2);
+  p.resize(1);
+  p.x = {0.0}, p.y = {0.0}, p.z = {0.0019};  // 0.1 mm into the floor
+  p.radius = {0.002};
+  p.view[0].contact_mass = 4.0;
+  p.view[0].vx = 0.05;
+  PlaneWall side, floor;
+  side.point = {-1.0, 0.0, 0.0}, side.normal = {1.0, 0.0, 0.0};  // far away
+  floor.point = {0.0, 0.0, 0.0}, floor.normal = {0.0, 0.0, 1.0};
+  const std::vector<WallState> state{WallState::at(side, 0.0), WallState::at(floor, 0.0)};
+  const WallConstants law[2] = {{ContactLaw{1e5, 0.5, 2e4, 0.5, 0.0}, 1e-6},
+                                {ContactLaw{1e5, 0.5, 2e4, 0.5, 0.0}, 1e-6}};
+  double overlap = 0.0;
+  std::uint8_t touched = 0;
+  auto step = [&] {
+    ContactSum s;
+    wall_contacts<true, false>(0, 1, state, p, law, 1, &overlap, &touched, &s);
+    return s;
+  };
+  step();
+  const std::uint32_t block = p.wall_block[0];
+  ASSERT_NE(block, SpringPool::no_block);
+  EXPECT_EQ(p.wall_springs.blocks_in_use(), 1u);
+  const double* springs = p.wall_springs.springs(block);
+  EXPECT_EQ(springs[0], 0.0);  // the far wall's slot
+  const double first = springs[3];
+  EXPECT_NEAR(std::abs(first), 0.05 * 1e-6, 1e-12);  // v_t dt along x
+  step();  // the same contact: its spring grows in the same slot
+  EXPECT_EQ(p.wall_block[0], block);
+  EXPECT_NEAR(p.wall_springs.springs(block)[3], 2.0 * first, 1e-3 * std::abs(first));
+  p.z[0] += 1e-3;  // off the floor
+  step();
+  EXPECT_EQ(p.wall_block[0], SpringPool::no_block);
+  EXPECT_EQ(p.wall_springs.blocks_in_use(), 0u);
+  const std::uint32_t again = p.wall_springs.take();
+  EXPECT_EQ(again, block);
+  for (std::size_t c = 0; c < 6; ++c) EXPECT_EQ(p.wall_springs.springs(again)[c], 0.0);
 }
 
 // A sphere on a round wire along x of a deck in mid-stroke: the force is along the line from the
@@ -287,7 +332,7 @@ TEST(DeckContact, ASpringBlockIsHeldFromTheFirstContactToTheLast) {
   };
   step();
   const std::uint32_t block = p.deck_block[0];
-  ASSERT_NE(block, DeckSpringPool::no_block);
+  ASSERT_NE(block, SpringPool::no_block);
   EXPECT_EQ(p.deck_springs.blocks_in_use(), 1u);
   ASSERT_EQ(std::popcount(p.deck_held[0]), 1);
   const int q = std::countr_zero(p.deck_held[0]);
@@ -299,7 +344,7 @@ TEST(DeckContact, ASpringBlockIsHeldFromTheFirstContactToTheLast) {
   EXPECT_NEAR(p.deck_springs.springs(block)[3 * q], 2.0 * first, 1e-3 * std::abs(first));
   p.z[0] += 1e-3;  // off the wire
   step();
-  EXPECT_EQ(p.deck_block[0], DeckSpringPool::no_block);
+  EXPECT_EQ(p.deck_block[0], SpringPool::no_block);
   EXPECT_EQ(p.deck_held[0], 0u);
   EXPECT_EQ(p.deck_springs.blocks_in_use(), 0u);
   const std::uint32_t again = p.deck_springs.take();
@@ -347,7 +392,7 @@ TEST(DeckContact, TheWireAtABananaJointIsOneContactFromEitherPanel) {
     deck_contacts<true, false, true>(0, deck, at_rest, p,
                                      WallConstants{ContactLaw{1e5, 0.5, 2e4, 0.5, 0.0}, 1e-6}, s,
                                      used, panel, height);
-    ASSERT_NE(p.deck_block[0], DeckSpringPool::no_block);
+    ASSERT_NE(p.deck_block[0], SpringPool::no_block);
     for (std::uint32_t q = 0; q < slots; ++q)
       if (const std::int32_t key = p.deck_springs.keys(p.deck_block[0])[q]; key != 0)
         keys[side].push_back(key);

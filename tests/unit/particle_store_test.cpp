@@ -21,9 +21,14 @@ bool on_deck(std::size_t i) {
   return i % 3 == 1;
 }
 
+// Every other particle touches a wall: it holds a block of two wall springs.
+bool on_a_wall(std::size_t i) {
+  return i % 2 == 0;
+}
+
 ParticleStore tagged_store(std::size_t n) {
   ParticleStore p;
-  p.walls = 2;
+  p.set_walls(2);
   p.set_deck_slots(3);
   p.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -32,7 +37,10 @@ ParticleStore tagged_store(std::size_t n) {
     p.id[i] = 100 + i;
     p.size_class[i] = static_cast<std::uint16_t>(i);
     p.view[i].wy = tag(i, 2);
-    for (std::size_t c = 0; c < 6; ++c) p.wall_shear[6 * i + c] = tag(i, 3 + c);
+    if (on_a_wall(i)) {
+      const std::uint32_t block = p.wall_block[i] = p.wall_springs.take();
+      for (std::size_t c = 0; c < 6; ++c) p.wall_springs.springs(block)[c] = tag(i, 3 + c);
+    }
     if (!on_deck(i)) continue;
     const std::uint32_t block = p.deck_block[i] = p.deck_springs.take();
     for (std::size_t c = 0; c < 3; ++c)
@@ -50,9 +58,14 @@ void expect_particle(const ParticleStore& p, std::size_t k, std::size_t i) {
   ASSERT_EQ(p.id[k], 100 + i);
   ASSERT_EQ(p.size_class[k], static_cast<std::uint16_t>(i));
   ASSERT_EQ(p.view[k].wy, tag(i, 2));
-  for (std::size_t c = 0; c < 6; ++c) ASSERT_EQ(p.wall_shear[6 * k + c], tag(i, 3 + c));
+  const std::uint32_t wall_block = p.wall_block[k];
+  ASSERT_EQ(wall_block != SpringPool::no_block, on_a_wall(i)) << i;
+  if (on_a_wall(i)) {
+    for (std::size_t c = 0; c < 6; ++c)
+      ASSERT_EQ(p.wall_springs.springs(wall_block)[c], tag(i, 3 + c));
+  }
   const std::uint32_t block = p.deck_block[k];
-  ASSERT_EQ(block != DeckSpringPool::no_block, on_deck(i)) << i;
+  ASSERT_EQ(block != SpringPool::no_block, on_deck(i)) << i;
   ASSERT_EQ(p.deck_held[k], on_deck(i) ? 7u : 0u);
   if (!on_deck(i)) return;
   for (std::size_t c = 0; c < 3; ++c)
@@ -83,21 +96,23 @@ TEST(ParticleStore, PermuteInPlaceGivesWhatAGatherGives) {
   expect_permuted(p, both);
 }
 
-// The deck springs travel whole with a particle to another rank (a block where it has one, and
-// only there), and a removed particle's block goes back to the pool for the next to take.
-TEST(ParticleStore, DeckSpringsFollowTheirParticleAndGoBackToThePool) {
+// The wall and deck springs travel whole with a particle to another rank (a block where it has
+// one, and only there), and a removed particle's blocks go back to their pools for the next to
+// take.
+TEST(ParticleStore, SpringsFollowTheirParticleAndGoBackToThePool) {
   const std::size_t n = 30;
   ParticleStore p = tagged_store(n);
   std::vector<std::byte> bytes;
   for (std::size_t i = 0; i < n; ++i) p.pack(i, bytes);
   ASSERT_EQ(bytes.size(), n * p.packed_size());
   ParticleStore other;
-  other.walls = 2;
+  other.set_walls(2);
   other.set_deck_slots(3);
   for (const std::byte* in = bytes.data(); in < bytes.data() + bytes.size();) in = other.unpack(in);
   ASSERT_EQ(other.size(), n);
   for (std::size_t i = 0; i < n; ++i) expect_particle(other, i, i);
   EXPECT_EQ(other.deck_springs.blocks_in_use(), n / 3);
+  EXPECT_EQ(other.wall_springs.blocks_in_use(), n / 2);
 
   // the first ten go: their blocks are free again, all zeros, and taken before any new one
   std::vector<std::uint8_t> keep(n, 1);
@@ -105,6 +120,12 @@ TEST(ParticleStore, DeckSpringsFollowTheirParticleAndGoBackToThePool) {
   other.compact(keep);
   for (std::size_t k = 0; k < n - 10; ++k) expect_particle(other, k, k + 10);
   EXPECT_EQ(other.deck_springs.blocks_in_use(), n / 3 - 3);
+  EXPECT_EQ(other.wall_springs.blocks_in_use(), n / 2 - 5);
+  for (int b = 0; b < 5; ++b) {
+    const std::uint32_t block = other.wall_springs.take();
+    for (std::size_t c = 0; c < 6; ++c) EXPECT_EQ(other.wall_springs.springs(block)[c], 0.0);
+  }
+  EXPECT_EQ(other.wall_springs.blocks_in_use(), n / 2);
   const std::size_t allocated = other.deck_springs.allocated_bytes();
   for (int b = 0; b < 3; ++b) {
     const std::uint32_t block = other.deck_springs.take();

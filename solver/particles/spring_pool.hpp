@@ -1,9 +1,11 @@
 #pragma once
-// The tangential springs of the particles' contacts with the deck, kept for the particles that
+// The tangential springs of the particles' contacts with a surface, kept for the particles that
 // touch it only: a block of `slots` (key, spring) per such particle, taken from the pool at its
-// first contact and given back when its last one ends (contact/deck_contact.hpp). A block for every
-// particle cost the screen section 149 B per particle, most of its bed being above the bottom
-// layer. Key 0 marks a free slot; a block in the pool's free list is all zeros.
+// first contact and given back when its last one ends. A block for every particle cost the screen
+// section 149 B per particle against the deck, most of its bed being above the bottom layer.
+// The deck (contact/deck_contact.hpp) keys each slot by the wire or panel it touches, key 0 a free
+// slot; the plane walls (contact/wall_contact.hpp) keep wall w's spring in slot w and no key. A
+// block in the pool's free list is all zeros.
 
 #include <cstddef>
 #include <cstdint>
@@ -14,12 +16,12 @@
 
 namespace screendem {
 
-class DeckSpringPool {
+class SpringPool {
  public:
   // The block a particle holds: 0 for none, so that a particle added with zeros holds none.
   static constexpr std::uint32_t no_block = 0;
 
-  explicit DeckSpringPool(std::size_t slots = 0) : slots_(slots) {}
+  explicit SpringPool(std::size_t slots = 0) : slots_(slots) {}
   std::size_t slots() const { return slots_; }
 
   // A block whose slots are all free.
