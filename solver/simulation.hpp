@@ -259,8 +259,8 @@ class Simulation {
   // block of particles takes its second half-kick as soon as its forces are final (kick_block).
   template <class V>
   void compute_forces(const PairConstants& pair, bool then_kick);
-  // The second half-kick of particles first .. last-1, their forces final.
-  void kick_block(std::uint32_t first, std::uint32_t last);
+  // The second half-kick of particles first .. last-1, their forces final; returns its seconds.
+  double kick_block(std::uint32_t first, std::uint32_t last);
   // The bodies' second half (the spheres took theirs block by block in compute_forces).
   void integrate_second_half();
   // The feed's insertions due now and the screen's samples.

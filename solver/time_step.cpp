@@ -294,12 +294,12 @@ void Simulation::size_edges() {
   }
 }
 
-void Simulation::kick_block(std::uint32_t first, std::uint32_t last) {
+double Simulation::kick_block(std::uint32_t first, std::uint32_t last) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t e = edge_row(first);
   kick(particles_, first, last, edge_x_.data() + e, edge_y_.data() + e, edge_z_.data() + e, dt_,
        gravity_.x(), gravity_.y(), gravity_.z());
-  times_.integration += seconds_since(start);
+  return seconds_since(start);
 }
 
 template <class V>
@@ -307,6 +307,7 @@ void Simulation::compute_forces(const PairConstants& pair, bool then_kick) {
   auto& p = particles_;
   const auto start = std::chrono::steady_clock::now();
   const double t = time();
+  double kicks = 0.0;  // the blocks' second half-kicks: integration, not contacts
   size_edges();
   for (std::size_t w = 0; w < walls_.size(); ++w)
     wall_state_[w] = WallState::at(walls_[w], V::moving_walls ? t : 0.0);
@@ -328,7 +329,7 @@ void Simulation::compute_forces(const PairConstants& pair, bool then_kick) {
         const auto walls_start = std::chrono::steady_clock::now();
         finish_block<V>(first, last, wall_state_, deck, block_sums_.data());
         walls += std::chrono::steady_clock::now() - walls_start;
-        if (then_kick) kick_block(first, last);
+        if (then_kick) kicks += kick_block(first, last);
       }
     } catch (const NumericalFailure& failure) {
       if (!decomposition_) throw;
@@ -371,11 +372,12 @@ void Simulation::compute_forces(const PairConstants& pair, bool then_kick) {
                                   edge_x_[i], edge_y_[i],
                                   edge_z_[i], runaway && pair_overlap_runs_away(i, pair)};
       finish_block<V>(first, last, wall_state_, deck, block_sums_.data());
-      if (then_kick) kick_block(first, last);
+      if (then_kick) kicks += kick_block(first, last);
     }
-    times_.wall_contacts += seconds_since(walls_start);
+    times_.wall_contacts += seconds_since(walls_start) - kicks;
   }
-  times_.contacts += seconds_since(start);
+  times_.contacts += seconds_since(start) - kicks;
+  times_.integration += kicks;
   if (!bodies_.empty()) bodies_collect_forces();
 }
 

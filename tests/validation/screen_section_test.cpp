@@ -118,6 +118,14 @@ TEST_F(ScreenSection, SummaryCarriesTheContractKeys) {
   EXPECT_NEAR(fed, on_deck + under + over + escaped, 1e-12 * fed);
   EXPECT_GT(under, 0.0);
   EXPECT_GT(over, 0.0);
+  // the phases are disjoint parts of the run (particle_steps_per_second divides by their sum):
+  // the blocks' half-kicks, taken inside the force loop, count as integration only
+  const auto& t = s["phase_seconds"];
+  const double phases = t["neighbour"].get<double>() + t["contacts"].get<double>() +
+                        t["integration"].get<double>() + t["screen"].get<double>();
+  EXPECT_LE(phases, s["wall_time_s"].get<double>());
+  EXPECT_LE(t["wall_contacts"].get<double>(), t["contacts"].get<double>());
+  EXPECT_GT(t["integration"].get<double>(), 0.0);
 }
 
 TEST(ScreenBalance, FedEqualsOnDeckPlusUnderflowPlusOverflowPlusEscapedAtEveryStep) {
