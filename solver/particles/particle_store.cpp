@@ -144,26 +144,23 @@ void ParticleStore::compact(const std::vector<std::uint8_t>& keep) {
 }
 
 void ParticleStore::pack(std::size_t i, std::vector<std::byte>& bytes) const {
+  // size bytes from data, or zeros where there is none (a spring block the particle does not hold)
   auto put = [&bytes](const void* data, std::size_t size) {
     const std::size_t at = bytes.size();
-    bytes.resize(at + size);
-    std::memcpy(bytes.data() + at, data, size);
+    bytes.resize(at + size, std::byte{0});
+    if (data) std::memcpy(bytes.data() + at, data, size);
   };
   for_each_packed_array(*this, [&](auto& a) { put(&a[i], sizeof(a[i])); });
   if (walls() > 0) {
-    const std::size_t at = bytes.size(), size = 3 * walls() * sizeof(double);
-    bytes.resize(at + size, std::byte{0});
-    if (const std::uint32_t block = wall_block[i]; block != SpringPool::no_block)
-      std::memcpy(bytes.data() + at, wall_springs.springs(block), size);
+    const std::uint32_t block = wall_block[i];
+    put(block != SpringPool::no_block ? wall_springs.springs(block) : nullptr,
+        3 * walls() * sizeof(double));
   }
   if (const std::size_t slots = deck_slots(); slots > 0) {
-    const std::size_t at = bytes.size();
-    bytes.resize(at + deck_springs.block_bytes(), std::byte{0});
-    if (const std::uint32_t block = deck_block[i]; block != SpringPool::no_block) {
-      std::memcpy(bytes.data() + at, deck_springs.keys(block), slots * sizeof(std::int32_t));
-      std::memcpy(bytes.data() + at + slots * sizeof(std::int32_t), deck_springs.springs(block),
-                  3 * slots * sizeof(double));
-    }
+    const std::uint32_t block = deck_block[i];
+    const bool held = block != SpringPool::no_block;
+    put(held ? deck_springs.keys(block) : nullptr, slots * sizeof(std::int32_t));
+    put(held ? deck_springs.springs(block) : nullptr, 3 * slots * sizeof(double));
     put(&deck_held[i], sizeof(std::uint32_t));
   }
 }
