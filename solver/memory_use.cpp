@@ -35,7 +35,7 @@ std::vector<ArrayBytes> Simulation::memory_use() const {
   use.insert(use.end(),
              {
                  {"list: offsets", allocated_bytes(l.offset)},
-                 {"list: partner, mirror, pair", allocated_bytes(l.partner, l.mirror, l.pair)},
+                 {"list: partner, pair", allocated_bytes(l.partner, l.pair)},
                  {"list: springs (per pair)", allocated_bytes(l.shear_x, l.shear_y, l.shear_z)},
                  {"list: bridges", allocated_bytes(l.bridged)},
                  {"history across rebuilds",

@@ -108,7 +108,7 @@ void Simulation::remove_in_place(const std::vector<std::uint8_t>& keep) {
     decomposition_->find_departed_ghosts(keep_all_);
     times_.halo += seconds_since(halo_start);
   }
-  remove_from_list(list_, keep_all_, new_index_);
+  remove_from_list(list_, keep_all_, static_cast<std::uint32_t>(ghosts), new_index_);
   if (decomposition_) decomposition_->renumber_after_removal(keep_all_, new_index_);
   p.compact(keep_all_);
   p.first_owned = static_cast<std::size_t>(

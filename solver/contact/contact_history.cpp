@@ -172,15 +172,16 @@ void zero_history(NeighbourList& list) {
 // pair once).
 enum class Orientation { own, partners };
 
-// List entry e of particle i takes row h's spring and bridge (what the list keeps of them); the
-// entry that sets its pair's spring (sets_pair) sets it. A partner's row gives the exact negative,
-// 0 - s, not -s, as the other side of a pair reads its spring (reads_negated). A zero component
-// may so change its sign, as it may on another rank count: no sum sees the sign.
+// List entry e of particle i takes row h's spring (where spring: the list keeps springs and the
+// entry sets its pair's, sets_pair) and bridge (where the list keeps bridges). A partner's row
+// gives the exact negative, 0 - s, not -s, as the other side of a pair reads its spring
+// (reads_negated). A zero component may so change its sign, as it may on another rank count: no sum
+// sees the sign.
 template <class History>
 void take_row(std::uint32_t i, std::uint32_t e, std::size_t h, const History& history,
-              NeighbourList& list, bool springs, bool bridges,
+              NeighbourList& list, bool spring, bool bridges,
               Orientation orientation = Orientation::own) {
-  if (springs && sets_pair(list, i, e)) {
+  if (spring) {
     const bool partners = orientation == Orientation::partners;
     set_spring(list, i, e,
                {as_seen(history.shear_x[h], partners), as_seen(history.shear_y[h], partners),
@@ -195,12 +196,14 @@ void merge_rows(std::uint32_t i, std::size_t h, std::size_t h_end, const Particl
                 const ContactHistory& history, NeighbourList& list, bool springs, bool bridges) {
   for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1] && h < h_end;) {
     const GlobalId partner = particles.id[list.partner[e]];
+    const bool sets =
+        sets_pair(i, list.partner[e], static_cast<std::uint32_t>(particles.first_owned));
     if (history.partner[h] < partner) {
       ++h;  // the pair drifted out of range: its spring was already zero when it separated
     } else if (history.partner[h] > partner) {
       ++e;
     } else {
-      take_row(i, e, h, history, list, springs, bridges);
+      take_row(i, e, h, history, list, springs && sets, bridges);
       ++e;
       ++h;
     }
@@ -219,19 +222,21 @@ void match_rows_by_index(std::uint32_t i, const ParticleStore& particles,
   std::size_t h = history.first_row[me];
   const std::size_t h_end = history.first_row[me + 1];
   for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
-    if (!bridges && !sets_pair(list, i, e)) continue;  // its partner's entry sets the spring
+    const bool sets =
+        sets_pair(i, list.partner[e], static_cast<std::uint32_t>(particles.first_owned));
+    if (!bridges && !sets) continue;  // its partner's entry sets the spring
     const std::uint32_t was = particles.index_at_export[list.partner[e]];
     if (was > me) {
       for (std::size_t r = h; r < h_end; ++r)
         if (history.partner_at_export[r] == was) {
-          take_row(i, e, r, history, list, springs, bridges);
+          take_row(i, e, r, history, list, springs && sets, bridges);
           h = r + 1;
           break;
         }
     } else {
       for (std::size_t r = history.first_row[was]; r < history.first_row[was + 1]; ++r)
         if (history.partner_at_export[r] == me) {
-          take_row(i, e, r, history, list, springs, bridges, Orientation::partners);
+          take_row(i, e, r, history, list, springs && sets, bridges, Orientation::partners);
           break;
         }
     }

@@ -46,6 +46,10 @@ struct PairBlockScratch {
   // ... and is computed first: a pair inside the block (later_partner: any later partner) / the
   // others this side computes (once_in_block)
   std::vector<std::uint32_t> in_block, crossing;
+  // once_in_block: per entry of the block, 1 if it is the later side of a touching pair inside the
+  // block (its partner's entry is computed); those entries; per pair the block's rows set, where
+  // its computed result is
+  std::vector<std::uint32_t> later_side, later_entry, result_of_pair;
   std::vector<std::uint32_t> slot;  // per entry of the block: where its result is
   std::vector<double> fx, fy, fz, tx, ty, tz, ex, ey, ez;
   std::vector<double> excess;      // overlap minus half the smaller radius (> 0: runaway)
@@ -64,10 +68,10 @@ struct PairBlockScratch {
   std::vector<std::uint8_t> law_of_entry;
   std::vector<std::uint32_t> by_law;
   std::size_t allocated_bytes() const {
-    return screendem::allocated_bytes(owner, entry, all_touching, touches, apart, released,
-                                      in_block, crossing, slot, fx, fy, fz, tx, ty, tz, ex, ey, ez,
-                                      excess, sx, sy, sz, partner_tx, partner_ty, partner_tz, rare,
-                                      rare_entry, edges, law_of_entry, by_law);
+    return screendem::allocated_bytes(
+        owner, entry, all_touching, touches, apart, released, in_block, crossing, later_side,
+        later_entry, result_of_pair, slot, fx, fy, fz, tx, ty, tz, ex, ey, ez, excess, sx, sy, sz,
+        partner_tx, partner_ty, partner_tz, rare, rare_entry, edges, law_of_entry, by_law);
   }
   void reserve(std::size_t n) {
     if (entry.size() >= n + 16) return;
@@ -76,11 +80,14 @@ struct PairBlockScratch {
     all_touching.resize(n + 16);
     owner.resize(n + 16);  // owners_of_rows writes past the last
     released.resize(n + 16);
-    for (auto* v : {&touches, &apart, &in_block, &crossing, &slot, &rare}) v->resize(n);
+    later_entry.resize(n + 16);
+    for (auto* v :
+         {&touches, &apart, &in_block, &crossing, &later_side, &result_of_pair, &slot, &rare})
+      v->resize(n);
     rare_entry.resize(n + 16);
     law_of_entry.resize(n);
     by_law.resize(n);
-    edges.resize(2 * n);  // each computed entry and its mirror at most
+    edges.resize(2 * n);  // each computed entry and its partner's at most
     for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &ex, &ey, &ez, &excess, &sx, &sy, &sz,
                     &partner_tx, &partner_ty, &partner_tz})
       v->resize(n);
@@ -178,11 +185,10 @@ inline void entry_forces_by_law(const PartnerView* view, const std::uint32_t* ow
 }
 
 // Releases the springs (sets them to +0) of the block's pairs that do not touch (touches[k] = 0;
-// owner, partner, pair: the block's), each from the side that numbers it (sets_pair: a partner
-// stored later, or a ghost, stored before the first owned particle), whose pairs follow each other
-// in the list's spring arrays; every pair has that side, which is tested every step. The entries to
-// release are compacted first: about half the entries of a resting bed do not touch, in no
-// predictable pattern (a branch per entry made the bed a third slower).
+// owner, partner, pair: the block's), each from the side that numbers it (sets_pair), whose pairs
+// follow each other in the list's spring arrays; every pair has that side, which is tested every
+// step. The entries to release are compacted first: about half the entries of a resting bed do
+// not touch, in no predictable pattern (a branch per entry made the bed a third slower).
 inline void release_springs(const std::uint32_t* __restrict touches,
                             const std::uint32_t* __restrict owner,
                             const std::uint32_t* __restrict partner, std::uint32_t first_owned,
@@ -192,7 +198,7 @@ inline void release_springs(const std::uint32_t* __restrict touches,
 #pragma omp simd
   for (std::uint32_t k = 0; k < count; ++k)
     apart[k] = (touches[k] ^ 1u) &
-               static_cast<std::uint32_t>((partner[k] > owner[k]) | (partner[k] < first_owned));
+               static_cast<std::uint32_t>(sets_pair(owner[k], partner[k], first_owned));
   std::uint32_t* __restrict released = o.released.data();
   const std::uint32_t n = compact_flagged(apart, count, 0, released);
   double *__restrict sx = list.shear_x.data(), *__restrict sy = list.shear_y.data(),
@@ -206,9 +212,10 @@ inline void release_springs(const std::uint32_t* __restrict touches,
 // How many entries compute_touching_entries computed: o.entry[0, in_block) are pairs inside the
 // block (with once_in_block: their partners' entries are not computed), o.entry[in_block, total)
 // the others; touching counts every touching entry (in o.all_touching, in list order: with
-// once_in_block, and with several laws, whose computed entries are grouped by law).
+// once_in_block, and with several laws, whose computed entries are grouped by law);
+// first_inner_pair is the lowest pair number among the pairs inside the block (once_in_block).
 struct ComputedEntries {
-  std::uint32_t in_block = 0, total = 0, touching = 0;
+  std::uint32_t in_block = 0, total = 0, touching = 0, first_inner_pair = 0;
 };
 
 // Passes 1 and 2 for the entries of particles first .. last-1:
@@ -237,6 +244,7 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
   std::uint32_t* __restrict touches = o.touches.data();
   std::uint32_t* __restrict in_block = o.in_block.data();
   std::uint32_t* __restrict crossing = o.crossing.data();
+  std::uint32_t* __restrict later_side = o.later_side.data();
   const std::uint32_t* __restrict block_owner = o.owner.data();
   const std::uint32_t* __restrict block_partner = list.partner.data() + entries_begin;
   touch_test(view, block_owner, block_partner, block_entries, c.box, touches);
@@ -253,6 +261,7 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
       const std::uint32_t j = block_partner[k];
       const std::uint32_t inside = (j >= first) & (j < last);
       in_block[k] = touches[k] & inside & (j > block_owner[k]);
+      later_side[k] = touches[k] & inside & (j < block_owner[k]);
       crossing[k] = touches[k] & (inside ^ 1u);
     }
   } else if constexpr (Select == PairSelection::later_partner) {
@@ -268,6 +277,8 @@ inline ComputedEntries compute_touching_entries(std::uint32_t first, std::uint32
     computed.total = compact_flagged(in_block, block_entries, 0, selected);
   } else {
     computed.in_block = compact_flagged(in_block, block_entries, 0, selected);
+    // in list order (before several laws group them): the first names the lowest pair
+    if (computed.in_block > 0) computed.first_inner_pair = list.pair[entries_begin + selected[0]];
     computed.total = computed.in_block +
                      compact_flagged(crossing, block_entries, 0, selected + computed.in_block);
     computed.touching = compact_flagged(touches, block_entries, 0, o.all_touching.data());
@@ -334,6 +345,7 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
   const ComputedEntries computed =
       compute_touching_entries<Friction, Rolling, select, Hertz>(first, last, p, list, c, o);
   const std::uint32_t entries_begin = list.offset[first];
+  const std::uint32_t block_entries = list.offset[last] - entries_begin;
   const std::uint32_t* __restrict entry = o.entry.data();
   double* __restrict ofx = o.fx.data(), * __restrict ofy = o.fy.data(), * __restrict ofz = o.fz.data();
   double* __restrict otx = o.tx.data(), * __restrict oty = o.ty.data(), * __restrict otz = o.tz.data();
@@ -345,7 +357,6 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
       Once || c.laws != nullptr ? o.all_touching.data() : entry;
   const std::uint32_t* __restrict owner = o.owner.data();
   const std::uint32_t* __restrict partner = list.partner.data() + entries_begin;
-  const std::uint32_t* __restrict mirror = list.mirror.data() + entries_begin;
   if constexpr (Once) {
     // the partners' forces and torques after the computed ones (through pointers of their own:
     // indexed as at + k in unsigned arithmetic, which may wrap, GCC cannot tell the stores are
@@ -360,10 +371,16 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
       mfx[k] = -ofx[k], mfy[k] = -ofy[k], mfz[k] = -ofz[k];
       mtx[k] = optx[k], mty[k] = opty[k], mtz[k] = optz[k];
     }
-    for (std::uint32_t k = 0; k < n; ++k) {
-      const std::uint32_t m = mirror[entry[k]];  // a list entry (of the block: a pair inside it)
-      slot[m - entries_begin] = at + k;
-    }
+    // the partners' entries find them by pair: the pairs the block's rows set are numbered one
+    // after the other
+    const std::uint32_t* __restrict pair = list.pair.data() + entries_begin;
+    std::uint32_t* __restrict result_of_pair = o.result_of_pair.data();
+    const std::uint32_t base = computed.first_inner_pair;
+    for (std::uint32_t k = 0; k < n; ++k) result_of_pair[pair[entry[k]] - base] = at + k;
+    std::uint32_t* __restrict later_entry = o.later_entry.data();
+    const std::uint32_t later = compact_flagged(o.later_side.data(), block_entries, 0, later_entry);
+    for (std::uint32_t r = 0; r < later; ++r)
+      slot[later_entry[r]] = result_of_pair[pair[later_entry[r]] - base];
   }
   for (std::uint32_t k = 0; k < computed.total; ++k) slot[entry[k]] = k;
 
@@ -400,8 +417,10 @@ inline void pair_contacts_block(std::uint32_t first, std::uint32_t last, const P
     }
     if (oex[q] == 0.0 && oey[q] == 0.0 && oez[q] == 0.0) continue;
     o.edges[edge_count++] = {e, owner[e], oex[q], oey[q], oez[q]};
-    if (mirrored)
-      o.edges[edge_count++] = {mirror[e] - entries_begin, partner[e], -oex[q], -oey[q], -oez[q]};
+    if (mirrored) {
+      const std::uint32_t partners_entry = entry_with(list, partner[e], owner[e]) - entries_begin;
+      o.edges[edge_count++] = {partners_entry, partner[e], -oex[q], -oey[q], -oez[q]};
+    }
   }
   std::sort(o.edges.begin(), o.edges.begin() + edge_count,
             [](const PairBlockScratch::EdgeTerm& a, const PairBlockScratch::EdgeTerm& b) {

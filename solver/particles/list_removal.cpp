@@ -5,7 +5,7 @@
 namespace screendem {
 
 void remove_from_list(NeighbourList& list, const std::vector<std::uint8_t>& keep,
-                      std::vector<std::uint32_t>& new_index) {
+                      std::uint32_t first_owned, std::vector<std::uint32_t>& new_index) {
   const std::size_t n = keep.size();
   new_index.resize(n);
   std::uint32_t kept = 0;
@@ -27,36 +27,22 @@ void remove_from_list(NeighbourList& list, const std::vector<std::uint8_t>& keep
   };
   // One pass in storage order: each kept entry moves to its new place `out` (out <= e, so nothing
   // unread is overwritten) and its partner takes its new index. A pair's two entries go or stay
-  // together (the same two particles). The earlier of the two, once moved, leaves its new place
-  // in the later one's mirror slot, which is read only when the later one moves and links both.
-  // The pairs are renumbered in the same pass: the entry that numbers a pair (sets_pair) comes
-  // first and gives the later one the new number.
+  // together (the same two particles). The pairs are renumbered in the same pass: the entry that
+  // sets a pair (sets_pair) comes first and numbers it; the later one, of a particle after its
+  // partner, finds the number in the partner's row, moved already.
   // The new ranges: offset[i + 1] is read before a new range start can overwrite it.
-  constexpr std::uint32_t no_mirror = NeighbourList::no_mirror;
   std::uint32_t out = 0, begin = list.offset[0], pairs = 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::uint32_t i = 0; i < n; ++i) {
     const std::uint32_t end = list.offset[i + 1];
     if (keep[i]) list.offset[new_index[i]] = out;
     for (std::uint32_t e = begin; e < end; ++e) {
       const std::uint32_t j = list.partner[e];
       if (!keep[i] || !keep[j]) continue;
-      const std::uint32_t m = list.mirror[e];
-      if (springs) {
-        if (j > i || m == no_mirror) {
-          carry_spring(list.pair[e], pairs, bridges ? list.bridged[e] : std::uint8_t{0});
-          if (m != no_mirror) list.pair[m] = pairs;  // the later entry has not moved yet
-          list.pair[out] = pairs++;
-        } else {
-          list.pair[out] = list.pair[e];  // numbered by the earlier entry
-        }
-      }
-      if (m == no_mirror) {
-        list.mirror[out] = no_mirror;
-      } else if (j > i) {
-        list.mirror[m] = out;  // the later entry learns where this one went
+      if (sets_pair(i, j, first_owned)) {
+        if (springs) carry_spring(list.pair[e], pairs, bridges ? list.bridged[e] : std::uint8_t{0});
+        list.pair[out] = pairs++;
       } else {
-        list.mirror[out] = m;  // m: where the earlier entry went
-        list.mirror[m] = out;
+        list.pair[out] = list.pair[entry_with(list, new_index[j], new_index[i])];
       }
       list.partner[out] = new_index[j];
       if (bridges) list.bridged[out] = list.bridged[e];
@@ -66,11 +52,10 @@ void remove_from_list(NeighbourList& list, const std::vector<std::uint8_t>& keep
   }
   list.offset[kept] = out;
   list.offset.resize(kept + 1);
-  for (auto* v : {&list.partner, &list.mirror}) v->resize(out);
-  if (springs) {
-    list.pair.resize(out);
+  list.partner.resize(out);
+  list.pair.resize(out);
+  if (springs)
     for (auto* v : {&list.shear_x, &list.shear_y, &list.shear_z}) v->resize(pairs + 1u);
-  }
   if (bridges) list.bridged.resize(out);
 }
 

@@ -162,11 +162,11 @@ void NeighbourSearch::find_pairs(const ParticleStore& p, NeighbourList& list) {
   const Finder near_of = finders[4 * box_.periodic[0] + 2 * box_.periodic[1] + box_.periodic[2]];
   const std::size_t n = p.size();
   const auto first_owned = static_cast<std::uint32_t>(p.first_owned);
-  // the pairs (a, b) go into the mirror column, which the mirrors overwrite after: no scratch of
-  // their own. The partners b found from members_[m] = a are mirror[pairs_from_[m] ..
+  // the pairs (a, b) go into the pair column, which the pairs' numbers overwrite after: no scratch
+  // of their own. The partners b found from members_[m] = a are pair[pairs_from_[m] ..
   // pairs_from_[m + 1]); each owned particle's partners counted into offset[i + 1]
   list.offset.assign(n + 1, 0u);
-  list.mirror.clear();
+  list.pair.clear();
   pairs_from_.resize(members_.size() + 1);
   for (std::uint32_t c = 0; c + 1 < cell_start_.size(); ++c) {
     if (cell_start_[c] == cell_start_[c + 1]) continue;
@@ -181,20 +181,20 @@ void NeighbourSearch::find_pairs(const ParticleStore& p, NeighbourList& list) {
       const std::uint32_t found = (this->*near_of)(p, m);
       const std::uint32_t a = members_[m];
       const bool a_owned = a >= first_owned;
-      pairs_from_[m] = static_cast<std::uint32_t>(list.mirror.size());
+      pairs_from_[m] = static_cast<std::uint32_t>(list.pair.size());
       // a pair takes one or two entries, so the pairs fit where the entries will
-      reserve_with_slack(list.mirror, list.mirror.size() + found);
+      reserve_with_slack(list.pair, list.pair.size() + found);
       for (std::uint32_t k = 0; k < found; ++k) {
         const std::uint32_t b = candidates_[k];
         const bool b_owned = b >= first_owned;
         if (!a_owned && !b_owned) continue;  // between two ghosts: no row lists it
-        list.mirror.push_back(b);
+        list.pair.push_back(b);
         list.offset[a + 1] += a_owned;
         list.offset[b + 1] += b_owned;
       }
     }
   }
-  pairs_from_[members_.size()] = static_cast<std::uint32_t>(list.mirror.size());
+  pairs_from_[members_.size()] = static_cast<std::uint32_t>(list.pair.size());
   for (std::size_t i = 1; i <= n; ++i) list.offset[i] += list.offset[i - 1];
   // each pair into both rows (an owned particle's), then each row in ascending partner id
   const std::size_t entries = list.offset[n];
@@ -204,7 +204,7 @@ void NeighbourSearch::find_pairs(const ParticleStore& p, NeighbourList& list) {
   for (std::size_t m = 0; m < members_.size(); ++m) {
     const std::uint32_t a = members_[m];
     for (std::uint32_t k = pairs_from_[m]; k < pairs_from_[m + 1]; ++k) {
-      const std::uint32_t b = list.mirror[k];
+      const std::uint32_t b = list.pair[k];
       if (a >= first_owned) list.partner[fill_[a]++] = b;
       if (b >= first_owned) list.partner[fill_[b]++] = a;
     }
@@ -219,66 +219,41 @@ void NeighbourSearch::find_pairs(const ParticleStore& p, NeighbourList& list) {
   }
 }
 
-namespace {
-
-// Where the list keeps springs: each pair's index, in the order in which its first entry comes in
-// the list (an entry that sets_pair), and room for the springs (their values are left to the
-// history's import).
-void number_pairs(NeighbourList& list, std::uint32_t first_owned) {
-  if (!list.kept.springs) {
-    for (auto* v : {&list.shear_x, &list.shear_y, &list.shear_z}) v->clear();
-    list.pair.clear();
-    return;
-  }
-  reserve_with_slack(list.pair, list.entries());
-  list.pair.resize(list.entries());
-  std::uint32_t pairs = 0;
-  const auto n = static_cast<std::uint32_t>(list.offset.size() - 1);
-  for (std::uint32_t i = first_owned; i < n; ++i)
-    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
-      if (!sets_pair(list, i, e)) continue;  // numbered from the partner's row
-      list.pair[e] = pairs;
-      if (list.mirror[e] != NeighbourList::no_mirror) list.pair[list.mirror[e]] = pairs;
-      ++pairs;
-    }
-  for (auto* v : {&list.shear_x, &list.shear_y, &list.shear_z}) {
-    reserve_with_slack(*v, pairs + std::size_t{1});
-    v->resize(pairs + std::size_t{1});  // and the discarded one
-  }
-}
-
-}  // namespace
-
 void NeighbourSearch::build(ParticleStore& p, NeighbourList& list) {
   const std::size_t n = p.size();
   const auto first_owned = static_cast<std::uint32_t>(p.first_owned);
   // every particle, ghosts included, bucketed by cell (the store itself is not reordered here)
   bucket_by_cell(p, members_);
   find_pairs(p, list);
-  reserve_with_slack(list.mirror, list.entries());
-  list.mirror.resize(list.entries());
+  // each pair numbered from the entry that sets it, in list order, and the number given to the
+  // partner's entry: the partner's list runs in ascending id too, so a binary search finds i in it
+  reserve_with_slack(list.pair, list.entries());
+  list.pair.resize(list.entries());
   const std::uint32_t* partner = list.partner.data();
-  // the mirrors: the partner's list runs in ascending id too, so a binary search finds i in it;
-  // each pair of owned particles searched once, from the lower index
+  std::uint32_t pairs = 0;
   for (std::uint32_t i = first_owned; i < n; ++i)
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
       const std::uint32_t j = partner[e];
-      if (j < first_owned) {
-        list.mirror[e] = NeighbourList::no_mirror;
-        continue;
+      if (!sets_pair(i, j, first_owned)) continue;  // numbered from j's row
+      list.pair[e] = pairs;
+      if (j >= first_owned) {
+        const std::uint32_t* begin = partner + list.offset[j];
+        const std::uint32_t* end = partner + list.offset[j + 1];
+        const std::uint32_t* found = std::lower_bound(
+            begin, end, p.id[i], [&p](std::uint32_t k, GlobalId id) { return p.id[k] < id; });
+        if (found == end || *found != i)
+          throw std::logic_error("neighbour list: a pair is listed on one side only");
+        list.pair[static_cast<std::size_t>(found - partner)] = pairs;
       }
-      if (j < i) continue;  // set from j's row
-      const std::uint32_t* begin = partner + list.offset[j];
-      const std::uint32_t* end = partner + list.offset[j + 1];
-      const std::uint32_t* found = std::lower_bound(
-          begin, end, p.id[i], [&p](std::uint32_t k, GlobalId id) { return p.id[k] < id; });
-      if (found == end || *found != i)
-        throw std::logic_error("neighbour list: a pair is listed on one side only");
-      const auto f = static_cast<std::uint32_t>(found - partner);
-      list.mirror[e] = f;
-      list.mirror[f] = e;
+      ++pairs;
     }
-  number_pairs(list, first_owned);
+  // room for the springs where the list keeps them (their values are left to the history's
+  // import), and the discarded one
+  const std::size_t springs = list.kept.springs ? pairs + std::size_t{1} : 0;
+  for (auto* v : {&list.shear_x, &list.shear_y, &list.shear_z}) {
+    reserve_with_slack(*v, springs);
+    v->resize(springs);
+  }
   reserve_with_slack(list.bridged, list.kept.bridges ? list.entries() : 0);
   list.bridged.assign(list.kept.bridges ? list.entries() : 0, 0);
 }

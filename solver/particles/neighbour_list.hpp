@@ -2,10 +2,10 @@
 // Linked-cell neighbour search with a Verlet skin, building a full list: every particle lists all
 // partners within r_i + r_j + reach + skin (reach: how far beyond contact cohesion acts, else 0),
 // sorted by the partner's global id, so that per-particle sums
-// run in the canonical partner-id order on any rank count (DESIGN.md §3). Each entry knows its
-// mirror (the partner's entry for the pair): the force pass computes a pair inside a block of
-// particles once and hands the partner's entry its result, bit for bit what the partner would
-// compute; no force is ever added into another particle's sum out of order.
+// run in the canonical partner-id order on any rank count (DESIGN.md §3). Both entries of a pair
+// name the pair: the force pass computes a pair inside a block of particles once and hands the
+// partner's entry its result, found by the pair, bit for bit what the partner would compute; no
+// force is ever added into another particle's sum out of order.
 
 #include <array>
 #include <cstdint>
@@ -40,13 +40,11 @@ struct NeighbourList {
   // stored: the kernels take it from the ranges per block, owners_of_rows).
   HotVector<std::uint32_t> offset;
   HotVector<std::uint32_t> partner;  // storage index of the partner (sorted by its id, the key)
-  // the partner's entry for the same pair, or no_mirror when the partner is a ghost (no list)
-  HotVector<std::uint32_t> mirror;
-  static constexpr std::uint32_t no_mirror = 0xffffffffu;
-  // Where kept.springs: the pair's index per entry (both entries of a pair name it), and the
-  // tangential spring displacement per pair, m (history), as the pair's particle stored first
-  // sees it (reads_negated: the other side reads 0 - s). One more spring past the pairs: the pair
-  // kernel writes there what it discards (a store without a branch).
+  // The pair's index per entry (both entries of a pair name it), numbered in the order of the
+  // entries that set it (sets_pair), so that the pairs a block's rows set follow each other.
+  // Where kept.springs, the tangential spring displacement per pair, m (history), as the pair's
+  // particle stored first sees it (reads_negated: the other side reads 0 - s). One more spring
+  // past the pairs: the pair kernel writes there what it discards (a store without a branch).
   HotVector<std::uint32_t> pair;
   HotVector<double> shear_x, shear_y, shear_z;
   // 1 where the pair holds a liquid bridge (history; sized only where kept.bridges)
@@ -72,10 +70,17 @@ inline constexpr double seen_base[2] = {-0.0, 0.0}, seen_sign[2] = {1.0, -1.0};
 inline double as_seen(double s, bool negated) {
   return seen_base[negated] + seen_sign[negated] * s;
 }
-// Whether entry e of particle i is the one that sets its pair's spring when a history is imported
-// or carried over (each pair once): the side stored first, or the only side (a ghost's partner).
-inline bool sets_pair(const NeighbourList& list, std::uint32_t i, std::uint32_t e) {
-  return list.partner[e] > i || list.mirror[e] == NeighbourList::no_mirror;
+// Whether particle i's entry with this partner is the one that numbers the pair and sets its
+// spring when a history is imported or carried over (each pair once): the side stored first, or
+// the only side (a ghost's partner; ghosts are stored before the first owned particle).
+inline bool sets_pair(std::uint32_t i, std::uint32_t partner, std::uint32_t first_owned) {
+  return (partner > i) | (partner < first_owned);
+}
+// The entry of particle i's row whose partner is j (there is one: a pair is listed on both sides).
+inline std::uint32_t entry_with(const NeighbourList& list, std::uint32_t i, std::uint32_t j) {
+  std::uint32_t e = list.offset[i];
+  while (list.partner[e] != j) ++e;
+  return e;
 }
 // The spring that entry e of particle i sees (the list keeps springs).
 inline std::array<double, 3> spring_of(const NeighbourList& list, std::uint32_t i,
@@ -126,11 +131,12 @@ inline bool holds_history(double shear_x, double shear_y, double shear_z, std::u
 }
 
 // The list without the particles whose keep flag is 0 (one flag per particle, ghosts included:
-// their ranges are empty), in place and without a search: every other entry keeps its order,
-// spring and bridge, its indices renumbered as ParticleStore::compact renumbers the particles
-// (new_index: each particle's index among the kept ones, written here).
+// their ranges are empty; the first first_owned are ghosts), in place and without a cell search:
+// every other entry keeps its order, spring and bridge, its indices renumbered as
+// ParticleStore::compact renumbers the particles (new_index: each particle's index among the kept
+// ones, written here).
 void remove_from_list(NeighbourList& list, const std::vector<std::uint8_t>& keep,
-                      std::vector<std::uint32_t>& new_index);
+                      std::uint32_t first_owned, std::vector<std::uint32_t>& new_index);
 
 class NeighbourSearch {
  public:
@@ -182,7 +188,7 @@ class NeighbourSearch {
   template <bool PeriodicX, bool PeriodicY, bool PeriodicZ>
   std::uint32_t find_near(const ParticleStore& particles, std::uint32_t m);
   // Every pair within listing reach of which one is owned, into both rows of the list (partner
-  // and offset; mirror left as scratch), each row in ascending partner id.
+  // and offset; pair left as scratch), each row in ascending partner id.
   void find_pairs(const ParticleStore& particles, NeighbourList& list);
 
   CellBox box_;
@@ -199,7 +205,7 @@ class NeighbourSearch {
   std::vector<std::uint32_t> candidates_;                  // one particle's, as build finds them
   std::vector<std::pair<GlobalId, std::uint32_t>> by_id_;  // the same, with their ids, sorted
   std::vector<std::uint32_t> members_;                     // particle indices bucketed by cell
-  // where the pairs found from members_[m] begin in find_pairs' scratch (the list's mirror column)
+  // where the pairs found from members_[m] begin in find_pairs' scratch (the list's pair column)
   std::vector<std::uint32_t> pairs_from_;
 };
 

@@ -45,25 +45,24 @@ PairSet brute_force(const ParticleStore& p, const CellBox& box, double skin) {
   return pairs;
 }
 
-// Each pair has one spring, numbered in the order of the entries that set it (the first side's),
-// and both of its entries name it.
+// Each pair is numbered in the order of the entries that set it (the first side's), both of its
+// entries name it (one rank: no ghosts), and where the list keeps springs it has one.
 void expect_pairs_numbered(const NeighbourList& list) {
   std::uint32_t next = 0;
   for (std::uint32_t i = 0; i + 1 < list.offset.size(); ++i)
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e) {
-      const std::uint32_t m = list.mirror[e];
-      if (sets_pair(list, i, e)) {
+      if (sets_pair(i, list.partner[e], 0)) {
         ASSERT_EQ(list.pair[e], next++) << "entry " << e;
       } else {
         ASSERT_LT(list.pair[e], next) << "entry " << e;
       }
-      if (m != NeighbourList::no_mirror) {
-        ASSERT_EQ(list.pair[m], list.pair[e]) << "entry " << e;
-      }
+      ASSERT_EQ(list.pair[entry_with(list, list.partner[e], i)], list.pair[e]) << "entry " << e;
     }
+  EXPECT_EQ(list.pair.size(), list.entries());
+  EXPECT_EQ(2 * next, list.entries());
+  if (!list.kept.springs) return;
   EXPECT_EQ(next, list.pairs());
   EXPECT_EQ(list.shear_x.size(), list.pairs() + 1);  // and the discarded one
-  EXPECT_EQ(list.pair.size(), list.entries());
 }
 
 void expect_same_as_brute_force(ParticleStore p, const CellBox& box, double skin) {
@@ -81,20 +80,14 @@ void expect_same_as_brute_force(ParticleStore p, const CellBox& box, double skin
         EXPECT_LT(p.id[list.partner[e - 1]], p.id[list.partner[e]]) << "not in id order";
       }
       found.insert({p.id[i], p.id[list.partner[e]]});
-      // the entry knows its mirror (in the partner's row), and the view the mass the dashpot sees
+      // the view holds the mass the dashpot sees
       ASSERT_EQ(owner[e], i);
-      const std::uint32_t m = list.mirror[e];
-      ASSERT_LT(m, list.entries());
-      EXPECT_EQ(list.mirror[m], e);
-      EXPECT_EQ(owner[m], list.partner[e]);
-      EXPECT_EQ(list.partner[m], i);
       EXPECT_EQ(p.view[list.partner[e]].contact_mass, p.mass[list.partner[e]]);
     }
   }
   EXPECT_EQ(found, expected);
   EXPECT_GT(expected.size(), 0u);
-  expect_pairs_numbered(list);
-  EXPECT_EQ(2 * list.pairs(), list.entries());  // one rank: every pair has two entries
+  expect_pairs_numbered(list);  // one rank: every pair has two entries
 }
 
 TEST(NeighbourSearch, PolydisperseBoxMatchesBruteForce) {
@@ -159,7 +152,7 @@ void expect_history_survives_reorder(bool only_one_side) {
   search.rebuild(p, list);
   for (std::uint32_t i = 0; i < p.size(); ++i)
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
-      if (sets_pair(list, i, e))
+      if (sets_pair(i, list.partner[e], 0))
         set_spring(list, i, e, {encoded_spring(p.id[i], p.id[list.partner[e]]), 0.0, 0.0});
   // with canonical_order = false the side that computes the pair exports both orientations
   ContactHistory history;
@@ -190,7 +183,7 @@ TEST(NeighbourSearch, HistoryExportedByIndexFollowsRemovalsAndReorders) {
   search.rebuild(p, list);
   for (std::uint32_t i = 0; i < p.size(); ++i)
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
-      if (sets_pair(list, i, e))
+      if (sets_pair(i, list.partner[e], 0))
         set_spring(list, i, e, {encoded_spring(p.id[i], p.id[list.partner[e]]), 0.0, 0.0});
   ContactHistoryByIndex history;
   ContactHistory sorted;
@@ -229,7 +222,7 @@ TEST(NeighbourSearch, KeepsOnlyTheHistoryTheLawsAskFor) {
   search.rebuild(p, list);
   ASSERT_GT(list.entries(), 100u);
   EXPECT_TRUE(list.shear_x.empty() && list.shear_y.empty() && list.shear_z.empty());
-  EXPECT_TRUE(list.pair.empty());
+  EXPECT_EQ(list.pair.size(), list.entries());  // numbered all the same: the kernel finds by them
   ASSERT_EQ(list.bridged.size(), list.entries());
   const std::vector<std::uint32_t> owner = owners_of_entries(list);
   for (std::uint32_t e = 0; e < list.entries(); ++e)
@@ -273,7 +266,7 @@ void expect_removal_in_place_as_a_rebuild(KeepOf keep_of) {
     const std::uint32_t i = owner_before[e];
     const GlobalId a = p.id[i], b = p.id[list.partner[e]];
     list.bridged[e] = (a + b) % 3 == 0;
-    if (!sets_pair(list, i, e)) continue;
+    if (!sets_pair(i, list.partner[e], 0)) continue;
     if ((a + b) % 5 == 0)
       set_spring(list, i, e, {-0.0, -0.0, -0.0});  // a spring all zero but for its sign
     else
@@ -282,7 +275,7 @@ void expect_removal_in_place_as_a_rebuild(KeepOf keep_of) {
   std::vector<std::uint8_t> keep(p.size());
   for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = keep_of(i);
   std::vector<std::uint32_t> scratch;
-  remove_from_list(list, keep, scratch);
+  remove_from_list(list, keep, 0, scratch);
   p.compact(keep);
 
   ASSERT_EQ(list.offset.size(), p.size() + 1);
@@ -296,8 +289,6 @@ void expect_removal_in_place_as_a_rebuild(KeepOf keep_of) {
       if (e > list.offset[i]) {
         ASSERT_LT(p.id[list.partner[e - 1]], b) << "not in id order";
       }
-      ASSERT_EQ(owner[list.mirror[e]], j);
-      ASSERT_EQ(list.partner[list.mirror[e]], i);
       EXPECT_EQ(p.view[j].contact_mass, p.mass[j]);  // moved with its particle
       EXPECT_EQ(list.bridged[e], (a + b) % 3 == 0 ? 1 : 0);
       const std::array<double, 3> s = spring_of(list, i, e);
@@ -317,6 +308,27 @@ void expect_removal_in_place_as_a_rebuild(KeepOf keep_of) {
 
 TEST(NeighbourSearch, ParticlesRemovedInPlaceLeaveTheListARebuildWouldGive) {
   expect_removal_in_place_as_a_rebuild([](std::size_t i) { return i % 5 != 2; });
+}
+
+// Without springs the pairs are numbered all the same (the pair kernel finds the partner's side of
+// a pair by its number).
+TEST(NeighbourSearch, ParticlesRemovedInPlaceFromAListWithoutHistoryKeepItsPairsNumbered) {
+  CellBox box{{0, 0, 0}, {0.02, 0.02, 0.02}, {false, false, false}};
+  ParticleStore p = random_particles(600, box, 0.0008, 0.0012, 7);
+  NeighbourSearch search(box, 0.0005, 0.0012);
+  NeighbourList list;
+  list.kept = {false, false};
+  search.rebuild(p, list);
+  expect_pairs_numbered(list);
+  std::vector<std::uint8_t> keep(p.size());
+  for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = i % 3 != 1;
+  std::vector<std::uint32_t> scratch;
+  const std::size_t entries_before = list.entries();
+  remove_from_list(list, keep, 0, scratch);
+  p.compact(keep);
+  EXPECT_LT(list.entries(), entries_before);
+  EXPECT_TRUE(list.shear_x.empty());
+  expect_pairs_numbered(list);
 }
 
 TEST(NeighbourSearch, ParticlesRemovedLateInStorageLeaveTheEarlierRowsAsARebuild) {

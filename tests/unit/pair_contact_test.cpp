@@ -28,7 +28,6 @@ struct Pair {
     p.mass = {2.0, 2.0};
     list.offset = {0, 1, 2};
     list.partner = {1, 0};
-    list.mirror = {1, 0};
     list.pair = {0, 0};
     // the pair's spring as particle 0 sees it, and the one the kernel discards
     list.shear_x = list.shear_y = list.shear_z = {0.0, 0.0};

@@ -37,7 +37,8 @@ inline Packing random_packing(std::size_t n, std::uint64_t seed) {
   search.rebuild(k.p, k.list);
   for (std::uint32_t i = 0; i < k.p.size(); ++i)
     for (std::uint32_t e = k.list.offset[i]; e < k.list.offset[i + 1]; ++e) {
-      if (!sets_pair(k.list, i, e)) continue;  // each pair once (the other side reads -s)
+      if (!sets_pair(i, k.list.partner[e], 0))
+        continue;  // each pair once (the other side reads -s)
       const double sx = 1e-5 * (u(rng) - 0.5), sy = 1e-5 * (u(rng) - 0.5);
       set_spring(k.list, i, e, {sx, sy, 1e-5 * (u(rng) - 0.5)});
     }
