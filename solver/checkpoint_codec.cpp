@@ -51,8 +51,7 @@ void Simulation::restore(const CheckpointState& s) {
   if (feeder_) feeder_->restore(s.feeder_attempts, s.feeder_inserted);
   // every particle, then this rank's slab, cut by the checkpoint's own particles
   ParticleStore all;
-  all.set_walls(walls_.size());
-  all.set_deck_slots(particles_.deck_slots());
+  all.set_layout_of(particles_);
   if (s.particles.size() != s.particle_count * all.packed_size())
     throw std::invalid_argument(fmt::format(
         "the checkpoint holds {} bytes for {} particles, this scene stores {} per particle",

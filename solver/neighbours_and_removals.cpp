@@ -128,7 +128,8 @@ RemovalEvent Simulation::removal_of(std::uint32_t i) const {
   e.id = p.id[i];
   e.size_class = p.size_class[i];
   e.mass = p.mass[i];
-  e.residence = e.t - p.entry_time[i];  // NaN when it never crossed x = 0
+  // NaN when it never crossed x = 0 (or the scene has no screen)
+  e.residence = p.screen_times() ? e.t - p.entry_time[i] : std::numeric_limits<double>::quiet_NaN();
   e.x = p.x[i];
   // a screen: underflow, overflow or escaped from the deck it is on, x along that deck
   if (scene_.screen) classify_on_its_deck(i, deck_pose(e.t), e);

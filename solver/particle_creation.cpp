@@ -29,12 +29,11 @@ std::size_t Simulation::append_particle(const NewParticle& n) {
   p.set_predicted_velocity(i, p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i]);
   p.radius[i] = n.radius;
   p.mass[i] = n.mass;
-  p.contact_mass[i] = n.contact_mass;
+  if (p.clump_masses()) p.contact_mass[i] = n.contact_mass;
   p.inv_inertia[i] = n.inv_inertia;
   p.material[i] = static_cast<std::uint16_t>(n.material);
   p.size_class[i] = static_cast<std::uint16_t>(n.size_class);
-  p.entry_time[i] = n.entry_time;
-  p.cross_x[i] = not_a_number;
+  if (p.screen_times()) p.entry_time[i] = n.entry_time, p.cross_x[i] = not_a_number;
   p.deck_level[i] = 0;
   p.body[i] = n.body;
   p.id[i] = n.id;
@@ -59,7 +58,6 @@ bool Simulation::owns(double x) const {
 }
 
 void Simulation::create_particles(const Scene& scene) {
-  particles_.set_walls(walls_.size());
   // explicit particles have no size class of the feed: they get the class count
   const int no_class = scene.feed ? static_cast<int>(scene.feed->classes.size()) : 0;
   auto add_sphere = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& v,

@@ -54,12 +54,14 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart, Commu
   search_ = NeighbourSearch(box, skin, max_radius, reach);
   set_up_surface_laws();
   clumps_ = scene_has_clumps(scene);
+  particles_.set_clump_masses(clumps_);
   edges_per_particle_ = !variant_.canonical || clumps_;
   clump_reach_ = clump_reach(scene);
   if (comm_.size() > 1) {
     set_up_decomposition(cutoff);
     variant_.several_ranks = true;
   }
+  particles_.set_walls(walls_.size());  // the screen's side walls among them
   if (restart) {
     restore(*restart);
     return;
@@ -135,6 +137,7 @@ void Simulation::set_up_screen(double skin, double max_radius) {
   }
   deck_ = DeckConstants::of(s, slots);
   particles_.set_deck_slots(deck_.slots);
+  particles_.set_screen_times(true);
   sink_depth_ = s.largest_depth() + max_radius;
   ScreenLayout layout;
   if (scene_.feed)
@@ -174,8 +177,7 @@ void Simulation::sample_screen() {
 
 ParticleStore Simulation::gather_particles() const {
   ParticleStore all;
-  all.set_walls(particles_.walls());
-  all.set_deck_slots(particles_.deck_slots());
+  all.set_layout_of(particles_);
   if (!decomposition_) {
     all = particles_;
     return all;

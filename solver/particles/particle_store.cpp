@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <type_traits>
 
 #include "solver/particles/capacity.hpp"
@@ -10,14 +11,18 @@ namespace screendem {
 namespace {
 
 // Every per-particle array of s that a particle takes along to another rank or into a checkpoint
-// (a const store gives const arrays).
-template <class Store, class Fn>
-void for_each_packed_array(Store& s, Fn&& fn) {
-  for (auto* a : {&s.x,      &s.y,    &s.z,           &s.vx,         &s.vy,      &s.vz,
-                  &s.wx,     &s.wy,   &s.wz,          &s.fx,         &s.fy,      &s.fz,
-                  &s.tx,     &s.ty,   &s.tz,          &s.ref_x,      &s.ref_y,   &s.ref_z,
-                  &s.radius, &s.mass, &s.inv_inertia, &s.entry_time, &s.cross_x, &s.contact_mass})
+// (a const store gives const arrays), in the order of its bytes; absent(a, value) for the screen
+// times and the clump masses of a store without them, which keep their place in that order (value:
+// what the array would hold).
+template <class Store, class Fn, class Absent>
+void for_each_packed_array(Store& s, Fn&& fn, Absent&& absent) {
+  for (auto* a : {&s.x,  &s.y,     &s.z,     &s.vx,    &s.vy,     &s.vz,   &s.wx,
+                  &s.wy, &s.wz,    &s.fx,    &s.fy,    &s.fz,     &s.tx,   &s.ty,
+                  &s.tz, &s.ref_x, &s.ref_y, &s.ref_z, &s.radius, &s.mass, &s.inv_inertia})
     fn(*a);
+  for (auto* a : {&s.entry_time, &s.cross_x})
+    s.screen_times() ? fn(*a) : absent(*a, std::numeric_limits<double>::quiet_NaN());
+  s.clump_masses() ? fn(s.contact_mass) : absent(s.contact_mass, 0.0);
   fn(s.id);
   fn(s.material);
   fn(s.size_class);
@@ -29,7 +34,7 @@ void for_each_packed_array(Store& s, Fn&& fn) {
 // Every per-particle array: the packed ones and those that only follow the particles on this rank.
 template <class Store, class Fn>
 void for_each_array(Store& s, Fn&& fn) {
-  for_each_packed_array(s, fn);
+  for_each_packed_array(s, fn, [](auto&, double) {});
   fn(s.index_at_export);
 }
 
@@ -150,7 +155,9 @@ void ParticleStore::pack(std::size_t i, std::vector<std::byte>& bytes) const {
     bytes.resize(at + size, std::byte{0});
     if (data) std::memcpy(bytes.data() + at, data, size);
   };
-  for_each_packed_array(*this, [&](auto& a) { put(&a[i], sizeof(a[i])); });
+  for_each_packed_array(
+      *this, [&](auto& a) { put(&a[i], sizeof(a[i])); },
+      [&](auto&, double value) { put(&value, sizeof(double)); });
   if (walls() > 0) {
     const std::uint32_t block = wall_block[i];
     put(block != SpringPool::no_block ? wall_springs.springs(block) : nullptr,
@@ -175,7 +182,9 @@ std::size_t ParticleStore::allocated_bytes() const {
 
 std::size_t ParticleStore::packed_size() const {
   std::size_t bytes = 0;
-  for_each_packed_array(*this, [&](auto& a) { bytes += sizeof(a[0]); });
+  for_each_packed_array(
+      *this, [&](auto& a) { bytes += sizeof(a[0]); },
+      [&](auto&, double) { bytes += sizeof(double); });
   return bytes + 3 * walls() * sizeof(double) +
          (deck_slots() > 0 ? deck_springs.block_bytes() + sizeof(std::uint32_t) : 0);
 }
@@ -183,10 +192,13 @@ std::size_t ParticleStore::packed_size() const {
 const std::byte* ParticleStore::unpack(const std::byte* bytes) {
   const std::size_t k = size();
   resize(k + 1);
-  for_each_packed_array(*this, [&](auto& a) {
-    std::memcpy(&a[k], bytes, sizeof(a[k]));
-    bytes += sizeof(a[k]);
-  });
+  for_each_packed_array(
+      *this,
+      [&](auto& a) {
+        std::memcpy(&a[k], bytes, sizeof(a[k]));
+        bytes += sizeof(a[k]);
+      },
+      [&](auto&, double) { bytes += sizeof(double); });
   if (const std::size_t size = 3 * walls() * sizeof(double); size > 0) {
     // a particle whose springs are not all zero bits takes a block (one touching a wall with a
     // zero spring takes a fresh one, all zeros, at its next contact: the same values)

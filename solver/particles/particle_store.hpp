@@ -48,7 +48,8 @@ struct ParticleStore {
   HotVector<GlobalId> id;
   HotVector<std::uint16_t> material;
   // clumps: 1 + the index of the body a member sphere belongs to (0: a free sphere), and the mass
-  // its contacts see (the whole clump's; 0 for a free sphere, whose own mass is used)
+  // its contacts see (the whole clump's; 0 for a free sphere, whose own mass is used; held only in
+  // scenes with clumps, clump_masses())
   HotVector<std::int32_t> body;
   HotVector<double> contact_mass;
   // springs against the plane walls: the block of the pool a particle holds while it touches one
@@ -56,9 +57,9 @@ struct ParticleStore {
   // where the scene has walls.
   HotVector<std::uint32_t> wall_block;
   SpringPool wall_springs;
-  // screen scenes: size class (feed order; explicit particles get the class count), time of the
-  // first crossing of x = 0 (NaN before), deck-frame x where the centre last went below z = 0 (NaN
-  // while above)
+  // size class (feed order; explicit particles get the class count); screen scenes only
+  // (screen_times()): time of the first crossing of x = 0 (NaN before), deck-frame x where the
+  // centre last went below z = 0 (NaN while above)
   HotVector<std::uint16_t> size_class;
   HotVector<double> entry_time, cross_x;
   // a multi-deck screen: the deck a particle is on (0 the top one; it moves down one when its
@@ -96,9 +97,24 @@ struct ParticleStore {
   // Deck spring slots per particle (those of the deck that needs most); set on an empty store.
   std::size_t deck_slots() const { return deck_springs.slots(); }
   void set_deck_slots(std::size_t slots) { deck_springs = SpringPool(slots); }
+  // Whether the store keeps each particle's entry_time and cross_x (a screen scene), and its
+  // contact_mass (a scene with clumps); set on an empty store. Without them a particle packs what
+  // they would hold, NaN for both times (not on a deck) and 0 for the mass (a free sphere's), so
+  // that the bytes of a particle (and a checkpoint's rows) are the same in every scene.
+  bool screen_times() const { return screen_times_; }
+  void set_screen_times(bool kept) { screen_times_ = kept; }
+  bool clump_masses() const { return clump_masses_; }
+  void set_clump_masses(bool kept) { clump_masses_ = kept; }
+  // The same walls, deck slots, screen times and clump masses as other (on an empty store).
+  void set_layout_of(const ParticleStore& other) {
+    set_walls(other.walls());
+    set_deck_slots(other.deck_slots());
+    set_screen_times(other.screen_times());
+    set_clump_masses(other.clump_masses());
+  }
   // The mass particle i's contacts see: a clump member's is its clump's, a free sphere's its own.
   double mass_in_contacts(std::size_t i) const {
-    return contact_mass[i] > 0.0 ? contact_mass[i] : mass[i];
+    return clump_masses_ && contact_mass[i] > 0.0 ? contact_mass[i] : mass[i];
   }
   // Copies position, radius, inverse inertia and the mass its contacts see of particle i into
   // view[i] (the integrator writes the position there after each drift).
@@ -135,6 +151,9 @@ struct ParticleStore {
   void drop_ghosts();
   // Makes room for `count` ghosts in front of the owned particles (first_owned = count).
   void insert_ghosts(std::size_t count);
+
+ private:
+  bool screen_times_ = false, clump_masses_ = false;
 };
 
 }  // namespace screendem

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -134,6 +135,47 @@ TEST(ParticleStore, SpringsFollowTheirParticleAndGoBackToThePool) {
   }
   EXPECT_EQ(other.deck_springs.allocated_bytes(), allocated);
   EXPECT_EQ(other.deck_springs.blocks_in_use(), n / 3);
+}
+
+// A store without screen times (a scene without a screen) holds no entry time nor crossing, and
+// without clump masses no contact mass; it packs in their place what they would hold, NaN (not on
+// a deck) and 0 (a free sphere): a particle's bytes are those a screen scene with clumps writes
+// for a free sphere not on a deck, read back as such.
+TEST(ParticleStore, WithoutAScreenOrClumpsTheirColumnsAreNotHeldButPackedAsTheirDefaults) {
+  ParticleStore bare;
+  bare.resize(3);
+  bare.x = {1.0, 2.0, 3.0};
+  bare.mass = {0.5, 0.25, 0.125};
+  bare.id = {7, 8, 9};
+  EXPECT_TRUE(bare.entry_time.empty() && bare.cross_x.empty() && bare.contact_mass.empty());
+  EXPECT_EQ(bare.mass_in_contacts(1), 0.25);
+  ParticleStore screen;
+  screen.set_screen_times(true);
+  screen.set_clump_masses(true);
+  EXPECT_EQ(bare.packed_size(), screen.packed_size());
+  std::vector<std::byte> bytes;
+  for (std::size_t i = 0; i < 3; ++i) bare.pack(i, bytes);
+  ASSERT_EQ(bytes.size(), 3 * bare.packed_size());
+  for (const std::byte* in = bytes.data(); in < bytes.data() + bytes.size();)
+    in = screen.unpack(in);
+  ASSERT_EQ(screen.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(screen.x[i], bare.x[i]);
+    EXPECT_EQ(screen.id[i], bare.id[i]);
+    EXPECT_TRUE(std::isnan(screen.entry_time[i]) && std::isnan(screen.cross_x[i]));
+    EXPECT_EQ(screen.contact_mass[i], 0.0);
+    EXPECT_EQ(screen.mass_in_contacts(i), bare.mass[i]);
+  }
+  // and back: a screen scene's times and a clump member's mass are dropped, the rest kept
+  screen.entry_time[1] = 0.5, screen.cross_x[1] = 0.25, screen.contact_mass[1] = 4.0;
+  EXPECT_EQ(screen.mass_in_contacts(1), 4.0);
+  bytes.clear();
+  screen.pack(1, bytes);
+  ParticleStore back;
+  back.unpack(bytes.data());
+  EXPECT_EQ(back.x[0], 2.0);
+  EXPECT_EQ(back.id[0], 8u);
+  EXPECT_TRUE(back.entry_time.empty() && back.contact_mass.empty());
 }
 
 }  // namespace
