@@ -16,17 +16,31 @@ NeighbourSearch::NeighbourSearch(CellBox box, double skin, double max_radius, do
     inv_cell_size_[a] = cells_[a] / length;
     inv_length_[a] = box_.periodic[a] ? 1.0 / length : 0.0;
   }
-  cell_start_.resize(static_cast<std::size_t>(cells_[0]) * cells_[1] * cells_[2] + 1);
 }
 
-std::uint32_t NeighbourSearch::cell_of(double x, double y, double z) const {
+namespace {
+
+// The counting sorts here keep no cursor per bucket (one per cell cost as much again as the
+// cells' starts, which on a screen outnumbered the particles by four). Before: bound[b + 1] is the
+// end of bucket b (the counts summed); each item is placed at --bound[its bucket + 1], last item
+// first, so that a bucket keeps the items' order; bound[b + 1] then is where bucket b starts.
+// After: bound[b] is, and bound.back() the total.
+template <class Bounds>
+void shift_to_starts(Bounds& bound, std::uint32_t total) {
+  for (std::size_t b = 0; b + 1 < bound.size(); ++b) bound[b] = bound[b + 1];
+  bound.back() = total;
+}
+
+}  // namespace
+
+std::array<int, 3> NeighbourSearch::cell_of(double x, double y, double z) const {
   const double p[3] = {x, y, z};
-  int c[3];
+  std::array<int, 3> c;
   for (int a = 0; a < 3; ++a) {
     const int k = static_cast<int>(std::floor((p[a] - box_.lower[a]) * inv_cell_size_[a]));
     c[a] = std::clamp(k, 0, cells_[a] - 1);
   }
-  return cell_index(c[0], c[1], c[2]);
+  return c;
 }
 
 void NeighbourSearch::wrap_periodic(ParticleStore& p) const {
@@ -44,17 +58,33 @@ void NeighbourSearch::wrap_periodic(ParticleStore& p) const {
 void NeighbourSearch::bucket_by_cell(const ParticleStore& p, std::vector<std::uint32_t>& members) {
   const std::size_t n = p.size();
   cell_of_particle_.resize(n);
-  std::fill(cell_start_.begin(), cell_start_.end(), 0u);
+  // the layers along z that hold particles (all of them on a periodic z): the cells above and
+  // below are empty, and a screen's box is mostly those (its bed fills 5 of 22 layers)
+  int z_low = cells_[2], z_high = -1;
   for (std::size_t i = 0; i < n; ++i) {
-    cell_of_particle_[i] = cell_of(p.x[i], p.y[i], p.z[i]);
+    const int cz = cell_of(p.x[i], p.y[i], p.z[i])[2];
+    z_low = std::min(z_low, cz), z_high = std::max(z_high, cz);
+  }
+  if (box_.periodic[2] || n == 0) z_low = 0, z_high = cells_[2] - 1;
+  z_first_ = z_low, z_layers_ = z_high - z_low + 1;
+  const std::size_t cells = static_cast<std::size_t>(cells_[0]) * cells_[1] * z_layers_;
+  // room for the cells in use, given back when those are fewer than half of it (the first
+  // particles a feed drops span more layers than the bed they settle into): one reallocation then,
+  // none while the layers in use stay within a factor of two
+  if (cell_start_.capacity() > 2 * (cells + 1)) std::vector<std::uint32_t>().swap(cell_start_);
+  reserve_with_slack(cell_start_, cells + 1);
+  cell_start_.assign(cells + 1, 0u);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto [cx, cy, cz] = cell_of(p.x[i], p.y[i], p.z[i]);
+    cell_of_particle_[i] = cell_index(cx, cy, cz);
     ++cell_start_[cell_of_particle_[i] + 1];
   }
   for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
   members.resize(n);
   // counting sort, stable: within a cell the previous order is kept
-  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i)
-    members[fill_[cell_of_particle_[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = n; i-- > 0;)
+    members[--cell_start_[cell_of_particle_[i] + 1]] = static_cast<std::uint32_t>(i);
+  shift_to_starts(cell_start_, static_cast<std::uint32_t>(n));
 }
 
 void NeighbourSearch::sort_by_cell(ParticleStore& p) {
@@ -78,6 +108,8 @@ void NeighbourSearch::build_half_stencil(int cx, int cy, int cz) {
             k[a] = (k[a] + cells_[a]) % cells_[a];
           }
         }
+        // a layer outside those in use holds no particle
+        inside &= k[2] >= z_first_ && k[2] < z_first_ + z_layers_;
         if (!inside) continue;
         stencil_.push_back(cell_index(k[0], k[1], k[2]));
       }
@@ -170,9 +202,9 @@ void NeighbourSearch::find_pairs(const ParticleStore& p, NeighbourList& list) {
   pairs_from_.resize(members_.size() + 1);
   for (std::uint32_t c = 0; c + 1 < cell_start_.size(); ++c) {
     if (cell_start_[c] == cell_start_[c + 1]) continue;
-    const int cz = static_cast<int>(c) % cells_[2],
-              cy = (static_cast<int>(c) / cells_[2]) % cells_[1],
-              cx = static_cast<int>(c) / (cells_[2] * cells_[1]);
+    const int cz = z_first_ + static_cast<int>(c) % z_layers_,
+              cy = (static_cast<int>(c) / z_layers_) % cells_[1],
+              cx = static_cast<int>(c) / (z_layers_ * cells_[1]);
     build_half_stencil(cx, cy, cz);
     std::uint32_t members = 0;
     for (const auto& [begin, end] : runs_) members += end - begin;
@@ -200,15 +232,15 @@ void NeighbourSearch::find_pairs(const ParticleStore& p, NeighbourList& list) {
   const std::size_t entries = list.offset[n];
   reserve_with_slack(list.partner, entries);
   list.partner.resize(entries);
-  fill_.assign(list.offset.begin(), list.offset.end() - 1);
-  for (std::size_t m = 0; m < members_.size(); ++m) {
+  for (std::size_t m = members_.size(); m-- > 0;) {
     const std::uint32_t a = members_[m];
-    for (std::uint32_t k = pairs_from_[m]; k < pairs_from_[m + 1]; ++k) {
+    for (std::uint32_t k = pairs_from_[m + 1]; k-- > pairs_from_[m];) {
       const std::uint32_t b = list.pair[k];
-      if (a >= first_owned) list.partner[fill_[a]++] = b;
-      if (b >= first_owned) list.partner[fill_[b]++] = a;
+      if (a >= first_owned) list.partner[--list.offset[a + 1]] = b;
+      if (b >= first_owned) list.partner[--list.offset[b + 1]] = a;
     }
   }
+  shift_to_starts(list.offset, static_cast<std::uint32_t>(entries));
   for (std::uint32_t i = first_owned; i < n; ++i) {
     const std::uint32_t begin = list.offset[i], end = list.offset[i + 1];
     by_id_.resize(end - begin);

@@ -162,19 +162,19 @@ class NeighbourSearch {
   double skin() const { return skin_; }
   std::size_t allocated_bytes() const {
     return screendem::allocated_bytes(cell_start_, cell_of_particle_, order_, stencil_, runs_,
-                                      candidates_, by_id_, members_, fill_, pairs_from_);
+                                      candidates_, by_id_, members_, pairs_from_);
   }
   const CellBox& box() const { return box_; }
   // 1/L on periodic axes and 0 on the others: d -= L * round(d * inv_length) is the minimum image.
   const std::array<double, 3>& inv_length() const { return inv_length_; }
 
  private:
-  std::uint32_t cell_of(double x, double y, double z) const;
+  std::array<int, 3> cell_of(double x, double y, double z) const;
   // z runs fastest: decks and beds are wide and shallow, so that particles that meet lie close in
   // storage (a pair computed once leaves its partner's result where the partner's block soon reads
-  // it)
+  // it). Only the layers in use are numbered, which keeps the order of the whole grid's cells.
   std::uint32_t cell_index(int cx, int cy, int cz) const {
-    return static_cast<std::uint32_t>((cx * cells_[1] + cy) * cells_[2] + cz);
+    return static_cast<std::uint32_t>((cx * cells_[1] + cy) * z_layers_ + (cz - z_first_));
   }
   // Cells of every particle, and their indices in cell order (stable) into members; cell_start_
   // marks where each cell's run begins.
@@ -195,10 +195,11 @@ class NeighbourSearch {
   double skin_;
   double margin_;  // reach + skin: listed within r_i + r_j + margin_
   std::array<int, 3> cells_{};
+  // the layers along z that hold particles at the last bucketing: z_first_ .. + z_layers_ - 1
+  int z_first_ = 0, z_layers_ = 1;
   std::array<double, 3> inv_cell_size_{};
   std::array<double, 3> inv_length_{};  // 1/L on periodic axes, 0 elsewhere (minimum image)
   std::vector<std::uint32_t> cell_start_, cell_of_particle_, order_;
-  std::vector<std::uint32_t> fill_;     // where the next entry of each cell or row goes
   std::vector<std::uint32_t> stencil_;  // a cell and its neighbours of higher index
   // the half stencil's members as runs [begin, end) of members_ (build_half_stencil)
   std::vector<std::pair<std::uint32_t, std::uint32_t>> runs_;

@@ -95,6 +95,28 @@ TEST(NeighbourSearch, PolydisperseBoxMatchesBruteForce) {
   expect_same_as_brute_force(random_particles(2000, box, 0.0005, 0.002, 1), box, 0.0005);
 }
 
+// The cells are numbered over the layers along z that hold particles (a screen's bed in its tall
+// box): a thin band, and the same search again once the band has spread over the whole height and
+// settled into another band.
+TEST(NeighbourSearch, ParticlesInAFewLayersOfATallBoxMatchBruteForce) {
+  const CellBox tall{{0, 0, 0}, {0.03, 0.02, 0.2}, {false, true, false}};
+  const CellBox band{{0, 0, 0.08}, {0.03, 0.02, 0.088}, {false, true, false}};
+  expect_same_as_brute_force(random_particles(800, band, 0.0005, 0.0015, 8), tall, 0.0004);
+
+  NeighbourSearch search(tall, 0.0004, 0.0015);
+  NeighbourList list;
+  for (const CellBox& where : {tall, band, CellBox{{0, 0, 0.01}, {0.03, 0.02, 0.014}}}) {
+    ParticleStore p = random_particles(800, where, 0.0005, 0.0015, 9);
+    search.rebuild(p, list);
+    PairSet found;
+    for (std::uint32_t i = 0; i < p.size(); ++i)
+      for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
+        found.insert({p.id[i], p.id[list.partner[e]]});
+    EXPECT_EQ(found, brute_force(p, tall, 0.0004));
+    EXPECT_GT(found.size(), 100u);
+  }
+}
+
 TEST(NeighbourSearch, PeriodicAxesMatchBruteForceWithMinimumImage) {
   CellBox box{{-0.01, 0, 0}, {0.03, 0.02, 0.03}, {true, true, false}};
   expect_same_as_brute_force(random_particles(1500, box, 0.0005, 0.0015, 2), box, 0.0004);
