@@ -27,7 +27,7 @@ namespace {
 // After: bound[b] is, and bound.back() the total.
 template <class Bounds>
 void shift_to_starts(Bounds& bound, std::uint32_t total) {
-  for (std::size_t b = 0; b + 1 < bound.size(); ++b) bound[b] = bound[b + 1];
+  std::shift_left(bound.begin(), bound.end(), 1);
   bound.back() = total;
 }
 
