@@ -393,7 +393,7 @@ int run_command(const RunOptions& options) {
         write_products(out / "results", records, results);
         std::vector<std::int64_t> on_deck(records.size(), 0);
         for (std::size_t i = 0; i < all.size(); ++i)
-          on_deck[all.deck_level[i]] += mass_units(all.mass[i]);
+          on_deck[all.deck_level_of(i)] += mass_units(all.mass[i]);
         summary["decks"] = decks_summary(records, results, on_deck);
       }
     }

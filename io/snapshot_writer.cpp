@@ -101,7 +101,7 @@ void SnapshotWriter::write(double t, std::int64_t step, const ParticleStore& p,
     radius.push_back(p.radius[i]);
     id.push_back(p.id[i]);
     size_class.push_back(p.size_class[i]);
-    material.push_back(p.material[i]);
+    material.push_back(p.material_of(i));
     body.push_back(i < clump.size() ? clump[i] : 0);
     Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
     if (i < orientation.size())

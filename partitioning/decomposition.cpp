@@ -71,7 +71,7 @@ void Decomposition::gather_ghosts(ParticleStore& p) {
   to_lower_.clear();
   to_upper_.clear();
   for (std::size_t i = p.first_owned; i < p.size(); ++i) {
-    const GhostRecord g{p.id[i], p.view[i], p.material[i]};
+    const GhostRecord g{p.id[i], p.view[i], p.material_of(i)};
     const bool to_lower = has_lower && p.x[i] < lower + ghost_width_;
     if (to_lower) {
       send_lower_.push_back(static_cast<std::uint32_t>(i));
@@ -98,7 +98,7 @@ void Decomposition::gather_ghosts(ParticleStore& p) {
       const auto g = read_bytes<GhostRecord>(in);
       p.id[k] = g.id;
       p.mass[k] = g.view.contact_mass;
-      p.material[k] = g.material;
+      if (p.columns().materials) p.material[k] = g.material;
       p.view[k] = g.view;
       p.x[k] = g.view.x, p.y[k] = g.view.y, p.z[k] = g.view.z;
       p.radius[k] = g.view.radius;

@@ -31,10 +31,10 @@ std::vector<double> rank_positions(const ParticleStore& p, const std::vector<Clu
     if (p.id[i] >= next_id)
       throw std::invalid_argument(fmt::format(
           "the checkpoint's particle id {} is beyond its next id {}", p.id[i], next_id));
-    if ((p.body[i] != 0) != !std::isnan(body_x[p.id[i]]))
+    if ((p.body_of(i) != 0) != !std::isnan(body_x[p.id[i]]))
       throw std::invalid_argument(
           fmt::format("the checkpoint's particle {} and its clumps do not agree", p.id[i]));
-    if (p.body[i] != 0) rank_x[i] = body_x[p.id[i]];
+    if (p.body_of(i) != 0) rank_x[i] = body_x[p.id[i]];
   }
   return rank_x;
 }

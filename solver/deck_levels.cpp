@@ -89,7 +89,7 @@ template <int Decks>
   int off = 0;
 #pragma omp simd reduction(| : off)
   for (std::size_t i = first; i < n; ++i) {
-    const int level = level_of[i];
+    const int level = Decks == 1 ? 0 : level_of[i];  // (one deck: the store holds no levels)
     double above = height[0], end = x_end[0], depth = sink_depth[0];
     for (int d = 1; d < Decks; ++d) {  // the particle's deck's, as blends
       const bool mine = level == level_of_deck[d];
@@ -180,7 +180,7 @@ bool Simulation::track_deck_levels(double t, const DeckPose& pose) {
   // where particle i is past its deck: its end (overflow, or the fines through the last deck) or
   // through it (x: the path length where it went through)
   auto through = [&](std::size_t i, double& x) {
-    const int level = p.deck_level[i];
+    const int level = p.deck_level_of(i);
     const DeckPath& path = path_of_deck(level);
     double xd, zd;
     pose.to_deck(p.x[i], p.z[i], xd, zd);
@@ -211,11 +211,11 @@ bool Simulation::track_deck_levels(double t, const DeckPose& pose) {
     e.id = p.id[i];
     e.size_class = p.size_class[i];
     e.kind = ExitKind::underflow;
-    e.deck = p.deck_level[i];
+    e.deck = p.deck_level_of(i);
     e.x = x;
     e.mass = p.mass[i];
     e.residence = t - p.entry_time[i];
-    if (const std::int32_t body = p.body[i]; body != 0) {
+    if (const std::int32_t body = p.body_of(i); body != 0) {
       // a clump passes whole when one of its members is through (as it leaves a deck whole,
       // neighbours_and_removals.cpp): its id (its first member's) and mass, where and when the
       // first member through in id order went through and arrived (its other members, on the
@@ -248,7 +248,7 @@ bool Simulation::track_deck_levels(double t, const DeckPose& pose) {
 
 bool Simulation::leaves_its_deck(std::size_t i, const DeckPose& pose) const {
   const auto& p = particles_;
-  const int level = p.deck_level[i];
+  const int level = p.deck_level_of(i);
   const DeckPath& path = path_of_deck(level);
   double xd, zd;
   pose.to_deck(p.x[i], p.z[i], xd, zd);
@@ -258,7 +258,7 @@ bool Simulation::leaves_its_deck(std::size_t i, const DeckPose& pose) const {
 
 void Simulation::classify_on_its_deck(std::size_t i, const DeckPose& pose, RemovalEvent& e) const {
   const auto& p = particles_;
-  const int level = p.deck_level[i];
+  const int level = p.deck_level_of(i);
   const DeckPath& path = path_of_deck(level);
   double xd, zd;
   pose.to_deck(p.x[i], p.z[i], xd, zd);
@@ -285,7 +285,7 @@ void Simulation::sample_decks(double t) {
     const DeckPath& path = path_of_deck(k);
     std::size_t count = 0;
     for (std::size_t i = p.first_owned; i < p.size(); ++i) {
-      if (p.deck_level[i] != k) continue;
+      if (p.deck_level_of(i) != k) continue;
       double xd, zd, vx = p.vx[i], vz = p.vz[i];
       pose.to_deck(p.x[i], p.z[i], xd, zd);
       if (pose.rocks) pose.turn_to_deck(vx, vz);  // along the deck as it is turned now

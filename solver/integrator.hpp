@@ -14,7 +14,10 @@ namespace screendem {
 // First half: v += a dt/2, x += v dt, and the velocities predicted at the end of the step
 // (v + a dt/2 with the old a), which the dashpot and the friction spring see. The new position and
 // the predicted velocities go into the partner view too (the predicted ones live only there).
-inline void kick_drift(ParticleStore& p, double dt, double gx, double gy, double gz) {
+// Clumps: the store holds bodies (its members' inverse mass is 0); without, every inverse mass is
+// 1 / mass (kick_drift chooses).
+template <bool Clumps>
+void kick_drift_of(ParticleStore& p, double dt, double gx, double gy, double gz) {
   const double half = 0.5 * dt;
   const std::size_t first = p.first_owned, n = p.size();
   PartnerView* __restrict view = p.view.data();
@@ -26,7 +29,7 @@ inline void kick_drift(ParticleStore& p, double dt, double gx, double gy, double
     const std::int32_t* __restrict body = p.body.data();
 #pragma omp simd
     for (std::size_t i = first; i < n; ++i) {
-      const double inv_mass = inverse_mass(mass[i], body[i]);
+      const double inv_mass = inverse_mass(mass[i], Clumps ? body[i] : 0);
       const double ax = fx[i] * inv_mass + gx, ay = fy[i] * inv_mass + gy,
                    az = fz[i] * inv_mass + gz;
       vx[i] += half * ax, vy[i] += half * ay, vz[i] += half * az;
@@ -48,12 +51,18 @@ inline void kick_drift(ParticleStore& p, double dt, double gx, double gy, double
   }
 }
 
+inline void kick_drift(ParticleStore& p, double dt, double gx, double gy, double gz) {
+  p.columns().clumps ? kick_drift_of<true>(p, dt, gx, gy, gz)
+                     : kick_drift_of<false>(p, dt, gx, gy, gz);
+}
+
 // Second half of particles first .. last-1, whose forces are final: v += a dt/2 with the new
 // forces plus the contact-edge correction (e, from particle first on), which acts in this half
-// only.
-inline void kick(ParticleStore& p, std::size_t first, std::size_t last, const double* __restrict ex,
-                 const double* __restrict ey, const double* __restrict ez, double dt, double gx,
-                 double gy, double gz) {
+// only. Clumps as in kick_drift_of.
+template <bool Clumps>
+void kick_of(ParticleStore& p, std::size_t first, std::size_t last, const double* __restrict ex,
+             const double* __restrict ey, const double* __restrict ez, double dt, double gx,
+             double gy, double gz) {
   const double half = 0.5 * dt;
   const std::size_t n = last - first;
   const auto at = [first](auto& a) { return a.data() + first; };
@@ -62,10 +71,10 @@ inline void kick(ParticleStore& p, std::size_t first, std::size_t last, const do
   const double* __restrict fx = at(p.fx), * __restrict fy = at(p.fy), * __restrict fz = at(p.fz);
   const double* __restrict tx = at(p.tx), * __restrict ty = at(p.ty), * __restrict tz = at(p.tz);
   const double* __restrict mass = at(p.mass), * __restrict inv_inertia = at(p.inv_inertia);
-  const std::int32_t* __restrict body = at(p.body);
+  const std::int32_t* __restrict body = Clumps ? at(p.body) : nullptr;  // (no offset to null)
 #pragma omp simd
   for (std::size_t k = 0; k < n; ++k) {
-    const double inv_mass = inverse_mass(mass[k], body[k]);
+    const double inv_mass = inverse_mass(mass[k], Clumps ? body[k] : 0);
     vx[k] += half * ((fx[k] + ex[k]) * inv_mass + gx);
     vy[k] += half * ((fy[k] + ey[k]) * inv_mass + gy);
     vz[k] += half * ((fz[k] + ez[k]) * inv_mass + gz);
@@ -73,6 +82,12 @@ inline void kick(ParticleStore& p, std::size_t first, std::size_t last, const do
     wy[k] += half * ty[k] * inv_inertia[k];
     wz[k] += half * tz[k] * inv_inertia[k];
   }
+}
+
+inline void kick(ParticleStore& p, std::size_t first, std::size_t last, const double* ex,
+                 const double* ey, const double* ez, double dt, double gx, double gy, double gz) {
+  p.columns().clumps ? kick_of<true>(p, first, last, ex, ey, ez, dt, gx, gy, gz)
+                     : kick_of<false>(p, first, last, ex, ey, ez, dt, gx, gy, gz);
 }
 
 // Inside the box given as lower/upper (+-infinity on periodic axes).

@@ -30,7 +30,7 @@ void Simulation::record_removals(const std::vector<std::uint8_t>& keep, std::siz
   for (std::size_t k = 0; k < keep.size(); ++k) {
     if (keep[k]) continue;
     const std::size_t i = first + k;
-    const std::int32_t body = particles_.body[i];
+    const std::int32_t body = particles_.body_of(i);
     if (body == 0) {
       removed_.push_back(removal_of(static_cast<std::uint32_t>(i)));
     } else if (!clump_counted[body - 1]) {
@@ -82,9 +82,10 @@ void Simulation::rebuild_neighbours(const std::vector<std::uint8_t>* keep) {
     search_.wrap_periodic(particles_);
     // a clump's members go where its centre of mass is
     rank_x_.resize(particles_.size());
-    for (std::size_t i = 0; i < particles_.size(); ++i)
-      rank_x_[i] =
-          particles_.body[i] != 0 ? bodies_[particles_.body[i] - 1].position.x() : particles_.x[i];
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+      const std::int32_t body = particles_.body_of(i);
+      rank_x_[i] = body != 0 ? bodies_[body - 1].position.x() : particles_.x[i];
+    }
     decomposition_->migrate(particles_, std::get<ContactHistory>(history_), rank_x_);
     if (clumps_) migrate_bodies();
   }
@@ -129,7 +130,8 @@ RemovalEvent Simulation::removal_of(std::uint32_t i) const {
   e.size_class = p.size_class[i];
   e.mass = p.mass[i];
   // NaN when it never crossed x = 0 (or the scene has no screen)
-  e.residence = p.screen_times() ? e.t - p.entry_time[i] : std::numeric_limits<double>::quiet_NaN();
+  e.residence =
+      p.columns().screen_times ? e.t - p.entry_time[i] : std::numeric_limits<double>::quiet_NaN();
   e.x = p.x[i];
   // a screen: underflow, overflow or escaped from the deck it is on, x along that deck
   if (scene_.screen) classify_on_its_deck(i, deck_pose(e.t), e);

@@ -29,13 +29,13 @@ std::size_t Simulation::append_particle(const NewParticle& n) {
   p.set_predicted_velocity(i, p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i]);
   p.radius[i] = n.radius;
   p.mass[i] = n.mass;
-  if (p.clump_masses()) p.contact_mass[i] = n.contact_mass;
   p.inv_inertia[i] = n.inv_inertia;
-  p.material[i] = static_cast<std::uint16_t>(n.material);
   p.size_class[i] = static_cast<std::uint16_t>(n.size_class);
-  if (p.screen_times()) p.entry_time[i] = n.entry_time, p.cross_x[i] = not_a_number;
-  p.deck_level[i] = 0;
-  p.body[i] = n.body;
+  const ParticleStore::Columns& held = p.columns();
+  if (held.clumps) p.contact_mass[i] = n.contact_mass, p.body[i] = n.body;
+  if (held.materials) p.material[i] = static_cast<std::uint16_t>(n.material);
+  if (held.screen_times) p.entry_time[i] = n.entry_time, p.cross_x[i] = not_a_number;
+  if (held.decks) p.deck_level[i] = 0;
   p.id[i] = n.id;
   p.refresh_view_geometry(i);
   return i;

@@ -54,7 +54,11 @@ Simulation::Simulation(const Scene& scene, const CheckpointState* restart, Commu
   search_ = NeighbourSearch(box, skin, max_radius, reach);
   set_up_surface_laws();
   clumps_ = scene_has_clumps(scene);
-  particles_.set_clump_masses(clumps_);
+  // the columns this scene uses (ParticleStore::Columns)
+  particles_.set_columns({.screen_times = scene.screen.has_value(),
+                          .clumps = clumps_,
+                          .materials = scene.materials.size() > 1,
+                          .decks = decks() > 1});
   edges_per_particle_ = !variant_.canonical || clumps_;
   clump_reach_ = clump_reach(scene);
   if (comm_.size() > 1) {
@@ -137,7 +141,6 @@ void Simulation::set_up_screen(double skin, double max_radius) {
   }
   deck_ = DeckConstants::of(s, slots);
   particles_.set_deck_slots(deck_.slots);
-  particles_.set_screen_times(true);
   sink_depth_ = s.largest_depth() + max_radius;
   ScreenLayout layout;
   if (scene_.feed)

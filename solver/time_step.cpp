@@ -110,7 +110,7 @@ void Simulation::finish_block(std::uint32_t first, std::uint32_t last,
         deck_contacts<V::friction, V::rolling, decltype(framed)::value, V::hertz,
                       decltype(rocks)::value>(
             first + k, d, deck, p,
-            deck_constants_[j * scene_.materials.size() + p.material[first + k]], sums[k], used,
+            deck_constants_[j * scene_.materials.size() + p.material_of(first + k)], sums[k], used,
             over_panel_[at], over_height_[at]);
       };
       // one deck: its kind chosen once per block

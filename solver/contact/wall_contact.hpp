@@ -166,7 +166,7 @@ inline void wall_contacts(std::uint32_t first, std::uint32_t last,
         }
         surface_contact<Friction, Rolling, Hertz>(
             first + k, s.nx, s.ny, s.nz, overlap[k], ux, s.uy, uz, shear, p,
-            c[w * materials + p.material[first + k]], sums[k]);
+            c[w * materials + p.material_of(first + k)], sums[k]);
       } else if constexpr (Friction) {
         if (block[k] != SpringPool::no_block) {
           p.wall_springs.free_slot(block[k], w);

@@ -51,7 +51,7 @@ void NeighbourSearch::wrap_periodic(ParticleStore& p) const {
     // a clump's members move with their body, which the simulation wraps (all members alike)
     auto& values = *coordinate[a];
     for (std::size_t i = 0; i < values.size(); ++i)
-      if (p.body[i] == 0) values[i] -= length * std::floor((values[i] - lower) / length);
+      if (p.body_of(i) == 0) values[i] -= length * std::floor((values[i] - lower) / length);
   }
 }
 
@@ -160,7 +160,9 @@ std::uint32_t NeighbourSearch::find_near(const ParticleStore& p, std::uint32_t m
   const std::uint32_t* __restrict members = members_.data();
   const std::uint32_t i = members[m];
   const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
-  const std::int32_t body = p.body[i];
+  // (bodies only in scenes with clumps; body 0, a free sphere, never reads them)
+  const std::int32_t* __restrict bodies = p.body.data();
+  const std::int32_t body = p.body_of(i);
   std::uint32_t* __restrict candidates = candidates_.data();
   std::uint32_t found = 0;
   for (std::size_t r = 0; r < runs_.size(); ++r) {
@@ -173,7 +175,7 @@ std::uint32_t NeighbourSearch::find_near(const ParticleStore& p, std::uint32_t m
       if constexpr (PeriodicZ) dz -= len[2] * std::nearbyint(dz * il[2]);
       const double reach = ri + p.radius[j] + margin_;
       // not a member of its own clump (no contacts inside a clump)
-      const bool other = (body == 0) | (body != p.body[j]);
+      const bool other = body == 0 || body != bodies[j];
       candidates[found] = j;
       found += other & (dx * dx + dy * dy + dz * dz < reach * reach);
     }

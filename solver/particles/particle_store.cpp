@@ -11,30 +11,33 @@ namespace screendem {
 namespace {
 
 // Every per-particle array of s that a particle takes along to another rank or into a checkpoint
-// (a const store gives const arrays), in the order of its bytes; absent(a, value) for the screen
-// times and the clump masses of a store without them, which keep their place in that order (value:
-// what the array would hold).
+// (a const store gives const arrays), in the order of its bytes; absent(a, value) for a column the
+// store does not hold (Columns), which keeps its place in that order (value: what the array would
+// hold, of its type).
 template <class Store, class Fn, class Absent>
 void for_each_packed_array(Store& s, Fn&& fn, Absent&& absent) {
+  // fn(a) if the store holds a, else absent(a, value)
+  auto held_or = [&](bool kept, auto& a, auto value) { kept ? fn(a) : absent(a, value); };
+  const ParticleStore::Columns& held = s.columns();
   for (auto* a : {&s.x,  &s.y,     &s.z,     &s.vx,    &s.vy,     &s.vz,   &s.wx,
                   &s.wy, &s.wz,    &s.fx,    &s.fy,    &s.fz,     &s.tx,   &s.ty,
                   &s.tz, &s.ref_x, &s.ref_y, &s.ref_z, &s.radius, &s.mass, &s.inv_inertia})
     fn(*a);
   for (auto* a : {&s.entry_time, &s.cross_x})
-    s.screen_times() ? fn(*a) : absent(*a, std::numeric_limits<double>::quiet_NaN());
-  s.clump_masses() ? fn(s.contact_mass) : absent(s.contact_mass, 0.0);
+    held_or(held.screen_times, *a, std::numeric_limits<double>::quiet_NaN());
+  held_or(held.clumps, s.contact_mass, 0.0);
   fn(s.id);
-  fn(s.material);
+  held_or(held.materials, s.material, std::uint16_t{0});
   fn(s.size_class);
-  fn(s.deck_level);
-  fn(s.body);
+  held_or(held.decks, s.deck_level, std::uint8_t{0});
+  held_or(held.clumps, s.body, std::int32_t{0});
   fn(s.view);
 }
 
 // Every per-particle array: the packed ones and those that only follow the particles on this rank.
 template <class Store, class Fn>
 void for_each_array(Store& s, Fn&& fn) {
-  for_each_packed_array(s, fn, [](auto&, double) {});
+  for_each_packed_array(s, fn, [](auto&, auto) {});
   fn(s.index_at_export);
 }
 
@@ -157,7 +160,7 @@ void ParticleStore::pack(std::size_t i, std::vector<std::byte>& bytes) const {
   };
   for_each_packed_array(
       *this, [&](auto& a) { put(&a[i], sizeof(a[i])); },
-      [&](auto&, double value) { put(&value, sizeof(double)); });
+      [&](auto&, auto value) { put(&value, sizeof(value)); });
   if (walls() > 0) {
     const std::uint32_t block = wall_block[i];
     put(block != SpringPool::no_block ? wall_springs.springs(block) : nullptr,
@@ -184,7 +187,7 @@ std::size_t ParticleStore::packed_size() const {
   std::size_t bytes = 0;
   for_each_packed_array(
       *this, [&](auto& a) { bytes += sizeof(a[0]); },
-      [&](auto&, double) { bytes += sizeof(double); });
+      [&](auto&, auto value) { bytes += sizeof(value); });
   return bytes + 3 * walls() * sizeof(double) +
          (deck_slots() > 0 ? deck_springs.block_bytes() + sizeof(std::uint32_t) : 0);
 }
@@ -198,7 +201,7 @@ const std::byte* ParticleStore::unpack(const std::byte* bytes) {
         std::memcpy(&a[k], bytes, sizeof(a[k]));
         bytes += sizeof(a[k]);
       },
-      [&](auto&, double) { bytes += sizeof(double); });
+      [&](auto&, auto value) { bytes += sizeof(value); });
   if (const std::size_t size = 3 * walls() * sizeof(double); size > 0) {
     // a particle whose springs are not all zero bits takes a block (one touching a wall with a
     // zero spring takes a fresh one, all zeros, at its next contact: the same values)

@@ -46,10 +46,12 @@ struct ParticleStore {
   // view's contact mass): what is computed where it is used is not stored.
   HotVector<double> radius, mass, inv_inertia;
   HotVector<GlobalId> id;
+  // the index of the particle's material in the scene's list (held only in scenes of several
+  // materials, Columns::materials; material_of)
   HotVector<std::uint16_t> material;
-  // clumps: 1 + the index of the body a member sphere belongs to (0: a free sphere), and the mass
-  // its contacts see (the whole clump's; 0 for a free sphere, whose own mass is used; held only in
-  // scenes with clumps, clump_masses())
+  // clumps (held only in scenes with clumps, Columns::clumps): 1 + the index of the body a member
+  // sphere belongs to (0: a free sphere; body_of), and the mass its contacts see (the whole
+  // clump's; 0 for a free sphere, whose own mass is used; mass_in_contacts)
   HotVector<std::int32_t> body;
   HotVector<double> contact_mass;
   // springs against the plane walls: the block of the pool a particle holds while it touches one
@@ -58,12 +60,13 @@ struct ParticleStore {
   HotVector<std::uint32_t> wall_block;
   SpringPool wall_springs;
   // size class (feed order; explicit particles get the class count); screen scenes only
-  // (screen_times()): time of the first crossing of x = 0 (NaN before), deck-frame x where the
-  // centre last went below z = 0 (NaN while above)
+  // (Columns::screen_times): time of the first crossing of x = 0 (NaN before), deck-frame x where
+  // the centre last went below z = 0 (NaN while above)
   HotVector<std::uint16_t> size_class;
   HotVector<double> entry_time, cross_x;
-  // a multi-deck screen: the deck a particle is on (0 the top one; it moves down one when its
-  // centre passes through the deck it is on; time and x above are then that deck's)
+  // a multi-deck screen (Columns::decks; deck_level_of): the deck a particle is on (0 the top
+  // one; it moves down one when its centre passes through the deck it is on; time and x above
+  // are then that deck's)
   HotVector<std::uint8_t> deck_level;
   // springs against the deck's wires: the block of the pool a particle holds while it touches the
   // deck (SpringPool::no_block while not), and bit q: slot q of its block holds a contact (its
@@ -97,24 +100,31 @@ struct ParticleStore {
   // Deck spring slots per particle (those of the deck that needs most); set on an empty store.
   std::size_t deck_slots() const { return deck_springs.slots(); }
   void set_deck_slots(std::size_t slots) { deck_springs = SpringPool(slots); }
-  // Whether the store keeps each particle's entry_time and cross_x (a screen scene), and its
-  // contact_mass (a scene with clumps); set on an empty store. Without them a particle packs what
-  // they would hold, NaN for both times (not on a deck) and 0 for the mass (a free sphere's), so
-  // that the bytes of a particle (and a checkpoint's rows) are the same in every scene.
-  bool screen_times() const { return screen_times_; }
-  void set_screen_times(bool kept) { screen_times_ = kept; }
-  bool clump_masses() const { return clump_masses_; }
-  void set_clump_masses(bool kept) { clump_masses_ = kept; }
-  // The same walls, deck slots, screen times and clump masses as other (on an empty store).
+  // The columns a scene may do without, each held only where the scene uses it (set on an empty
+  // store). Without one a particle packs what it would hold (NaN for both screen times: not on a
+  // deck; 0 for the others: a free sphere of the first material on the top deck), so that the
+  // bytes of a particle (and a checkpoint's rows) are the same in every scene.
+  struct Columns {
+    bool screen_times = false;  // entry_time, cross_x: a screen scene
+    bool clumps = false;        // body, contact_mass: a scene with clumps
+    bool materials = false;     // material: a scene of several materials
+    bool decks = false;         // deck_level: a screen of several decks
+  };
+  const Columns& columns() const { return columns_; }
+  void set_columns(const Columns& held) { columns_ = held; }
+  // The same walls, deck slots and columns as other (on an empty store).
   void set_layout_of(const ParticleStore& other) {
     set_walls(other.walls());
     set_deck_slots(other.deck_slots());
-    set_screen_times(other.screen_times());
-    set_clump_masses(other.clump_masses());
+    set_columns(other.columns());
   }
+  // Particle i's body (0: a free sphere), material and deck, whether the store holds them or not.
+  std::int32_t body_of(std::size_t i) const { return columns_.clumps ? body[i] : 0; }
+  std::uint16_t material_of(std::size_t i) const { return columns_.materials ? material[i] : 0; }
+  std::uint8_t deck_level_of(std::size_t i) const { return columns_.decks ? deck_level[i] : 0; }
   // The mass particle i's contacts see: a clump member's is its clump's, a free sphere's its own.
   double mass_in_contacts(std::size_t i) const {
-    return clump_masses_ && contact_mass[i] > 0.0 ? contact_mass[i] : mass[i];
+    return columns_.clumps && contact_mass[i] > 0.0 ? contact_mass[i] : mass[i];
   }
   // Copies position, radius, inverse inertia and the mass its contacts see of particle i into
   // view[i] (the integrator writes the position there after each drift).
@@ -153,7 +163,7 @@ struct ParticleStore {
   void insert_ghosts(std::size_t count);
 
  private:
-  bool screen_times_ = false, clump_masses_ = false;
+  Columns columns_;
 };
 
 }  // namespace screendem

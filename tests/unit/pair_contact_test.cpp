@@ -76,7 +76,7 @@ TEST(PairContact, NormalSpringAndDashpotByHand) {
 TEST(PairContact, TheDashpotSeesTheReducedMassOfWhatMeets) {
   Pair pair(1e5, 0.0, 0.0, 2.0);
   pair.p.mass = {3.0, 1.0};
-  pair.p.set_clump_masses(true);
+  pair.p.set_columns({.clumps = true});
   pair.p.contact_mass = {0.0, 6.0};  // particle 1: a member of a clump of 6 kg; m* = 3 6 / 9 = 2
   pair.place(0, 0.0, 0.0, 0.0, 0.002);
   pair.place(1, 0.0039, 0.0, 0.0, 0.002);

@@ -98,7 +98,7 @@ TEST(PairOnce, EdgeSumsAndRunawaysAreThoseOfAPlainLoopOverEveryEntry) {
 // computed entry by entry (forces summed in list order from +0), and the mirrored pairs those of
 // both sides.
 TEST(PairOnce, SeveralLawsGiveEachEntryItsPairsLaw) {
-  Packing k = random_packing(1500, 12);
+  Packing k = random_packing(1500, 12, {.materials = true});
   for (std::size_t i = 0; i < k.p.size(); ++i) k.p.material[i] = (k.p.id[i] / 3) % 2;
   PairLaws laws;
   laws.materials = 2;

@@ -137,45 +137,57 @@ TEST(ParticleStore, SpringsFollowTheirParticleAndGoBackToThePool) {
   EXPECT_EQ(other.deck_springs.blocks_in_use(), n / 3);
 }
 
-// A store without screen times (a scene without a screen) holds no entry time nor crossing, and
-// without clump masses no contact mass; it packs in their place what they would hold, NaN (not on
-// a deck) and 0 (a free sphere): a particle's bytes are those a screen scene with clumps writes
-// for a free sphere not on a deck, read back as such.
-TEST(ParticleStore, WithoutAScreenOrClumpsTheirColumnsAreNotHeldButPackedAsTheirDefaults) {
+// A store of a scene without a screen, clumps, several materials or several decks holds no entry
+// time nor crossing, no body nor contact mass, no material and no deck level; it packs in their
+// place what they would hold, NaN (not on a deck) and 0 (a free sphere of the first material on
+// the top deck): a particle's bytes are those a scene with all of them writes for such a sphere,
+// read back as such.
+TEST(ParticleStore, ColumnsASceneDoesNotUseAreNotHeldButPackedAsTheirDefaults) {
   ParticleStore bare;
   bare.resize(3);
   bare.x = {1.0, 2.0, 3.0};
   bare.mass = {0.5, 0.25, 0.125};
   bare.id = {7, 8, 9};
   EXPECT_TRUE(bare.entry_time.empty() && bare.cross_x.empty() && bare.contact_mass.empty());
+  EXPECT_TRUE(bare.body.empty() && bare.material.empty() && bare.deck_level.empty());
   EXPECT_EQ(bare.mass_in_contacts(1), 0.25);
-  ParticleStore screen;
-  screen.set_screen_times(true);
-  screen.set_clump_masses(true);
-  EXPECT_EQ(bare.packed_size(), screen.packed_size());
+  EXPECT_EQ(bare.body_of(1), 0);
+  EXPECT_EQ(bare.material_of(1), 0);
+  EXPECT_EQ(bare.deck_level_of(1), 0);
+  ParticleStore full;
+  full.set_columns({.screen_times = true, .clumps = true, .materials = true, .decks = true});
+  EXPECT_EQ(bare.packed_size(), full.packed_size());
   std::vector<std::byte> bytes;
   for (std::size_t i = 0; i < 3; ++i) bare.pack(i, bytes);
   ASSERT_EQ(bytes.size(), 3 * bare.packed_size());
-  for (const std::byte* in = bytes.data(); in < bytes.data() + bytes.size();)
-    in = screen.unpack(in);
-  ASSERT_EQ(screen.size(), 3u);
+  for (const std::byte* in = bytes.data(); in < bytes.data() + bytes.size();) in = full.unpack(in);
+  ASSERT_EQ(full.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_EQ(screen.x[i], bare.x[i]);
-    EXPECT_EQ(screen.id[i], bare.id[i]);
-    EXPECT_TRUE(std::isnan(screen.entry_time[i]) && std::isnan(screen.cross_x[i]));
-    EXPECT_EQ(screen.contact_mass[i], 0.0);
-    EXPECT_EQ(screen.mass_in_contacts(i), bare.mass[i]);
+    EXPECT_EQ(full.x[i], bare.x[i]);
+    EXPECT_EQ(full.id[i], bare.id[i]);
+    EXPECT_TRUE(std::isnan(full.entry_time[i]) && std::isnan(full.cross_x[i]));
+    EXPECT_EQ(full.contact_mass[i], 0.0);
+    EXPECT_EQ(full.mass_in_contacts(i), bare.mass[i]);
+    EXPECT_EQ(full.body[i], 0);
+    EXPECT_EQ(full.material[i], 0);
+    EXPECT_EQ(full.deck_level[i], 0);
   }
-  // and back: a screen scene's times and a clump member's mass are dropped, the rest kept
-  screen.entry_time[1] = 0.5, screen.cross_x[1] = 0.25, screen.contact_mass[1] = 4.0;
-  EXPECT_EQ(screen.mass_in_contacts(1), 4.0);
+  // and back: a screen scene's times, a clump member's body and mass, a second material and a
+  // lower deck are dropped, the rest kept
+  full.entry_time[1] = 0.5, full.cross_x[1] = 0.25, full.contact_mass[1] = 4.0;
+  full.body[1] = 2, full.material[1] = 1, full.deck_level[1] = 1;
+  EXPECT_EQ(full.mass_in_contacts(1), 4.0);
+  EXPECT_EQ(full.body_of(1), 2);
+  EXPECT_EQ(full.material_of(1), 1);
+  EXPECT_EQ(full.deck_level_of(1), 1);
   bytes.clear();
-  screen.pack(1, bytes);
+  full.pack(1, bytes);
   ParticleStore back;
   back.unpack(bytes.data());
   EXPECT_EQ(back.x[0], 2.0);
   EXPECT_EQ(back.id[0], 8u);
   EXPECT_TRUE(back.entry_time.empty() && back.contact_mass.empty());
+  EXPECT_TRUE(back.body.empty() && back.material.empty() && back.deck_level.empty());
 }
 
 }  // namespace

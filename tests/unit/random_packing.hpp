@@ -14,13 +14,16 @@ struct Packing {
 };
 
 // Polydisperse spheres in a periodic box, dense enough that most have several contacts, with
-// random velocities and random springs (the same spring, negated, on both sides of a pair).
-inline Packing random_packing(std::size_t n, std::uint64_t seed) {
+// random velocities and random springs (the same spring, negated, on both sides of a pair); the
+// store holds the columns `held` (zeros).
+inline Packing random_packing(std::size_t n, std::uint64_t seed,
+                              const ParticleStore::Columns& held = {}) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Packing k;
   const double side = 0.012;
   CellBox box{{0, 0, 0}, {side, side, side}, {true, true, false}};
+  k.p.set_columns(held);
   k.p.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     k.p.x[i] = side * u(rng), k.p.y[i] = side * u(rng), k.p.z[i] = side * u(rng);
